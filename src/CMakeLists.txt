@@ -1,0 +1,11 @@
+file(GLOB_RECURSE TT_LIB_SOURCES CONFIGURE_DEPENDS
+  core/*.cpp scene/*.cpp backends/*.cpp render/*.cpp)
+add_library(twintrace_lib STATIC ${TT_LIB_SOURCES})
+target_include_directories(twintrace_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(twintrace_lib
+  PUBLIC glm::glm TBB::tbb PkgConfig::OIIO
+  PRIVATE tinyxml2::tinyxml2 embree twintrace_warnings)
+
+file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+add_executable(twintrace ${TT_APP_SOURCES})
+target_link_libraries(twintrace PRIVATE twintrace_lib twintrace_warnings)

@@ -1,0 +1,39 @@
+// The seam: every traversal backend answers closest-hit and any-hit queries on the same scene,
+// and returns plain hit data. Shading is shared code (render/).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/math.h"
+#include "scene/config.h"
+#include "scene/scene.h"
+
+namespace tt {
+
+// Per-thread counters a backend adds to (plain integers, no atomics: one per render thread).
+struct TraceCounters {
+  uint64_t objectTests = 0;  // ray/object intersection tests (hand-written backends only)
+  uint64_t boundTests = 0;   // ray/bounding-volume tests
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  // Closest hit with t in (ray.tMin, ray.tMax). Returns false and leaves `hit` alone on a miss.
+  virtual bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters = nullptr) const = 0;
+  // Any hit in (ray.tMin, ray.tMax).
+  virtual bool occluded(const Ray& ray, TraceCounters* counters = nullptr) const = 0;
+  virtual std::string name() const = 0;
+};
+
+// The backends the factory knows, in the order --help prints them.
+const std::vector<std::string>& backendNames();
+
+// Builds a backend for `scene`. Throws InputError on an unknown name.
+std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene,
+                                     const Config& config);
+
+}  // namespace tt

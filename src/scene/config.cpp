@@ -1,0 +1,93 @@
+#include "scene/config.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+#include "core/error.h"
+
+namespace tt {
+
+const std::vector<ConfigKey>& configKeys() {
+  static const std::vector<ConfigKey> keys = {
+      {"resolution.width", "320", "image width in pixels"},
+      {"resolution.height", "240", "image height in pixels"},
+      {"resolution.bitsperpixel", "0", "thesis display setting", true},
+      {"resolution.fullscreen", "0", "thesis display setting", true},
+      {"scene.name", "", "scene file (relative to the config file)"},
+      {"system.name", "", "thesis engine name", true},
+      {"path.basedir", ".", "thesis data paths", true},
+      {"path.data", "", "thesis data paths", true},
+      {"path.scene", "", "thesis data paths", true},
+      {"path.object", "", "thesis data paths", true},
+      {"misc.screenshot", "0", "thesis display setting", true},
+      {"misc.waitforescape", "0", "thesis display setting", true},
+      {"misc.doloop", "0", "thesis display setting", true},
+      {"misc.blackandwhite", "0", "thesis display setting", true},
+      {"backend.name", "thesis", "thesis | embree"},
+      {"sampling.type", "0", "0: every pixel, 1: adaptive sub-sampling (§6.2)"},
+      {"sampling.size", "4", "sub-sampling grid size N"},
+      {"sampling.threshold", "0.1", "sub-sampling colour threshold"},
+      {"sampling.interpolate", "1", "1: interpolated fill, 0: flat fill"},
+      {"sampling.numbers", "3", "thesis setting", true},
+      {"shading.use", "1", "1: Phong shading, 0: flat material colour"},
+      {"shadow.use", "1", "hard shadows"},
+      {"shadow.caching", "0", "test the last occluder per light first (§4.1.2)"},
+      {"shadow.skipnext", "0", "reuse every other shadowed pixel (§4.1.3, lossy)"},
+      {"light.rangechecking", "0", "skip lights beyond their range (§3.3)"},
+      {"viewfrustumculling.use", "0", "cull primary-ray objects outside the frustum (§5.3)"},
+      {"reflection.depth", "1", "reflection depth (§4.2)"},
+      {"projectionextents.value", "0", "projective extents (§6.1)"},
+      {"projectionextents.show", "0", "draw the extents"},
+      {"hierarchy.type", "none", "none | scene (authored groups)"},
+      {"primary.precompute", "0", "per-frame sphere terms for primary rays (§3.1)"},
+      {"camera.steps", "0", "camera step vectors (§3.2)"},
+      {"threads.value", "0", "render threads, 0: all cores"},
+      {"intersect.method", "robust", "ray/sphere formula: robust | naive"},
+      {"offset.method", "ulp", "secondary-ray origin offset: ulp | epsilon | none"},
+      {"offset.epsilon", "0.001", "distance for offset.method=epsilon"},
+  };
+  return keys;
+}
+
+static const ConfigKey* findKey(const std::string& key) {
+  for (const ConfigKey& k : configKeys())
+    if (k.key == key) return &k;
+  return nullptr;
+}
+
+Config::Config() {
+  for (const ConfigKey& k : configKeys()) values_[k.key] = k.defaultValue;
+}
+
+static bool parsesAsNumber(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  return end && *end == '\0' && errno == 0 && std::isfinite(v);
+}
+
+void Config::set(const std::string& key, const std::string& value, const std::string& where) {
+  const ConfigKey* k = findKey(key);
+  if (!k) throw InputError(where + ": unknown setting '" + key + "' (see 'twintrace render --help')");
+  if (parsesAsNumber(k->defaultValue) && !parsesAsNumber(value))
+    throw InputError(where + ": setting '" + key + "' needs a number, got '" + value + "'");
+  values_[key] = value;
+}
+
+bool Config::has(const std::string& key) const { return findKey(key) != nullptr; }
+
+const std::string& Config::str(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) throw InputError("internal: unknown setting '" + key + "'");
+  return it->second;
+}
+
+int Config::integer(const std::string& key) const {
+  return static_cast<int>(std::lround(number(key)));
+}
+
+double Config::number(const std::string& key) const { return std::strtod(str(key).c_str(), nullptr); }
+
+}  // namespace tt

@@ -1,0 +1,88 @@
+// The plain-data scene: what the XML scene file (thesis §7.2, extended) describes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/math.h"
+
+namespace tt {
+
+struct Camera {
+  vec3 eye{0.0f, 0.0f, -10.0f};
+  vec3 target{0.0f};
+  vec3 up{0.0f, 1.0f, 0.0f};
+  float nearPlane = 1.0f;   // rays live in [near, far] along the view
+  float farPlane = 1.0e30f;
+  float fovDegrees = 60.0f;  // horizontal field of view
+};
+
+struct Material {
+  std::string name;
+  Color ambient{0.0f};
+  Color diffuse{0.0f};
+  Color specular{0.0f};
+  float shininess = 1.0f;
+  float reflection = 0.0f;  // weight of the reflected ray, [0, 1]
+};
+
+struct Light {
+  vec3 position{0.0f};
+  Color ambient{0.0f};
+  Color diffuse{0.0f};
+  Color specular{0.0f};
+  float attConstant = 1.0f, attLinear = 0.0f, attQuadric = 0.0f;
+  float range = 1.0e30f;  // the light reaches no farther
+};
+
+struct Sphere {
+  vec3 center{0.0f};
+  float radius = 1.0f;
+  uint32_t material = 0;  // index into Scene::materials
+  bool castShadow = true;
+  bool receiveShadow = true;
+  int line = 0;  // source line, for messages
+};
+
+struct Plane {
+  vec3 point{0.0f};
+  vec3 normal{0.0f, 1.0f, 0.0f};  // unit length
+  uint32_t material = 0;
+  bool castShadow = true;
+  bool receiveShadow = true;
+  int line = 0;
+};
+
+enum class BoundKind { Sphere, Aabb };
+
+// An authored hierarchy node (<group bound="sphere|aabb">, thesis §5.1).
+struct Group {
+  BoundKind bound = BoundKind::Sphere;
+  std::vector<uint32_t> spheres;  // indices into Scene::spheres
+  std::vector<uint32_t> groups;   // indices into Scene::groups
+  int line = 0;
+};
+
+struct Scene {
+  std::string path;  // the file it was loaded from, "" if built in code
+  Camera camera;
+  Color background{0.0f};
+  std::vector<Material> materials;
+  std::vector<Light> lights;
+  std::vector<Sphere> spheres;
+  std::vector<Plane> planes;
+  std::vector<Group> groups;
+  std::vector<uint32_t> rootGroups;  // groups not inside another group
+
+  // Object ids used in Hit::object: spheres first, then planes.
+  uint32_t objectCount() const { return uint32_t(spheres.size() + planes.size()); }
+  bool isPlane(uint32_t object) const { return object >= spheres.size(); }
+  const Plane& plane(uint32_t object) const { return planes[object - spheres.size()]; }
+  uint32_t materialOf(uint32_t object) const {
+    return isPlane(object) ? plane(object).material : spheres[object].material;
+  }
+};
+
+}  // namespace tt

@@ -1,0 +1,13 @@
+# One GoogleTest file per module: tests/test_<module>.cpp, each its own executable.
+file(GLOB TT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+include(GoogleTest)
+foreach(src ${TT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE twintrace_lib GTest::gtest_main twintrace_warnings)
+  target_compile_definitions(${name} PRIVATE
+    TT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TT_BINARY="$<TARGET_FILE:twintrace>")
+  add_dependencies(${name} twintrace)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()
