@@ -1,0 +1,78 @@
+// twintrace render: one frame of a scene or config, written atomically through OpenImageIO.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli.h"
+#include "app/verbs.h"
+#include "backends/backend.h"
+#include "core/image.h"
+#include "render/renderer.h"
+
+namespace tt {
+
+static void printRenderHelp() {
+  std::printf(
+      "usage: twintrace render SCENE.xml|CONFIG.xml -o OUT.png|OUT.exr [options]\n\n"
+      "Renders one frame. A config file (<rayman>) names its scene and switches; a scene file\n"
+      "renders with the default config. The output is written atomically: a failed render\n"
+      "leaves no file.\n\n"
+      "options:\n"
+      "  -o, --output F     output image (.png: clamped 8-bit, no gamma; .exr: float)\n"
+      "%s"
+      "  --stats            print ray and intersection-test counters\n"
+      "  --list-settings    print every config switch with its default\n",
+      commonFlagsHelp());
+}
+
+static void listSettings() {
+  for (const ConfigKey& k : configKeys())
+    std::printf("  %-28s %-8s %s%s\n", k.key.c_str(), k.defaultValue.c_str(), k.help.c_str(),
+                k.thesisOnly ? " (accepted, no effect)" : "");
+}
+
+static void printStats(const RenderStats& s) {
+  std::printf("rays: primary %llu, shadow %llu, reflection %llu\n",
+              (unsigned long long)s.primaryRays, (unsigned long long)s.shadowRays,
+              (unsigned long long)s.reflectionRays);
+  std::printf("tests: ray/object %llu, ray/bound %llu\n", (unsigned long long)s.objectTests,
+              (unsigned long long)s.boundTests);
+}
+
+int runRender(int argc, char** argv) {
+  Args args(argc, argv, 1);
+  std::string input, output;
+  std::vector<std::string> sets;
+  bool stats = false;
+  while (!args.done()) {
+    const std::string a = args.next();
+    if (a == "--help" || a == "-h") return printRenderHelp(), 0;
+    if (a == "--list-settings") return listSettings(), 0;
+    if (a == "-o" || a == "--output") output = args.value(a);
+    else if (a == "--stats") stats = true;
+    else if (takeCommonFlag(a, args, sets)) continue;
+    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
+    else if (input.empty()) input = a;
+    else throw UsageError("more than one input file ('" + input + "', '" + a + "')");
+  }
+  if (input.empty()) throw UsageError("no scene or config file given");
+  if (output.empty()) throw UsageError("no output file given (-o OUT.png)");
+  Job job = loadJob(input);
+  for (const std::string& s : sets) applySet(job.config, s);
+  const RenderSettings settings = renderSettings(job.config);
+  const auto backend = makeBackend(job.config.str("backend.name"), job.scene, job.config);
+  RenderStats st;
+  const Image img = render(job.scene, *backend, settings, &st);
+  writeImage(img, output);
+  std::printf("%s: %dx%d, backend %s, %.1f ms -> %s\n", input.c_str(), settings.width,
+              settings.height, backend->name().c_str(), st.seconds * 1e3, output.c_str());
+  if (stats) printStats(st);
+  if (st.nonFinite) {
+    std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n",
+                 (unsigned long long)st.nonFinite);
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace tt

@@ -1,0 +1,7 @@
+// One function per command-line verb, each in its own file.
+#pragma once
+
+namespace tt {
+int runRender(int argc, char** argv);  // argv[0] is the verb
+int runDiff(int argc, char** argv);
+}  // namespace tt

@@ -1,0 +1,54 @@
+#include "backends/primitives.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace tt {
+
+static SphereMethod sphereMethodOf(const Config& config) {
+  const std::string& m = config.str("intersect.method");
+  if (m == "robust") return SphereMethod::Robust;
+  if (m == "naive") return SphereMethod::Naive;
+  throw InputError("intersect.method: expected robust or naive, got '" + m + "'");
+}
+
+Primitives::Primitives(const Scene& scene, const Config& config) : method(sphereMethodOf(config)) {
+  spheres.reserve(scene.spheres.size());
+  for (const Sphere& s : scene.spheres) {
+    spheres.push_back({s.center, s.radius});
+    casts.push_back(s.castShadow);
+  }
+  for (const Plane& p : scene.planes) {
+    planes.push_back({p.point, p.normal});
+    casts.push_back(p.castShadow);
+  }
+}
+
+bool Primitives::intersectPlanes(const Ray& ray, Hit& hit, TraceCounters* counters) const {
+  bool found = false;
+  const uint32_t base = uint32_t(spheres.size());
+  for (uint32_t i = 0; i < planes.size(); ++i) {
+    const float t = intersectPlane(ray.org, ray.dir, planes[i].point, planes[i].normal, ray.tMin,
+                                   std::min(ray.tMax, hit.t));
+    if (t < hit.t) {
+      hit = Hit{t, base + i, 0};
+      found = true;
+    }
+  }
+  if (counters) counters->objectTests += planes.size();
+  return found;
+}
+
+bool Primitives::occludedByPlanes(const Ray& ray, TraceCounters* counters) const {
+  const uint32_t base = uint32_t(spheres.size());
+  for (uint32_t i = 0; i < planes.size(); ++i) {
+    if (!casts[base + i]) continue;
+    if (counters) ++counters->objectTests;
+    if (intersectPlane(ray.org, ray.dir, planes[i].point, planes[i].normal, ray.tMin, ray.tMax) < kInf)
+      return true;
+  }
+  return false;
+}
+
+}  // namespace tt

@@ -1,0 +1,6 @@
+<rayman>
+  <system>
+    <resolution width="320"
+                height="20000"/>
+  </system>
+</rayman>

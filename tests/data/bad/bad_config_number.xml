@@ -1,0 +1,5 @@
+<rayman>
+  <raytracer>
+    <shadow use="1" caching="yes"/>
+  </raytracer>
+</rayman>

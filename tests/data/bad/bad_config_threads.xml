@@ -1,0 +1,5 @@
+<config>
+  <raytracer>
+    <threads value="-1"/>
+  </raytracer>
+</config>

@@ -1,0 +1,3 @@
+<world>
+  <camera/>
+</world>

@@ -1,0 +1,109 @@
+// The command line as a user runs it: render, diff and their exit codes and files.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBin = TT_BINARY;
+const std::string kScenes = std::string(TT_SOURCE_DIR) + "/scenes/";
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = kBin + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("tt_app_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+}  // namespace
+
+TEST(App, HelpNamesEveryVerb) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("render"), std::string::npos);
+  EXPECT_NE(r.out.find("diff"), std::string::npos);
+  EXPECT_EQ(run("render --help").code, 0);
+  EXPECT_EQ(run("diff --help").code, 0);
+  EXPECT_NE(run("frobnicate").code, 0);
+}
+
+TEST(App, RenderWritesPngAndExrAndDiffOfSameImageIsZero) {
+  TempDir d;
+  const std::string png = d / "a.png", exr = d / "a.exr";
+  ASSERT_EQ(run("render " + kScenes + "scene2.xml --width 64 --height 48 -o " + png).code, 0);
+  ASSERT_EQ(run("render " + kScenes + "scene2.xml --width 64 --height 48 -o " + exr).code, 0);
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_TRUE(fs::exists(exr));
+  const Result same = run("diff " + png + " " + png + " -o " + (d / "diff.png"));
+  EXPECT_EQ(same.code, 0) << same.out;
+  EXPECT_NE(same.out.find("PASS"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "diff.png"));
+}
+
+TEST(App, DiffExitCodesFollowIdiff) {
+  TempDir d;
+  const std::string a = d / "a.png", b = d / "b.png";
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 -o " + a).code, 0);
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b).code, 0);
+  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                               // fails
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);     // only warns
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);        // passes
+  const std::string small = d / "s.png";
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 -o " + small).code, 0);
+  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                           // sizes differ
+  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);             // unreadable
+}
+
+TEST(App, FailedRenderLeavesNoFile) {
+  TempDir d;
+  EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 0);
+  EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "x.bmpx")).code, 0);
+  EXPECT_NE(run("render " + kScenes + "missing.xml -o " + (d / "y.png")).code, 0);
+  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code, 0);
+  EXPECT_TRUE(fs::is_empty(d.path()));
+}
+
+TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
+  TempDir d;
+  const std::string out = d / "keep.png";
+  { std::ofstream(out) << "old"; }
+  EXPECT_NE(run("render " + kScenes + "missing.xml -o " + out).code, 0);
+  std::ifstream in(out);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "old");
+}
+
+TEST(App, ConfigFileRendersItsScene) {
+  TempDir d;
+  const Result r = run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
+}
