@@ -1,4 +1,5 @@
 // twintrace render: one frame of a scene or config, written atomically through OpenImageIO.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ static void printRenderHelp() {
       "  -o, --output F     output image (.png: clamped 8-bit, no gamma; .exr: float)\n"
       "%s"
       "  --stats            print ray and intersection-test counters\n"
+      "  --repeat N         render N frames, print the median, min and max frame time\n"
       "  --list-settings    print every config switch with its default\n",
       commonFlagsHelp());
 }
@@ -44,12 +46,14 @@ int runRender(int argc, char** argv) {
   std::string input, output;
   std::vector<std::string> sets;
   bool stats = false;
+  int repeat = 1;
   while (!args.done()) {
     const std::string a = args.next();
     if (a == "--help" || a == "-h") return printRenderHelp(), 0;
     if (a == "--list-settings") return listSettings(), 0;
     if (a == "-o" || a == "--output") output = args.value(a);
     else if (a == "--stats") stats = true;
+    else if (a == "--repeat") repeat = args.intValue(a);
     else if (takeCommonFlag(a, args, sets)) continue;
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
     else if (input.empty()) input = a;
@@ -61,11 +65,20 @@ int runRender(int argc, char** argv) {
   for (const std::string& s : sets) applySet(job.config, s);
   const RenderSettings settings = renderSettings(job.config);
   const auto backend = makeBackend(job.config.str("backend.name"), job.scene, job.config);
+  if (repeat < 1 || repeat > 1000) throw UsageError("--repeat must be in [1, 1000]");
   RenderStats st;
-  const Image img = render(job.scene, *backend, settings, &st);
+  Image img;
+  std::vector<double> ms;
+  for (int i = 0; i < repeat; ++i) {
+    img = render(job.scene, *backend, settings, &st);
+    ms.push_back(st.seconds * 1e3);
+  }
   writeImage(img, output);
-  std::printf("%s: %dx%d, backend %s, %.1f ms -> %s\n", input.c_str(), settings.width,
-              settings.height, backend->name().c_str(), st.seconds * 1e3, output.c_str());
+  std::sort(ms.begin(), ms.end());
+  std::printf("%s: %dx%d, backend %s, %.2f ms", input.c_str(), settings.width, settings.height,
+              backend->name().c_str(), ms[ms.size() / 2]);
+  if (repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", repeat, ms.front(), ms.back());
+  std::printf(" -> %s\n", output.c_str());
   if (stats) printStats(st);
   if (st.nonFinite) {
     std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n",

@@ -5,6 +5,7 @@
 
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -105,7 +106,7 @@ std::string readFile(const std::string& path) {
 const XMLElement* parseRoot(XMLDocument& doc, const std::string& xml, const Source& src,
                             std::initializer_list<const char*> roots, const char* expected) {
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
-    throw InputError(src.file + ":" + std::to_string(doc.ErrorLineNum()) +
+    throw InputError(src.file + ":" + std::to_string(std::max(1, doc.ErrorLineNum())) +
                      ": malformed XML: " + doc.ErrorStr());
   const XMLElement* root = doc.RootElement();
   if (!root) throw InputError(src.file + ":1: no root element, expected " + expected);
@@ -113,6 +114,19 @@ const XMLElement* parseRoot(XMLDocument& doc, const std::string& xml, const Sour
   for (const XMLElement* e = root->NextSiblingElement(); e; e = e->NextSiblingElement())
     warnAt(src, e, "unknown element " + tag(e) + " after the root element");
   return root;
+}
+
+// Rejects oversized scenes before tinyxml2 builds the document (about 850 bytes per sphere).
+// Counts "<sphere" tags in the raw text, so a commented-out sphere counts too.
+void checkSphereCount(const std::string& xml, const std::string& file) {
+  size_t count = 0;
+  for (size_t at = xml.find("<sphere"); at != std::string::npos; at = xml.find("<sphere", at + 1)) {
+    const char next = at + 7 < xml.size() ? xml[at + 7] : '>';
+    if (!std::strchr(" \t\r\n/>", next) || ++count <= kMaxSpheres) continue;
+    const auto line = 1 + std::count(xml.begin(), xml.begin() + long(at), '\n');
+    throw InputError(file + ":" + std::to_string(line) +
+                     ": <sphere>: too many spheres (the limit is " + std::to_string(kMaxSpheres) + ")");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -403,8 +417,6 @@ void loadRadius(SceneCtx& ctx, const XMLElement* el, Sphere& s) {
 }
 
 uint32_t addSphere(SceneCtx& ctx, const XMLElement* el) {
-  if (ctx.scene.spheres.size() >= kMaxSpheres)
-    fail(ctx, el, "too many spheres (the limit is " + std::to_string(kMaxSpheres) + ")");
   allowOnly(ctx, el, {});
   Sphere s;
   s.line = el->GetLineNum();
@@ -544,6 +556,7 @@ void loadSection(const Source& src, const XMLElement* section, Config& config) {
 Scene parseScene(const std::string& xml, const std::string& nameForMessages,
                  const WarningSink& warn) {
   SceneCtx ctx(nameForMessages, warn);
+  checkSphereCount(xml, nameForMessages);
   XMLDocument doc;
   const XMLElement* root = parseRoot(doc, xml, ctx, {"scene"}, "<scene>");
   allowOnly(ctx, root, {});

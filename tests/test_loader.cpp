@@ -1,0 +1,472 @@
+// Scene and config loaders: the thesis's own files load unchanged, bad input names file:line.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "scene/config.h"
+#include "scene/loader.h"
+#include "scene/materials.h"
+
+namespace tt {
+namespace {
+
+std::string dataPath(const std::string& rel) {
+  return std::string(TT_SOURCE_DIR) + "/tests/data/" + rel;
+}
+
+std::string scenePath(const std::string& name) {
+  return std::string(TT_SOURCE_DIR) + "/scenes/" + name;
+}
+
+struct Collector {
+  std::vector<std::string> messages;
+  WarningSink sink() {
+    return [this](const std::string& m) { messages.push_back(m); };
+  }
+};
+
+// The message of the InputError that loading `rel` throws, or "(no error)".
+std::string sceneError(const std::string& rel) {
+  Collector warnings;
+  try {
+    loadScene(dataPath(rel), warnings.sink());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string configError(const std::string& rel) {
+  Collector warnings;
+  Config config;
+  try {
+    loadConfig(dataPath(rel), config, warnings.sink());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+#define EXPECT_HAS(text, part) EXPECT_TRUE(has(text, part)) << "message: " << (text)
+
+// ---------------------------------------------------------------------------------------------
+// The thesis §7.2 files
+
+TEST(Loader, ThesisSceneLoadsWithoutWarnings) {
+  Collector warnings;
+  const Scene s = loadScene(scenePath("thesis_example.xml"), warnings.sink());
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_EQ(s.camera.eye, vec3(0, 130, -300));
+  EXPECT_EQ(s.camera.target, vec3(0, 0, 0));
+  EXPECT_EQ(s.camera.up, vec3(0, 1, 1));
+  EXPECT_FLOAT_EQ(s.camera.nearPlane, 1.0f);
+  EXPECT_FLOAT_EQ(s.camera.farPlane, 2000.0f);
+  EXPECT_FLOAT_EQ(s.camera.fovDegrees, 60.0f);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].position, vec3(0, 200, -200));
+  EXPECT_EQ(s.lights[0].diffuse, Color(0.3f));
+  EXPECT_EQ(s.lights[0].specular, Color(0.8f));
+  EXPECT_FLOAT_EQ(s.lights[0].attConstant, 1.0f);
+  EXPECT_FLOAT_EQ(s.lights[0].range, 1000.0f);
+  EXPECT_TRUE(s.spheres.empty());
+  ASSERT_EQ(s.planes.size(), 1u);
+  EXPECT_EQ(s.planes[0].point, vec3(0, -10, 0));
+  EXPECT_EQ(s.planes[0].normal, vec3(0, 1, 0));
+  EXPECT_EQ(s.materials.at(s.planes[0].material).name, "gold");
+  EXPECT_EQ(s.path, scenePath("thesis_example.xml"));
+}
+
+TEST(Loader, ThesisConfigLoadsWithoutWarnings) {
+  Collector warnings;
+  Config config;
+  loadConfig(scenePath("thesis_example_config.xml"), config, warnings.sink());
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_EQ(config.integer("resolution.width"), 400);
+  EXPECT_EQ(config.integer("resolution.height"), 300);
+  EXPECT_EQ(config.str("system.name"), "Rayman Engine");
+  EXPECT_EQ(config.str("path.data"), "data/");
+  EXPECT_EQ(config.integer("sampling.type"), 1);
+  EXPECT_EQ(config.integer("sampling.size"), 4);
+  EXPECT_EQ(config.integer("sampling.numbers"), 3);
+  EXPECT_TRUE(config.flag("shadow.caching"));
+  EXPECT_FALSE(config.flag("shadow.skipnext"));
+  EXPECT_EQ(config.integer("reflection.depth"), 1);
+  EXPECT_EQ(config.integer("projectionextents.value"), 1);
+  EXPECT_EQ(config.str("scene.name"), scenePath("thesis_example.xml"));
+  EXPECT_EQ(config.path, scenePath("thesis_example_config.xml"));
+  // The scene it names loads too.
+  EXPECT_EQ(loadScene(config.str("scene.name"), warnings.sink()).planes.size(), 1u);
+}
+
+TEST(Loader, IsConfigFile) {
+  EXPECT_TRUE(isConfigFile(scenePath("thesis_example_config.xml")));
+  EXPECT_TRUE(isConfigFile(dataPath("good/config_unknown.xml")));
+  EXPECT_FALSE(isConfigFile(scenePath("thesis_example.xml")));
+  EXPECT_FALSE(isConfigFile(dataPath("bad/bad_malformed.xml")));
+  EXPECT_FALSE(isConfigFile(dataPath("no_such_file.xml")));
+}
+
+TEST(Loader, ConfigSceneNameRelativeToConfigFolder) {
+  Config config;
+  parseConfig("<rayman><system><scene name=\"../x/s.xml\"/></system></rayman>",
+              "/a/b/c.xml", config);
+  EXPECT_EQ(config.str("scene.name"), "/a/x/s.xml");
+  parseConfig("<rayman><system><scene name=\"/abs/s.xml\"/></system></rayman>",
+              "/a/b/c.xml", config);
+  EXPECT_EQ(config.str("scene.name"), "/abs/s.xml");
+  parseConfig("<rayman><system><scene name=\"s.xml\"/></system></rayman>", "c.xml", config);
+  EXPECT_EQ(config.str("scene.name"), "s.xml");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Good scenes
+
+TEST(Materials, BuiltinTable) {
+  const std::optional<Material> gold = findBuiltinMaterial("gold");
+  ASSERT_TRUE(gold);
+  EXPECT_EQ(gold->ambient, Color(0.24725f, 0.1995f, 0.0745f));
+  EXPECT_EQ(gold->diffuse, Color(0.75164f, 0.60648f, 0.22648f));
+  EXPECT_EQ(gold->specular, Color(0.628281f, 0.555802f, 0.366065f));
+  EXPECT_FLOAT_EQ(gold->shininess, 0.4f * 128.0f);
+  EXPECT_FLOAT_EQ(gold->reflection, 0.3f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("chrome")->reflection, 0.5f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("silver")->reflection, 0.4f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("copper")->reflection, 0.2f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("ruby")->reflection, 0.0f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("mirror")->reflection, 0.8f);
+  EXPECT_FLOAT_EQ(findBuiltinMaterial("black_plastic")->shininess, 32.0f);
+  for (const char* name : {"emerald", "jade", "obsidian", "pearl", "turquoise", "brass", "bronze",
+                           "red", "green", "blue", "white", "yellow_rubber"})
+    EXPECT_TRUE(findBuiltinMaterial(name)) << name;
+  EXPECT_FALSE(findBuiltinMaterial("unobtanium"));
+  for (const Material& m : builtinMaterials()) {
+    EXPECT_GE(m.shininess, 0.0f) << m.name;
+    EXPECT_GE(m.reflection, 0.0f) << m.name;
+    EXPECT_LE(m.reflection, 1.0f) << m.name;
+  }
+}
+
+TEST(Loader, Materials) {
+  Collector warnings;
+  const Scene s = loadScene(dataPath("good/materials.xml"), warnings.sink());
+  EXPECT_TRUE(warnings.messages.empty());
+  ASSERT_EQ(s.spheres.size(), 4u);
+  ASSERT_EQ(s.materials.size(), 3u);  // glass, gold (once), default grey
+  const Material& glass = s.materials[s.spheres[0].material];
+  EXPECT_EQ(glass.name, "glass");
+  EXPECT_EQ(glass.diffuse, Color(0.1f, 0.2f, 0.3f));
+  EXPECT_FLOAT_EQ(glass.shininess, 64.0f);
+  EXPECT_FLOAT_EQ(glass.reflection, 0.25f);
+  EXPECT_EQ(s.materials[s.spheres[1].material].name, "gold");
+  EXPECT_EQ(s.spheres[1].material, s.spheres[2].material);
+  EXPECT_FALSE(s.spheres[2].castShadow);
+  EXPECT_TRUE(s.spheres[2].receiveShadow);
+  EXPECT_TRUE(s.spheres[1].castShadow);
+  const Material& grey = s.materials[s.spheres[3].material];
+  EXPECT_EQ(grey.diffuse.r, grey.diffuse.g);
+  EXPECT_GT(grey.diffuse.r, 0.0f);
+  EXPECT_EQ(s.spheres[3].line, 13);
+}
+
+TEST(Loader, Groups) {
+  Collector warnings;
+  const Scene s = loadScene(dataPath("good/groups.xml"), warnings.sink());
+  EXPECT_TRUE(warnings.messages.empty());
+  ASSERT_EQ(s.spheres.size(), 6u);
+  for (uint32_t i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(s.spheres[i].center.x, float(i));
+  ASSERT_EQ(s.groups.size(), 4u);
+  ASSERT_EQ(s.rootGroups, (std::vector<uint32_t>{0, 3}));
+  EXPECT_EQ(s.groups[0].bound, BoundKind::Aabb);
+  EXPECT_EQ(s.groups[0].spheres, (std::vector<uint32_t>{1}));
+  EXPECT_EQ(s.groups[0].groups, (std::vector<uint32_t>{1, 2}));
+  EXPECT_EQ(s.groups[1].bound, BoundKind::Sphere);  // the default
+  EXPECT_EQ(s.groups[1].spheres, (std::vector<uint32_t>{2, 3}));
+  EXPECT_TRUE(s.groups[1].groups.empty());
+  EXPECT_EQ(s.groups[2].spheres, (std::vector<uint32_t>{4}));
+  EXPECT_EQ(s.groups[3].spheres, (std::vector<uint32_t>{5}));
+  EXPECT_EQ(s.groups[3].line, 16);
+}
+
+TEST(Loader, PlanesAbcAndXyzNormals) {
+  Collector warnings;
+  const Scene s = loadScene(dataPath("good/planes.xml"), warnings.sink());
+  EXPECT_TRUE(warnings.messages.empty());
+  ASSERT_EQ(s.planes.size(), 3u);
+  EXPECT_EQ(s.planes[0].normal, vec3(0, 1, 0));
+  EXPECT_EQ(s.materials[s.planes[0].material].name, "silver");
+  EXPECT_EQ(s.planes[1].normal, vec3(0, 0, -1));
+  EXPECT_FALSE(s.planes[1].castShadow);
+  EXPECT_FALSE(s.planes[1].receiveShadow);
+  EXPECT_NEAR(s.planes[2].normal.x, std::sqrt(0.5f), 1e-6f);
+  EXPECT_NEAR(s.planes[2].normal.y, std::sqrt(0.5f), 1e-6f);
+  EXPECT_TRUE(s.planes[2].castShadow);
+  EXPECT_EQ(s.objectCount(), 3u);
+}
+
+TEST(Loader, UnknownElementsAndAttributesWarn) {
+  Collector warnings;
+  const Scene s = loadScene(dataPath("good/warnings.xml"), warnings.sink());
+  EXPECT_EQ(s.spheres.size(), 1u);
+  EXPECT_EQ(s.lights.size(), 1u);
+  ASSERT_EQ(warnings.messages.size(), 4u);
+  EXPECT_HAS(warnings.messages[0], "warnings.xml:3: unknown attribute 'w' in <eye>");
+  EXPECT_HAS(warnings.messages[1], "warnings.xml:5: unknown element <cone> in <scene>");
+  EXPECT_HAS(warnings.messages[2], "warnings.xml:6: unknown attribute 'colour' in <sphere>");
+  EXPECT_HAS(warnings.messages[3], "warnings.xml:7: unknown element <flicker> in <light>");
+}
+
+TEST(Loader, ConfigUnknownSettingsWarn) {
+  Collector warnings;
+  Config config;
+  loadConfig(dataPath("good/config_unknown.xml"), config, warnings.sink());
+  EXPECT_EQ(config.integer("resolution.width"), 64);
+  EXPECT_FALSE(config.flag("shadow.use"));
+  ASSERT_EQ(warnings.messages.size(), 3u);
+  EXPECT_HAS(warnings.messages[0],
+             "config_unknown.xml:3: unknown setting 'resolution.depth' ignored");
+  EXPECT_HAS(warnings.messages[1], "config_unknown.xml:6: unknown element <frobnicate> in <raytracer>");
+  EXPECT_HAS(warnings.messages[2], "config_unknown.xml:9: unknown element <display> in <config>");
+}
+
+TEST(Loader, DefaultSinkAcceptsMessages) {
+  // Prints "warning: ..." to stderr; must not throw.
+  testing::internal::CaptureStderr();
+  defaultWarningSink("x.xml:1: test");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "warning: x.xml:1: test\n");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad scenes: file name, line and element in every message
+
+TEST(BadScene, MissingFile) {
+  const std::string m = sceneError("bad/no_such_file.xml");
+  EXPECT_HAS(m, "no_such_file.xml: cannot open");
+}
+
+TEST(BadScene, MalformedXml) {
+  const std::string m = sceneError("bad/bad_malformed.xml");
+  EXPECT_HAS(m, "bad_malformed.xml:6: malformed XML");
+}
+
+TEST(BadScene, WrongRoot) {
+  EXPECT_HAS(sceneError("bad/bad_root.xml"), "bad_root.xml:1: <world>: root element must be <scene>");
+}
+
+TEST(BadScene, MissingAttribute) {
+  EXPECT_HAS(sceneError("bad/bad_missing_attr.xml"),
+             "bad_missing_attr.xml:3: <eye>: missing attribute 'z'");
+}
+
+TEST(BadScene, MissingChild) {
+  EXPECT_HAS(sceneError("bad/bad_missing_radius.xml"),
+             "bad_missing_radius.xml:5: <sphere>: missing <radius>");
+}
+
+TEST(BadScene, NotANumber) {
+  EXPECT_HAS(sceneError("bad/bad_not_number.xml"),
+             "bad_not_number.xml:5: <radius>: attribute 'value' is not a number (got 'big')");
+}
+
+TEST(BadScene, NaN) {
+  EXPECT_HAS(sceneError("bad/bad_nan.xml"),
+             "bad_nan.xml:5: <position>: attribute 'x' must be a finite number (got 'nan')");
+}
+
+TEST(BadScene, Inf) {
+  EXPECT_HAS(sceneError("bad/bad_inf.xml"),
+             "bad_inf.xml:5: <fov>: attribute 'value' must be a finite number (got 'inf')");
+}
+
+TEST(BadScene, Radius) {
+  EXPECT_HAS(sceneError("bad/bad_radius.xml"),
+             "bad_radius.xml:5: <radius>: radius must be > 0 (got -1)");
+}
+
+TEST(BadScene, ZeroNormal) {
+  EXPECT_HAS(sceneError("bad/bad_zero_normal.xml"),
+             "bad_zero_normal.xml:5: <normal>: normal must not be zero");
+}
+
+TEST(BadScene, EyeEqualsTarget) {
+  EXPECT_HAS(sceneError("bad/bad_eye_target.xml"),
+             "bad_eye_target.xml:2: <camera>: eye and target must differ");
+}
+
+TEST(BadScene, UpParallelToView) {
+  EXPECT_HAS(sceneError("bad/bad_up_parallel.xml"),
+             "bad_up_parallel.xml:2: <camera>: up must not be parallel to the view direction");
+}
+
+TEST(BadScene, Fov) {
+  EXPECT_HAS(sceneError("bad/bad_fov.xml"), "bad_fov.xml:5: <fov>: fov must be in (0, 180)");
+}
+
+TEST(BadScene, Near) {
+  EXPECT_HAS(sceneError("bad/bad_near.xml"), "bad_near.xml:5: <plane>: near must be > 0 (got 0)");
+}
+
+TEST(BadScene, FarNotBeyondNear) {
+  EXPECT_HAS(sceneError("bad/bad_far.xml"), "bad_far.xml:5: <plane>: far must be > near");
+}
+
+TEST(BadScene, NegativeColour) {
+  EXPECT_HAS(sceneError("bad/bad_colour.xml"),
+             "bad_colour.xml:5: <background>: colour component 'g' must be >= 0 (got -0.5)");
+}
+
+TEST(BadScene, NegativeAttenuation) {
+  EXPECT_HAS(sceneError("bad/bad_attenuation_negative.xml"),
+             "bad_attenuation_negative.xml:7: <attenuation>: attenuation terms must be >= 0");
+}
+
+TEST(BadScene, ZeroAttenuation) {
+  EXPECT_HAS(sceneError("bad/bad_attenuation_zero.xml"),
+             "bad_attenuation_zero.xml:7: <attenuation>: attenuation terms must not all be zero");
+}
+
+TEST(BadScene, Range) {
+  EXPECT_HAS(sceneError("bad/bad_range.xml"), "bad_range.xml:7: <range>: range must be > 0 (got 0)");
+}
+
+TEST(BadScene, Reflection) {
+  EXPECT_HAS(sceneError("bad/bad_reflection.xml"),
+             "bad_reflection.xml:6: <reflection>: reflection must be in [0, 1] (got 1.5)");
+}
+
+TEST(BadScene, Shininess) {
+  EXPECT_HAS(sceneError("bad/bad_shininess.xml"),
+             "bad_shininess.xml:6: <shininess>: shininess must be >= 0 (got -1)");
+}
+
+TEST(BadScene, UnknownBound) {
+  EXPECT_HAS(sceneError("bad/bad_bound.xml"),
+             "bad_bound.xml:5: <group>: bound must be 'sphere' or 'aabb' (got 'box')");
+}
+
+TEST(BadScene, MissingCamera) {
+  EXPECT_HAS(sceneError("bad/bad_no_camera.xml"), "bad_no_camera.xml:1: <scene>: missing <camera>");
+}
+
+TEST(BadScene, UnknownMaterial) {
+  EXPECT_HAS(sceneError("bad/bad_unknown_material.xml"),
+             "bad_unknown_material.xml:5: <material>: unknown material 'unobtanium'");
+}
+
+TEST(BadScene, MaterialDefinedAfterUse) {
+  EXPECT_HAS(sceneError("bad/bad_material_later.xml"),
+             "bad_material_later.xml:5: <material>: unknown material 'late'");
+}
+
+TEST(BadScene, DuplicateCamera) {
+  const std::string xml =
+      "<scene>\n<camera><eye x='0' y='0' z='-1'/><target x='0' y='0' z='0'/></camera>\n"
+      "<camera><eye x='0' y='0' z='-1'/><target x='0' y='0' z='0'/></camera>\n</scene>";
+  try {
+    parseScene(xml, "dup.xml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "dup.xml:3: <camera>: only one <camera> allowed");
+  }
+}
+
+TEST(BadScene, TooManySpheres) {
+  // The limit is checked on the raw text, before the document is built.
+  std::string xml = "<scene>\n";
+  xml.reserve(2000001 * 10 + 32);
+  for (int i = 0; i < 2000001; ++i) xml += "<sphere/>\n";
+  xml += "</scene>\n";
+  try {
+    parseScene(xml, "big.xml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()),
+               "big.xml:2000002: <sphere>: too many spheres (the limit is 2000000)");
+  }
+}
+
+TEST(BadScene, SphereLimitIgnoresOtherTags) {
+  // "<spheres>" or "<sphereX>" are not spheres: they only warn.
+  Collector warnings;
+  parseScene("<scene><camera><eye x='0' y='0' z='-1'/><target x='0' y='0' z='0'/></camera>"
+             "<spheres/></scene>", "s.xml", warnings.sink());
+  EXPECT_EQ(warnings.messages.size(), 1u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad configs
+
+TEST(BadConfig, MissingFile) {
+  EXPECT_HAS(configError("bad/no_such_config.xml"), "no_such_config.xml: cannot open");
+}
+
+TEST(BadConfig, WrongRoot) {
+  EXPECT_HAS(configError("bad/bad_config_root.xml"),
+             "bad_config_root.xml:1: <settings>: root element must be <rayman> or <config>");
+}
+
+TEST(BadConfig, WidthZero) {
+  EXPECT_HAS(configError("bad/bad_config_width.xml"),
+             "bad_config_width.xml:3: <resolution>: 'resolution.width' must be an integer in "
+             "[1, 16384] (got '0')");
+}
+
+TEST(BadConfig, HeightTooLarge) {
+  EXPECT_HAS(configError("bad/bad_config_height.xml"),
+             "bad_config_height.xml:3: <resolution>: 'resolution.height' must be an integer in "
+             "[1, 16384] (got '20000')");
+}
+
+TEST(BadConfig, WidthNotInteger) {
+  EXPECT_HAS(configError("bad/bad_config_fraction.xml"),
+             "bad_config_fraction.xml:3: <resolution>: 'resolution.width' must be an integer");
+}
+
+TEST(BadConfig, ReflectionDepth) {
+  EXPECT_HAS(configError("bad/bad_config_depth.xml"),
+             "bad_config_depth.xml:4: <reflection>: 'reflection.depth' must be an integer in "
+             "[0, 64] (got '65')");
+}
+
+TEST(BadConfig, NegativeThreads) {
+  EXPECT_HAS(configError("bad/bad_config_threads.xml"),
+             "bad_config_threads.xml:3: <threads>: 'threads.value' must be an integer in [0,");
+}
+
+TEST(BadConfig, NotANumber) {
+  EXPECT_HAS(configError("bad/bad_config_number.xml"),
+             "bad_config_number.xml:3: <shadow>: setting 'shadow.caching' needs a number, got 'yes'");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Config::set
+
+TEST(ConfigSet, UnknownKeyIsAnError) {
+  Config config;
+  try {
+    config.set("shadow.cashing", "1", "cli");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "cli: unknown setting 'shadow.cashing'");
+  }
+  EXPECT_FALSE(config.has("shadow.cashing"));
+}
+
+TEST(ConfigSet, NotANumberIsAnError) {
+  Config config;
+  EXPECT_THROW(config.set("resolution.width", "wide"), InputError);
+  EXPECT_THROW(config.set("sampling.threshold", "nan"), InputError);
+  config.set("resolution.width", "640");
+  EXPECT_EQ(config.integer("resolution.width"), 640);
+  config.set("backend.name", "embree");  // a text key takes any text
+  EXPECT_EQ(config.str("backend.name"), "embree");
+}
+
+}  // namespace
+}  // namespace tt
