@@ -33,7 +33,7 @@ Image renderWith(const std::string& sceneFile, const std::string& backend, int t
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + sceneFile);
   Config config;
   config.set("threads.value", std::to_string(threads));
-  const auto b = makeBackend(backend, scene, config);
+  auto b = makeBackend(backend, scene, config);
   return render(scene, *b, renderSettings(config), stats);
 }
 

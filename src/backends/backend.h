@@ -27,6 +27,16 @@ class Backend {
   // Any hit in (ray.tMin, ray.tMax).
   virtual bool occluded(const Ray& ray, TraceCounters* counters = nullptr) const = 0;
   virtual std::string name() const = 0;
+
+  // Coherent path for primary rays: closest hits of `n` rays that share an origin (one tile of
+  // primary rays). found[i] says whether hits[i] is set. The default traces them one by one.
+  virtual void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
+                                TraceCounters* counters = nullptr) const {
+    for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
+  }
+  // Called once per frame before any ray, with the eye every primary ray starts at: the place
+  // for per-frame terms (thesis §3.1). Not called concurrently with queries.
+  virtual void beginFrame(const vec3& eye) { (void)eye; }
 };
 
 // The backends the factory knows, in the order --help prints them.

@@ -59,10 +59,17 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, Image& img, int x
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
   const int x1 = std::min(x0 + kTile, img.width()), y1 = std::min(y0 + kTile, img.height());
+  Ray rays[kTile * kTile];
+  Hit hits[kTile * kTile];
+  bool found[kTile * kTile];
+  int n = 0;
   for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      ++tracer.stats().primaryRays;
-      Color c = tracer.trace(cam.primary(x, y), 0);
+    for (int x = x0; x < x1; ++x) rays[n++] = cam.primary(x, y);
+  tracer.tracePrimary(rays, hits, found, n);
+  n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x, ++n) {
+      Color c = tracer.shadePrimary(rays[n], hits[n], found[n]);
       if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b)) {
         ++tracer.stats().nonFinite;
         c = Color(0.0f);
@@ -71,11 +78,12 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, Image& img, int x
     }
 }
 
-Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
+Image render(const Scene& scene, Backend& backend, const RenderSettings& settings,
              RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(scene.camera, settings.width, settings.height);
+  backend.beginFrame(cam.eye());
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(scene), std::cref(backend),
                                                   std::cref(settings));
   const int tilesX = (settings.width + kTile - 1) / kTile;

@@ -20,14 +20,29 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   return sp;
 }
 
-Color Tracer::trace(const Ray& ray, int depth) {
-  Hit hit;
-  const bool found = backend_.intersect(ray, hit, &counters_);
+void Tracer::takeCounters() {
   stats_.objectTests += counters_.objectTests;
   stats_.boundTests += counters_.boundTests;
   counters_ = {};
+}
+
+Color Tracer::trace(const Ray& ray, int depth) {
+  Hit hit;
+  const bool found = backend_.intersect(ray, hit, &counters_);
+  takeCounters();
   if (!found) return scene_.background;
   return shade(ray, surfaceAt(scene_, ray, hit), depth);
+}
+
+void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
+  backend_.intersectPrimary(rays, hits, found, n, &counters_);
+  takeCounters();
+  stats_.primaryRays += uint64_t(n);
+}
+
+Color Tracer::shadePrimary(const Ray& ray, const Hit& hit, bool found) {
+  if (!found) return scene_.background;
+  return shade(ray, surfaceAt(scene_, ray, hit), 0);
 }
 
 static bool receivesShadow(const Scene& scene, uint32_t object) {
@@ -44,9 +59,7 @@ bool Tracer::inShadow(const SurfacePoint& sp, const vec3& toLight, float distanc
   r.tMax = distance;
   ++stats_.shadowRays;
   const bool blocked = backend_.occluded(r, &counters_);
-  stats_.objectTests += counters_.objectTests;
-  stats_.boundTests += counters_.boundTests;
-  counters_ = {};
+  takeCounters();
   return blocked;
 }
 

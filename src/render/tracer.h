@@ -23,12 +23,16 @@ class Tracer {
       : scene_(scene), backend_(backend), settings_(settings) {}
 
   Color trace(const Ray& ray, int depth);
+  // Primary rays of one tile through the backend's coherent path, then their shading.
+  void tracePrimary(const Ray* rays, Hit* hits, bool* found, int n);
+  Color shadePrimary(const Ray& ray, const Hit& hit, bool found);
   RenderStats& stats() { return stats_; }
 
  private:
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth);
   Color lightContribution(const Light& light, const Ray& ray, const SurfacePoint& sp);
   bool inShadow(const SurfacePoint& sp, const vec3& toLight, float distance);
+  void takeCounters();
 
   const Scene& scene_;
   const Backend& backend_;
