@@ -13,10 +13,25 @@
 
 namespace tt {
 
+// The camera of one frame, as plain data: what per-frame optimizations need (thesis §3.1, §5.3,
+// §6.1). Primary ray of pixel (x, y): eye + t * normalize(-n + sx*u + sy*v), with
+// sx = (2(x+0.5)/width - 1) tanX, sy = (1 - 2(y+0.5)/height) tanY.
+struct FrameView {
+  vec3 eye, u, v, n;
+  float tanX = 1.0f, tanY = 1.0f;
+  float nearPlane = 0.0f, farPlane = kInf;
+  int width = 1, height = 1;
+};
+
 // Per-thread counters a backend adds to (plain integers, no atomics: one per render thread).
 struct TraceCounters {
   uint64_t objectTests = 0;  // ray/object intersection tests (hand-written backends only)
   uint64_t boundTests = 0;   // ray/bounding-volume tests
+};
+
+// Per-frame facts a backend reports after beginFrame (for --stats and --explain).
+struct FrameReport {
+  uint64_t culledObjects = 0;  // objects left out of the primary-ray set (frustum culling)
 };
 
 class Backend {
@@ -34,9 +49,13 @@ class Backend {
                                 TraceCounters* counters = nullptr) const {
     for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
   }
-  // Called once per frame before any ray, with the eye every primary ray starts at: the place
-  // for per-frame terms (thesis §3.1). Not called concurrently with queries.
-  virtual void beginFrame(const vec3& eye) { (void)eye; }
+  // Called once per frame before any ray: the place for per-frame terms (thesis §3.1), the
+  // frustum's primary-ray set (§5.3) and projective extents (§6.1). Not called concurrently
+  // with queries. Every primary ray of the frame starts at view.eye.
+  virtual FrameReport beginFrame(const FrameView& view) {
+    (void)view;
+    return {};
+  }
 };
 
 // The backends the factory knows, in the order --help prints them.

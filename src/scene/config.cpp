@@ -68,11 +68,44 @@ static bool parsesAsNumber(const std::string& text) {
   return end && *end == '\0' && errno == 0 && std::isfinite(v);
 }
 
+struct Limit {
+  const char* key;
+  double lo, hi;
+  bool integer;
+};
+
+// Settings with a range, checked for config files and --set alike; the message states the limit.
+static const Limit kLimits[] = {
+    {"resolution.width", 1, 16384, true},  {"resolution.height", 1, 16384, true},
+    {"reflection.depth", 0, 64, true},     {"threads.value", 0, 65536, true},
+    {"sampling.size", 1, 256, true},       {"sampling.threshold", 0, 1e30, false},
+    {"offset.epsilon", 0, 1e30, false},
+};
+
+static void checkLimit(const std::string& key, const std::string& value, const std::string& where) {
+  for (const Limit& l : kLimits) {
+    if (key != l.key) continue;
+    const double v = std::strtod(value.c_str(), nullptr);
+    if ((l.integer && v != std::floor(v)) || v < l.lo || v > l.hi) {
+      auto num = [](double d) {
+        std::string t = std::to_string(d);
+        t.erase(t.find_last_not_of('0') + 1);
+        if (t.back() == '.') t.pop_back();
+        return t;
+      };
+      throw InputError(where + ": '" + key + "' must be " + (l.integer ? "an integer" : "a number") +
+                       " in [" + num(l.lo) + ", " + (l.hi >= 1e30 ? "inf" : num(l.hi)) +
+                       "] (got '" + value + "')");
+    }
+  }
+}
+
 void Config::set(const std::string& key, const std::string& value, const std::string& where) {
   const ConfigKey* k = findKey(key);
-  if (!k) throw InputError(where + ": unknown setting '" + key + "' (see 'twintrace render --help')");
+  if (!k) throw InputError(where + ": unknown setting '" + key + "' (see 'twintrace render --list-settings')");
   if (parsesAsNumber(k->defaultValue) && !parsesAsNumber(value))
     throw InputError(where + ": setting '" + key + "' needs a number, got '" + value + "'");
+  checkLimit(key, value, where);
   values_[key] = value;
 }
 

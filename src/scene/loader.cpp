@@ -492,27 +492,6 @@ std::string resolveScenePath(const std::string& configFile, const std::string& n
   return (dir / name).lexically_normal().string();
 }
 
-struct IntLimit {
-  const char* key;
-  long lo, hi;
-};
-
-// Integer settings with a range; the message states the limit.
-void checkLimit(const Source& src, const XMLElement* el, const std::string& key,
-                const std::string& value) {
-  static const IntLimit limits[] = {{"resolution.width", 1, 16384},
-                                    {"resolution.height", 1, 16384},
-                                    {"reflection.depth", 0, 64},
-                                    {"threads.value", 0, 65536}};
-  for (const IntLimit& l : limits) {
-    if (key != l.key) continue;
-    const double v = std::strtod(value.c_str(), nullptr);
-    if (v != std::floor(v) || v < double(l.lo) || v > double(l.hi))
-      fail(src, el, "'" + key + "' must be an integer in [" + std::to_string(l.lo) + ", " +
-                        std::to_string(l.hi) + "] (got '" + value + "')");
-  }
-}
-
 void applySetting(const Source& src, const XMLElement* el, const char* attribute,
                   std::string value, Config& config) {
   const std::string key = std::string(el->Name()) + "." + attribute;
@@ -521,8 +500,7 @@ void applySetting(const Source& src, const XMLElement* el, const char* attribute
     return;
   }
   if (key == "scene.name") value = resolveScenePath(src.file, value);
-  config.set(key, value, where(src, el) + ": " + tag(el));
-  checkLimit(src, el, key, value);
+  config.set(key, value, where(src, el) + ": " + tag(el));  // checks the key's limits too
 }
 
 bool anyKeyFor(const std::string& element) {

@@ -1,0 +1,62 @@
+// The one place the hand-written BVH touches SIMD: a 4-lane float vector on SSE (always there on
+// x86-64), with a plain-array fallback elsewhere. Only what the slab test needs.
+#pragma once
+
+#include <cstdint>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#define TT_SIMD_SSE 1
+#endif
+
+namespace tt::simd {
+
+#if TT_SIMD_SSE
+
+struct f4 {
+  __m128 v;
+};
+inline f4 load(const float* p) { return {_mm_load_ps(p)}; }  // 16-byte aligned
+inline f4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline f4 operator-(f4 a, f4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline f4 operator*(f4 a, f4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+// maxps/minps return the SECOND operand when either is NaN: put the value that may be NaN
+// (0 * inf, a ray starting exactly on a slab plane with a zero direction component) first, so
+// that slab is ignored rather than poisoning the interval.
+inline f4 maxNaNFirst(f4 maybeNaN, f4 b) { return {_mm_max_ps(maybeNaN.v, b.v)}; }
+inline f4 minNaNFirst(f4 maybeNaN, f4 b) { return {_mm_min_ps(maybeNaN.v, b.v)}; }
+// Bit i set where a[i] <= b[i].
+inline unsigned lessEqualMask(f4 a, f4 b) { return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v))); }
+inline void store(float* p, f4 a) { _mm_store_ps(p, a.v); }
+
+#else
+
+struct f4 {
+  float v[4];
+};
+inline f4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline f4 splat(float x) { return {{x, x, x, x}}; }
+inline f4 operator-(f4 a, f4 b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}}; }
+inline f4 operator*(f4 a, f4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
+inline f4 maxNaNFirst(f4 a, f4 b) {
+  f4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];  // NaN compares false
+  return r;
+}
+inline f4 minNaNFirst(f4 a, f4 b) {
+  f4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
+  return r;
+}
+inline unsigned lessEqualMask(f4 a, f4 b) {
+  unsigned m = 0;
+  for (int i = 0; i < 4; ++i) m |= unsigned(a.v[i] <= b.v[i]) << i;
+  return m;
+}
+inline void store(float* p, f4 a) {
+  for (int i = 0; i < 4; ++i) p[i] = a.v[i];
+}
+
+#endif
+
+}  // namespace tt::simd
