@@ -11,3 +11,10 @@ foreach(src ${TT_TESTS})
   add_dependencies(${name} twintrace)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Image regression (issue 3): every case of reference/manifest.txt on every backend it names,
+# compared with its reference; any mismatch fails CTest, so CI. With CI=true a failing run
+# writes its HTML report to out/regress-report (in the source folder).
+add_test(NAME regress
+  COMMAND twintrace regress --manifest reference/manifest.txt
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

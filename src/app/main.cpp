@@ -18,6 +18,9 @@ struct Verb {
 const Verb kVerbs[] = {
     {"render", tt::runRender, "render a scene or config to PNG/EXR"},
     {"diff", tt::runDiff, "compare two images (exit 0 same, 1 warn, 2 fail)"},
+    {"stress", tt::runStress, "numerical stress study: ray/sphere formulas, offsets (acne)"},
+    {"regress", tt::runRegress, "image regression against reference/ (--update, --report)"},
+    {"bench", tt::runBench, "time backends x presets, error vs reference, thesis tables, scaling"},
 };
 
 void printHelp() {

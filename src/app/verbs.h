@@ -4,4 +4,7 @@
 namespace tt {
 int runRender(int argc, char** argv);  // argv[0] is the verb
 int runDiff(int argc, char** argv);
+int runStress(int argc, char** argv);
+int runRegress(int argc, char** argv);
+int runBench(int argc, char** argv);
 }  // namespace tt

@@ -43,6 +43,13 @@ class Backend {
   virtual bool occluded(const Ray& ray, TraceCounters* counters = nullptr) const = 0;
   virtual std::string name() const = 0;
 
+  // Any hit like occluded(), also naming a blocking object when the backend knows it cheaply
+  // (for shadow caching, thesis §4.1.2); object = UINT32_MAX when it does not.
+  virtual bool occluder(const Ray& ray, uint32_t& object, TraceCounters* counters = nullptr) const {
+    object = UINT32_MAX;
+    return occluded(ray, counters);
+  }
+
   // Coherent path for primary rays: closest hits of `n` rays that share an origin (one tile of
   // primary rays). found[i] says whether hits[i] is set. The default traces them one by one.
   virtual void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,

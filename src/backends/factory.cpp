@@ -6,7 +6,7 @@
 namespace tt {
 
 const std::vector<std::string>& backendNames() {
-  static const std::vector<std::string> names = {"thesis", "embree"};
+  static const std::vector<std::string> names = {"thesis", "embree", "embree-native"};
   return names;
 }
 
@@ -14,6 +14,7 @@ std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene,
                                      const Config& config) {
   if (name == "thesis") return makeThesisBackend(scene, config);
   if (name == "embree") return makeEmbreeBackend(scene, config);
+  if (name == "embree-native") return makeEmbreeNativeBackend(scene, config);
   std::string known;
   for (const std::string& n : backendNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown backend '" + std::string(name) + "' (known: " + known + ")");

@@ -4,12 +4,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "core/math.h"
 
 namespace tt {
 
-enum class OffsetMethod { None, Epsilon, IntegerUlp };
+enum class OffsetMethod { None, Epsilon, IntegerUlp, ErrorBound };
 
 // Ray Tracing Gems ch. 6 (Wächter & Binder): move p along n by a number of ulps that scales
 // with |p|, and by a fixed absolute amount close to the origin. n points to the side the new
@@ -28,13 +29,68 @@ inline vec3 offsetRayOrigin(const vec3& p, const vec3& n) {
   return out;
 }
 
+// pbrt-v4 (OffsetRayOrigin, §6.8.6): move p along n by the projection of its per-component
+// absolute error bound pError onto n, then one float further from p in each moved component
+// so the rounding of the sum cannot pull the origin back inside the error box.
+inline vec3 offsetRayOriginErrorBound(const vec3& p, const vec3& pError, const vec3& n) {
+  const float d = glm::dot(glm::abs(n), pError);
+  const vec3 offset = d * n;
+  vec3 po = p + offset;
+  for (int i = 0; i < 3; ++i) {
+    if (offset[i] > 0.0f) po[i] = std::nextafter(po[i], kInf);
+    else if (offset[i] < 0.0f) po[i] = std::nextafter(po[i], -kInf);
+  }
+  return po;
+}
+
+// pbrt's gamma(n) = n u / (1 - n u), u = 2^-24: the bound on n chained float roundings.
+constexpr float errorGamma(int n) {
+  constexpr float u = 0.5f * std::numeric_limits<float>::epsilon();
+  return float(n) * u / (1.0f - float(n) * u);
+}
+
+// pbrt's sphere refinement: p reprojected onto the sphere (c, r), with the absolute error
+// bound of the result (gamma(5)|p - c| for the reprojection, plus the translation back by c).
+inline vec3 refineSpherePoint(const vec3& p, const vec3& c, float r, vec3& pError) {
+  vec3 q = p - c;
+  const float len = glm::length(q);
+  if (len > 0.0f) q *= r / len;
+  const vec3 out = c + q;
+  pError = errorGamma(5) * glm::abs(q) + errorGamma(2) * (glm::abs(c) + glm::abs(q));
+  return out;
+}
+
+// Without the surface it came from, pbrt's bound for a reprojected point: gamma(5)|p|.
+inline vec3 offsetRayOriginErrorBound(const vec3& p, const vec3& n) {
+  const vec3 err = errorGamma(5) * glm::abs(p) + vec3(1e-9f);
+  return offsetRayOriginErrorBound(p, err, n);
+}
+
 inline vec3 offsetRayOrigin(OffsetMethod m, const vec3& p, const vec3& n, float epsilon) {
   switch (m) {
     case OffsetMethod::None: return p;
     case OffsetMethod::Epsilon: return p + epsilon * n;
     case OffsetMethod::IntegerUlp: return offsetRayOrigin(p, n);
+    case OffsetMethod::ErrorBound: return offsetRayOriginErrorBound(p, n);
   }
   return p;
+}
+
+// The origin of a secondary ray from a hit p on a sphere (c, r) or, with r == 0, on a plane
+// through c; n faces the side the ray leaves to. For ErrorBound (pbrt) a sphere point is first
+// reprojected onto the sphere and offset by that point's bound, which grows with |c| + r (a
+// huge sphere's surface is only known to ulp(|c|)); a plane point's bound grows with |p| + |c|.
+// The other methods ignore the surface.
+inline vec3 offsetHitOrigin(OffsetMethod m, const vec3& p, const vec3& n, float epsilon,
+                            const vec3& c, float r) {
+  if (m != OffsetMethod::ErrorBound) return offsetRayOrigin(m, p, n, epsilon);
+  vec3 err;
+  if (r > 0.0f) {
+    const vec3 pr = refineSpherePoint(p, c, r, err);
+    return offsetRayOriginErrorBound(pr, err, n);
+  }
+  err = errorGamma(5) * (glm::abs(p) + glm::abs(c)) + vec3(1e-9f);
+  return offsetRayOriginErrorBound(p, err, n);
 }
 
 }  // namespace tt

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "backends/backend.h"
 #include "core/math.h"
 #include "scene/scene.h"
 
@@ -18,13 +19,16 @@ class CameraFrame {
     v_ = glm::cross(n_, u_);
     tanX_ = std::tan(glm::radians(cam.fovDegrees) * 0.5f);
     tanY_ = tanX_ * float(height) / float(width);
+    du_ = dvec3(u_), dv_ = dvec3(v_), dn_ = dvec3(n_);
   }
 
-  // Direction through the centre of pixel (x, y), not normalised.
-  vec3 rawDirection(float x, float y) const {
-    const float sx = (2.0f * (x + 0.5f) / float(width_) - 1.0f) * tanX_;
-    const float sy = (1.0f - 2.0f * (y + 0.5f) / float(height_)) * tanY_;
-    return -n_ + sx * u_ + sy * v_;
+  // Direction through the centre of pixel (x, y), not normalised. Computed in double and rounded
+  // once, so the step form below (§3.2), which adds double steps, rounds to the same floats.
+  vec3 rawDirection(float x, float y) const { return vec3(rawDirectionD(x, y)); }
+  dvec3 rawDirectionD(double x, double y) const {
+    const double sx = (2.0 * (x + 0.5) / width_ - 1.0) * double(tanX_);
+    const double sy = (1.0 - 2.0 * (y + 0.5) / height_) * double(tanY_);
+    return -dn_ + sx * du_ + sy * dv_;
   }
 
   // The primary ray of a pixel, limited to [near, far] along the view axis.
@@ -40,6 +44,15 @@ class CameraFrame {
     return r;
   }
 
+  FrameView view() const {
+    return FrameView{eye_, u_, v_, n_, tanX_, tanY_, near_, far_, width_, height_};
+  }
+  // Thesis §3.2: the unnormalised direction of pixel (0, 0) and the steps one pixel right and
+  // one row down; rawDirection(x, y) = topLeft + x * rightStep + y * downStep (in double).
+  dvec3 topLeft() const { return rawDirectionD(0.0, 0.0); }
+  dvec3 rightStep() const { return du_ * (2.0 * double(tanX_) / width_); }
+  dvec3 downStep() const { return dv_ * (-2.0 * double(tanY_) / height_); }
+
   const vec3& eye() const { return eye_; }
   const vec3& u() const { return u_; }
   const vec3& v() const { return v_; }
@@ -51,6 +64,7 @@ class CameraFrame {
 
  private:
   vec3 eye_, u_, v_, n_;
+  dvec3 du_, dv_, dn_;
   int width_, height_;
   float near_, far_;
   float tanX_ = 0.0f, tanY_ = 0.0f;

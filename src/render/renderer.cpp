@@ -14,6 +14,8 @@
 
 #include "core/error.h"
 #include "render/camera.h"
+#include "render/overlay.h"
+#include "render/subsample.h"
 #include "render/tracer.h"
 
 namespace tt {
@@ -21,25 +23,48 @@ namespace tt {
 static OffsetMethod offsetMethodOf(const std::string& name) {
   if (name == "ulp") return OffsetMethod::IntegerUlp;
   if (name == "epsilon") return OffsetMethod::Epsilon;
+  if (name == "pbrt") return OffsetMethod::ErrorBound;
   if (name == "none") return OffsetMethod::None;
-  throw InputError("offset.method: expected ulp, epsilon or none, got '" + name + "'");
+  throw InputError("offset.method: expected ulp, pbrt, epsilon or none, got '" + name + "'");
+}
+
+static SphereMethod sphereMethodOf(const std::string& name) {
+  if (name == "robust") return SphereMethod::Robust;
+  if (name == "naive") return SphereMethod::Naive;
+  throw InputError("intersect.method: expected robust or naive, got '" + name + "'");
+}
+
+static SamplingSettings samplingSettings(const Config& config) {
+  SamplingSettings s;
+  const int type = config.integer("sampling.type");
+  if (type < 0 || type > 1) throw InputError("sampling.type: expected 0 or 1, got " + config.str("sampling.type"));
+  s.adaptive = type == 1;
+  s.size = config.integer("sampling.size");
+  s.threshold = float(config.number("sampling.threshold"));
+  s.interpolate = config.flag("sampling.interpolate");
+  s.full = config.flag("sampling.full");
+  s.show = config.flag("sampling.show");
+  return s;
 }
 
 RenderSettings renderSettings(const Config& config) {
   RenderSettings s;
   s.width = config.integer("resolution.width");
   s.height = config.integer("resolution.height");
-  if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
-    throw InputError("resolution: width and height must be in [1, 16384], got " +
-                     std::to_string(s.width) + "x" + std::to_string(s.height));
   s.shading = config.flag("shading.use");
   s.shadows = config.flag("shadow.use");
   s.reflectionDepth = config.integer("reflection.depth");
-  if (s.reflectionDepth < 0 || s.reflectionDepth > 64)
-    throw InputError("reflection.depth: must be in [0, 64], got " + std::to_string(s.reflectionDepth));
+  s.reflectionDistance = float(config.number("reflection.distance"));
   s.threads = config.integer("threads.value");
   s.offset = offsetMethodOf(config.str("offset.method"));
   s.offsetEpsilon = float(config.number("offset.epsilon"));
+  s.sphereMethod = sphereMethodOf(config.str("intersect.method"));
+  s.cameraSteps = config.flag("camera.steps");
+  s.lightRangeChecking = config.flag("light.rangechecking");
+  s.shadowCache = config.flag("shadow.caching") ? config.integer("shadow.cachesize") : 0;
+  s.skipPixels = config.flag("shadow.skipnext");
+  s.showExtents = config.flag("projectionextents.show");
+  s.sampling = samplingSettings(config);
   return s;
 }
 
@@ -49,33 +74,77 @@ void RenderStats::add(const RenderStats& o) {
   reflectionRays += o.reflectionRays;
   objectTests += o.objectTests;
   boundTests += o.boundTests;
+  shadowCacheHits += o.shadowCacheHits;
+  shadowCacheTests += o.shadowCacheTests;
+  skippedPixels += o.skippedPixels;
+  filledPixels += o.filledPixels;
   nonFinite += o.nonFinite;
 }
 
 static constexpr int kTile = 16;
 
-static void renderTile(Tracer& tracer, const CameraFrame& cam, Image& img, int x0, int y0) {
-  // Denormals cost time and change nothing visible: flush them on every render thread.
-  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+// The primary rays of one tile, row by row: by the per-pixel formula, or (thesis §3.2) by adding
+// the right step along the row, starting each row from topLeft + y * downStep + x0 * rightStep.
+// The steps are doubles rounded once per ray, so both give the same floats (barring a value
+// within ~1e-16 of a rounding boundary).
+static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
+  int n = 0;
+  const dvec3 right = cam.rightStep(), down = cam.downStep();
+  for (int y = y0; y < y1; ++y) {
+    dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
+    for (int x = x0; x < x1; ++x, raw += right)
+      rays[n++] = steps ? cam.rayAlong(vec3(raw)) : cam.primary(x, y);
+  }
+  return n;
+}
+
+static Color finite(Tracer& tracer, Color c) {
+  if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) return c;
+  ++tracer.stats().nonFinite;
+  return Color(0.0f);
+}
+
+static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& s, Image& img,
+                       int x0, int y0) {
   const int x1 = std::min(x0 + kTile, img.width()), y1 = std::min(y0 + kTile, img.height());
   Ray rays[kTile * kTile];
   Hit hits[kTile * kTile];
   bool found[kTile * kTile];
-  int n = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) rays[n++] = cam.primary(x, y);
+  const int n = tileRays(cam, s.cameraSteps, x0, y0, x1, y1, rays);
   tracer.tracePrimary(rays, hits, found, n);
-  n = 0;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x, ++n) {
-      Color c = tracer.shadePrimary(rays[n], hits[n], found[n]);
-      if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b)) {
-        ++tracer.stats().nonFinite;
-        c = Color(0.0f);
+  int i = 0;
+  for (int y = y0; y < y1; ++y) {
+    bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile
+    for (int x = x0; x < x1; ++x, ++i) {
+      if (skipNext) {
+        img.at(x, y) = img.at(x - 1, y);
+        ++tracer.stats().skippedPixels;
+        skipNext = false;
+        continue;
       }
-      img.at(x, y) = c;
+      img.at(x, y) = finite(tracer, tracer.shadePrimary(rays[i], hits[i], found[i]));
+      skipNext = s.skipPixels && tracer.lastPrimaryShadowed();
     }
+  }
+}
+
+template <class TileFn>
+static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
+  const int tilesX = (settings.width + tile - 1) / tile;
+  const int tilesY = (settings.height + tile - 1) / tile;
+  tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
+                      [&](const tbb::blocked_range2d<int>& r) {
+                        // Denormals cost time and change nothing visible: flush them on every
+                        // render thread.
+                        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+                        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+                        for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
+                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                            fn(tx * tile, ty * tile);
+                      });
+  });
 }
 
 Image render(const Scene& scene, Backend& backend, const RenderSettings& settings,
@@ -83,24 +152,25 @@ Image render(const Scene& scene, Backend& backend, const RenderSettings& setting
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(scene.camera, settings.width, settings.height);
-  backend.beginFrame(cam.eye());
-  tbb::enumerable_thread_specific<Tracer> tracers(std::cref(scene), std::cref(backend),
-                                                  std::cref(settings));
-  const int tilesX = (settings.width + kTile - 1) / kTile;
-  const int tilesY = (settings.height + kTile - 1) / kTile;
-  tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
-                      [&](const tbb::blocked_range2d<int>& r) {
-                        Tracer& tracer = tracers.local();
-                        for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
-                            renderTile(tracer, cam, img, tx * kTile, ty * kTile);
-                      });
-  });
+  const FrameReport report = backend.beginFrame(cam.view());
+  const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
+  const FrameShared frame{scene, backend, settings, reach};
+  tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
+  if (settings.sampling.adaptive) {
+    const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
+    forEachTile(settings, square, [&](int x0, int y0) {
+      subsampleTile(tracers.local(), cam, settings, img, x0, y0, square);
+    });
+  } else {
+    forEachTile(settings, kTile,
+                [&](int x0, int y0) { renderTile(tracers.local(), cam, settings, img, x0, y0); });
+  }
+  if (settings.showExtents) drawExtents(scene, cam.view(), img);
   if (stats) {
     *stats = {};
     for (Tracer& t : tracers) stats->add(t.stats());
+    stats->culledObjects = report.culledObjects;
+    stats->unlitObjects = reach.enabled() ? reach.unlitCount() : 0;
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

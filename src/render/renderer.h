@@ -1,16 +1,29 @@
 // The Whitted integrator: primary rays, Phong shading per light with hard shadows, reflections to
-// the configured depth. Parallel over fixed tiles, so the image is the same for any thread count.
+// the configured depth, and the thesis's frame, shadow and sampling optimizations as switches.
+// Parallel over fixed tiles, so the image is the same for any thread count.
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "backends/backend.h"
 #include "core/image.h"
+#include "core/intersect.h"
 #include "core/offset.h"
 #include "scene/config.h"
 #include "scene/scene.h"
 
 namespace tt {
+
+struct SamplingSettings {
+  bool adaptive = false;     // §6.2 adaptive sub-sampling (sampling.type=1)
+  int size = 4;              // grid size N
+  float threshold = 0.1f;    // max channel difference from the corners' mean
+  bool interpolate = true;   // bilinear fill (else flat fill with the corners' mean)
+  bool full = false;         // Ludwig's variant: trace the whole square once over threshold
+  bool show = false;         // mark traced sample points (thesis fig. 6.3.2)
+};
 
 struct RenderSettings {
   int width = 320;
@@ -18,9 +31,17 @@ struct RenderSettings {
   bool shading = true;
   bool shadows = true;
   int reflectionDepth = 1;
-  int threads = 0;  // 0: all cores
+  float reflectionDistance = 0.0f;  // §4.2 cut-off on distance travelled; 0: none
+  int threads = 0;                  // 0: all cores
   OffsetMethod offset = OffsetMethod::IntegerUlp;
   float offsetEpsilon = 1e-3f;
+  SphereMethod sphereMethod = SphereMethod::Robust;
+  bool cameraSteps = false;         // §3.2
+  bool lightRangeChecking = false;  // §3.3
+  int shadowCache = 0;              // §4.1.2: occluders remembered per light (0: off)
+  bool skipPixels = false;          // §4.1.3 (lossy)
+  bool showExtents = false;         // §6.1: draw the projective extents
+  SamplingSettings sampling;
 };
 
 // Reads the render settings out of a config. Throws InputError on an unknown enum value.
@@ -32,7 +53,13 @@ struct RenderStats {
   uint64_t reflectionRays = 0;
   uint64_t objectTests = 0;
   uint64_t boundTests = 0;
-  uint64_t nonFinite = 0;  // pixels whose colour was NaN/Inf (replaced by black); must stay 0
+  uint64_t shadowCacheHits = 0;   // shadow rays answered by the occluder cache
+  uint64_t shadowCacheTests = 0;  // object tests spent on the cache
+  uint64_t skippedPixels = 0;     // pixels copied by skip-pixels (§4.1.3)
+  uint64_t filledPixels = 0;      // pixels filled by sub-sampling instead of traced (§6.2)
+  uint64_t culledObjects = 0;     // objects out of the primary-ray set (§5.3)
+  uint64_t unlitObjects = 0;      // objects no light reaches (§3.3, with range checking)
+  uint64_t nonFinite = 0;         // pixels whose colour was NaN/Inf (replaced by black); must stay 0
   double seconds = 0.0;
   void add(const RenderStats& o);
 };

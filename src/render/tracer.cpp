@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/intersect.h"
+
 namespace tt {
 
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
@@ -20,50 +22,110 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   return sp;
 }
 
+static bool receivesShadow(const Scene& scene, uint32_t object) {
+  return scene.isPlane(object) ? scene.plane(object).receiveShadow
+                               : scene.spheres[object].receiveShadow;
+}
+
+static bool castsShadow(const Scene& scene, uint32_t object) {
+  return scene.isPlane(object) ? scene.plane(object).castShadow : scene.spheres[object].castShadow;
+}
+
+// The one-object test of the shadow cache: the same functions the backends call.
+static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, const Ray& r) {
+  if (scene.isPlane(object)) {
+    const Plane& p = scene.plane(object);
+    return intersectPlane(r.org, r.dir, p.point, p.normal, r.tMin, r.tMax) < kInf;
+  }
+  const Sphere& s = scene.spheres[object];
+  return intersectSphere(m, r.org, r.dir, s.center, s.radius, r.tMin, r.tMax) < kInf;
+}
+
+Tracer::Tracer(const FrameShared& frame) : f_(frame), cache_(frame.scene.lights.size()) {}
+
 void Tracer::takeCounters() {
   stats_.objectTests += counters_.objectTests;
   stats_.boundTests += counters_.boundTests;
   counters_ = {};
 }
 
-Color Tracer::trace(const Ray& ray, int depth) {
+Color Tracer::trace(const Ray& ray, int depth, float travelled) {
   Hit hit;
-  const bool found = backend_.intersect(ray, hit, &counters_);
+  const bool found = f_.backend.intersect(ray, hit, &counters_);
   takeCounters();
-  if (!found) return scene_.background;
-  return shade(ray, surfaceAt(scene_, ray, hit), depth);
+  if (!found) return f_.scene.background;
+  return shade(ray, surfaceAt(f_.scene, ray, hit), depth, travelled + hit.t);
 }
 
 void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
-  backend_.intersectPrimary(rays, hits, found, n, &counters_);
+  f_.backend.intersectPrimary(rays, hits, found, n, &counters_);
   takeCounters();
   stats_.primaryRays += uint64_t(n);
 }
 
 Color Tracer::shadePrimary(const Ray& ray, const Hit& hit, bool found) {
-  if (!found) return scene_.background;
-  return shade(ray, surfaceAt(scene_, ray, hit), 0);
+  shadowed_ = false;
+  if (!found) return f_.scene.background;
+  return shade(ray, surfaceAt(f_.scene, ray, hit), 0, hit.t);
 }
 
-static bool receivesShadow(const Scene& scene, uint32_t object) {
-  return scene.isPlane(object) ? scene.plane(object).receiveShadow
-                               : scene.spheres[object].receiveShadow;
+Color Tracer::tracePixel(const Ray& ray, uint32_t& object) {
+  Hit hit;
+  bool found = false;
+  tracePrimary(&ray, &hit, &found, 1);
+  object = found ? hit.object : UINT32_MAX;
+  return shadePrimary(ray, hit, found);
 }
 
-bool Tracer::inShadow(const SurfacePoint& sp, const vec3& toLight, float distance) {
-  if (!settings_.shadows || !receivesShadow(scene_, sp.object)) return false;
+bool Tracer::cachedOccluder(size_t light, const Ray& ray) {
+  std::vector<uint32_t>& c = cache_[light];
+  for (size_t i = 0; i < c.size(); ++i) {
+    ++stats_.shadowCacheTests;
+    if (!objectBlocks(f_.scene, f_.settings.sphereMethod, c[i], ray)) continue;
+    std::rotate(c.begin(), c.begin() + long(i), c.begin() + long(i) + 1);  // most recent first
+    ++stats_.shadowCacheHits;
+    return true;
+  }
+  return false;
+}
+
+void Tracer::remember(size_t light, uint32_t object) {
+  std::vector<uint32_t>& c = cache_[light];
+  c.insert(c.begin(), object);
+  if (c.size() > size_t(f_.settings.shadowCache)) c.pop_back();
+}
+
+// The blocking object, found by closest hits that step past objects casting no shadow.
+static uint32_t findOccluder(const FrameShared& f, Ray r, TraceCounters* counters) {
+  Hit h;
+  while (f.backend.intersect(r, h, counters)) {
+    if (castsShadow(f.scene, h.object)) return h.object;
+    r.tMin = h.t;
+  }
+  return UINT32_MAX;
+}
+
+bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance) {
   Ray r;
-  r.org = offsetRayOrigin(settings_.offset, sp.p, sp.normal, settings_.offsetEpsilon);
+  r.org = offsetRayOrigin(f_.settings.offset, sp.p, sp.normal, f_.settings.offsetEpsilon);
   r.dir = toLight;
   r.tMin = 0.0f;
   r.tMax = distance;
   ++stats_.shadowRays;
-  const bool blocked = backend_.occluded(r, &counters_);
+  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) return true;
+  uint32_t object = UINT32_MAX;
+  const bool blocked = f_.settings.shadowCache > 0 ? f_.backend.occluder(r, object, &counters_)
+                                                   : f_.backend.occluded(r, &counters_);
+  if (blocked && f_.settings.shadowCache > 0) {
+    if (object == UINT32_MAX) object = findOccluder(f_, r, &counters_);
+    if (object != UINT32_MAX) remember(light, object);
+  }
   takeCounters();
   return blocked;
 }
 
-Color Tracer::lightContribution(const Light& light, const Ray& ray, const SurfacePoint& sp) {
+Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint& sp) {
+  const Light& light = f_.scene.lights[index];
   const Material& m = *sp.material;
   Color c = light.ambient * m.ambient;
   const vec3 toLight = light.position - sp.p;
@@ -71,7 +133,11 @@ Color Tracer::lightContribution(const Light& light, const Ray& ray, const Surfac
   if (d > light.range || d == 0.0f) return c;
   const vec3 l = toLight / d;
   const float nl = glm::dot(sp.normal, l);
-  if (nl <= 0.0f || inShadow(sp, l, d)) return c;
+  if (nl <= 0.0f) return c;
+  if (f_.settings.shadows && receivesShadow(f_.scene, sp.object) && inShadow(index, sp, l, d)) {
+    blocked_ = true;
+    return c;
+  }
   const float att = 1.0f / (light.attConstant + light.attLinear * d + light.attQuadric * d * d);
   const vec3 r = glm::reflect(-l, sp.normal);
   const float rv = std::max(0.0f, glm::dot(r, -ray.dir));
@@ -79,19 +145,35 @@ Color Tracer::lightContribution(const Light& light, const Ray& ray, const Surfac
   return c + att * (light.diffuse * m.diffuse * nl + spec);
 }
 
-Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth) {
+Color Tracer::lights(const Ray& ray, const SurfacePoint& sp) {
   const Material& m = *sp.material;
-  if (!settings_.shading) return m.diffuse;
+  const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
+  if (ranged && !f_.reach.anyLight(sp.object)) return f_.reach.ambientOnly(sp.object);
   Color c(0.0f);
-  for (const Light& light : scene_.lights) c += lightContribution(light, ray, sp);
-  if (m.reflection > 0.0f && depth < settings_.reflectionDepth) {
+  for (size_t i = 0; i < f_.scene.lights.size(); ++i) {
+    if (ranged && !f_.reach.reaches(sp.object, i))
+      c += f_.scene.lights[i].ambient * m.ambient;  // what lightContribution returns out of range
+    else
+      c += lightContribution(i, ray, sp);
+  }
+  return c;
+}
+
+Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled) {
+  const Material& m = *sp.material;
+  if (!f_.settings.shading) return m.diffuse;
+  blocked_ = false;
+  Color c = lights(ray, sp);
+  if (depth == 0) shadowed_ = blocked_;
+  const float limit = f_.settings.reflectionDistance;
+  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
     Ray r;
-    r.org = offsetRayOrigin(settings_.offset, sp.p, sp.normal, settings_.offsetEpsilon);
+    r.org = offsetRayOrigin(f_.settings.offset, sp.p, sp.normal, f_.settings.offsetEpsilon);
     r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
     r.tMin = 0.0f;
     r.tMax = kInf;
     ++stats_.reflectionRays;
-    c += m.reflection * trace(r, depth + 1);
+    c += m.reflection * trace(r, depth + 1, travelled);
   }
   return c;
 }

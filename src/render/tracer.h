@@ -2,7 +2,10 @@
 // from the plain Hit a backend returned.
 #pragma once
 
+#include <vector>
+
 #include "backends/backend.h"
+#include "render/lighting.h"
 #include "render/renderer.h"
 
 namespace tt {
@@ -16,29 +19,44 @@ struct SurfacePoint {
 
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit);
 
+// What every render thread shares for one frame (read only).
+struct FrameShared {
+  const Scene& scene;
+  const Backend& backend;
+  const RenderSettings& settings;
+  const LightReach& reach;
+};
+
 // One per render thread: traces rays and shades hits, counting into its own stats.
 class Tracer {
  public:
-  Tracer(const Scene& scene, const Backend& backend, const RenderSettings& settings)
-      : scene_(scene), backend_(backend), settings_(settings) {}
+  explicit Tracer(const FrameShared& frame);
 
-  Color trace(const Ray& ray, int depth);
+  Color trace(const Ray& ray, int depth, float travelled = 0.0f);
   // Primary rays of one tile through the backend's coherent path, then their shading.
   void tracePrimary(const Ray* rays, Hit* hits, bool* found, int n);
   Color shadePrimary(const Ray& ray, const Hit& hit, bool found);
+  // One primary ray: its colour and the object it hit (UINT32_MAX for none).
+  Color tracePixel(const Ray& ray, uint32_t& object);
+  // Whether the last shadePrimary found its point shadowed from some light (for skip pixels).
+  bool lastPrimaryShadowed() const { return shadowed_; }
   RenderStats& stats() { return stats_; }
 
  private:
-  Color shade(const Ray& ray, const SurfacePoint& sp, int depth);
-  Color lightContribution(const Light& light, const Ray& ray, const SurfacePoint& sp);
-  bool inShadow(const SurfacePoint& sp, const vec3& toLight, float distance);
+  Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
+  Color lights(const Ray& ray, const SurfacePoint& sp);
+  Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp);
+  bool inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance);
+  bool cachedOccluder(size_t light, const Ray& ray);
+  void remember(size_t light, uint32_t object);
   void takeCounters();
 
-  const Scene& scene_;
-  const Backend& backend_;
-  const RenderSettings& settings_;
+  FrameShared f_;
   RenderStats stats_;
   TraceCounters counters_;
+  bool shadowed_ = false;  // the last primary point was shadowed from some light
+  bool blocked_ = false;   // a shadow ray of the point being shaded was blocked
+  std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
 };
 
 }  // namespace tt

@@ -2,9 +2,13 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "core/error.h"
 
 #include "backends/primitives.h"
 
@@ -84,14 +88,87 @@ RTCRay toEmbree(const Ray& r) {
   return out;
 }
 
+// Ray masks (this Embree build has them on): every geometry answers closest-hit rays; only the
+// geometry of shadow-casting spheres answers shadow rays.
+constexpr unsigned kMaskSeen = 1u, kMaskCasts = 2u;
+
+RTCBuildQuality qualityOf(const Config& config) {
+  const std::string& q = config.str("embree.quality");
+  if (q == "low") return RTC_BUILD_QUALITY_LOW;
+  if (q == "medium") return RTC_BUILD_QUALITY_MEDIUM;
+  if (q == "high") return RTC_BUILD_QUALITY_HIGH;
+  throw InputError("embree.quality: expected low, medium or high, got '" + q + "'");
+}
+
+RTCSceneFlags sceneFlagsOf(const Config& config) {
+  const std::string& f = config.str("embree.flags");
+  int flags = RTC_SCENE_FLAG_NONE;
+  size_t pos = 0;
+  while (pos <= f.size()) {
+    const size_t end = std::min(f.find(',', pos), f.size());
+    const std::string w = f.substr(pos, end - pos);
+    if (w == "compact") flags |= RTC_SCENE_FLAG_COMPACT;
+    else if (w == "robust") flags |= RTC_SCENE_FLAG_ROBUST;
+    else if (w != "none" && !w.empty())
+      throw InputError("embree.flags: expected none or a comma list of compact, robust; got '" + f + "'");
+    pos = end + 1;
+  }
+  return RTCSceneFlags(flags);
+}
+
+int packetOf(const Config& config) {
+  const int p = config.integer("embree.packet");
+  if (p != 0 && p != 1 && p != 4 && p != 8 && p != 16)
+    throw InputError("embree.packet: expected 0 (stream), 1, 4, 8 or 16, got " + std::to_string(p));
+  return p;
+}
+
+template <int N>
+struct PacketOf;
+template <>
+struct PacketOf<4> {
+  using type = RTCRayHit4;
+};
+template <>
+struct PacketOf<8> {
+  using type = RTCRayHit8;
+};
+template <>
+struct PacketOf<16> {
+  using type = RTCRayHit16;
+};
+
+inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit4* rh) {
+  rtcIntersect4(valid, scene, ctx, rh);
+}
+inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit8* rh) {
+  rtcIntersect8(valid, scene, ctx, rh);
+}
+inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit16* rh) {
+  rtcIntersect16(valid, scene, ctx, rh);
+}
+
+// "embree": user-geometry spheres whose callbacks call intersectSphere. "embree-native":
+// RTC_GEOMETRY_TYPE_SPHERE_POINT, Embree's own ray/sphere code (compared with the others by test).
 class EmbreeBackend final : public Backend {
  public:
-  EmbreeBackend(const Scene& scene, const Config& config) : prims_(scene, config) {
+  EmbreeBackend(const Scene& scene, const Config& config, bool native)
+      : prims_(scene, config), native_(native), packet_(packetOf(config)) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("embree: cannot create device");
     rtcSetDeviceErrorFunction(device_, onDeviceError, nullptr);
     scene_ = rtcNewScene(device_);
-    if (!prims_.spheres.empty()) attachSpheres();
+    rtcSetSceneBuildQuality(scene_, qualityOf(config));
+    rtcSetSceneFlags(scene_, sceneFlagsOf(config));
+    quality_ = qualityOf(config);
+    if (!prims_.spheres.empty()) {
+      if (native_) {
+        attachPoints(true);
+        attachPoints(false);
+      } else {
+        attachSpheres();
+      }
+    }
     rtcCommitScene(scene_);
   }
   ~EmbreeBackend() override {
@@ -109,11 +186,42 @@ class EmbreeBackend final : public Backend {
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &ctx, &rh);
+    return finish(ray, rh.hit.geomID, rh.hit.primID, rh.ray.tfar, hit, counters);
+  }
+
+  bool occluded(const Ray& ray, TraceCounters* counters) const override {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r = toEmbree(ray);
+    r.mask = kMaskCasts;
+    rtcOccluded1(scene_, &ctx, &r);
+    if (r.tfar == -kInf) return true;
+    return prims_.occludedByPlanes(ray, counters);
+  }
+
+  // Primary rays of one tile: coherent packets (or a coherent stream) instead of single rays.
+  void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
+                        TraceCounters* counters) const override {
+    switch (packet_) {
+      case 1: return Backend::intersectPrimary(rays, hits, found, n, counters);
+      case 4: return packets<4>(rays, hits, found, n, counters);
+      case 8: return packets<8>(rays, hits, found, n, counters);
+      case 16: return packets<16>(rays, hits, found, n, counters);
+      default: return stream(rays, hits, found, n, counters);
+    }
+  }
+
+  std::string name() const override { return native_ ? "embree-native" : "embree"; }
+
+ private:
+  // Closest of Embree's sphere hit (if any) and the planes beside the BVH.
+  bool finish(const Ray& ray, unsigned geomID, unsigned primID, float tfar, Hit& hit,
+              TraceCounters* counters) const {
     Hit best;
     best.t = ray.tMax;
     bool found = false;
-    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) {
-      best = Hit{rh.ray.tfar, rh.hit.primID, 0};
+    if (geomID != RTC_INVALID_GEOMETRY_ID) {
+      best = Hit{tfar, ids_[geomID][primID], 0};
       found = true;
     }
     found |= prims_.intersectPlanes(ray, best, counters);
@@ -121,31 +229,112 @@ class EmbreeBackend final : public Backend {
     return found;
   }
 
-  bool occluded(const Ray& ray, TraceCounters* counters) const override {
+  template <int N>
+  void packets(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRay r = toEmbree(ray);
-    rtcOccluded1(scene_, &ctx, &r);
-    if (r.tfar == -kInf) return true;
-    return prims_.occludedByPlanes(ray, counters);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int base = 0; base < n; base += N) {
+      const int m = std::min(N, n - base);
+      alignas(64) typename PacketOf<N>::type rh;
+      alignas(64) int valid[N];
+      for (int i = 0; i < N; ++i) {
+        const Ray& r = rays[base + std::min(i, m - 1)];
+        valid[i] = i < m ? -1 : 0;
+        rh.ray.org_x[i] = r.org.x;
+        rh.ray.org_y[i] = r.org.y;
+        rh.ray.org_z[i] = r.org.z;
+        rh.ray.dir_x[i] = r.dir.x;
+        rh.ray.dir_y[i] = r.dir.y;
+        rh.ray.dir_z[i] = r.dir.z;
+        rh.ray.tnear[i] = r.tMin;
+        rh.ray.tfar[i] = r.tMax;
+        rh.ray.time[i] = 0.0f;
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = unsigned(i);
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersectN(valid, scene_, &ctx, &rh);
+      for (int i = 0; i < m; ++i)
+        found[base + i] = finish(rays[base + i], rh.hit.geomID[i], rh.hit.primID[i],
+                                 rh.ray.tfar[i], hits[base + i], counters);
+    }
   }
 
-  std::string name() const override { return "embree"; }
+  void stream(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    constexpr int kMax = 256;
+    RTCRayHit rh[kMax];
+    for (int base = 0; base < n; base += kMax) {
+      const int m = std::min(kMax, n - base);
+      for (int i = 0; i < m; ++i) {
+        rh[i] = RTCRayHit{};
+        rh[i].ray = toEmbree(rays[base + i]);
+        rh[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect1M(scene_, &ctx, rh, unsigned(m), sizeof(RTCRayHit));
+      for (int i = 0; i < m; ++i)
+        found[base + i] = finish(rays[base + i], rh[i].hit.geomID, rh[i].hit.primID,
+                                 rh[i].ray.tfar, hits[base + i], counters);
+    }
+  }
 
- private:
   void attachSpheres() {
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(geom, unsigned(prims_.spheres.size()));
     rtcSetGeometryUserData(geom, const_cast<Primitives*>(&prims_));
     rtcSetGeometryBoundsFunction(geom, sphereBounds, nullptr);
     rtcSetGeometryIntersectFunction(geom, sphereIntersect);
-    rtcSetGeometryOccludedFunction(geom, sphereOccluded);
+    rtcSetGeometryOccludedFunction(geom, sphereOccluded);  // skips spheres that cast no shadow
+    rtcSetGeometryBuildQuality(geom, quality_);
     rtcCommitGeometry(geom);
-    rtcAttachGeometry(scene_, geom);
+    const unsigned id = rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
+    std::vector<uint32_t>& ids = idsOf(id);
+    ids.resize(prims_.spheres.size());
+    for (uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+  }
+
+  // One SPHERE_POINT geometry for the spheres that cast shadows and one for those that don't.
+  void attachPoints(bool casting) {
+    std::vector<uint32_t> ids;
+    for (uint32_t i = 0; i < prims_.spheres.size(); ++i)
+      if (bool(prims_.casts[i]) == casting) ids.push_back(i);
+    if (ids.empty()) return;
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), ids.size()));
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const SphereData& s = prims_.spheres[ids[k]];
+      v[4 * k + 0] = s.center.x;
+      v[4 * k + 1] = s.center.y;
+      v[4 * k + 2] = s.center.z;
+      v[4 * k + 3] = s.radius;
+    }
+    rtcSetGeometryMask(geom, casting ? kMaskSeen | kMaskCasts : kMaskSeen);
+    rtcSetGeometryBuildQuality(geom, quality_);
+    rtcCommitGeometry(geom);
+    const unsigned id = rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+    idsOf(id) = std::move(ids);
+  }
+
+  std::vector<uint32_t>& idsOf(unsigned geomID) {
+    if (ids_.size() <= geomID) ids_.resize(geomID + 1);
+    return ids_[geomID];
   }
 
   Primitives prims_;
+  bool native_;
+  int packet_;
+  RTCBuildQuality quality_ = RTC_BUILD_QUALITY_MEDIUM;
+  std::vector<std::vector<uint32_t>> ids_;  // per geometry: primID -> object id
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
 };
@@ -153,7 +342,11 @@ class EmbreeBackend final : public Backend {
 }  // namespace
 
 std::unique_ptr<Backend> makeEmbreeBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<EmbreeBackend>(scene, config);
+  return std::make_unique<EmbreeBackend>(scene, config, false);
+}
+
+std::unique_ptr<Backend> makeEmbreeNativeBackend(const Scene& scene, const Config& config) {
+  return std::make_unique<EmbreeBackend>(scene, config, true);
 }
 
 }  // namespace tt

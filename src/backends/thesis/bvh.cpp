@@ -1,0 +1,483 @@
+#include "backends/thesis/bvh.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <vector>
+
+#include <tbb/task_group.h>
+
+#include "backends/primitives.h"
+#include "backends/thesis/simd.h"
+
+namespace tt {
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Build: binary binned-SAH tree over sphere boxes, then collapsed into 4-wide nodes.
+
+struct Box {
+  vec3 lo{kInf}, hi{-kInf};
+  void grow(const Box& b) {
+    lo = glm::min(lo, b.lo);
+    hi = glm::max(hi, b.hi);
+  }
+  void grow(const vec3& p) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  float halfArea() const {
+    const vec3 e = hi - lo;
+    if (e.x < 0.0f || e.y < 0.0f || e.z < 0.0f) return 0.0f;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+  }
+};
+
+// The sphere's box, pushed outward by a few ulps of its coordinates so that a hit the sphere
+// test reports at a tangent point is never culled by the rounding of the box itself.
+Box sphereBox(const SphereData& s) {
+  const float mag = std::max({std::fabs(s.center.x), std::fabs(s.center.y), std::fabs(s.center.z)});
+  const float e = s.radius + 4e-7f * (mag + s.radius);
+  return {s.center - e, s.center + e};
+}
+
+struct BNode {
+  Box box;
+  uint32_t left = 0, right = 0;  // inner: children (node indices)
+  uint32_t start = 0, count = 0;  // leaf when count > 0: range of the index array
+};
+
+constexpr int kBins = 16;
+uint32_t kMaxLeaf = std::getenv("TT_LEAF") ? uint32_t(std::atoi(std::getenv("TT_LEAF"))) : 4;      // a leaf holds at most this many spheres
+float kTraversalCost = std::getenv("TT_CT") ? float(std::atof(std::getenv("TT_CT"))) : 1.0f;  // relative to one sphere test
+constexpr uint32_t kParallelBelow = 4096;
+
+class Builder {
+ public:
+  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
+      : index_(index), boxes_(spheres.size()), centroids_(spheres.size()), nodes_(2 * spheres.size()) {
+    for (size_t i = 0; i < spheres.size(); ++i) {
+      boxes_[i] = sphereBox(spheres[i]);
+      centroids_[i] = spheres[i].center;
+    }
+  }
+
+  std::vector<BNode> build() {
+    next_ = 1;
+    build(0, 0, uint32_t(index_.size()));
+    nodes_.resize(next_.load());
+    return std::move(nodes_);
+  }
+
+ private:
+  void makeLeaf(BNode& n, uint32_t start, uint32_t count) {
+    n.start = start;
+    n.count = count;
+  }
+
+  void build(uint32_t node, uint32_t start, uint32_t count) {
+    BNode& n = nodes_[node];
+    Box cbox;
+    n.box = Box{};
+    for (uint32_t i = start; i < start + count; ++i) {
+      n.box.grow(boxes_[index_[i]]);
+      cbox.grow(centroids_[index_[i]]);
+    }
+    if (count <= 1) return makeLeaf(n, start, count);
+
+    // Bin the centroids along all three axes in one pass.
+    Box binBox[3][kBins];
+    uint32_t binCount[3][kBins] = {};
+    vec3 scale;
+    for (int a = 0; a < 3; ++a) {
+      const float ext = cbox.hi[a] - cbox.lo[a];
+      scale[a] = ext > 0.0f ? float(kBins) * 0.99999f / ext : 0.0f;
+    }
+    auto binOf = [&](uint32_t prim, int a) {
+      const int b = int((centroids_[prim][a] - cbox.lo[a]) * scale[a]);
+      return std::min(std::max(b, 0), kBins - 1);
+    };
+    for (uint32_t i = start; i < start + count; ++i) {
+      const uint32_t p = index_[i];
+      for (int a = 0; a < 3; ++a) {
+        const int b = binOf(p, a);
+        binBox[a][b].grow(boxes_[p]);
+        ++binCount[a][b];
+      }
+    }
+    float bestCost = kInf;
+    int bestAxis = -1, bestBin = -1;
+    for (int a = 0; a < 3; ++a) {
+      if (scale[a] == 0.0f) continue;
+      float rightArea[kBins];
+      uint32_t rightCount[kBins];
+      Box acc;
+      uint32_t cnt = 0;
+      for (int b = kBins - 1; b > 0; --b) {
+        acc.grow(binBox[a][b]);
+        cnt += binCount[a][b];
+        rightArea[b] = acc.halfArea();
+        rightCount[b] = cnt;
+      }
+      acc = Box{};
+      cnt = 0;
+      for (int b = 0; b < kBins - 1; ++b) {  // split between bin b and b + 1
+        acc.grow(binBox[a][b]);
+        cnt += binCount[a][b];
+        if (cnt == 0 || rightCount[b + 1] == 0) continue;
+        const float cost = acc.halfArea() * float(cnt) + rightArea[b + 1] * float(rightCount[b + 1]);
+        if (cost < bestCost) {
+          bestCost = cost;
+          bestAxis = a;
+          bestBin = b;
+        }
+      }
+    }
+    const float area = n.box.halfArea();
+    const float splitCost = kTraversalCost + (area > 0.0f ? bestCost / area : 0.0f);
+    if (count <= kMaxLeaf && (bestAxis < 0 || splitCost >= float(count)))
+      return makeLeaf(n, start, count);
+
+    uint32_t mid;
+    if (bestAxis >= 0) {
+      uint32_t* first = index_.data() + start;
+      mid = uint32_t(std::partition(first, first + count,
+                                    [&](uint32_t p) { return binOf(p, bestAxis) <= bestBin; }) -
+                     first);
+    } else {
+      mid = 0;
+    }
+    if (mid == 0 || mid == count) {  // every centroid in one place: split the range in half
+      mid = count / 2;
+    }
+    const uint32_t left = next_.fetch_add(2);
+    n.left = left;
+    n.right = left + 1;
+    if (count >= kParallelBelow) {
+      tbb::task_group tg;
+      tg.run([=, this] { build(left, start, mid); });
+      build(left + 1, start + mid, count - mid);
+      tg.wait();
+    } else {
+      build(left, start, mid);
+      build(left + 1, start + mid, count - mid);
+    }
+  }
+
+  std::vector<uint32_t>& index_;
+  std::vector<Box> boxes_;
+  std::vector<vec3> centroids_;
+  std::vector<BNode> nodes_;
+  std::atomic<uint32_t> next_{0};
+};
+
+// 4-wide node: the boxes of four children as rows lo.x, lo.y, lo.z, hi.x, hi.y, hi.z.
+struct alignas(64) Node4 {
+  float b[6][4];
+  uint32_t child[4];
+};
+
+constexpr uint32_t kEmpty = 0xFFFFFFFFu;
+constexpr uint32_t kLeafBit = 0x80000000u;
+constexpr uint32_t kCountBits = 3;  // count 1..kMaxLeaf in the low bits of a leaf code
+inline bool isLeaf(uint32_t c) { return (c & kLeafBit) != 0; }
+inline uint32_t leafCode(uint32_t start, uint32_t count) {
+  return kLeafBit | (start << kCountBits) | count;
+}
+inline uint32_t leafStart(uint32_t c) { return (c & ~kLeafBit) >> kCountBits; }
+inline uint32_t leafCount(uint32_t c) { return c & ((1u << kCountBits) - 1); }
+
+class Collapser {
+ public:
+  Collapser(const std::vector<BNode>& bin, std::vector<Node4>& out) : bin_(bin), out_(out) {}
+
+  // Returns the index of the Node4 made from binary node b, and the depth below it.
+  uint32_t collapse(uint32_t b, int depth) {
+    maxDepth_ = std::max(maxDepth_, depth);
+    uint32_t kids[4];
+    int nk = 0;
+    if (bin_[b].count > 0) {
+      kids[nk++] = b;  // a root that is a leaf
+    } else {
+      kids[nk++] = bin_[b].left;
+      kids[nk++] = bin_[b].right;
+      while (nk < 4) {  // open the inner child with the largest surface
+        int best = -1;
+        float bestArea = -1.0f;
+        for (int i = 0; i < nk; ++i)
+          if (bin_[kids[i]].count == 0 && bin_[kids[i]].box.halfArea() > bestArea) {
+            best = i;
+            bestArea = bin_[kids[i]].box.halfArea();
+          }
+        if (best < 0) break;
+        const uint32_t open = kids[best];
+        kids[best] = bin_[open].left;
+        kids[nk++] = bin_[open].right;
+      }
+    }
+    const uint32_t self = uint32_t(out_.size());
+    out_.emplace_back();
+    uint32_t codes[4];
+    for (int i = 0; i < nk; ++i) {
+      const BNode& k = bin_[kids[i]];
+      codes[i] = k.count > 0 ? leafCode(k.start, k.count) : collapse(kids[i], depth + 1);
+      if (k.count > 0) ++leaves_;
+    }
+    Node4& n = out_[self];
+    for (int i = 0; i < 4; ++i) {
+      const Box box = i < nk ? bin_[kids[i]].box : Box{};  // empty: lo = +inf, hi = -inf
+      n.b[0][i] = box.lo.x;
+      n.b[1][i] = box.lo.y;
+      n.b[2][i] = box.lo.z;
+      n.b[3][i] = box.hi.x;
+      n.b[4][i] = box.hi.y;
+      n.b[5][i] = box.hi.z;
+      n.child[i] = i < nk ? codes[i] : kEmpty;
+    }
+    return self;
+  }
+  int maxDepth() const { return maxDepth_; }
+  size_t leaves() const { return leaves_; }
+
+ private:
+  const std::vector<BNode>& bin_;
+  std::vector<Node4>& out_;
+  int maxDepth_ = 0;
+  size_t leaves_ = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Traversal.
+
+// Per-ray terms of the slab test. 1/d is +-inf for a zero component (IEEE), and the near plane
+// of each axis is picked by the sign of 1/d, so -0 counts as negative and no min/max per axis is
+// needed.
+struct RayPre {
+  simd::f4 ox, oy, oz, ix, iy, iz;
+  int nx, ny, nz;  // rows of the near planes (0..2 = lo, 3..5 = hi)
+  int fx, fy, fz;  // rows of the far planes
+};
+
+inline RayPre prepare(const Ray& r) {
+  RayPre p;
+  const vec3 inv(1.0f / r.dir.x, 1.0f / r.dir.y, 1.0f / r.dir.z);
+  p.ox = simd::splat(r.org.x);
+  p.oy = simd::splat(r.org.y);
+  p.oz = simd::splat(r.org.z);
+  p.ix = simd::splat(inv.x);
+  p.iy = simd::splat(inv.y);
+  p.iz = simd::splat(inv.z);
+  p.nx = std::signbit(inv.x) ? 3 : 0;
+  p.ny = std::signbit(inv.y) ? 4 : 1;
+  p.nz = std::signbit(inv.z) ? 5 : 2;
+  p.fx = (p.nx + 3) % 6;
+  p.fy = (p.ny + 3) % 6;
+  p.fz = (p.nz + 3) % 6;
+  return p;
+}
+
+// Ize 2013, "Robust BVH ray traversal": scaling the far distances by 1 + 2 gamma(3) makes the
+// float slab test conservative.
+constexpr float kFarPad = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+
+// Mask of the children whose box the ray's interval (tmin, tmax) reaches; entry distances in te.
+inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tmax, float* te) {
+  using namespace simd;
+  const f4 nx = (load(n.b[p.nx]) - p.ox) * p.ix;
+  const f4 ny = (load(n.b[p.ny]) - p.oy) * p.iy;
+  const f4 nz = (load(n.b[p.nz]) - p.oz) * p.iz;
+  const f4 fx = (load(n.b[p.fx]) - p.ox) * p.ix;
+  const f4 fy = (load(n.b[p.fy]) - p.oy) * p.iy;
+  const f4 fz = (load(n.b[p.fz]) - p.oz) * p.iz;
+  const f4 entry = maxNaNFirst(nx, maxNaNFirst(ny, maxNaNFirst(nz, tmin)));
+  const f4 exit = minNaNFirst(fx, minNaNFirst(fy, minNaNFirst(fz, tmax))) * splat(kFarPad);
+  store(te, entry);
+  return lessEqualMask(entry, exit);
+}
+
+constexpr int kStackSize = 256;
+
+class BvhBackend final : public Backend {
+ public:
+  BvhBackend(const Scene& scene, const Config& config) : prims_(scene, config) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const size_t n = prims_.spheres.size();
+    if (n >= (size_t(1) << (31 - kCountBits)))
+      throw std::runtime_error("bvh: too many spheres for the leaf encoding");
+    if (n > 0) {
+      std::vector<uint32_t> index(n);
+      for (uint32_t i = 0; i < n; ++i) index[i] = i;
+      std::vector<BNode> bin = Builder(prims_.spheres, index).build();
+      nodes_.reserve(bin.size() / 2 + 1);
+      Collapser c(bin, nodes_);
+      c.collapse(0, 1);
+      stats_.depth = c.maxDepth();
+      stats_.leaves = c.leaves();
+      if (3 * stats_.depth + 4 > kStackSize)
+        throw std::runtime_error("bvh: tree too deep for the traversal stack");
+      spheres_.resize(n);
+      ids_.resize(n);
+      casts_.resize(n);
+      for (size_t i = 0; i < n; ++i) {
+        spheres_[i] = prims_.spheres[index[i]];
+        ids_[i] = index[i];
+        casts_[i] = prims_.casts[index[i]];
+      }
+    }
+    stats_.buildSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats_.nodes = nodes_.size();
+    stats_.bytes = nodes_.size() * sizeof(Node4) + spheres_.size() * sizeof(SphereData) +
+                   ids_.size() * sizeof(uint32_t) + casts_.size();
+  }
+
+  bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
+    Hit best;
+    best.t = ray.tMax;
+    bool found = closest(ray, best, counters);
+    found |= prims_.intersectPlanes(ray, best, counters);
+    if (found) hit = best;
+    return found;
+  }
+
+  bool occluded(const Ray& ray, TraceCounters* counters) const override {
+    uint32_t object;
+    return anyHit(ray, object, counters) || prims_.occludedByPlanes(ray, counters);
+  }
+
+  bool occluder(const Ray& ray, uint32_t& object, TraceCounters* counters) const override {
+    if (anyHit(ray, object, counters)) return true;
+    object = UINT32_MAX;
+    return prims_.occludedByPlanes(ray, counters);
+  }
+
+  std::string name() const override { return "thesis-bvh"; }
+
+  const BvhStats& stats() const { return stats_; }
+
+ private:
+  bool closest(const Ray& ray, Hit& best, TraceCounters* counters) const {
+    if (nodes_.empty()) return false;
+    const RayPre p = prepare(ray);
+    const simd::f4 tmin = simd::splat(ray.tMin);
+    struct Entry {
+      uint32_t code;
+      float t;
+    };
+    Entry stack[kStackSize];
+    int sp = 0;
+    stack[sp++] = {0, ray.tMin};
+    bool found = false;
+    uint64_t boxTests = 0, objectTests = 0;
+    while (sp > 0) {
+      const Entry e = stack[--sp];
+      if (e.t > best.t) continue;
+      if (isLeaf(e.code)) {
+        const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
+        objectTests += s1 - s0;
+        for (uint32_t k = s0; k < s1; ++k) {
+          const SphereData& s = spheres_[k];
+          const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
+                                          ray.tMin, best.t);
+          if (t < best.t) {
+            best = Hit{t, ids_[k], 0};
+            found = true;
+          }
+        }
+        continue;
+      }
+      const Node4& n = nodes_[e.code];
+      alignas(16) float te[4];
+      unsigned mask = slab(n, p, tmin, simd::splat(best.t), te);
+      boxTests += 4;
+      // Push the hit children far to near so the nearest is popped first.
+      Entry hits[4];
+      int nh = 0;
+      while (mask) {
+        const int i = __builtin_ctz(mask);
+        mask &= mask - 1;
+        Entry c{n.child[i], te[i]};
+        int j = nh++;
+        while (j > 0 && hits[j - 1].t < c.t) {  // keep hits sorted by decreasing t
+          hits[j] = hits[j - 1];
+          --j;
+        }
+        hits[j] = c;
+      }
+      for (int i = 0; i < nh; ++i) stack[sp++] = hits[i];
+    }
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    return found;
+  }
+
+  // Any casting sphere in (tMin, tMax); `object` names it.
+  bool anyHit(const Ray& ray, uint32_t& object, TraceCounters* counters) const {
+    if (nodes_.empty()) return false;
+    const RayPre p = prepare(ray);
+    const simd::f4 tmin = simd::splat(ray.tMin), tmax = simd::splat(ray.tMax);
+    uint32_t stack[kStackSize];
+    int sp = 0;
+    stack[sp++] = 0;
+    uint64_t boxTests = 0, objectTests = 0;
+    bool hit = false;
+    while (sp > 0 && !hit) {
+      const uint32_t code = stack[--sp];
+      if (isLeaf(code)) {
+        const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
+        for (uint32_t k = s0; k < s1; ++k) {
+          if (!casts_[k]) continue;
+          ++objectTests;
+          const SphereData& s = spheres_[k];
+          if (intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin,
+                              ray.tMax) < kInf) {
+            object = ids_[k];
+            hit = true;
+            break;
+          }
+        }
+        continue;
+      }
+      const Node4& n = nodes_[code];
+      alignas(16) float te[4];
+      unsigned mask = slab(n, p, tmin, tmax, te);
+      boxTests += 4;
+      while (mask) {
+        const int i = __builtin_ctz(mask);
+        mask &= mask - 1;
+        stack[sp++] = n.child[i];
+      }
+    }
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    return hit;
+  }
+
+  Primitives prims_;
+  std::vector<Node4> nodes_;
+  std::vector<SphereData> spheres_;  // in leaf order
+  std::vector<uint32_t> ids_;        // leaf order -> object id
+  std::vector<uint8_t> casts_;       // leaf order -> casts shadows
+  BvhStats stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> makeBvhBackend(const Scene& scene, const Config& config) {
+  return std::make_unique<BvhBackend>(scene, config);
+}
+
+const BvhStats* bvhStatsOf(const Backend& backend) {
+  const auto* b = dynamic_cast<const BvhBackend*>(&backend);
+  return b ? &b->stats() : nullptr;
+}
+
+}  // namespace tt

@@ -1,0 +1,619 @@
+#include "render/bench.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace tt::bench {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- presets ---------------------------------------------------------------------------------
+
+static std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  const size_t b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<Preset> parsePresets(const std::string& text, const std::string& file) {
+  std::vector<Preset> out;
+  std::istringstream in(text);
+  std::string line;
+  int lineNo = 0;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    const std::string where = file + ":" + std::to_string(lineNo);
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const size_t colon = t.find(':');
+    const size_t hash = t.find('#');
+    if (colon == std::string::npos || (hash != std::string::npos && hash < colon))
+      throw InputError(where + ": expected 'name: key=value ... # lossless|lossy'");
+    Preset p;
+    p.name = trim(t.substr(0, colon));
+    p.where = where;
+    if (p.name.empty() || p.name.find_first_of(" \t,=") != std::string::npos)
+      throw InputError(where + ": bad preset name '" + p.name + "'");
+    if (findPreset(out, p.name))
+      throw InputError(where + ": preset '" + p.name + "' defined twice (first at " +
+                       findPreset(out, p.name)->where + ")");
+    const std::string body = t.substr(colon + 1, hash == std::string::npos ? std::string::npos : hash - colon - 1);
+    std::string tag = hash == std::string::npos ? "" : trim(t.substr(hash + 1));
+    const std::string kind = tag.substr(0, tag.find_first_of(" \t"));
+    if (kind == "lossless") p.lossy = false;
+    else if (kind == "lossy") p.lossy = true;
+    else throw InputError(where + ": preset '" + p.name + "' needs '# lossless' or '# lossy'");
+    p.comment = trim(tag.substr(kind.size()));
+    std::istringstream words(body);
+    std::string w;
+    Config probe;
+    while (words >> w) {
+      const size_t eq = w.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw InputError(where + ": expected key=value, got '" + w + "'");
+      p.sets.emplace_back(w.substr(0, eq), w.substr(eq + 1));
+      try {
+        probe.set(p.sets.back().first, p.sets.back().second, where);
+      } catch (const InputError& e) {
+        if (p.error.empty()) p.error = std::string(e.what()) + " in preset '" + p.name + "'";
+      }
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<Preset> loadPresets(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot read the presets file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parsePresets(ss.str(), path);
+}
+
+const Preset* findPreset(const std::vector<Preset>& presets, const std::string& name) {
+  for (const Preset& p : presets)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void applyPreset(Config& config, const Preset& preset) {
+  if (!preset.error.empty()) throw InputError(preset.error);
+  for (const auto& [k, v] : preset.sets) config.set(k, v, preset.where);
+}
+
+// ---- the interleaved runner ------------------------------------------------------------------
+
+void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress) {
+  struct Live {
+    RenderSettings settings;
+    std::unique_ptr<Backend> backend;
+  };
+  std::vector<Live> live(cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) {
+    Cell& c = cells[i];
+    try {
+      live[i].settings = renderSettings(c.config);
+      const auto t0 = std::chrono::steady_clock::now();
+      live[i].backend = makeBackend(c.config.str("backend.name"), *c.scene, c.config);
+      c.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    } catch (const InputError& e) {
+      c.setupError = e.what();
+    }
+  }
+  int active = 0;
+  for (const Live& l : live) active += l.backend ? 1 : 0;
+  const int total = active * (runs + warmup);
+  int done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int round = 0; round < warmup + runs; ++round) {
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (!live[i].backend) continue;
+      Cell& c = cells[i];
+      RenderStats st;
+      Image img = render(*c.scene, *live[i].backend, live[i].settings, &st);
+      if (round == 0) c.image = std::move(img);
+      if (round >= warmup) {
+        c.ms.push_back(st.seconds * 1e3);
+        c.stats = st;
+      }
+      ++done;
+      if (progress && progress->report)
+        progress->report(c.label + (round < warmup ? " (warm-up)" : ""), done, total,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+  }
+}
+
+Progress stderrProgress(const std::string& prefix) {
+  const bool tty = ::isatty(2);
+  auto last = std::make_shared<double>(-1e9);
+  Progress p;
+  p.report = [tty, last, prefix](const std::string& what, int done, int total, double elapsed) {
+    const bool end = done == total;
+    if (!end && elapsed - *last < (tty ? 0.1 : 5.0)) return;
+    *last = elapsed;
+    const double left = done > 0 ? elapsed / done * (total - done) : 0.0;
+    std::fprintf(stderr, "%s[%s] %-40.40s frame %d/%d, %.0f s elapsed, ~%.0f s left%s",
+                 tty ? "\r" : "", prefix.c_str(), what.c_str(), done, total, elapsed, left,
+                 tty ? (end ? "\n" : "\033[K") : "\n");
+    std::fflush(stderr);
+  };
+  return p;
+}
+
+// ---- statistics ------------------------------------------------------------------------------
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double pairedSpeedup(const std::vector<double>& opt, const std::vector<double>& base) {
+  std::vector<double> r;
+  for (size_t i = 0; i < std::min(opt.size(), base.size()); ++i)
+    if (base[i] > 0) r.push_back(opt[i] / base[i]);
+  return r.empty() ? kNaN : 1.0 - median(r);
+}
+
+double growthExponent(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0)) continue;
+    const double a = std::log(x[i]), b = std::log(y[i]);
+    sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
+  }
+  if (n < 2) return kNaN;
+  const double d = n * sxx - sx * sx;
+  return d == 0 ? kNaN : (n * sxy - sx * sy) / d;
+}
+
+std::vector<size_t> paretoFront(const std::vector<std::pair<double, double>>& pts) {
+  std::vector<size_t> idx(pts.size());
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) {
+    return pts[a].first != pts[b].first ? pts[a].first < pts[b].first : pts[a].second < pts[b].second;
+  });
+  std::vector<size_t> front;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i : idx)
+    if (pts[i].second < best) {
+      front.push_back(i);
+      best = pts[i].second;
+    }
+  return front;
+}
+
+// ---- the bench run ---------------------------------------------------------------------------
+
+static bool sameWork(const RenderStats& a, const RenderStats& b) {
+  return a.primaryRays == b.primaryRays && a.shadowRays == b.shadowRays &&
+         a.reflectionRays == b.reflectionRays && a.objectTests == b.objectTests &&
+         a.boundTests == b.boundTests;
+}
+
+static bool sameImage(const Image& a, const Image& b) {
+  return a.width() == b.width() && a.height() == b.height() && a.pixels() == b.pixels();
+}
+
+std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
+  std::vector<Result> results;
+  for (const BenchScene& bs : plan.scenes) {
+    std::vector<Cell> cells;
+    std::vector<std::pair<std::string, const Preset*>> keys;
+    for (const std::string& b : plan.backends)
+      for (const Preset* p : plan.presets) {
+        Cell c;
+        c.label = bs.label + " " + b + "/" + p->name;
+        c.scene = &bs.scene;
+        c.config = bs.config;
+        applyPreset(c.config, *p);
+        c.config.set("backend.name", b, "--backends");
+        cells.push_back(std::move(c));
+        keys.emplace_back(b, p);
+      }
+    runInterleaved(cells, plan.runs, plan.warmup, progress);
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (!cells[i].setupError.empty())
+        throw InputError(cells[i].setupError + " (preset '" + keys[i].second->name + "', backend " +
+                         keys[i].first + ")");
+    // The lossless reference: preset none on the thesis backend.
+    auto find = [&](const std::string& b, const std::string& p) -> const Cell* {
+      for (size_t i = 0; i < cells.size(); ++i)
+        if (keys[i].first == b && keys[i].second->name == p) return &cells[i];
+      return nullptr;
+    };
+    Image reference;
+    if (const Cell* r = find("thesis", "none")) {
+      reference = r->image;
+    } else {
+      Config rc = bs.config;
+      rc.set("backend.name", "thesis");
+      for (const Preset* p : plan.presets)
+        if (p->name == "none") applyPreset(rc, *p);
+      const auto backend = makeBackend("thesis", bs.scene, rc);
+      reference = render(bs.scene, *backend, renderSettings(rc));
+    }
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const Cell& c = cells[i];
+      Result r;
+      r.scene = bs.path;
+      r.sceneLabel = bs.label;
+      r.backend = keys[i].first;
+      r.preset = keys[i].second->name;
+      r.lossy = keys[i].second->lossy;
+      r.presetComment = keys[i].second->comment;
+      r.ms = c.ms;
+      r.medianMs = median(c.ms);
+      r.minMs = *std::min_element(c.ms.begin(), c.ms.end());
+      r.maxMs = *std::max_element(c.ms.begin(), c.ms.end());
+      r.stats = c.stats;
+      const Cell* none = find(r.backend, "none");
+      const Cell* thesis = find("thesis", r.preset);
+      r.speedupVsNone = none && none != &c ? pairedSpeedup(c.ms, none->ms) : kNaN;
+      r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
+      r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
+      r.error = compareImages(reference, c.image, plan.flip);
+      r.image = c.image;
+      results.push_back(std::move(r));
+    }
+  }
+  return results;
+}
+
+// ---- writers ---------------------------------------------------------------------------------
+
+static std::string pct(double v) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.1f%%", 100.0 * v);
+  return b;
+}
+
+static std::string num(double v, const char* fmt = "%.6g") {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : "-";
+  char b[48];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+static double mrays(const RenderStats& s, double ms) {
+  return double(s.primaryRays + s.shadowRays + s.reflectionRays) / (ms * 1e3);
+}
+
+void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::FILE* out) {
+  std::string scene;
+  for (const Result& r : results) {
+    if (r.scene != scene) {
+      scene = r.scene;
+      const Config& c = plan.scenes.front().config;
+      std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s; speed-up = 1 - t/t_base, "
+                        "median of paired runs; error vs thesis/none)\n",
+                   r.scene.c_str(), c.integer("resolution.width"), c.integer("resolution.height"),
+                   plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str());
+      std::fprintf(out, "%-13s %-15s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %8s\n", "backend",
+                   "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
+                   "vs none", "vs thes", "PSNR", ">1/255", "FLIP");
+    }
+    std::fprintf(out, "%-13s %-15s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %8.5f%s\n",
+                 r.backend.c_str(), r.preset.c_str(), r.lossy ? "lossy" : "exact", r.medianMs, r.minMs,
+                 r.maxMs, mrays(r.stats, r.medianMs), (unsigned long long)r.stats.primaryRays,
+                 (unsigned long long)r.stats.shadowRays, (unsigned long long)r.stats.reflectionRays,
+                 pct(r.speedupVsNone).c_str(), pct(r.speedupVsThesis).c_str(),
+                 num(r.error.psnr, "%.1f").c_str(), (unsigned long long)r.error.pixelsOver, r.error.flip,
+                 r.noEffect ? "  (no effect seen: same counts+image as none)" : "");
+  }
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string o;
+  for (char ch : s) {
+    switch (ch) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if ((unsigned char)ch < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", ch);
+          o += b;
+        } else {
+          o += ch;
+        }
+    }
+  }
+  return o;
+}
+
+static std::string jnum(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+static void writeAtomically(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    if (!f) throw std::runtime_error(path + ": cannot write");
+  }
+  fs::rename(tmp, target);
+}
+
+void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const std::string& path) {
+  std::ostringstream o;
+  const Config& c = plan.scenes.front().config;
+  o << "{\n  \"tool\": \"twintrace bench\",\n  \"runs\": " << plan.runs << ",\n  \"warmup\": " << plan.warmup
+    << ",\n  \"width\": " << c.integer("resolution.width") << ",\n  \"height\": "
+    << c.integer("resolution.height") << ",\n  \"threads\": " << c.integer("threads.value")
+    << ",\n  \"error_reference\": \"backend thesis, preset none\",\n  \"results\": [";
+  for (size_t i = 0; i < results.size(); ++i) {
+    const Result& r = results[i];
+    o << (i ? "," : "") << "\n    {\"scene\": \"" << jsonEscape(r.scene) << "\", \"backend\": \""
+      << jsonEscape(r.backend) << "\", \"preset\": \"" << jsonEscape(r.preset) << "\", \"lossy\": "
+      << (r.lossy ? "true" : "false") << ",\n     \"runs_ms\": [";
+    for (size_t k = 0; k < r.ms.size(); ++k) o << (k ? ", " : "") << jnum(r.ms[k]);
+    o << "],\n     \"median_ms\": " << jnum(r.medianMs) << ", \"min_ms\": " << jnum(r.minMs)
+      << ", \"max_ms\": " << jnum(r.maxMs) << ",\n     \"rays\": {\"primary\": " << r.stats.primaryRays
+      << ", \"shadow\": " << r.stats.shadowRays << ", \"reflection\": " << r.stats.reflectionRays
+      << "}, \"object_tests\": " << r.stats.objectTests << ", \"bound_tests\": " << r.stats.boundTests
+      << ",\n     \"mrays_per_s\": {\"primary\": " << jnum(double(r.stats.primaryRays) / (r.medianMs * 1e3))
+      << ", \"shadow\": " << jnum(double(r.stats.shadowRays) / (r.medianMs * 1e3))
+      << ", \"reflection\": " << jnum(double(r.stats.reflectionRays) / (r.medianMs * 1e3))
+      << ", \"all\": " << jnum(mrays(r.stats, r.medianMs)) << "},\n     \"speedup_vs_none\": "
+      << jnum(r.speedupVsNone) << ", \"speedup_vs_thesis\": " << jnum(r.speedupVsThesis)
+      << ", \"no_effect_seen\": " << (r.noEffect ? "true" : "false")
+      << ",\n     \"error\": {\"mae\": " << jnum(r.error.meanAbs) << ", \"rmse\": " << jnum(r.error.rmse)
+      << ", \"psnr\": " << jnum(r.error.psnr) << ", \"max\": " << jnum(r.error.maxError)
+      << ", \"pixels_over_1_255\": " << r.error.pixelsOver << ", \"flip\": " << jnum(r.error.flip)
+      << "}}";
+  }
+  o << "\n  ]\n}\n";
+  writeAtomically(path, o.str());
+}
+
+void writeCsv(const std::vector<Result>& results, const std::string& path) {
+  std::ostringstream o;
+  o << "scene,backend,preset,lossy,run,ms,primary_rays,shadow_rays,reflection_rays,object_tests,"
+       "bound_tests,speedup_vs_none,speedup_vs_thesis,mae,rmse,psnr,max_error,pixels_over_1_255,flip\n";
+  for (const Result& r : results)
+    for (size_t k = 0; k < r.ms.size(); ++k)
+      o << r.scene << ',' << r.backend << ',' << r.preset << ',' << (r.lossy ? 1 : 0) << ',' << k << ','
+        << jnum(r.ms[k]) << ',' << r.stats.primaryRays << ',' << r.stats.shadowRays << ','
+        << r.stats.reflectionRays << ',' << r.stats.objectTests << ',' << r.stats.boundTests << ','
+        << jnum(r.speedupVsNone) << ',' << jnum(r.speedupVsThesis) << ',' << jnum(r.error.meanAbs) << ','
+        << jnum(r.error.rmse) << ',' << jnum(r.error.psnr) << ',' << jnum(r.error.maxError) << ','
+        << r.error.pixelsOver << ',' << jnum(r.error.flip) << '\n';
+  writeAtomically(path, o.str());
+}
+
+static std::string htmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+// One scene's scatter of median frame time (x) against mean FLIP (y), the Pareto front per backend.
+static std::string svgPlot(const std::vector<const Result*>& rs, const std::vector<std::string>& backends) {
+  const double W = 640, H = 400, L = 70, R = 20, T = 20, B = 50;
+  double xmax = 0, ymax = 0;
+  for (const Result* r : rs) xmax = std::max(xmax, r->medianMs), ymax = std::max(ymax, r->error.flip);
+  xmax = xmax > 0 ? xmax * 1.1 : 1;
+  ymax = ymax > 0 ? ymax * 1.15 : 0.01;
+  auto X = [&](double v) { return L + v / xmax * (W - L - R); };
+  auto Y = [&](double v) { return H - B - v / ymax * (H - T - B); };
+  static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  std::ostringstream o;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='11'>\n<rect width='100%' height='100%' fill='white'/>\n"
+    << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>\n"
+    << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>\n";
+  for (int i = 0; i <= 4; ++i) {
+    const double xv = xmax * i / 4, yv = ymax * i / 4;
+    o << "<text x='" << X(xv) << "' y='" << H - B + 15 << "' text-anchor='middle'>" << num(xv, "%.3g") << "</text>\n"
+      << "<text x='" << L - 5 << "' y='" << Y(yv) + 4 << "' text-anchor='end'>" << num(yv, "%.3g") << "</text>\n";
+  }
+  o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>median frame time (ms)</text>\n"
+    << "<text x='15' y='" << (T + H - B) / 2 << "' transform='rotate(-90 15 " << (T + H - B) / 2
+    << ")' text-anchor='middle'>mean FLIP vs thesis/none</text>\n";
+  for (size_t b = 0; b < backends.size(); ++b) {
+    const char* col = colors[b % 5];
+    std::vector<const Result*> mine;
+    for (const Result* r : rs)
+      if (r->backend == backends[b]) mine.push_back(r);
+    std::vector<std::pair<double, double>> pts;
+    for (const Result* r : mine) pts.emplace_back(r->medianMs, r->error.flip);
+    const std::vector<size_t> front = paretoFront(pts);
+    o << "<polyline fill='none' stroke='" << col << "' stroke-dasharray='4 3' points='";
+    for (size_t i : front) o << X(pts[i].first) << ',' << Y(pts[i].second) << ' ';
+    o << "'/>\n";
+    for (const Result* r : mine)
+      o << "<circle cx='" << X(r->medianMs) << "' cy='" << Y(r->error.flip) << "' r='4' fill='"
+        << (r->lossy ? "white" : col) << "' stroke='" << col << "'><title>" << htmlEscape(r->backend + "/" + r->preset)
+        << ": " << num(r->medianMs, "%.2f") << " ms, FLIP " << num(r->error.flip, "%.4f") << "</title></circle>\n"
+        << "<text x='" << X(r->medianMs) + 6 << "' y='" << Y(r->error.flip) - 5 << "' fill='" << col << "'>"
+        << htmlEscape(r->preset) << "</text>\n";
+    o << "<text x='" << W - R - 150 << "' y='" << T + 14 * (b + 1) << "' fill='" << col << "'>&#9679; "
+      << htmlEscape(backends[b]) << " (dashed: Pareto front)</text>\n";
+  }
+  o << "<text x='" << W - R - 150 << "' y='" << T + 14 * (backends.size() + 1)
+    << "'>filled: lossless, hollow: lossy</text>\n</svg>\n";
+  return o.str();
+}
+
+void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std::string& dir) {
+  fs::create_directories(dir);
+  std::ostringstream h;
+  h << "<!doctype html>\n<html><head><meta charset='utf-8'><title>twintrace bench</title>\n"
+       "<style>body{font-family:sans-serif;margin:20px} table{border-collapse:collapse;font-size:12px}"
+       "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right} .imgs{display:flex;flex-wrap:wrap}"
+       ".imgs figure{margin:4px} figcaption{font-size:11px}</style></head><body>\n"
+       "<h1>twintrace bench</h1>\n<p>"
+    << plan.runs << " timed runs after " << plan.warmup
+    << " warm-up, interleaved; error against the thesis backend's <code>none</code> image. "
+       "Speed-up is 1 &minus; t/t<sub>base</sub>, the median of per-round ratios.</p>\n";
+  for (const BenchScene& bs : plan.scenes) {
+    std::vector<const Result*> rs;
+    for (Result& r : results)
+      if (r.scene == bs.path) {
+        r.imageFile = r.sceneLabel + "_" + r.backend + "_" + r.preset + ".png";
+        writeImage(r.image, (fs::path(dir) / r.imageFile).string());
+        rs.push_back(&r);
+      }
+    h << "<h2>" << htmlEscape(bs.path) << "</h2>\n<div style='display:flex;gap:20px;align-items:flex-start'>\n<div>"
+      << svgPlot(rs, plan.backends) << "</div>\n<table><tr><th>backend</th><th>preset</th><th>kind</th><th>median ms</th>"
+         "<th>vs none</th><th>vs thesis</th><th>PSNR</th><th>&gt;1/255</th><th>FLIP</th></tr>\n";
+    for (const Result* r : rs)
+      h << "<tr><td>" << htmlEscape(r->backend) << "</td><td>" << htmlEscape(r->preset) << "</td><td>"
+        << (r->lossy ? "lossy" : "lossless") << "</td><td>" << num(r->medianMs, "%.2f") << "</td><td>"
+        << pct(r->speedupVsNone) << "</td><td>" << pct(r->speedupVsThesis) << "</td><td>"
+        << num(r->error.psnr, "%.1f") << "</td><td>" << r->error.pixelsOver << "</td><td>"
+        << num(r->error.flip, "%.5f") << "</td></tr>\n";
+    h << "</table></div>\n<div class='imgs'>\n";
+    for (const Result* r : rs)
+      h << "<figure><img src='" << htmlEscape(r->imageFile) << "' width='" << std::min(320, r->image.width())
+        << "'><figcaption>" << htmlEscape(r->backend + "/" + r->preset) << "</figcaption></figure>\n";
+    h << "</div>\n";
+  }
+  h << "</body></html>\n";
+  writeAtomically((fs::path(dir) / "index.html").string(), h.str());
+}
+
+// ---- scaling ---------------------------------------------------------------------------------
+
+namespace {
+struct SplitMix64 {
+  uint64_t s;
+  uint64_t next() {
+    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform(double a, double b) { return a + (b - a) * double(next() >> 11) * 0x1.0p-53; }
+};
+}  // namespace
+
+Scene makeRandomScene(int spheres, int lights, uint64_t seed) {
+  // Keep in step with tools/make_random_scene.py.
+  SplitMix64 rng{seed};
+  Scene s;
+  const double side = 12.0 * std::sqrt(double(std::max(spheres, 1)));  // half-width of the field
+  s.camera.eye = vec3(0.0f, float(1.1 * side + 60.0), float(-1.6 * side - 60.0));
+  s.camera.target = vec3(0.0f);
+  s.camera.up = vec3(0.0f, 1.0f, 0.0f);
+  s.camera.nearPlane = 1.0f;
+  s.camera.farPlane = 1.0e7f;
+  s.camera.fovDegrees = 60.0f;
+  s.background = Color(0.05f, 0.05f, 0.1f);
+  auto mat = [](const char* name, Color d, float refl) {
+    Material m;
+    m.name = name;
+    m.ambient = d * 0.1f;
+    m.diffuse = d;
+    m.specular = Color(0.5f);
+    m.shininess = 32.0f;
+    m.reflection = refl;
+    return m;
+  };
+  s.materials = {mat("red", Color(0.7f, 0.15f, 0.1f), 0.0f), mat("green", Color(0.2f, 0.6f, 0.2f), 0.2f),
+                 mat("blue", Color(0.2f, 0.3f, 0.7f), 0.4f), mat("floor", Color(0.5f, 0.5f, 0.45f), 0.2f)};
+  for (int i = 0; i < lights; ++i) {
+    const double a = 2.0 * 3.14159265358979323846 * i / std::max(lights, 1);
+    Light l;
+    l.position = vec3(float(0.6 * side * std::cos(a)), float(0.8 * side + 50.0), float(0.6 * side * std::sin(a)));
+    l.ambient = Color(0.05f);
+    l.diffuse = Color(float(0.9 / std::max(lights, 1)));
+    l.specular = Color(0.5f);
+    s.lights.push_back(l);
+  }
+  for (int i = 0; i < spheres; ++i) {
+    Sphere sp;
+    const double x = rng.uniform(-side, side), z = rng.uniform(-side, side);
+    const double r = rng.uniform(2.0, 5.0), y = r + rng.uniform(0.0, 10.0);
+    sp.center = vec3(float(x), float(y), float(z));
+    sp.radius = float(r);
+    sp.material = uint32_t(rng.next() % 3);
+    s.spheres.push_back(sp);
+  }
+  Plane p;
+  p.point = vec3(0.0f);
+  p.normal = vec3(0.0f, 1.0f, 0.0f);
+  p.material = 3;
+  s.planes.push_back(p);
+  return s;
+}
+
+double vmKb(const char* field) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const std::string key = std::string(field) + ":";
+  while (std::getline(f, line))
+    if (line.rfind(key, 0) == 0) return std::strtod(line.c_str() + key.size(), nullptr);
+  return 0.0;
+}
+
+ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string& backend,
+                             const Config& config, int runs, int warmup) {
+  ScalePoint p;
+  p.n = n;
+  p.backend = backend;
+  p.startRssMb = vmKb("VmRSS") / 1024.0;
+  const Scene scene = makeRandomScene(n, lights, seed);
+  std::vector<Cell> cells(1);
+  cells[0].label = std::to_string(n) + " spheres " + backend;
+  cells[0].scene = &scene;
+  cells[0].config = config;
+  cells[0].config.set("backend.name", backend, "--backends");
+  runInterleaved(cells, runs, warmup, nullptr);
+  if (!cells[0].setupError.empty()) throw InputError(cells[0].setupError);
+  p.medianMs = median(cells[0].ms);
+  p.minMs = *std::min_element(cells[0].ms.begin(), cells[0].ms.end());
+  p.maxMs = *std::max_element(cells[0].ms.begin(), cells[0].ms.end());
+  p.buildMs = cells[0].buildMs;
+  p.peakRssMb = vmKb("VmHWM") / 1024.0;
+  return p;
+}
+
+// ---- files -----------------------------------------------------------------------------------
+
+std::string findDataFile(const std::string& relative) {
+  if (fs::exists(relative) || fs::path(relative).is_absolute()) return relative;
+  std::error_code ec;
+  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int i = 0; i < 6 && !ec && !dir.empty(); ++i) {
+    if (fs::exists(dir / relative)) return (dir / relative).string();
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  return relative;
+}
+
+}  // namespace tt::bench

@@ -1,0 +1,295 @@
+#include "render/bench_thesis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "core/error.h"
+#include "scene/loader.h"
+
+namespace tt::bench {
+
+static std::string trimmed(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+static std::vector<std::string> splitBar(const std::string& s) {
+  std::vector<std::string> parts;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, '|')) parts.push_back(trimmed(cur));
+  return parts;
+}
+
+static std::vector<std::string> words(const std::string& s) {
+  std::vector<std::string> w;
+  std::istringstream in(s);
+  std::string x;
+  while (in >> x) w.push_back(x);
+  return w;
+}
+
+std::vector<ThesisTable> parseThesisTables(const std::string& text, const std::string& file) {
+  std::vector<ThesisTable> out;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const std::string where = file + ":" + std::to_string(n);
+    const std::string t = trimmed(line);
+    if (t.empty() || t[0] == '#') continue;
+    const size_t sp = t.find_first_of(" \t");
+    const std::string word = t.substr(0, sp);
+    const std::string rest = sp == std::string::npos ? "" : trimmed(t.substr(sp));
+    if (word == "table") {
+      const auto p = splitBar(rest);
+      ThesisTable tab;
+      tab.id = p.at(0);
+      tab.title = p.size() > 1 ? p[1] : "";
+      tab.where = where;
+      out.push_back(tab);
+      continue;
+    }
+    if (out.empty()) throw InputError(where + ": '" + word + "' before the first 'table'");
+    ThesisTable& tab = out.back();
+    if (word == "base") {
+      tab.base = words(rest);
+    } else if (word == "vs") {
+      tab.vs = rest;
+    } else if (word == "note") {
+      tab.note += (tab.note.empty() ? "" : " ") + rest;
+    } else if (word == "col") {
+      const auto p = splitBar(rest);
+      tab.cols.push_back({p.at(0), p.size() > 1 ? words(p[1]) : std::vector<std::string>{}});
+    } else if (word == "row") {
+      const auto p = splitBar(rest);
+      if (p.size() != 3) throw InputError(where + ": expected 'row NAME | settings | figures'");
+      ThesisTable::Row r{p[0], words(p[1]), {}, where};
+      for (const std::string& f : words(p[2])) {
+        char* end = nullptr;
+        const double v = std::strtod(f.c_str(), &end);
+        if (*end != '\0') throw InputError(where + ": not a number: '" + f + "'");
+        r.published.push_back(v);
+      }
+      if (r.published.size() != tab.cols.size())
+        throw InputError(where + ": " + std::to_string(r.published.size()) + " figures for " +
+                         std::to_string(tab.cols.size()) + " columns");
+      tab.rows.push_back(r);
+    } else {
+      throw InputError(where + ": unknown line kind '" + word + "' (table, base, col, row, vs, note)");
+    }
+  }
+  return out;
+}
+
+std::vector<ThesisTable> loadThesisTables(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot read the thesis tables");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parseThesisTables(ss.str(), path);
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Measured {
+  std::string missing;  // why it could not run
+  std::vector<double> ms;
+  RenderStats stats;
+  Image image;
+};
+
+// What one cell resolves to: scene file, light count and a config.
+struct Resolved {
+  std::string scenePath;
+  int lights = -1;  // -1: all
+  Config config;
+  std::string missing;
+  std::string key;
+};
+
+}  // namespace
+
+void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
+                     const ThesisOptions& opt, std::FILE* out, const Progress* progress) {
+  std::map<std::string, Measured> cache;
+  std::map<std::string, std::unique_ptr<Scene>> scenes;  // path#lights
+  std::map<std::string, std::pair<std::string, Config>> jobs;  // path -> (scene file, its config)
+  std::map<std::string, std::vector<std::vector<const Measured*>>> done;  // table/backend -> [row][col]
+
+  auto resolve = [&](const std::vector<std::vector<std::string>>& layers, const std::string& backend) {
+    Resolved r;
+    std::vector<std::string> sets;
+    for (const auto& layer : layers)
+      for (const std::string& s : layer) {
+        if (s.rfind("scene=", 0) == 0) r.scenePath = s.substr(6);
+        else if (s.rfind("lights=", 0) == 0) r.lights = std::atoi(s.c_str() + 7);
+        else sets.push_back(s);
+      }
+    try {
+      if (r.scenePath.empty()) throw InputError("no scene= for this cell");
+      const std::string path = findDataFile(r.scenePath);
+      if (!jobs.count(path)) {
+        Config cfg;
+        std::string scenePath = path;
+        if (isConfigFile(path)) {
+          loadConfig(path, cfg);
+          scenePath = cfg.str("scene.name");
+        }
+        jobs[path] = {scenePath, cfg};
+        scenes[path + "#-1"] = std::make_unique<Scene>(loadScene(scenePath));
+      }
+      r.scenePath = path;
+      r.config = jobs[path].second;
+      for (const std::string& s : sets) {
+        const size_t eq = s.find('=');
+        if (eq == std::string::npos) throw InputError("bad setting '" + s + "'");
+        if (s.substr(0, eq) == "preset") {
+          const Preset* p = findPreset(presets, s.substr(eq + 1));
+          if (!p) throw InputError("unknown preset '" + s.substr(eq + 1) + "'");
+          applyPreset(r.config, *p);
+        } else {
+          r.config.set(s.substr(0, eq), s.substr(eq + 1), "thesis table");
+        }
+      }
+      for (const std::string& s : opt.commonSets) {
+        const size_t eq = s.find('=');
+        if (eq == std::string::npos || eq == 0) throw InputError("--set needs key=value, got '" + s + "'");
+        r.config.set(s.substr(0, eq), s.substr(eq + 1), "--set");
+      }
+      r.config.set("backend.name", backend, "--backends");
+    } catch (const InputError& e) {
+      r.missing = e.what();
+    }
+    std::ostringstream k;
+    k << r.scenePath << "#" << r.lights;
+    for (const auto& [key, v] : r.config.values()) k << ' ' << key << '=' << v;
+    r.key = k.str();
+    return r;
+  };
+
+  for (const ThesisTable& tab : tables) {
+    if (!opt.tables.empty() && std::find(opt.tables.begin(), opt.tables.end(), tab.id) == opt.tables.end())
+      continue;
+    for (const std::string& backend : opt.backends) {
+      // Resolve every cell; run the ones not measured yet, interleaved.
+      std::vector<std::vector<Resolved>> grid(tab.rows.size());
+      std::vector<Cell> cells;
+      std::vector<std::string> cellKeys;
+      for (size_t ri = 0; ri < tab.rows.size(); ++ri)
+        for (const ThesisTable::Col& col : tab.cols) {
+          Resolved r = resolve({tab.base, col.sets, tab.rows[ri].sets}, backend);
+          if (r.missing.empty() && !cache.count(r.key) &&
+              std::find(cellKeys.begin(), cellKeys.end(), r.key) == cellKeys.end()) {
+            const std::string sk = r.scenePath + "#" + std::to_string(r.lights);
+            if (!scenes.count(sk)) {
+              auto s = std::make_unique<Scene>(*scenes[r.scenePath + "#-1"]);
+              if (r.lights >= 0 && size_t(r.lights) < s->lights.size()) s->lights.resize(size_t(r.lights));
+              scenes[sk] = std::move(s);
+            }
+            Cell c;
+            c.label = "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name;
+            c.scene = scenes[sk].get();
+            c.config = r.config;
+            cells.push_back(std::move(c));
+            cellKeys.push_back(r.key);
+          }
+          grid[ri].push_back(std::move(r));
+        }
+      runInterleaved(cells, opt.runs, opt.warmup, progress);
+      for (size_t i = 0; i < cells.size(); ++i) {
+        Measured m;
+        if (!cells[i].setupError.empty()) m.missing = cells[i].setupError;
+        m.ms = cells[i].ms;
+        m.stats = cells[i].stats;
+        m.image = std::move(cells[i].image);
+        cache[cellKeys[i]] = std::move(m);
+      }
+      std::vector<std::vector<const Measured*>> got(tab.rows.size());
+      std::vector<std::vector<Measured>> missingCells(tab.rows.size());
+      for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
+        missingCells[ri].resize(tab.cols.size());
+        for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
+          const Resolved& r = grid[ri][ci];
+          if (!r.missing.empty()) {
+            missingCells[ri][ci].missing = r.missing;
+            got[ri].push_back(nullptr);
+          } else {
+            got[ri].push_back(&cache[r.key]);
+          }
+        }
+      }
+      // Print: per column the thesis's seconds, ours in ms, and both speed-ups.
+      const std::string doneKey = tab.id + "/" + backend;
+      const std::vector<std::vector<const Measured*>>* vsGrid = nullptr;
+      if (!tab.vs.empty() && done.count(tab.vs + "/" + backend)) vsGrid = &done[tab.vs + "/" + backend];
+      const ThesisTable* vsTab = nullptr;
+      for (const ThesisTable& t : tables)
+        if (t.id == tab.vs) vsTab = &t;
+      std::fprintf(out, "\nTable %s  %s  [backend %s]%s\n", tab.id.c_str(), tab.title.c_str(), backend.c_str(),
+                   tab.vs.empty() ? "  (%% = 1 - row/first row)"
+                                  : ("  (% = 1 - row/same row of Tab " + tab.vs + ")").c_str());
+      std::fprintf(out, "%-24s", "");
+      for (const auto& c : tab.cols) std::fprintf(out, " | %-33.33s", c.name.c_str());
+      std::fprintf(out, "\n%-24s", "");
+      for (size_t c = 0; c < tab.cols.size(); ++c) std::fprintf(out, " | %6s %9s %7s %7s ", "2004 s", "ours ms", "2004 %", "ours %");
+      std::fprintf(out, "\n");
+      std::vector<std::string> reasons;
+      for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
+        std::fprintf(out, "%-24.24s", tab.rows[ri].name.c_str());
+        for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
+          const Measured* m = got[ri][ci];
+          const double pub = tab.rows[ri].published[ci];
+          // The baseline of this cell: first row of this table, or the same cell of `vs`.
+          double pubBase = kNaN;
+          const Measured* base = nullptr;
+          bool paired = true;
+          if (vsTab) {
+            if (ri < vsTab->rows.size() && ci < vsTab->rows[ri].published.size()) pubBase = vsTab->rows[ri].published[ci];
+            if (vsGrid && ri < vsGrid->size() && ci < (*vsGrid)[ri].size()) base = (*vsGrid)[ri][ci];
+            paired = false;
+          } else if (ri > 0) {
+            pubBase = tab.rows[0].published[ci];
+            base = got[0][ci];
+          }
+          const double pubPct = std::isfinite(pubBase) ? 1.0 - pub / pubBase : kNaN;
+          char ours[16] = "", ourPct[16] = "", thPct[16] = "";
+          if (std::isfinite(pubPct)) std::snprintf(thPct, sizeof thPct, "%.1f%%", 100 * pubPct);
+          if (!m || !m->missing.empty()) {
+            const std::string why = m ? m->missing : missingCells[ri][ci].missing;
+            if (std::find(reasons.begin(), reasons.end(), why) == reasons.end()) reasons.push_back(why);
+            std::fprintf(out, " | %6.2f %-25s", pub, "n/a (switch missing)");
+            continue;
+          }
+          std::snprintf(ours, sizeof ours, "%.2f", median(m->ms));
+          if (base && base->missing.empty() && !base->ms.empty()) {
+            const double s = paired ? pairedSpeedup(m->ms, base->ms) : 1.0 - median(m->ms) / median(base->ms);
+            const bool same = base != m && base->stats.objectTests == m->stats.objectTests &&
+                              base->stats.shadowRays == m->stats.shadowRays &&
+                              base->stats.primaryRays == m->stats.primaryRays &&
+                              base->stats.boundTests == m->stats.boundTests && base->image.pixels() == m->image.pixels();
+            std::snprintf(ourPct, sizeof ourPct, "%.1f%%%s", 100 * s, same ? "=" : "");
+          }
+          std::fprintf(out, " | %6.2f %9s %7s %7s ", pub, ours, thPct, ourPct);
+        }
+        std::fprintf(out, "\n");
+      }
+      for (const std::string& r : reasons) std::fprintf(out, "  n/a: %s\n", r.c_str());
+      if (!tab.note.empty()) std::fprintf(out, "  note: %s\n", tab.note.c_str());
+      done[doneKey] = got;
+    }
+  }
+  std::fprintf(out, "\n  '=' after a percentage: same ray/test counts and image as its baseline, so the "
+                    "switch may not be wired yet (or, for §3.1/§3.2, changes only arithmetic).\n");
+}
+
+}  // namespace tt::bench

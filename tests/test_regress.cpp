@@ -1,0 +1,393 @@
+// Image regression, and tests of the test: the references in reference/ pass unchanged on any
+// thread count, and a sphere moved one unit, a radius changed, a material changed or a light
+// dimmed 5% fails with the default thresholds. --update rewrites exactly the failing or new
+// references; --report writes a page with failing cases first.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "core/image.h"
+#include "render/regression.h"
+
+namespace fs = std::filesystem;
+using namespace tt;
+
+namespace {
+
+const std::string kBin = TT_BINARY;
+const std::string kSource = TT_SOURCE_DIR;
+const std::string kManifest = kSource + "/reference/manifest.txt";
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs `twintrace ARGS` with CI unset (unless `env` sets it) in folder `cwd`.
+Result run(const std::string& args, const std::string& cwd = ".", const std::string& env = "") {
+  const std::string cmd = "cd '" + cwd + "' && env -u CI " + env + " " + kBin + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag)
+      : path_(fs::temp_directory_path() / ("tt_regress_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  std::string str() const { return path_.string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string readText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+regress::Case realCase(const std::string& name) {
+  for (const regress::Case& c : regress::parseManifest(kManifest).cases)
+    if (c.name == name) return c;
+  ADD_FAILURE() << "no case " << name << " in " << kManifest;
+  return {};
+}
+
+// --- perturbations of a scene's XML text --------------------------------------------------
+
+// Replaces the number in attribute `attr` (e.g. `x="`) of the `which`-th (from the end when
+// negative) occurrence of `element` with f(old).
+std::string editNumber(std::string xml, const std::string& element, int which, const std::string& attr,
+                       const std::function<double(double)>& f) {
+  size_t at = 0;
+  if (which < 0) {
+    at = xml.size();
+    for (int i = 0; i < -which; ++i) at = xml.rfind(element, at - 1);
+  } else {
+    for (int i = 0; i <= which; ++i) at = xml.find(element, i ? at + 1 : 0);
+  }
+  if (at == std::string::npos) throw std::runtime_error("no " + element);
+  const size_t a = xml.find(attr, at) + attr.size();
+  const size_t b = xml.find('"', a);
+  xml.replace(a, b - a, std::to_string(f(std::stod(xml.substr(a, b - a)))));
+  return xml;
+}
+
+std::string moveSphere(const std::string& xml, int which) {
+  return editNumber(xml, "<sphere>", which, "x=\"", [](double v) { return v + 1.0; });
+}
+std::string growSphere(const std::string& xml) {
+  return editNumber(xml, "<sphere>", -1, "<radius value=\"", [](double v) { return v + 1.0; });
+}
+std::string rematerialSphere(std::string xml) {
+  const size_t s = xml.rfind("<sphere>");
+  const std::string key = "<material name=\"";
+  const size_t a = xml.find(key, s) + key.size();
+  const size_t b = xml.find('"', a);
+  const std::string now = xml.substr(a, b - a);
+  xml.replace(a, b - a, now == "obsidian" ? "ruby" : "obsidian");
+  return xml;
+}
+// Every r/g/b of the last light (ambient, diffuse, specular) times 0.95.
+std::string dimLastLight(std::string xml) {
+  const size_t s = xml.rfind("<light>"), e = xml.find("</light>", s);
+  std::string block = xml.substr(s, e - s);
+  for (const char* ch : {" r=\"", " g=\"", " b=\""})
+    for (size_t at = block.find(ch); at != std::string::npos; at = block.find(ch, at + 1)) {
+      const size_t a = at + 4, b = block.find('"', a);
+      block.replace(a, b - a, std::to_string(std::stod(block.substr(a, b - a)) * 0.95));
+    }
+  return xml.replace(s, e - s, block);
+}
+
+// Writes the perturbed scene and a copy of its config into `dir`; returns the config's path.
+std::string writePerturbed(const TempDir& dir, int scene, const std::string& xml) {
+  const std::string n = "scene" + std::to_string(scene);
+  writeText(dir / (n + ".xml"), xml);
+  fs::copy_file(kSource + "/scenes/" + n + "_config.xml", dir / (n + "_config.xml"),
+                fs::copy_options::overwrite_existing);
+  return dir / (n + "_config.xml");
+}
+
+}  // namespace
+
+// --- the thresholds' rules -------------------------------------------------------------------
+
+TEST(Regress, DefaultThresholdsAllowOnlyTheLosslessBound) {
+  const regress::Thresholds t;
+  Image ref(320, 240), img(320, 240);
+  EXPECT_TRUE(regress::compareImages(ref, img, t).pass);
+  for (int i = 0; i < 7; ++i) img.at(i, 0)[0] = 1.0f / 255.0f;  // 7 px one step off: 0.0091%
+  EXPECT_TRUE(regress::compareImages(ref, img, t).pass);
+  img.at(7, 0)[1] = 1.0f / 255.0f;  // 8 px: 0.0104% > 0.01%
+  const regress::Comparison eight = regress::compareImages(ref, img, t);
+  EXPECT_FALSE(eight.pass);
+  EXPECT_EQ(eight.over, 8u);
+  Image two(320, 240);
+  two.at(100, 100)[2] = 2.0f / 255.0f;  // one pixel two steps off: over hardfail
+  EXPECT_FALSE(regress::compareImages(ref, two, t).pass);
+  EXPECT_TRUE(regress::compareImages(ref, Image(160, 120), t).sizeMismatch);
+  EXPECT_FALSE(regress::compareImages(ref, Image(160, 120), t).pass);
+}
+
+TEST(Regress, FilterIsCommaSeparatedGlobs) {
+  EXPECT_TRUE(regress::matchesFilter("scene1", ""));
+  EXPECT_TRUE(regress::matchesFilter("scene1", "scene1"));
+  EXPECT_FALSE(regress::matchesFilter("scene1-caching", "scene1"));
+  EXPECT_TRUE(regress::matchesFilter("scene1-caching", "scene1*"));
+  EXPECT_TRUE(regress::matchesFilter("scene3", "scene1,scene3"));
+  EXPECT_FALSE(regress::matchesFilter("scene2", "scene1,scene3"));
+}
+
+// --- the manifest ------------------------------------------------------------------------
+
+TEST(Regress, ManifestCoversTheThesisScenesOnBothBackends) {
+  const regress::Manifest m = regress::parseManifest(kManifest);
+  for (const char* name : {"scene1", "scene2", "scene3"}) {
+    const regress::Case c = realCase(name);
+    EXPECT_TRUE(fs::exists(c.reference)) << c.reference;
+    EXPECT_EQ(c.backends, (std::vector<std::string>{"thesis", "embree"}));
+    EXPECT_NE(std::find(c.sets.begin(), c.sets.end(), "shadow.use=1"), c.sets.end());
+    EXPECT_NE(std::find(c.sets.begin(), c.sets.end(), "reflection.depth=1"), c.sets.end());
+    const Image ref = regress::readReference(c.reference);
+    EXPECT_EQ(ref.width(), c.width);
+    EXPECT_EQ(ref.height(), c.height);
+  }
+  uintmax_t bytes = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/reference")) bytes += e.file_size();
+  EXPECT_LT(bytes, 2u << 20) << "keep reference/ small";
+}
+
+TEST(Regress, ManifestErrorsNameFileAndLine) {
+  const std::string scene = kSource + "/scenes/scene2.xml";
+  auto message = [&](const std::string& text) -> std::string {
+    try {
+      regress::parseManifestText(text, "/x/m.txt");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_NE(message("# c\n\nok " + scene + " colour=red\n").find("/x/m.txt:3: unknown key 'colour'"),
+            std::string::npos);
+  EXPECT_NE(message("a " + scene + " shadow.cachng=1\n").find("/x/m.txt:1: unknown setting 'shadow.cachng'"),
+            std::string::npos);
+  EXPECT_NE(message("a " + scene + "\na " + scene + "\n").find("/x/m.txt:2: duplicate case 'a'"),
+            std::string::npos);
+  EXPECT_NE(message("a no_such.xml\n").find("/x/m.txt:1: no such file"), std::string::npos);
+  EXPECT_NE(message("defaults backends=thesis,optix\n").find("/x/m.txt:1: unknown backend 'optix'"),
+            std::string::npos);
+  EXPECT_NE(message("a " + scene + " fail=lots\n").find("/x/m.txt:1: fail needs a non-negative number"),
+            std::string::npos);
+  EXPECT_NE(message("a\n").find("/x/m.txt:1: case 'a' needs an input file"), std::string::npos);
+  EXPECT_NE(message("a/b " + scene + "\n").find("/x/m.txt:1: case name"), std::string::npos);
+  // Defaults carry to later cases only; relative paths resolve against the manifest's folder.
+  const regress::Manifest m = regress::parseManifestText(
+      "early " + scene + "\ndefaults width=64 failpercent=1\nlate ../scenes/scene2.xml\n",
+      kSource + "/reference/m.txt");
+  ASSERT_EQ(m.cases.size(), 2u);
+  EXPECT_EQ(m.cases[0].width, 320);
+  EXPECT_EQ(m.cases[1].width, 64);
+  EXPECT_EQ(m.cases[1].thresholds.failPercent, 1.0);
+  EXPECT_EQ(m.cases[1].input, kSource + "/scenes/scene2.xml");
+  EXPECT_EQ(m.cases[1].reference, kSource + "/reference/late.png");
+}
+
+// --- test the test: unchanged passes, perturbed fails -------------------------------------
+
+TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {
+  for (const regress::Case& c : regress::parseManifest(kManifest).cases) {
+    const Image ref = regress::readReference(c.reference);
+    for (const std::string& backend : c.backends)
+      for (int threads : {1, 2}) {
+        const regress::Comparison r =
+            regress::compareImages(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
+        EXPECT_TRUE(r.pass) << c.name << " " << backend << " threads " << threads;
+        EXPECT_EQ(r.maxError, 0.0) << c.name << " " << backend << " threads " << threads;
+      }
+  }
+}
+
+struct Perturbation {
+  const char* what;
+  std::function<std::string(const std::string&)> apply;
+};
+
+TEST(Regress, PerturbedScenesFailWithDefaultThresholds) {
+  const Perturbation perturbations[] = {
+      {"last sphere moved 1 unit in x", [](const std::string& s) { return moveSphere(s, -1); }},
+      {"last sphere's radius +1", growSphere},
+      {"last sphere's material changed", rematerialSphere},
+      {"last light dimmed 5%", dimLastLight},
+  };
+  TempDir dir("perturb");
+  for (int scene = 1; scene <= 3; ++scene) {
+    const std::string n = "scene" + std::to_string(scene);
+    regress::Case c = realCase(n);
+    const Image ref = regress::readReference(c.reference);
+    const std::string xml = readText(kSource + "/scenes/" + n + ".xml");
+    for (const Perturbation& p : perturbations) {
+      const std::string changed = p.apply(xml);
+      ASSERT_NE(changed, xml) << p.what;
+      c.input = writePerturbed(dir, scene, changed);
+      for (const std::string& backend : c.backends) {
+        const regress::Comparison r =
+            regress::compareImages(ref, regress::renderCase(c, backend, {}, 0), c.thresholds);
+        EXPECT_FALSE(r.pass) << n << ", " << p.what << ", " << backend << ": max " << r.maxError
+                             << ", " << r.overPercent << "% over";
+      }
+    }
+  }
+}
+
+// Stronger than one sphere: moving any single sphere of any thesis scene by one unit fails.
+TEST(Regress, MovingAnySphereOneUnitFails) {
+  TempDir dir("every");
+  for (int scene = 1; scene <= 3; ++scene) {
+    const std::string n = "scene" + std::to_string(scene);
+    regress::Case c = realCase(n);
+    const Image ref = regress::readReference(c.reference);
+    const std::string xml = readText(kSource + "/scenes/" + n + ".xml");
+    int spheres = 0;
+    for (size_t at = xml.find("<sphere>"); at != std::string::npos; at = xml.find("<sphere>", at + 1))
+      ++spheres;
+    for (int i = 0; i < spheres; ++i) {
+      c.input = writePerturbed(dir, scene, moveSphere(xml, i));
+      const regress::Comparison r =
+          regress::compareImages(ref, regress::renderCase(c, "embree", {}, 0), c.thresholds);
+      EXPECT_FALSE(r.pass) << n << " sphere " << i << ": max " << r.maxError << ", "
+                           << r.overPercent << "% over";
+    }
+  }
+}
+
+// --- the verb as a user runs it -------------------------------------------------------------
+
+TEST(Regress, HelpDescribesTheFlags) {
+  const Result r = run("regress --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* flag : {"--filter", "--backend", "--update", "--report", "--manifest", "CI=true"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  EXPECT_NE(run("regress --frobnicate").code, 0);
+  EXPECT_NE(run("--help").out.find("regress"), std::string::npos);
+}
+
+TEST(Regress, ProjectManifestPassesWithOneLinePerCaseAndBackend) {
+  const Result r = run("regress --manifest reference/manifest.txt", kSource);
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* name : {"scene1", "scene2", "scene3"})
+    for (const char* backend : {"thesis", "embree"}) {
+      const std::string line = std::string("PASS  ") + name;
+      const size_t at = r.out.find(line);
+      ASSERT_NE(at, std::string::npos) << r.out;
+      EXPECT_NE(r.out.find(backend, at), std::string::npos);
+    }
+  EXPECT_NE(r.out.find("PSNR"), std::string::npos);
+  EXPECT_NE(r.out.find(" ms"), std::string::npos);
+  const Result one = run("regress --manifest reference/manifest.txt --filter scene2 --backend embree", kSource);
+  EXPECT_EQ(one.code, 0) << one.out;
+  EXPECT_EQ(one.out.find("scene1"), std::string::npos) << one.out;
+  EXPECT_EQ(one.out.find("thesis "), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("PASS  scene2"), std::string::npos) << one.out;
+  EXPECT_NE(run("regress --manifest reference/manifest.txt --filter nothing", kSource).code, 0);
+}
+
+TEST(Regress, BadManifestLineIsAnErrorNamingIt) {
+  TempDir dir("bad");
+  writeText(dir / "m.txt", "# header\nscene2 " + kSource + "/scenes/scene2.xml shadow.usage=1\n");
+  const Result r = run("regress --manifest " + (dir / "m.txt"));
+  EXPECT_EQ(r.code, 4) << r.out;
+  EXPECT_NE(r.out.find(dir / "m.txt:2:"), std::string::npos) << r.out;
+}
+
+// A perturbed scene fails loudly, and the report shows it first with the update command.
+TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
+  TempDir dir("report");
+  fs::create_directories(dir / "ref");
+  const std::string xml = readText(kSource + "/scenes/scene1.xml");
+  const std::string config = writePerturbed(dir, 1, moveSphere(xml, -1));
+  fs::copy_file(kSource + "/reference/scene1.png", dir / "ref/moved.png");
+  fs::copy_file(kSource + "/reference/scene2.png", dir / "ref/same.png");
+  writeText(dir / "ref/manifest.txt",
+            "same " + kSource + "/scenes/scene2_config.xml shadow.use=1 reflection.depth=1\n"
+            "moved " + config + " shadow.use=1 reflection.depth=1\n");
+  const Result r = run("regress --manifest ref/manifest.txt --report report", dir.str());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("FAIL  moved                thesis"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("PASS  same"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("report file://"), std::string::npos) << r.out;
+  const std::string page = readText(dir / "report/index.html");
+  ASSERT_FALSE(page.empty());
+  const size_t fail = page.find("badge FAIL"), pass = page.find("badge PASS");
+  ASSERT_NE(fail, std::string::npos);
+  ASSERT_NE(pass, std::string::npos);
+  EXPECT_LT(fail, pass) << "failing cases come first";
+  EXPECT_NE(page.find("regress --manifest ref/manifest.txt --filter moved --update"), std::string::npos);
+  for (const char* img : {"img/0_moved_thesis_new.png", "img/0_moved_thesis_ref.png", "img/0_moved_thesis_diff.png"}) {
+    EXPECT_NE(page.find(img), std::string::npos) << img;
+    EXPECT_TRUE(fs::exists(dir / ("report/" + std::string(img)))) << img;
+  }
+  // In CI a failing run writes the report even without --report.
+  const Result ci = run("regress --manifest ref/manifest.txt --filter moved", dir.str(), "CI=true");
+  EXPECT_EQ(ci.code, 1);
+  EXPECT_TRUE(fs::exists(dir / "out/regress-report/index.html")) << ci.out;
+  EXPECT_NE(ci.out.find("out/regress-report/index.html"), std::string::npos) << ci.out;
+}
+
+// --update rewrites exactly the failing and the new references, and says which.
+TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
+  TempDir dir("update");
+  const std::string s2 = kSource + "/scenes/scene2_config.xml";
+  fs::copy_file(kSource + "/reference/scene2.png", dir / "same.png");
+  fs::copy_file(kSource + "/reference/scene1.png", dir / "stale.png");  // same size, wrong image
+  writeText(dir / "manifest.txt", "same " + s2 + " shadow.use=1 reflection.depth=1\n"
+                                  "stale " + s2 + " shadow.use=1 reflection.depth=1\n"
+                                  "fresh " + s2 + " shadow.use=1 reflection.depth=1\n");
+  const auto sameTime = fs::last_write_time(dir / "same.png");
+  const std::string sameBytes = readText(dir / "same.png");
+  const std::string m = "regress --manifest " + (dir / "manifest.txt");
+
+  const Result before = run(m);
+  EXPECT_EQ(before.code, 1);
+  EXPECT_NE(before.out.find("FAIL  stale"), std::string::npos) << before.out;
+  EXPECT_NE(before.out.find("NEW   fresh"), std::string::npos) << before.out;
+
+  const Result up = run(m + " --update");
+  EXPECT_EQ(up.code, 0) << up.out;
+  EXPECT_NE(up.out.find("updated " + (dir / "stale.png")), std::string::npos) << up.out;
+  EXPECT_NE(up.out.find("wrote new " + (dir / "fresh.png")), std::string::npos) << up.out;
+  EXPECT_EQ(up.out.find("same.png"), std::string::npos) << up.out;
+  EXPECT_NE(up.out.find("2 references updated"), std::string::npos) << up.out;
+  EXPECT_EQ(fs::last_write_time(dir / "same.png"), sameTime);
+  EXPECT_EQ(readText(dir / "same.png"), sameBytes);
+  EXPECT_EQ(readText(dir / "stale.png"), sameBytes) << "the stale reference now holds the real image";
+
+  const Result after = run(m + " --update");
+  EXPECT_EQ(after.code, 0) << after.out;
+  EXPECT_NE(after.out.find("0 references updated"), std::string::npos) << after.out;
+  EXPECT_EQ(run(m).code, 0);
+}
