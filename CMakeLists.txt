@@ -26,6 +26,9 @@ target_compile_options(twintrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 if(TWINTRACE_WERROR)
   target_compile_options(twintrace_warnings INTERFACE -Werror)
 endif()
+# No fused multiply-add contraction: the same expression must round the same way wherever the
+# compiler inlines it, or "lossless" optimizations differ from the baseline by an ulp.
+add_compile_options(-ffp-contract=off)
 if(TWINTRACE_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -405,4 +406,30 @@ TEST(Hierarchy, EmptySceneAndNoGroups) {
     EXPECT_FALSE(b->intersect(Ray{}, h)) << type;
     EXPECT_FALSE(b->occluded(Ray{})) << type;
   }
+}
+
+// The numerical stress scenes (far from the origin, a huge floor sphere, grazing rays, starts
+// inside, touching spheres): hierarchies stay lossless where rounding is worst.
+TEST(Hierarchy, StressScenesAreLossless) {
+  const char* const files[] = {"stress_far.xml", "stress_floor.xml", "stress_grazing.xml",
+                               "stress_inside.xml", "stress_touching.xml"};
+  int checked = 0;
+  for (const char* file : files) {
+    const std::string path = std::string(TT_SOURCE_DIR) + "/scenes/" + file;
+    if (!std::ifstream(path)) continue;
+    const Scene scene = loadScene(path);
+    ++checked;
+    for (const char* type : kTypes) {
+      const Config with = configWith(type);
+      const Agreement a = agree(scene, with, 20000);
+      EXPECT_EQ(a.mismatch + a.occludedMismatch + a.occluderWrong, 0) << file << " " << type;
+      const Config none;
+      const auto b0 = makeBackend("thesis", scene, none);
+      const auto b1 = makeBackend("thesis", scene, with);
+      const Image i0 = render(scene, *b0, renderSettings(none));
+      const Image i1 = render(scene, *b1, renderSettings(with));
+      EXPECT_TRUE(i0.pixels() == i1.pixels()) << file << " " << type;
+    }
+  }
+  if (checked == 0) GTEST_SKIP() << "no stress scenes";
 }

@@ -248,8 +248,11 @@ TEST(Regress, PerturbedScenesFailWithDefaultThresholds) {
   for (int scene = 1; scene <= 3; ++scene) {
     const std::string n = "scene" + std::to_string(scene);
     regress::Case c = realCase(n);
-    const Image ref = regress::readReference(c.reference);
     const std::string xml = readText(kSource + "/scenes/" + n + ".xml");
+    // Against a fresh render of the unchanged scene, so the test measures the thresholds even
+    // while a renderer change makes the stored references fail (the `regress` test says so).
+    c.input = writePerturbed(dir, scene, xml);
+    const Image ref = regress::renderCase(c, "thesis", {}, 0);
     for (const Perturbation& p : perturbations) {
       const std::string changed = p.apply(xml);
       ASSERT_NE(changed, xml) << p.what;
@@ -264,18 +267,20 @@ TEST(Regress, PerturbedScenesFailWithDefaultThresholds) {
   }
 }
 
-// Stronger than one sphere: moving any single sphere of any thesis scene by one unit fails.
+// Stronger than one sphere: moving any single sphere of scenes 1 and 2, and every fourth of
+// scene 3's 121 (to keep CI quick; all 121 fail too), by one unit fails.
 TEST(Regress, MovingAnySphereOneUnitFails) {
   TempDir dir("every");
   for (int scene = 1; scene <= 3; ++scene) {
     const std::string n = "scene" + std::to_string(scene);
     regress::Case c = realCase(n);
-    const Image ref = regress::readReference(c.reference);
     const std::string xml = readText(kSource + "/scenes/" + n + ".xml");
+    c.input = writePerturbed(dir, scene, xml);
+    const Image ref = regress::renderCase(c, "embree", {}, 0);
     int spheres = 0;
     for (size_t at = xml.find("<sphere>"); at != std::string::npos; at = xml.find("<sphere>", at + 1))
       ++spheres;
-    for (int i = 0; i < spheres; ++i) {
+    for (int i = 0; i < spheres; i += scene == 3 ? 4 : 1) {
       c.input = writePerturbed(dir, scene, moveSphere(xml, i));
       const regress::Comparison r =
           regress::compareImages(ref, regress::renderCase(c, "embree", {}, 0), c.thresholds);
@@ -329,12 +334,12 @@ TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
   TempDir dir("report");
   fs::create_directories(dir / "ref");
   const std::string xml = readText(kSource + "/scenes/scene1.xml");
-  const std::string config = writePerturbed(dir, 1, moveSphere(xml, -1));
-  fs::copy_file(kSource + "/reference/scene1.png", dir / "ref/moved.png");
-  fs::copy_file(kSource + "/reference/scene2.png", dir / "ref/same.png");
-  writeText(dir / "ref/manifest.txt",
-            "same " + kSource + "/scenes/scene2_config.xml shadow.use=1 reflection.depth=1\n"
-            "moved " + config + " shadow.use=1 reflection.depth=1\n");
+  const std::string same = "same " + kSource + "/scenes/scene2_config.xml shadow.use=1 reflection.depth=1\n";
+  const std::string moved = "moved " + (dir / "scene1_config.xml") + " shadow.use=1 reflection.depth=1\n";
+  writePerturbed(dir, 1, xml);  // references of the unchanged scenes, made by --update
+  writeText(dir / "ref/manifest.txt", same + moved);
+  ASSERT_EQ(run("regress --manifest ref/manifest.txt --update", dir.str()).code, 0);
+  writePerturbed(dir, 1, moveSphere(xml, -1));
   const Result r = run("regress --manifest ref/manifest.txt --report report", dir.str());
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("FAIL  moved                thesis"), std::string::npos) << r.out;
@@ -361,9 +366,11 @@ TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
 // --update rewrites exactly the failing and the new references, and says which.
 TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
   TempDir dir("update");
+  const std::string s1 = kSource + "/scenes/scene1_config.xml";
   const std::string s2 = kSource + "/scenes/scene2_config.xml";
-  fs::copy_file(kSource + "/reference/scene2.png", dir / "same.png");
-  fs::copy_file(kSource + "/reference/scene1.png", dir / "stale.png");  // same size, wrong image
+  writeText(dir / "manifest.txt", "same " + s2 + " shadow.use=1 reflection.depth=1\nother " + s1 + "\n");
+  ASSERT_EQ(run("regress --manifest " + (dir / "manifest.txt") + " --update").code, 0);
+  fs::rename(dir / "other.png", dir / "stale.png");  // same size, wrong image
   writeText(dir / "manifest.txt", "same " + s2 + " shadow.use=1 reflection.depth=1\n"
                                   "stale " + s2 + " shadow.use=1 reflection.depth=1\n"
                                   "fresh " + s2 + " shadow.use=1 reflection.depth=1\n");

@@ -57,10 +57,10 @@ timeout 120 "$BROWSER" --headless --no-sandbox --disable-gpu --disable-backgroun
   --hide-scrollbars --window-size=1280,1400 --screenshot="$SHOT" "file://$PAGE" >/dev/null 2>&1 || true
 [ -s "$SHOT" ] || { echo "report_screenshot: chromium wrote no screenshot" >&2; exit 1; }
 
-# A blank page (white, or failed images only) has almost no variation; a rendered report has
-# dark scene images beside text on a light background.
-stats=$(oiiotool "$SHOT" --printstats 2>/dev/null | grep -i "stddev" | head -1)
-stddev=$(echo "$stats" | awk '{print $2}')
-awk -v s="$stddev" 'BEGIN { exit !(s > 0.1) }' || {
+# A blank page (white, or broken images only) has almost no variation (StdDev, of 255); a
+# rendered report has dark scene images beside text on a light background (about 95 here).
+stats=$(oiiotool "$SHOT" --printstats 2>/dev/null | grep -i "stddev" | head -1 | sed 's/^ *//')
+stddev=$(echo "$stats" | sed -n 's/.*StdDev: *\([0-9.]*\).*/\1/p')
+awk -v s="${stddev:-0}" 'BEGIN { exit !(s > 20) }' || {
   echo "report_screenshot: the screenshot looks blank ($stats)" >&2; exit 1; }
 echo "report_screenshot: OK: $SHOT ($(grep -c 'class="case' "$PAGE") cases, $stats)"

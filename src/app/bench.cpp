@@ -79,7 +79,7 @@ int runScale(const Opts& o, char** argv0) {
   std::printf("scaling: random spheres + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, one "
               "child process per point (peak RSS = its VmHWM)\n",
               o.lights, (unsigned long long)o.seed, runs, warmup);
-  std::printf("%-8s %10s %10s %10s %10s %10s %11s %11s\n", "backend", "spheres", "median ms", "min", "max",
+  std::printf("%-13s %10s %10s %10s %10s %10s %11s %11s\n", "backend", "spheres", "median ms", "min", "max",
               "build ms", "peak RSS MB", "+scene MB");
   for (const std::string& b : o.backends) {
     std::vector<double> ns, ts, ms;
@@ -88,7 +88,7 @@ int runScale(const Opts& o, char** argv0) {
         const double k = ns.size() >= 2 ? std::max(1.0, bench::growthExponent(ns, ts)) : 1.0;
         const double predicted = ts.back() * std::pow(n / ns.back(), k) * (runs + warmup) / 1e3;
         if (predicted > o.budget) {
-          std::printf("%-8s %10d  skipped: predicted %.0f s > --scale-budget %.0f s\n", b.c_str(), n,
+          std::printf("%-13s %10d  skipped: predicted %.0f s > --scale-budget %.0f s\n", b.c_str(), n,
                       predicted, o.budget);
           std::fflush(stdout);
           continue;
@@ -113,17 +113,17 @@ int runScale(const Opts& o, char** argv0) {
       }
       const int rc = ::pclose(p);
       if (!got || rc != 0) {
-        std::printf("%-8s %10d  failed (child exit %d)\n", b.c_str(), n, rc);
+        std::printf("%-13s %10d  failed (child exit %d)\n", b.c_str(), n, rc);
         continue;
       }
-      std::printf("%-8s %10d %10.2f %10.2f %10.2f %10.1f %11.1f %11.1f\n", b.c_str(), n, pt.medianMs, pt.minMs,
+      std::printf("%-13s %10d %10.2f %10.2f %10.2f %10.1f %11.1f %11.1f\n", b.c_str(), n, pt.medianMs, pt.minMs,
                   pt.maxMs, pt.buildMs, pt.peakRssMb, pt.peakRssMb - pt.startRssMb);
       std::fflush(stdout);
       ns.push_back(n);
       ts.push_back(pt.medianMs);
       ms.push_back(pt.peakRssMb - pt.startRssMb);
     }
-    std::printf("%-8s fitted growth: frame time ~ N^%.2f, memory above start ~ N^%.2f (least squares on log-log)\n",
+    std::printf("%-13s fitted growth: frame time ~ N^%.2f, memory above start ~ N^%.2f (least squares on log-log)\n",
                 b.c_str(), bench::growthExponent(ns, ts), bench::growthExponent(ns, ms));
   }
   return 0;

@@ -92,7 +92,10 @@ int runRegress(int argc, char** argv) {
     std::error_code ec;
     std::printf("regress: report file://%s\n", std::filesystem::absolute(page, ec).c_str());
   }
-  if (s.failed > 0)
+  const bool updatable = std::any_of(s.outcomes.begin(), s.outcomes.end(), [](const regress::Outcome& oc) {
+    return oc.status == regress::Status::Fail || oc.status == regress::Status::New;
+  });
+  if (updatable)
     std::printf("regress: FAILED. If the new images are right: %s --update\n", o.updateCommand.c_str());
   return s.failed > 0 || s.cases == 0 ? 1 : 0;
 }

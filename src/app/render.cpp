@@ -8,6 +8,7 @@
 #include "app/verbs.h"
 #include "backends/backend.h"
 #include "core/image.h"
+#include "render/analysis.h"
 #include "render/renderer.h"
 
 namespace tt {
@@ -23,6 +24,7 @@ static void printRenderHelp() {
       "%s"
       "  --stats            print ray and intersection-test counters\n"
       "  --repeat N         render N frames, print the median, min and max frame time\n"
+      "  --explain          print the work skipped for this scene and switches that do not apply\n"
       "  --list-settings    print every config switch with its default\n",
       commonFlagsHelp());
 }
@@ -33,19 +35,34 @@ static void listSettings() {
                 k.thesisOnly ? " (accepted, no effect)" : "");
 }
 
-static void printStats(const RenderStats& s) {
-  std::printf("rays: primary %llu, shadow %llu, reflection %llu\n",
-              (unsigned long long)s.primaryRays, (unsigned long long)s.shadowRays,
-              (unsigned long long)s.reflectionRays);
-  std::printf("tests: ray/object %llu, ray/bound %llu\n", (unsigned long long)s.objectTests,
-              (unsigned long long)s.boundTests);
+static void printStats(const RenderStats& s, int width, int height) {
+  using ull = unsigned long long;
+  const ull pixels = ull(width) * ull(height);
+  std::printf("rays: primary %llu of %llu pixels, shadow %llu, reflection %llu\n",
+              ull(s.primaryRays), pixels, ull(s.shadowRays), ull(s.reflectionRays));
+  std::printf("tests: ray/object %llu, ray/bound %llu\n", ull(s.objectTests), ull(s.boundTests));
+  std::printf("shadows: %llu of %llu shadow rays blocked; cache: %llu hits, %llu cache tests\n",
+              ull(s.shadowBlocked), ull(s.shadowRays), ull(s.shadowCacheHits), ull(s.shadowCacheTests));
+  std::printf("pixels: %llu skipped (skip pixels), %llu filled (sub-sampling)\n",
+              ull(s.skippedPixels), ull(s.filledPixels));
+  std::printf("objects: %llu culled from primary rays, %llu beyond every light\n",
+              ull(s.culledObjects), ull(s.unlitObjects));
+}
+
+static void printExplain(const Analysis& a) {
+  std::printf("skipped (cannot change the image):\n");
+  if (a.skipped.empty()) std::printf("  nothing\n");
+  for (const std::string& s : a.skipped) std::printf("  - %s\n", s.c_str());
+  std::printf("switches that do not apply here:\n");
+  if (a.notApplicable.empty()) std::printf("  none\n");
+  for (const std::string& s : a.notApplicable) std::printf("  - %s\n", s.c_str());
 }
 
 int runRender(int argc, char** argv) {
   Args args(argc, argv, 1);
   std::string input, output;
   std::vector<std::string> sets;
-  bool stats = false;
+  bool stats = false, explain = false;
   int repeat = 1;
   while (!args.done()) {
     const std::string a = args.next();
@@ -53,6 +70,7 @@ int runRender(int argc, char** argv) {
     if (a == "--list-settings") return listSettings(), 0;
     if (a == "-o" || a == "--output") output = args.value(a);
     else if (a == "--stats") stats = true;
+    else if (a == "--explain") explain = true;
     else if (a == "--repeat") repeat = args.intValue(a);
     else if (takeCommonFlag(a, args, sets)) continue;
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
@@ -63,7 +81,9 @@ int runRender(int argc, char** argv) {
   if (output.empty()) throw UsageError("no output file given (-o OUT.png)");
   Job job = loadJob(input);
   for (const std::string& s : sets) applySet(job.config, s);
-  const RenderSettings settings = renderSettings(job.config);
+  RenderSettings settings = renderSettings(job.config);
+  const Analysis analysis = analyseScene(job.scene, job.config, settings);
+  if (explain) printExplain(analysis);
   const auto backend = makeBackend(job.config.str("backend.name"), job.scene, job.config);
   if (repeat < 1 || repeat > 1000) throw UsageError("--repeat must be in [1, 1000]");
   RenderStats st;
@@ -79,7 +99,7 @@ int runRender(int argc, char** argv) {
               backend->name().c_str(), ms[ms.size() / 2]);
   if (repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", repeat, ms.front(), ms.back());
   std::printf(" -> %s\n", output.c_str());
-  if (stats) printStats(st);
+  if (stats) printStats(st, settings.width, settings.height);
   if (st.nonFinite) {
     std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n",
                  (unsigned long long)st.nonFinite);

@@ -58,10 +58,10 @@ void writeImage(const Image& img, const std::string& path) {
   try {
     writeWith(img, tmp.string(), ext);
     fs::rename(tmp, target);
-  } catch (...) {
+  } catch (const std::exception& e) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    throw;
+    throw std::runtime_error(path + ": cannot write the image (" + e.what() + ")");
   }
 }
 

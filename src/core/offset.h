@@ -1,6 +1,7 @@
 // Origins of secondary rays: moved off the surface so they do not hit it again (shadow acne).
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -79,7 +80,8 @@ inline vec3 offsetRayOrigin(OffsetMethod m, const vec3& p, const vec3& n, float 
 // The origin of a secondary ray from a hit p on a sphere (c, r) or, with r == 0, on a plane
 // through c; n faces the side the ray leaves to. For ErrorBound (pbrt) a sphere point is first
 // reprojected onto the sphere and offset by that point's bound, which grows with |c| + r (a
-// huge sphere's surface is only known to ulp(|c|)); a plane point's bound grows with |p| + |c|.
+// huge sphere's surface is only known to ulp(|c|)); a plane point's bound is gamma(7) of
+// max|p| + max|c| on every axis.
 // The other methods ignore the surface.
 inline vec3 offsetHitOrigin(OffsetMethod m, const vec3& p, const vec3& n, float epsilon,
                             const vec3& c, float r) {
@@ -89,7 +91,11 @@ inline vec3 offsetHitOrigin(OffsetMethod m, const vec3& p, const vec3& n, float 
     const vec3 pr = refineSpherePoint(p, c, r, err);
     return offsetRayOriginErrorBound(pr, err, n);
   }
-  err = errorGamma(5) * (glm::abs(p) + glm::abs(c)) + vec3(1e-9f);
+  // p = o + t d: every component carries rounding of the whole point's magnitude (a hit far
+  // out on a floor has p.y ~ 0 but an error ~ ulp(t)), so the bound is the same on all axes.
+  const float mag = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) +
+                  std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+  err = vec3(errorGamma(7) * mag + 1e-9f);
   return offsetRayOriginErrorBound(p, err, n);
 }
 

@@ -236,7 +236,7 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       for (const ThesisTable& t : tables)
         if (t.id == tab.vs) vsTab = &t;
       std::fprintf(out, "\nTable %s  %s  [backend %s]%s\n", tab.id.c_str(), tab.title.c_str(), backend.c_str(),
-                   tab.vs.empty() ? "  (%% = 1 - row/first row)"
+                   tab.vs.empty() ? "  (% = 1 - row/first row)"
                                   : ("  (% = 1 - row/same row of Tab " + tab.vs + ")").c_str());
       std::fprintf(out, "%-24s", "");
       for (const auto& c : tab.cols) std::fprintf(out, " | %-33.33s", c.name.c_str());

@@ -452,9 +452,10 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
     figure(oc->result, base + "_new.png", "new (" + oc->backend + ")");
     figure(oc->reference, base + "_ref.png", "reference (" + fs::path(oc->c.reference).filename().string() + ")");
     if (oc->result.width() > 0 && oc->reference.width() > 0 && !oc->cmp.sizeMismatch) {
-      const float gain = oc->cmp.maxError > 0 ? float(1.0 / oc->cmp.maxError) : 1.0f;
+      // At least x16 so small differences show beside large ones; x255 makes one 8-bit step white.
+      const float gain = std::clamp(oc->cmp.maxError > 0 ? float(1.0 / oc->cmp.maxError) : 1.0f, 16.0f, 255.0f);
       figure(diffImage(oc->result, oc->reference, gain), base + "_diff.png",
-             "|new - reference| x" + fmt("%.0f", gain) + " (largest difference white)");
+             "|new - reference| x" + fmt("%.0f", gain) + " (amplified, clamped to white)");
     }
     h << "</div></div>\n";
   }

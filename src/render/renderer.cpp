@@ -74,6 +74,7 @@ void RenderStats::add(const RenderStats& o) {
   reflectionRays += o.reflectionRays;
   objectTests += o.objectTests;
   boundTests += o.boundTests;
+  shadowBlocked += o.shadowBlocked;
   shadowCacheHits += o.shadowCacheHits;
   shadowCacheTests += o.shadowCacheTests;
   skippedPixels += o.skippedPixels;

@@ -33,13 +33,14 @@ struct RenderSettings {
   int reflectionDepth = 1;
   float reflectionDistance = 0.0f;  // §4.2 cut-off on distance travelled; 0: none
   int threads = 0;                  // 0: all cores
-  OffsetMethod offset = OffsetMethod::IntegerUlp;
+  OffsetMethod offset = OffsetMethod::ErrorBound;  // pbrt: the stress study's winner
   float offsetEpsilon = 1e-3f;
   SphereMethod sphereMethod = SphereMethod::Robust;
   bool cameraSteps = false;         // §3.2
   bool lightRangeChecking = false;  // §3.3
   int shadowCache = 0;              // §4.1.2: occluders remembered per light (0: off)
   bool skipPixels = false;          // §4.1.3 (lossy)
+  bool skipDarkLights = false;      // no shadow ray for a light with zero diffuse and specular
   bool showExtents = false;         // §6.1: draw the projective extents
   SamplingSettings sampling;
 };
@@ -53,6 +54,7 @@ struct RenderStats {
   uint64_t reflectionRays = 0;
   uint64_t objectTests = 0;
   uint64_t boundTests = 0;
+  uint64_t shadowBlocked = 0;     // shadow rays that found an occluder
   uint64_t shadowCacheHits = 0;   // shadow rays answered by the occluder cache
   uint64_t shadowCacheTests = 0;  // object tests spent on the cache
   uint64_t skippedPixels = 0;     // pixels copied by skip-pixels (§4.1.3)

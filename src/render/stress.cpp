@@ -478,11 +478,12 @@ OffsetResult offsetTotal(const StressReport& report, const std::string& method) 
 std::string winningFormula(const StressReport& report) {
   std::string best;
   FormulaResult bestT;
-  for (const char* f : kFormulas) {
+  // Among the formulas intersect.method can select; Embree's is shown for comparison only.
+  for (const char* f : {"naive", "robust"}) {
     const FormulaResult t = formulaTotal(report, f);
     if (t.rays == 0) continue;
     if (best.empty() || t.misclassified() < bestT.misclassified() ||
-        (t.misclassified() == bestT.misclassified() && t.logP99 < bestT.logP99)) {
+        (t.misclassified() == bestT.misclassified() && t.tErrP99 < bestT.tErrP99)) {
       best = f;
       bestT = t;
     }
@@ -571,7 +572,8 @@ std::string formatStressReport(const StressReport& report) {
   for (const OffsetResult& o : totals) out += fmt(" %14.2e", o.medianOffset);
   out += "\n\n";
   const std::string wf = winningFormula(report), wo = winningOffset(report);
-  out += "winner: intersect.method=" + wf + ", offset.method=" + wo + "\n";
+  out += "winner: intersect.method=" + wf + " (of robust | naive; embree's own formula is compared,\n"
+         "not selectable), offset.method=" + wo + "\n";
   return out;
 }
 

@@ -67,7 +67,7 @@ StressReport runStressStudy(const StressOptions& options);
 // Totals over every regime.
 FormulaResult formulaTotal(const StressReport& report, const std::string& formula);
 OffsetResult offsetTotal(const StressReport& report, const std::string& method);
-// The winners by the totals: fewest misclassified// (ties: smaller geometric mean of the regimes' p99 t errors); fewest self-hits + lost rays (ties: the smaller median offset).
+// The winners by the totals: of the selectable formulas (naive, robust), fewest misclassified// (ties: the smaller p99 t error in the worst regime); fewest self-hits + lost rays (ties: the smaller median offset).
 std::string winningFormula(const StressReport& report);
 std::string winningOffset(const StressReport& report);
 

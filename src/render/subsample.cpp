@@ -27,6 +27,10 @@ class TileSamples {
     const size_t i = index(x, y);
     if (done_[i]) return;
     color_[i] = tracer_.tracePixel(cam_.primary(x, y), object_[i]);
+    if (!std::isfinite(color_[i].r) || !std::isfinite(color_[i].g) || !std::isfinite(color_[i].b)) {
+      ++tracer_.stats().nonFinite;
+      color_[i] = Color(0.0f);
+    }
     done_[i] = 1;
   }
 

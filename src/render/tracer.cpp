@@ -7,6 +7,15 @@
 
 namespace tt {
 
+// The origin of a shadow or reflection ray leaving sp: offset.h's offsetHitOrigin, told the
+// surface so pbrt's error bound can reproject sphere points (issue 5 stress study).
+static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp) {
+  if (scene.isPlane(sp.object))
+    return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, scene.plane(sp.object).point, 0.0f);
+  const Sphere& sphere = scene.spheres[sp.object];
+  return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
+}
+
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfacePoint sp;
   sp.p = ray.org + hit.t * ray.dir;
@@ -107,12 +116,12 @@ static uint32_t findOccluder(const FrameShared& f, Ray r, TraceCounters* counter
 
 bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance) {
   Ray r;
-  r.org = offsetRayOrigin(f_.settings.offset, sp.p, sp.normal, f_.settings.offsetEpsilon);
+  r.org = secondaryOrigin(f_.scene, f_.settings, sp);
   r.dir = toLight;
   r.tMin = 0.0f;
   r.tMax = distance;
   ++stats_.shadowRays;
-  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) return true;
+  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) return ++stats_.shadowBlocked, true;
   uint32_t object = UINT32_MAX;
   const bool blocked = f_.settings.shadowCache > 0 ? f_.backend.occluder(r, object, &counters_)
                                                    : f_.backend.occluded(r, &counters_);
@@ -121,6 +130,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
     if (object != UINT32_MAX) remember(light, object);
   }
   takeCounters();
+  stats_.shadowBlocked += blocked;
   return blocked;
 }
 
@@ -134,6 +144,8 @@ Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint
   const vec3 l = toLight / d;
   const float nl = glm::dot(sp.normal, l);
   if (nl <= 0.0f) return c;
+  if (f_.settings.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f))
+    return c;  // the full path adds att * (0 + 0): the same colour, without the shadow ray
   if (f_.settings.shadows && receivesShadow(f_.scene, sp.object) && inShadow(index, sp, l, d)) {
     blocked_ = true;
     return c;
@@ -168,7 +180,7 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   const float limit = f_.settings.reflectionDistance;
   if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
     Ray r;
-    r.org = offsetRayOrigin(f_.settings.offset, sp.p, sp.normal, f_.settings.offsetEpsilon);
+    r.org = secondaryOrigin(f_.scene, f_.settings, sp);
     r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
     r.tMin = 0.0f;
     r.tMax = kInf;

@@ -48,7 +48,7 @@ const std::vector<ConfigKey>& configKeys() {
       {"hierarchy.type", "none",
        "none | scene (authored groups) | spheres | aabb (built, §5.1) | octree (§5.2) | bvh (binned-SAH 4-wide BVH)"},
       {"hierarchy.leaf", "4", "most spheres per leaf of the built spheres/aabb hierarchies"},
-      {"octree.depth", "6", "octree levels at most (root = 1)"},
+      {"octree.depth", "3", "octree levels at most (root = 1); 3 was fastest on scenes 1 and 3"},
       {"octree.leaf", "4", "an octree cell with at most this many spheres is a leaf"},
       {"primary.precompute", "0", "per-frame sphere terms for primary rays (§3.1)"},
       {"camera.steps", "0", "camera step vectors (§3.2)"},
@@ -57,8 +57,9 @@ const std::vector<ConfigKey>& configKeys() {
       {"embree.quality", "medium", "Embree BVH build quality: low | medium | high"},
       {"embree.flags", "none", "Embree scene flags: none, or a comma list of compact, robust"},
       {"embree.packet", "16", "Embree primary rays: 1 single, 4 | 8 | 16 packets, 0 coherent stream"},
-      {"offset.method", "ulp", "secondary-ray origin offset: ulp | pbrt | epsilon | none"},
+      {"offset.method", "pbrt", "secondary-ray origin offset: pbrt | ulp | epsilon | none"},
       {"offset.epsilon", "0.001", "distance for offset.method=epsilon"},
+      {"analysis.use", "1", "skip work the scene cannot show (see render --explain)"},
   };
   return keys;
 }

@@ -94,10 +94,17 @@ void leaf(const Source& src, const XMLElement* el, std::initializer_list<const c
 // ---------------------------------------------------------------------------------------------
 // Files and documents
 
+// Scene and config files are read whole: refuse one too big to be a scene before reading it.
+constexpr std::uintmax_t kMaxFileBytes = 512u << 20;
+
 std::string readFile(const std::string& path) {
   std::error_code ec;
   std::ifstream in(path, std::ios::binary);
   if (!in || std::filesystem::is_directory(path, ec)) throw InputError(path + ": cannot open");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes)
+    throw InputError(path + ": file too large (" + std::to_string(size >> 20) +
+                     " MiB; the limit is " + std::to_string(kMaxFileBytes >> 20) + " MiB)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -52,8 +51,8 @@ struct BNode {
 };
 
 constexpr int kBins = 16;
-uint32_t kMaxLeaf = std::getenv("TT_LEAF") ? uint32_t(std::atoi(std::getenv("TT_LEAF"))) : 4;      // a leaf holds at most this many spheres
-float kTraversalCost = std::getenv("TT_CT") ? float(std::atof(std::getenv("TT_CT"))) : 1.0f;  // relative to one sphere test
+constexpr uint32_t kMaxLeaf = 4;        // a leaf holds at most this many spheres (1, 2: no faster)
+constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
 
 class Builder {
@@ -355,6 +354,15 @@ class BvhBackend final : public Backend {
     return prims_.occludedByPlanes(ray, counters);
   }
 
+  // Primary rays: packets of 16 consecutive rays of the tile, one ray per SIMD lane, traversed
+  // together (each node's boxes tested against the packet's active lanes; children ordered by
+  // their nearest entry). Leaves call intersectSphere per active lane.
+  void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
+                        TraceCounters* counters) const override {
+    for (int base = 0; base < n; base += 16)
+      packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
+  }
+
   std::string name() const override { return "thesis-bvh"; }
 
   const BvhStats& stats() const { return stats_; }
@@ -417,6 +425,102 @@ class BvhBackend final : public Backend {
     return found;
   }
 
+  void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters) const {
+    using namespace simd;
+    alignas(64) float ox[16], oy[16], oz[16], ix[16], iy[16], iz[16], tmin[16], best[16];
+    uint32_t obj[16];
+    unsigned negX = 0, negY = 0, negZ = 0;
+    for (int i = 0; i < 16; ++i) {
+      const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray, masked off
+      ox[i] = ray.org.x;
+      oy[i] = ray.org.y;
+      oz[i] = ray.org.z;
+      ix[i] = 1.0f / ray.dir.x;
+      iy[i] = 1.0f / ray.dir.y;
+      iz[i] = 1.0f / ray.dir.z;
+      negX |= unsigned(std::signbit(ix[i])) << i;
+      negY |= unsigned(std::signbit(iy[i])) << i;
+      negZ |= unsigned(std::signbit(iz[i])) << i;
+      tmin[i] = ray.tMin;
+      best[i] = ray.tMax;
+      obj[i] = UINT32_MAX;
+    }
+    uint64_t boxTests = 0, objectTests = 0;
+    if (!nodes_.empty()) {
+      const f16 OX = load16(ox), OY = load16(oy), OZ = load16(oz);
+      const f16 IX = load16(ix), IY = load16(iy), IZ = load16(iz), TMIN = load16(tmin);
+      const f16 pad = splat16(kFarPad);
+      struct Entry {
+        uint32_t code;
+        unsigned mask;
+        float t;
+      };
+      Entry stack[kStackSize];
+      int sp = 0;
+      stack[sp++] = {0, m == 16 ? 0xFFFFu : (1u << m) - 1, -kInf};
+      while (sp > 0) {
+        Entry e = stack[--sp];
+        const f16 B = load16(best);
+        e.mask &= lessEqualMask(splat16(e.t), B);  // lanes that may still find a closer hit
+        if (!e.mask) continue;
+        if (isLeaf(e.code)) {
+          const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
+          objectTests += uint64_t(s1 - s0) * unsigned(__builtin_popcount(e.mask));
+          for (uint32_t k = s0; k < s1; ++k) {
+            const SphereData& s = spheres_[k];
+            for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
+              const int i = __builtin_ctz(lanes);
+              const Ray& ray = r[i];
+              const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
+                                              ray.tMin, best[i]);
+              if (t < best[i]) {
+                best[i] = t;
+                obj[i] = ids_[k];
+              }
+            }
+          }
+          continue;
+        }
+        const Node4& n = nodes_[e.code];
+        Entry kids[4];
+        int nk = 0;
+        for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
+          const f16 t0x = (splat16(n.b[0][c]) - OX) * IX, t1x = (splat16(n.b[3][c]) - OX) * IX;
+          const f16 t0y = (splat16(n.b[1][c]) - OY) * IY, t1y = (splat16(n.b[4][c]) - OY) * IY;
+          const f16 t0z = (splat16(n.b[2][c]) - OZ) * IZ, t1z = (splat16(n.b[5][c]) - OZ) * IZ;
+          const f16 entry = maxNaNFirst(select(negX, t1x, t0x),
+                                        maxNaNFirst(select(negY, t1y, t0y),
+                                                    maxNaNFirst(select(negZ, t1z, t0z), TMIN)));
+          const f16 exit = minNaNFirst(select(negX, t0x, t1x),
+                                       minNaNFirst(select(negY, t0y, t1y),
+                                                   minNaNFirst(select(negZ, t0z, t1z), B))) * pad;
+          const unsigned hit = lessEqualMask(entry, exit) & e.mask;
+          if (!hit) continue;
+          Entry k{n.child[c], hit, minOf(hit, entry)};
+          int j = nk++;
+          while (j > 0 && kids[j - 1].t < k.t) {  // sorted by decreasing entry
+            kids[j] = kids[j - 1];
+            --j;
+          }
+          kids[j] = k;
+        }
+        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+        for (int i = 0; i < nk; ++i) stack[sp++] = kids[i];
+      }
+    }
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    for (int i = 0; i < m; ++i) {
+      Hit h{best[i], obj[i], 0};
+      bool f = obj[i] != UINT32_MAX;
+      f |= prims_.intersectPlanes(r[i], h, counters);
+      found[i] = f;
+      if (f) hits[i] = h;
+    }
+  }
+
   // Any casting sphere in (tMin, tMax); `object` names it.
   bool anyHit(const Ray& ray, uint32_t& object, TraceCounters* counters) const {
     if (nodes_.empty()) return false;
@@ -448,11 +552,24 @@ class BvhBackend final : public Backend {
       alignas(16) float te[4];
       unsigned mask = slab(n, p, tmin, tmax, te);
       boxTests += 4;
+      // Near children first, so a blocker near the origin ends the search sooner (on 100k random
+      // spheres most shadow rays are unblocked and the box-test count barely changes).
+      uint32_t kids[4];
+      float kt[4];
+      int nk = 0;
       while (mask) {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
-        stack[sp++] = n.child[i];
+        int j = nk++;
+        while (j > 0 && kt[j - 1] < te[i]) {
+          kids[j] = kids[j - 1];
+          kt[j] = kt[j - 1];
+          --j;
+        }
+        kids[j] = n.child[i];
+        kt[j] = te[i];
       }
+      for (int i = 0; i < nk; ++i) stack[sp++] = kids[i];
     }
     if (counters) {
       counters->boundTests += boxTests;

@@ -1,6 +1,7 @@
 #include "backends/thesis/hierarchy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -136,20 +137,27 @@ class HierarchyBackend final : public Backend {
     flatten(root, 0);
   }
 
+  // Planes first: their closest hit cuts the sphere traversal short (a sphere at the same t
+  // still wins, as in the flat loop, which tests spheres first and planes strictly nearer).
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
-    const RayBoxQuery q(ray);
+    Hit plane;
+    plane.t = ray.tMax;
+    const bool onPlane = prims_.intersectPlanes(ray, plane, counters);
+    Ray cut = ray;
+    if (onPlane) cut.tMax = std::nextafter(plane.t, kInf);
+    const RayBoxQuery q(cut);
     Hit best;
-    best.t = ray.tMax;
+    best.t = cut.tMax;
     bool found = false;
     TraceCounters local;
-    closest(0, ray, q, best, found, local);
+    closest(0, cut, q, best, found, local);
     if (counters) {
       counters->objectTests += local.objectTests;
       counters->boundTests += local.boundTests;
     }
-    found |= prims_.intersectPlanes(ray, best, counters);
     if (found) hit = best;
-    return found;
+    else if (onPlane) hit = plane;
+    return found || onPlane;
   }
 
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
@@ -219,7 +227,8 @@ class HierarchyBackend final : public Backend {
         float te;
         if (enter(nodes_[n.firstChild + k], ray, q, best.t, te, c)) order[m++] = {te, n.firstChild + k};
       }
-      std::sort(order, order + m);
+      for (uint32_t k = 1; k < m; ++k)  // insertion sort: a handful of children
+        for (uint32_t j = k; j > 0 && order[j].first < order[j - 1].first; --j) std::swap(order[j], order[j - 1]);
       for (uint32_t k = 0; k < m; ++k) {
         if (order[k].first > best.t) break;  // entered beyond the closest hit (ties still tested)
         closest(order[k].second, ray, q, best, found, c);

@@ -57,27 +57,34 @@ class OctreeBackend final : public Backend {
     build(0, root.padded(pad_), all, 1);
   }
 
+  // Planes first: their closest hit ends the walk early (a sphere at the same t still wins, as
+  // in the flat loop, which tests spheres first and planes strictly nearer).
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
+    Hit plane;
+    plane.t = ray.tMax;
+    const bool onPlane = prims_.intersectPlanes(ray, plane, counters);
+    Ray cut = ray;
+    if (onPlane) cut.tMax = std::nextafter(plane.t, kInf);
     Hit best;
-    best.t = ray.tMax;
+    best.t = cut.tMax;
     bool found = false;
     TraceCounters local;
     if (!nodes_.empty()) {
-      const RayBoxQuery q(ray);
+      const RayBoxQuery q(cut);
       float t0, t1;
       ++local.boundTests;
-      if (intersectBox(q, nodes_[0].cell, ray.tMin, ray.tMax, t0, t1)) {
+      if (intersectBox(q, nodes_[0].cell, cut.tMin, cut.tMax, t0, t1)) {
         Mailbox mail;
-        closest(0, t0, t1, ray, q, best, found, mail, local);
+        closest(0, t0, t1, cut, q, best, found, mail, local);
       }
     }
     if (counters) {
       counters->objectTests += local.objectTests;
       counters->boundTests += local.boundTests;
     }
-    found |= prims_.intersectPlanes(ray, best, counters);
     if (found) hit = best;
-    return found;
+    else if (onPlane) hit = plane;
+    return found || onPlane;
   }
 
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
@@ -146,7 +153,11 @@ class OctreeBackend final : public Backend {
       const float t = (n.mid[k] - ray.org[k]) * q.invDir[k];  // ±inf or NaN when parallel
       if (t > a && t < b) cross[m++] = t;
     }
-    std::sort(cross.begin(), cross.begin() + m);
+    if (m > 1 && cross[1] < cross[0]) std::swap(cross[0], cross[1]);  // sort up to three
+    if (m > 2 && cross[2] < cross[1]) {
+      std::swap(cross[1], cross[2]);
+      if (cross[1] < cross[0]) std::swap(cross[0], cross[1]);
+    }
     bound[0] = a;
     for (int k = 0; k < m; ++k) bound[k + 1] = cross[k];
     bound[m + 1] = b;
@@ -216,7 +227,7 @@ class OctreeBackend final : public Backend {
   }
 
   Primitives prims_;
-  int maxDepth_ = 6;
+  int maxDepth_ = 3;
   int leafSize_ = 4;
   float pad_ = 0.0f;
   std::vector<OctNode> nodes_;   // nodes_[0] is the root

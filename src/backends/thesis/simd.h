@@ -2,6 +2,7 @@
 // x86-64), with a plain-array fallback elsewhere. Only what the slab test needs.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #if defined(__SSE2__)
@@ -55,6 +56,81 @@ inline unsigned lessEqualMask(f4 a, f4 b) {
 }
 inline void store(float* p, f4 a) {
   for (int i = 0; i < 4; ++i) p[i] = a.v[i];
+}
+
+#endif
+
+// 16 lanes (one ray per lane) for packets of coherent primary rays: AVX-512 when the build
+// targets it, a plain loop the compiler may vectorise otherwise. Masks are 16-bit lane sets.
+#if defined(__AVX512F__)
+
+struct f16 {
+  __m512 v;
+};
+inline f16 load16(const float* p) { return {_mm512_load_ps(p)}; }  // 64-byte aligned
+inline f16 splat16(float x) { return {_mm512_set1_ps(x)}; }
+inline f16 operator-(f16 a, f16 b) { return {_mm512_sub_ps(a.v, b.v)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm512_mul_ps(a.v, b.v)}; }
+// (maskz forms: GCC 12's plain _mm512_max_ps trips -Wmaybe-uninitialized on its undefined source.)
+inline f16 maxNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_max_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline f16 minNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_min_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline unsigned lessEqualMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)); }
+// Lanes in m take a, the others b.
+inline f16 select(unsigned m, f16 a, f16 b) { return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)}; }
+// Smallest of the lanes in m (m != 0).
+inline float minOf(unsigned m, f16 a) {
+  alignas(64) float t[16];
+  _mm512_store_ps(t, a.v);
+  float r = t[__builtin_ctz(m)];
+  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
+  return r;
+}
+
+#else
+
+struct f16 {
+  float v[16];
+};
+inline f16 load16(const float* p) {
+  f16 r;
+  for (int i = 0; i < 16; ++i) r.v[i] = p[i];
+  return r;
+}
+inline f16 splat16(float x) {
+  f16 r;
+  for (float& e : r.v) e = x;
+  return r;
+}
+inline f16 operator-(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) a.v[i] -= b.v[i];
+  return a;
+}
+inline f16 operator*(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) a.v[i] *= b.v[i];
+  return a;
+}
+inline f16 maxNaNFirst(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) b.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];
+  return b;
+}
+inline f16 minNaNFirst(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) b.v[i] = a.v[i] < b.v[i] ? a.v[i] : b.v[i];
+  return b;
+}
+inline unsigned lessEqualMask(f16 a, f16 b) {
+  unsigned m = 0;
+  for (int i = 0; i < 16; ++i) m |= unsigned(a.v[i] <= b.v[i]) << i;
+  return m;
+}
+inline f16 select(unsigned m, f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) b.v[i] = ((m >> i) & 1) ? a.v[i] : b.v[i];
+  return b;
+}
+inline float minOf(unsigned m, f16 a) {
+  float r = a.v[__builtin_ctz(m)];
+  for (int i = 0; i < 16; ++i)
+    if (((m >> i) & 1) && a.v[i] < r) r = a.v[i];
+  return r;
 }
 
 #endif

@@ -1,0 +1,94 @@
+#include "render/analysis.h"
+
+#include <algorithm>
+
+#include "backends/backend.h"
+#include "backends/thesis/frustum.h"
+#include "render/camera.h"
+#include "render/lighting.h"
+
+namespace tt {
+
+namespace {
+
+bool anyReflective(const Scene& s) {
+  for (uint32_t o = 0; o < s.objectCount(); ++o)
+    if (s.materials[s.materialOf(o)].reflection > 0.0f) return true;
+  return false;
+}
+
+void skipReflections(const Scene& s, RenderSettings& st, Analysis& a) {
+  if (st.reflectionDepth == 0 || anyReflective(s)) return;
+  st.reflectionDepth = 0;
+  a.skipped.push_back("reflection rays: no object has a reflective material");
+}
+
+void skipShadows(const Scene& s, RenderSettings& st, Analysis& a) {
+  if (!st.shadows) return;
+  bool casts = false, receives = false;
+  for (const Sphere& sp : s.spheres) casts |= sp.castShadow, receives |= sp.receiveShadow;
+  for (const Plane& p : s.planes) casts |= p.castShadow, receives |= p.receiveShadow;
+  if (casts && receives) return;
+  st.shadows = false;
+  a.skipped.push_back(std::string("shadow rays: no object ") + (casts ? "receives" : "casts") + " shadows");
+}
+
+void noteDarkLights(const Scene& s, RenderSettings& st, Analysis& a) {
+  for (size_t i = 0; i < s.lights.size(); ++i) {
+    const Light& l = s.lights[i];
+    if (l.diffuse != Color(0.0f) || l.specular != Color(0.0f)) continue;
+    st.skipDarkLights = true;
+    a.skipped.push_back("shadow rays for light " + std::to_string(i + 1) +
+                        ": zero diffuse and specular, it adds only ambient");
+  }
+}
+
+void rangeCheckUnlit(const Scene& s, RenderSettings& st, Analysis& a) {
+  if (st.lightRangeChecking) return;
+  const uint64_t unlit = LightReach(s).unlitCount();
+  if (unlit == 0) return;
+  st.lightRangeChecking = true;
+  a.skipped.push_back("light loops for " + std::to_string(unlit) + " of " +
+                      std::to_string(s.objectCount()) + " objects: beyond every light's range");
+}
+
+void cullInvisible(const Scene& s, Config& c, const RenderSettings& st, Analysis& a) {
+  if (c.flag("viewfrustumculling.use") || c.str("backend.name") != "thesis" ||
+      c.str("hierarchy.type") != "none")
+    return;
+  const CameraFrame cam(s.camera, st.width, st.height);
+  const Frustum f(cam.view());
+  size_t culled = 0;
+  for (const Sphere& sp : s.spheres) culled += f.planesCull(sp.center, sp.radius);
+  if (culled == 0) return;
+  c.set("viewfrustumculling.use", "1", "analysis");
+  a.skipped.push_back("primary-ray tests of " + std::to_string(culled) +
+                      " spheres outside the view frustum (kept for secondary rays)");
+}
+
+void notApplicable(const Config& c, Analysis& a) {
+  const bool flat = c.str("backend.name") == "thesis" && c.str("hierarchy.type") == "none";
+  const char* flatOnly[] = {"primary.precompute", "viewfrustumculling.use", "projectionextents.value"};
+  for (const char* key : flatOnly)
+    if (!flat && c.flag(key))
+      a.notApplicable.push_back(std::string(key) + ": only the flat thesis backend (hierarchy none) uses it");
+  if (c.str("backend.name") != "thesis" && c.str("hierarchy.type") != "none")
+    a.notApplicable.push_back("hierarchy.type=" + c.str("hierarchy.type") + ": a hand-written hierarchy; " +
+                              c.str("backend.name") + " builds its own");
+}
+
+}  // namespace
+
+Analysis analyseScene(const Scene& scene, Config& config, RenderSettings& settings) {
+  Analysis a;
+  notApplicable(config, a);
+  if (!config.flag("analysis.use")) return a;
+  skipReflections(scene, settings, a);
+  skipShadows(scene, settings, a);
+  noteDarkLights(scene, settings, a);
+  rangeCheckUnlit(scene, settings, a);
+  cullInvisible(scene, config, settings, a);
+  return a;
+}
+
+}  // namespace tt

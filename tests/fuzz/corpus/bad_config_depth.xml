@@ -1,0 +1,6 @@
+<rayman>
+  <raytracer>
+    <shading use="1"/>
+    <reflection depth="65"/>
+  </raytracer>
+</rayman>

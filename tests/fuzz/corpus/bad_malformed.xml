@@ -1,0 +1,7 @@
+<scene>
+  <camera>
+    <eye x="0" y="0" z="-10"/> <target x="0" y="0" z="0"/>
+  </camera>
+  <sphere> <position x="0" y="0" z="0"/>
+  <radius value="1"> </sphere>
+</scene>

@@ -1,0 +1,7 @@
+<scene>
+  <camera>
+    <eye x="0" y="0" z="-10"/> <target x="0" y="0" z="0"/>
+  </camera>
+  <sphere> <position x="0" y="0" z="0"/> <radius value="1"/> <material name="late"/> </sphere>
+  <material name="late"> <diffuse r="1" g="0" b="0"/> </material>
+</scene>

@@ -1,0 +1,3 @@
+<scene>
+  <background r="0" g="0" b="0"/>
+</scene>

@@ -1,0 +1,264 @@
+// twintrace bench: presets, statistics, error metrics (FLIP), the random scene generator, and a
+// tiny end-to-end run checking the JSON/CSV shape and that a lossless preset's error is zero.
+// No timing assertions anywhere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "core/error.h"
+#include "render/bench.h"
+#include "render/bench_metrics.h"
+#include "render/bench_thesis.h"
+#include "scene/loader.h"
+
+namespace fs = std::filesystem;
+using namespace tt;
+
+namespace {
+
+Image flat(int w, int h, Color c) {
+  Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) img.at(x, y) = c;
+  return img;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& args, const std::string& out) {
+  const std::string cmd = std::string(TT_BINARY) + " " + args + " > " + out + " 2>&1";
+  return std::system(cmd.c_str());
+}
+
+}  // namespace
+
+TEST(BenchPresets, ParsesNamesSwitchesAndKinds) {
+  const auto p = bench::parsePresets(
+      "# comment\n\nnone: shadow.caching=0  # lossless baseline\nskip: shadow.skipnext=1 # lossy §4.1.3\n", "p.txt");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].name, "none");
+  EXPECT_FALSE(p[0].lossy);
+  EXPECT_EQ(p[0].comment, "baseline");
+  EXPECT_EQ(p[0].where, "p.txt:3");
+  EXPECT_TRUE(p[1].lossy);
+  ASSERT_EQ(p[1].sets.size(), 1u);
+  EXPECT_EQ(p[1].sets[0].first, "shadow.skipnext");
+  EXPECT_EQ(p[1].sets[0].second, "1");
+}
+
+TEST(BenchPresets, UnknownKeyFailsOnlyWhenSelected) {
+  const auto p = bench::parsePresets("ok: shadow.use=0 # lossless\nfuture: warp.drive=1 # lossy\n", "p.txt");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_TRUE(p[0].error.empty());
+  EXPECT_NE(p[1].error.find("p.txt:2"), std::string::npos) << p[1].error;
+  EXPECT_NE(p[1].error.find("unknown setting"), std::string::npos) << p[1].error;
+  Config c;
+  EXPECT_NO_THROW(bench::applyPreset(c, p[0]));
+  EXPECT_EQ(c.str("shadow.use"), "0");
+  EXPECT_THROW(bench::applyPreset(c, p[1]), InputError);
+}
+
+TEST(BenchPresets, MalformedLinesNameFileAndLine) {
+  auto msg = [](const std::string& text) {
+    try {
+      bench::parsePresets(text, "p.txt");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(msg("a: shadow.use=0\n").find("p.txt:1"), std::string::npos);          // no kind
+  EXPECT_NE(msg("\na: shadow.use # lossy\n").find("p.txt:2"), std::string::npos);  // no '='
+  EXPECT_NE(msg("a: # lossy\na: # lossless\n").find("defined twice"), std::string::npos);
+  EXPECT_NE(msg("just words\n").find("p.txt:1"), std::string::npos);
+}
+
+TEST(BenchPresets, ProjectFileLoadsAndHasTheBaseline) {
+  const auto p = bench::loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+  const bench::Preset* none = bench::findPreset(p, "none");
+  ASSERT_NE(none, nullptr);
+  EXPECT_FALSE(none->lossy);
+  EXPECT_TRUE(none->error.empty()) << none->error;
+}
+
+TEST(BenchThesisTables, ProjectFileParses) {
+  const auto t = bench::loadThesisTables(std::string(TT_SOURCE_DIR) + "/tools/thesis_tables.txt");
+  std::vector<std::string> ids;
+  for (const auto& tab : t) ids.push_back(tab.id);
+  for (const char* id : {"3.4.1", "3.4.2", "3.4.3", "4.3.1", "4.3.2", "4.3.3", "4.3.4", "4.3.5", "5.4.1", "5.4.2",
+                         "6.3.1", "6.3.2", "C.1"})
+    EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
+  const auto& c1 = t.back();
+  EXPECT_EQ(c1.id, "C.1");
+  ASSERT_EQ(c1.rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(c1.rows[0].published[2], 5.42);
+}
+
+TEST(BenchThesisTables, FigureCountMustMatchColumns) {
+  EXPECT_THROW(bench::parseThesisTables("table X | t\ncol A | scene=a\nrow r | | 1 2\n", "t.txt"), InputError);
+}
+
+TEST(BenchStats, MedianPairedSpeedupAndGrowth) {
+  EXPECT_DOUBLE_EQ(bench::median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(bench::median({4, 1, 2, 3}), 2.5);
+  EXPECT_NEAR(bench::pairedSpeedup({5, 10, 2}, {10, 20, 4}), 0.5, 1e-12);
+  EXPECT_NEAR(bench::growthExponent({10, 100, 1000}, {3, 300, 30000}), 2.0, 1e-9);
+  EXPECT_TRUE(std::isnan(bench::growthExponent({10}, {1})));
+}
+
+TEST(BenchStats, ParetoFront) {
+  // (time, error): (1, .5) (2, .2) (3, .3: dominated by (2,.2)) (4, 0)
+  const auto f = bench::paretoFront({{3, 0.3}, {1, 0.5}, {4, 0.0}, {2, 0.2}});
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f[0], 1u);
+  EXPECT_EQ(f[1], 3u);
+  EXPECT_EQ(f[2], 2u);
+}
+
+TEST(BenchFlip, IdenticalImagesAreZero) {
+  Image a(24, 16);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x) a.at(x, y) = Color(x / 24.0f, y / 16.0f, ((x ^ y) & 1) * 0.8f);
+  EXPECT_EQ(meanFlip(a, a), 0.0);
+  const ErrorMetrics m = compareImages(a, a);
+  EXPECT_EQ(m.meanAbs, 0.0);
+  EXPECT_EQ(m.pixelsOver, 0u);
+  EXPECT_TRUE(std::isinf(m.psnr));
+}
+
+TEST(BenchFlip, UniformBlackAgainstWhiteByHand) {
+  // Uniform images have no features, so FLIP is the colour term alone: HyAB(black, white) = 100
+  // in Hunt-adjusted L*a*b*, raised to 0.7, redistributed against cmax = HyAB(green, blue)^0.7.
+  // Hunt-adjusted green (87.737, -75.6, 72.98), blue (32.297, 25.58, -34.84) (CIELAB, D65).
+  const double green[3] = {87.7370, -86.1846 * 0.877370, 83.1812 * 0.877370};
+  const double blue[3] = {32.2970, 79.1875 * 0.322970, -107.8602 * 0.322970};
+  const double cmax = std::pow(std::abs(green[0] - blue[0]) + std::hypot(green[1] - blue[1], green[2] - blue[2]), 0.7);
+  const double e = std::pow(100.0, 0.7);
+  const double expected = 0.95 + (e - 0.4 * cmax) / (cmax - 0.4 * cmax) * 0.05;
+  const double got = meanFlip(flat(16, 12, Color(0.0f)), flat(16, 12, Color(1.0f)));
+  EXPECT_NEAR(got, expected, 2e-3);
+  EXPECT_GT(got, 0.95);
+  EXPECT_LE(got, 1.0);
+}
+
+TEST(BenchFlip, BoundedMonotoneAndSymmetricEnough) {
+  const Image ref = flat(20, 20, Color(0.5f));
+  double prev = 0.0;
+  for (float d : {0.01f, 0.05f, 0.2f, 0.5f}) {
+    const double f = meanFlip(ref, flat(20, 20, Color(0.5f + d * 0.99f)));
+    EXPECT_GT(f, prev);
+    EXPECT_LE(f, 1.0);
+    prev = f;
+  }
+  // A single bright dot on grey: small mean error, per-pixel map within [0, 1].
+  Image dot = ref;
+  dot.at(10, 10) = Color(1.0f);
+  const auto map = flipErrorMap(ref, dot);
+  double mean = 0.0;
+  for (float v : map) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+    mean += v;
+  }
+  mean /= double(map.size());
+  EXPECT_GT(mean, 0.0);
+  EXPECT_LT(mean, 0.1);
+  EXPECT_NEAR(meanFlip(ref, dot), meanFlip(dot, ref), 0.02);
+}
+
+TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
+  const Scene a = bench::makeRandomScene(50, 2, 7), b = bench::makeRandomScene(50, 2, 7);
+  ASSERT_EQ(a.spheres.size(), 50u);
+  EXPECT_EQ(a.lights.size(), 2u);
+  EXPECT_EQ(a.planes.size(), 1u);
+  for (size_t i = 0; i < 50; ++i) EXPECT_EQ(a.spheres[i].center, b.spheres[i].center);
+  EXPECT_NE(bench::makeRandomScene(50, 2, 8).spheres[0].center, a.spheres[0].center);
+  const fs::path xml = fs::temp_directory_path() / ("tt_bench_field_" + std::to_string(::getpid()) + ".xml");
+  const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 50 " +
+                          xml.string() + " --bench --lights 2 --seed 7";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "python3 not available";
+  const Scene p = loadScene(xml.string());
+  fs::remove(xml);
+  ASSERT_EQ(p.spheres.size(), 50u);
+  ASSERT_EQ(p.lights.size(), 2u);
+  for (size_t i = 0; i < 50; ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.spheres[i].center[k], a.spheres[i].center[k], 1e-3);
+    EXPECT_NEAR(p.spheres[i].radius, a.spheres[i].radius, 1e-5);
+    EXPECT_EQ(p.materials[p.spheres[i].material].name, a.materials[a.spheres[i].material].name);
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.camera.eye[k], a.camera.eye[k], 1e-3);
+}
+
+TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
+  const fs::path dir = fs::temp_directory_path() / ("tt_bench_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string json = (dir / "b.json").string(), csv = (dir / "b.csv").string();
+  const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
+  const int rc = run("bench " + scene + " --width 32 --height 24 --runs 2 --warmup 1 --backends thesis,embree "
+                     "--presets none,subsample --json " + json + " --csv " + csv + " --report " + (dir / "r").string(),
+                     (dir / "out.txt").string());
+  ASSERT_EQ(rc, 0) << slurp((dir / "out.txt").string());
+  // CSV: a header and one line per raw run: 2 backends x 2 presets x 2 runs.
+  std::ifstream c(csv);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(c, line)) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u + 2 * 2 * 2);
+  EXPECT_EQ(lines[0].rfind("scene,backend,preset,lossy,run,ms,", 0), 0u);
+  const size_t columns = size_t(std::count(lines[0].begin(), lines[0].end(), ',')) + 1;
+  for (const auto& l : lines) EXPECT_EQ(size_t(std::count(l.begin(), l.end(), ',')) + 1, columns) << l;
+  // JSON: four results, each with its raw runs and error block; the lossless ones exact.
+  const std::string j = slurp(json);
+  size_t results = 0;
+  for (size_t p = j.find("\"runs_ms\""); p != std::string::npos; p = j.find("\"runs_ms\"", p + 1)) ++results;
+  EXPECT_EQ(results, 4u);
+  for (const char* key : {"\"median_ms\"", "\"mrays_per_s\"", "\"speedup_vs_none\"", "\"flip\"", "\"psnr\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+  for (const auto& l : lines) {
+    if (l.find(",none,") == std::string::npos) continue;
+    // mae,rmse,psnr,max_error,pixels_over_1_255,flip are the last six fields
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    ASSERT_GE(f.size(), 6u);
+    EXPECT_EQ(std::stod(f[f.size() - 6]), 0.0) << l;  // mae
+    EXPECT_EQ(f[f.size() - 4], "null") << l;           // psnr: infinite
+    EXPECT_EQ(f[f.size() - 2], "0") << l;              // pixels over 1/255
+    EXPECT_EQ(std::stod(f[f.size() - 1]), 0.0) << l;   // flip
+  }
+  EXPECT_TRUE(fs::exists(dir / "r" / "index.html"));
+  EXPECT_NE(slurp((dir / "r" / "index.html").string()).find("<svg"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "r" / "scene2_config_thesis_none.png"));
+  fs::remove_all(dir);
+}
+
+TEST(BenchVerb, UnavailablePresetIsAClearErrorOnlyWhenSelected) {
+  const fs::path dir = fs::temp_directory_path() / ("tt_bench_p_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string presets = (dir / "p.txt").string();
+  std::ofstream(presets) << "none: shadow.caching=0 # lossless\nfuture: warp.drive=1 # lossy\n";
+  const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
+  const std::string common = "bench " + scene + " --width 16 --height 12 --runs 1 --warmup 0 --backends thesis "
+                             "--no-flip --presets-file " + presets;
+  EXPECT_EQ(run(common, (dir / "a.txt").string()), 0) << slurp((dir / "a.txt").string());
+  EXPECT_NE(slurp((dir / "a.txt").string()).find("skipping preset 'future'"), std::string::npos);
+  EXPECT_NE(run(common + " --presets future", (dir / "b.txt").string()), 0);
+  const std::string err = slurp((dir / "b.txt").string());
+  EXPECT_NE(err.find("unknown setting 'warp.drive'"), std::string::npos) << err;
+  EXPECT_NE(err.find("p.txt:2"), std::string::npos) << err;
+  fs::remove_all(dir);
+}
