@@ -11,7 +11,9 @@
 // smaller radius); its radius reaches the farthest sphere surface.
 // Traversal: depth first; at each node its spheres are tested, then every child's bound
 // (one boundTests count each), and the children whose bound the ray enters before the current
-// closest hit are visited nearest entry first. Planes are tested beside, as in the flat backend.
+// closest hit are visited nearest entry first. Planes are tested beside, first: the nearest
+// plane hit bounds the sphere traversal (a sphere at exactly that t still wins, as in the flat
+// loop). occluded() tests spheres first, so it can name the blocking sphere (shadow caching).
 // The result is exactly the flat backend's: the closest t, ties to the lowest object id.
 #pragma once
 

@@ -9,7 +9,9 @@
 // the first child whose entry lies beyond the closest hit found so far. A small per-ray mailbox
 // skips re-tests of a sphere listed in several leaves. Counters: boundTests counts the root box
 // test and each child cell entered (its interval is the ray/cell test); objectTests counts
-// sphere tests actually made.
+// sphere tests actually made. Defaults depth 3, leaf 4: deeper trees were slower on scenes 1
+// and 3 (per-cell walking costs more than the sphere tests it saves at ~100 spheres). Planes
+// are tested first; the nearest plane hit ends the walk.
 #pragma once
 
 #include <memory>
