@@ -107,3 +107,25 @@ TEST(App, ConfigFileRendersItsScene) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 }
+
+TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
+  TempDir d;
+  const std::string base = d / "base.png", autoImg = d / "auto.png";
+  const std::string common = kScenes + "scene3_config.xml --width 48 --height 36 ";
+  ASSERT_EQ(run("render " + common + "-o " + base).code, 0);
+  const Result r = run("render " + common + "--preset auto -o " + autoImg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("auto: picked"), std::string::npos) << r.out;
+  EXPECT_EQ(run("diff " + base + " " + autoImg).code, 0);
+  EXPECT_NE(run("render " + common + "--preset nosuch -o " + (d / "x.png")).code, 0);
+}
+
+TEST(App, ExplainAndStatsReportTheThesisCounts) {
+  TempDir d;
+  const Result r = run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
+                       (d / "e.png"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("light loops for 26 of 122 objects"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("26 beyond every light"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rays: primary 3072 of 3072 pixels"), std::string::npos) << r.out;
+}

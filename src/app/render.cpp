@@ -9,6 +9,8 @@
 #include "backends/backend.h"
 #include "core/image.h"
 #include "render/analysis.h"
+#include "render/autopreset.h"
+#include "render/bench.h"
 #include "render/renderer.h"
 
 namespace tt {
@@ -25,6 +27,8 @@ static void printRenderHelp() {
       "  --stats            print ray and intersection-test counters\n"
       "  --repeat N         render N frames, print the median, min and max frame time\n"
       "  --explain          print the work skipped for this scene and switches that do not apply\n"
+      "  --preset NAME      apply a preset of tools/presets.txt; 'auto' times every lossless\n"
+      "                     preset for a few frames and renders with the fastest\n"
       "  --list-settings    print every config switch with its default\n",
       commonFlagsHelp());
 }
@@ -58,11 +62,29 @@ static void printExplain(const Analysis& a) {
   for (const std::string& s : a.notApplicable) std::printf("  - %s\n", s.c_str());
 }
 
+// --preset NAME from tools/presets.txt, or auto: the fastest lossless preset for this scene.
+static void applyNamedPreset(Job& job, const std::string& name) {
+  const auto presets = bench::loadPresets(bench::findDataFile("tools/presets.txt"));
+  if (name != "auto") {
+    const bench::Preset* p = bench::findPreset(presets, name);
+    if (!p) throw UsageError("unknown preset '" + name + "' (see twintrace bench --list-presets)");
+    bench::applyPreset(job.config, *p);
+    return;
+  }
+  const AutoPick pick = pickFastestLossless(job.scene, job.config, presets);
+  if (!pick.preset) throw UsageError("--preset auto: no lossless preset could run");
+  std::printf("auto:");
+  for (const auto& [n, ms] : pick.medians) std::printf(" %s %.2f ms;", n.c_str(), ms);
+  std::printf("\nauto: picked '%s'\n", pick.preset->name.c_str());
+  bench::applyPreset(job.config, *pick.preset);
+}
+
 int runRender(int argc, char** argv) {
   Args args(argc, argv, 1);
   std::string input, output;
   std::vector<std::string> sets;
   bool stats = false, explain = false;
+  std::string preset;
   int repeat = 1;
   while (!args.done()) {
     const std::string a = args.next();
@@ -71,6 +93,7 @@ int runRender(int argc, char** argv) {
     if (a == "-o" || a == "--output") output = args.value(a);
     else if (a == "--stats") stats = true;
     else if (a == "--explain") explain = true;
+    else if (a == "--preset") preset = args.value(a);
     else if (a == "--repeat") repeat = args.intValue(a);
     else if (takeCommonFlag(a, args, sets)) continue;
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
@@ -81,6 +104,7 @@ int runRender(int argc, char** argv) {
   if (output.empty()) throw UsageError("no output file given (-o OUT.png)");
   Job job = loadJob(input);
   for (const std::string& s : sets) applySet(job.config, s);
+  if (!preset.empty()) applyNamedPreset(job, preset);
   RenderSettings settings = renderSettings(job.config);
   const Analysis analysis = analyseScene(job.scene, job.config, settings);
   if (explain) printExplain(analysis);

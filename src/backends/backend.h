@@ -50,6 +50,14 @@ class Backend {
     return occluded(ray, counters);
   }
 
+  // Any-hit answers for a batch of `n` rays (the shadow rays of one tile's primary hit points):
+  // blocked[i] = occluded(rays[i]). Backends override it with packets or streams; the answers
+  // must be exactly those of occluded().
+  virtual void occludedMany(const Ray* rays, bool* blocked, int n,
+                            TraceCounters* counters = nullptr) const {
+    for (int i = 0; i < n; ++i) blocked[i] = occluded(rays[i], counters);
+  }
+
   // Coherent path for primary rays: closest hits of `n` rays that share an origin (one tile of
   // primary rays). found[i] says whether hits[i] is set. The default traces them one by one.
   virtual void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,

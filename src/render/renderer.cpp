@@ -63,6 +63,7 @@ RenderSettings renderSettings(const Config& config) {
   s.lightRangeChecking = config.flag("light.rangechecking");
   s.shadowCache = config.flag("shadow.caching") ? config.integer("shadow.cachesize") : 0;
   s.skipPixels = config.flag("shadow.skipnext");
+  s.shadowBatch = config.flag("shadow.batch");
   s.showExtents = config.flag("projectionextents.show");
   s.sampling = samplingSettings(config);
   return s;
@@ -113,6 +114,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   bool found[kTile * kTile];
   const int n = tileRays(cam, s.cameraSteps, x0, y0, x1, y1, rays);
   tracer.tracePrimary(rays, hits, found, n);
+  const bool batch = tracer.batchesShadows();
+  if (batch) tracer.traceTileShadows(rays, hits, found, n);
   int i = 0;
   for (int y = y0; y < y1; ++y) {
     bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile
@@ -123,7 +126,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
         skipNext = false;
         continue;
       }
-      img.at(x, y) = finite(tracer, tracer.shadePrimary(rays[i], hits[i], found[i]));
+      img.at(x, y) = finite(tracer, batch ? tracer.shadeBatched(i, rays[i], hits[i], found[i])
+                                          : tracer.shadePrimary(rays[i], hits[i], found[i]));
       skipNext = s.skipPixels && tracer.lastPrimaryShadowed();
     }
   }

@@ -1,6 +1,7 @@
 #include "render/tracer.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "core/intersect.h"
@@ -115,6 +116,14 @@ static uint32_t findOccluder(const FrameShared& f, Ray r, TraceCounters* counter
 }
 
 bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance) {
+  if (pixelSlots_) {  // answered by the tile's batch
+    const int s = pixelSlots_[light];
+    assert(s >= 0);
+    ++stats_.shadowRays;
+    const bool blocked = batchBlocked_[size_t(s)];
+    stats_.shadowBlocked += blocked;
+    return blocked;
+  }
   Ray r;
   r.org = secondaryOrigin(f_.scene, f_.settings, sp);
   r.dir = toLight;
@@ -134,19 +143,32 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   return blocked;
 }
 
+// What light `index` does at sp (lights() has already applied range checking): adds only its
+// ambient term, lights it without a shadow test, or needs a shadow ray towards l over d.
+Tracer::LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d,
+                                    float& nl) const {
+  const Light& light = f_.scene.lights[index];
+  const vec3 toLight = light.position - sp.p;
+  d = glm::length(toLight);
+  if (d > light.range || d == 0.0f) return LightCase::AmbientOnly;
+  l = toLight / d;
+  nl = glm::dot(sp.normal, l);
+  if (nl <= 0.0f) return LightCase::AmbientOnly;
+  if (f_.settings.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f))
+    return LightCase::AmbientOnly;  // the full path adds att * (0 + 0): same colour, no shadow ray
+  if (f_.settings.shadows && receivesShadow(f_.scene, sp.object)) return LightCase::NeedsShadowRay;
+  return LightCase::Lit;
+}
+
 Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint& sp) {
   const Light& light = f_.scene.lights[index];
   const Material& m = *sp.material;
   Color c = light.ambient * m.ambient;
-  const vec3 toLight = light.position - sp.p;
-  const float d = glm::length(toLight);
-  if (d > light.range || d == 0.0f) return c;
-  const vec3 l = toLight / d;
-  const float nl = glm::dot(sp.normal, l);
-  if (nl <= 0.0f) return c;
-  if (f_.settings.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f))
-    return c;  // the full path adds att * (0 + 0): the same colour, without the shadow ray
-  if (f_.settings.shadows && receivesShadow(f_.scene, sp.object) && inShadow(index, sp, l, d)) {
+  vec3 l(0.0f);
+  float d = 0.0f, nl = 0.0f;
+  const LightCase k = lightCase(index, sp, l, d, nl);
+  if (k == LightCase::AmbientOnly) return c;
+  if (k == LightCase::NeedsShadowRay && inShadow(index, sp, l, d)) {
     blocked_ = true;
     return c;
   }
@@ -176,6 +198,7 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   if (!f_.settings.shading) return m.diffuse;
   blocked_ = false;
   Color c = lights(ray, sp);
+  pixelSlots_ = nullptr;  // a batch answers only the primary point's shadow rays
   if (depth == 0) shadowed_ = blocked_;
   const float limit = f_.settings.reflectionDistance;
   if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
@@ -187,6 +210,57 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
     ++stats_.reflectionRays;
     c += m.reflection * trace(r, depth + 1, travelled);
   }
+  return c;
+}
+
+bool Tracer::batchesShadows() const {
+  const RenderSettings& s = f_.settings;
+  return s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
+         !f_.scene.lights.empty();
+}
+
+void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* found, int n) {
+  const size_t nl = f_.scene.lights.size();
+  tileSp_.resize(size_t(n));
+  slot_.assign(size_t(n) * nl, -1);
+  batchRays_.clear();
+  for (int i = 0; i < n; ++i)
+    if (found[i]) tileSp_[size_t(i)] = surfaceAt(f_.scene, rays[i], hits[i]);
+  // The rays lights() would trace, in the same order of tests, light by light so that
+  // neighbouring rays of the batch go to the same light (coherent packets).
+  const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
+  for (size_t li = 0; li < nl; ++li) {
+    for (int i = 0; i < n; ++i) {
+      if (!found[i]) continue;
+      const SurfacePoint& sp = tileSp_[size_t(i)];
+      if (ranged && (!f_.reach.anyLight(sp.object) || !f_.reach.reaches(sp.object, li))) continue;
+      vec3 l(0.0f);
+      float d = 0.0f, cosine = 0.0f;
+      if (lightCase(li, sp, l, d, cosine) != LightCase::NeedsShadowRay) continue;
+      Ray r;
+      r.org = secondaryOrigin(f_.scene, f_.settings, sp);
+      r.dir = l;
+      r.tMin = 0.0f;
+      r.tMax = d;
+      slot_[size_t(i) * nl + li] = int(batchRays_.size());
+      batchRays_.push_back(r);
+    }
+  }
+  if (batchRays_.size() > batchCapacity_) {
+    batchCapacity_ = batchRays_.size();
+    batchBlocked_ = std::make_unique<bool[]>(batchCapacity_);
+  }
+  if (!batchRays_.empty())
+    f_.backend.occludedMany(batchRays_.data(), batchBlocked_.get(), int(batchRays_.size()), &counters_);
+  takeCounters();
+}
+
+Color Tracer::shadeBatched(int i, const Ray& ray, const Hit& hit, bool found) {
+  shadowed_ = false;
+  if (!found) return f_.scene.background;
+  pixelSlots_ = slot_.data() + size_t(i) * f_.scene.lights.size();
+  const Color c = shade(ray, tileSp_[size_t(i)], 0, hit.t);
+  pixelSlots_ = nullptr;
   return c;
 }
 

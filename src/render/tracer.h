@@ -2,6 +2,7 @@
 // from the plain Hit a backend returned.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "backends/backend.h"
@@ -38,6 +39,13 @@ class Tracer {
   Color shadePrimary(const Ray& ray, const Hit& hit, bool found);
   // One primary ray: its colour and the object it hit (UINT32_MAX for none).
   Color tracePixel(const Ray& ray, uint32_t& object);
+  // Batched shadow rays (shadow.batch, used when shadow caching and skip pixels are off): the
+  // shadow rays of a tile's primary hits, gathered light by light and traced with one
+  // Backend::occludedMany call, then each pixel shaded with those answers. Same rays, same
+  // counters, same image as shadePrimary.
+  bool batchesShadows() const;
+  void traceTileShadows(const Ray* rays, const Hit* hits, const bool* found, int n);
+  Color shadeBatched(int i, const Ray& ray, const Hit& hit, bool found);
   // Whether the last shadePrimary found its point shadowed from some light (for skip pixels).
   bool lastPrimaryShadowed() const { return shadowed_; }
   RenderStats& stats() { return stats_; }
@@ -46,6 +54,8 @@ class Tracer {
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
   Color lights(const Ray& ray, const SurfacePoint& sp);
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp);
+  enum class LightCase { AmbientOnly, Lit, NeedsShadowRay };
+  LightCase lightCase(size_t light, const SurfacePoint& sp, vec3& l, float& d, float& nl) const;
   bool inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance);
   bool cachedOccluder(size_t light, const Ray& ray);
   void remember(size_t light, uint32_t object);
@@ -56,6 +66,14 @@ class Tracer {
   TraceCounters counters_;
   bool shadowed_ = false;  // the last primary point was shadowed from some light
   bool blocked_ = false;   // a shadow ray of the point being shaded was blocked
+  // The tile being shaded with batched shadow rays: surface points, per pixel and light the
+  // index of its shadow ray (-1: none), the rays and their answers.
+  std::vector<SurfacePoint> tileSp_;
+  std::vector<int> slot_;
+  std::vector<Ray> batchRays_;
+  std::unique_ptr<bool[]> batchBlocked_;
+  size_t batchCapacity_ = 0;
+  const int* pixelSlots_ = nullptr;  // slot_ row of the pixel being shaded; null: trace singly
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
 };
 

@@ -123,6 +123,13 @@ int packetOf(const Config& config) {
   return p;
 }
 
+int shadowPacketOf(const Config& config) {
+  const int p = config.integer("embree.shadowpacket");
+  if (p != 0 && p != 1 && p != 4 && p != 8 && p != 16)
+    throw InputError("embree.shadowpacket: expected 0 (stream), 1, 4, 8 or 16, got " + std::to_string(p));
+  return p;
+}
+
 template <int N>
 struct PacketOf;
 template <>
@@ -137,6 +144,31 @@ template <>
 struct PacketOf<16> {
   using type = RTCRayHit16;
 };
+
+template <int N>
+struct RayPacketOf;
+template <>
+struct RayPacketOf<4> {
+  using type = RTCRay4;
+};
+template <>
+struct RayPacketOf<8> {
+  using type = RTCRay8;
+};
+template <>
+struct RayPacketOf<16> {
+  using type = RTCRay16;
+};
+
+inline void rtcOccludedN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRay4* r) {
+  rtcOccluded4(valid, scene, ctx, r);
+}
+inline void rtcOccludedN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRay8* r) {
+  rtcOccluded8(valid, scene, ctx, r);
+}
+inline void rtcOccludedN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRay16* r) {
+  rtcOccluded16(valid, scene, ctx, r);
+}
 
 inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRayHit4* rh) {
   rtcIntersect4(valid, scene, ctx, rh);
@@ -153,7 +185,8 @@ inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext*
 class EmbreeBackend final : public Backend {
  public:
   EmbreeBackend(const Scene& scene, const Config& config, bool native)
-      : prims_(scene, config), native_(native), packet_(packetOf(config)) {
+      : prims_(scene, config), native_(native), packet_(packetOf(config)),
+        shadowPacket_(shadowPacketOf(config)) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("embree: cannot create device");
     rtcSetDeviceErrorFunction(device_, onDeviceError, nullptr);
@@ -211,6 +244,18 @@ class EmbreeBackend final : public Backend {
     }
   }
 
+  // Shadow rays of a tile (batched light by light): the same packet width or stream as the
+  // primary rays (embree.packet), coherent context.
+  void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {
+    switch (shadowPacket_) {
+      case 1: return Backend::occludedMany(rays, blocked, n, counters);
+      case 4: return occludedPackets<4>(rays, blocked, n, counters);
+      case 8: return occludedPackets<8>(rays, blocked, n, counters);
+      case 16: return occludedPackets<16>(rays, blocked, n, counters);
+      default: return occludedStream(rays, blocked, n, counters);
+    }
+  }
+
   std::string name() const override { return native_ ? "embree-native" : "embree"; }
 
  private:
@@ -261,6 +306,55 @@ class EmbreeBackend final : public Backend {
       for (int i = 0; i < m; ++i)
         found[base + i] = finish(rays[base + i], rh.hit.geomID[i], rh.hit.primID[i],
                                  rh.ray.tfar[i], hits[base + i], counters);
+    }
+  }
+
+  template <int N>
+  void occludedPackets(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (int base = 0; base < n; base += N) {
+      const int m = std::min(N, n - base);
+      alignas(64) typename RayPacketOf<N>::type p;
+      alignas(64) int valid[N];
+      for (int i = 0; i < N; ++i) {
+        const Ray& r = rays[base + std::min(i, m - 1)];
+        valid[i] = i < m ? -1 : 0;
+        p.org_x[i] = r.org.x;
+        p.org_y[i] = r.org.y;
+        p.org_z[i] = r.org.z;
+        p.dir_x[i] = r.dir.x;
+        p.dir_y[i] = r.dir.y;
+        p.dir_z[i] = r.dir.z;
+        p.tnear[i] = r.tMin;
+        p.tfar[i] = r.tMax;
+        p.time[i] = 0.0f;
+        p.mask[i] = kMaskCasts;
+        p.id[i] = unsigned(i);
+        p.flags[i] = 0;
+      }
+      rtcOccludedN(valid, scene_, &ctx, &p);
+      for (int i = 0; i < m; ++i)
+        blocked[base + i] = p.tfar[i] == -kInf || prims_.occludedByPlanes(rays[base + i], counters);
+    }
+  }
+
+  void occludedStream(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    constexpr int kMax = 256;
+    RTCRay r[kMax];
+    for (int base = 0; base < n; base += kMax) {
+      const int m = std::min(kMax, n - base);
+      for (int i = 0; i < m; ++i) {
+        r[i] = toEmbree(rays[base + i]);
+        r[i].mask = kMaskCasts;
+      }
+      rtcOccluded1M(scene_, &ctx, r, unsigned(m), sizeof(RTCRay));
+      for (int i = 0; i < m; ++i)
+        blocked[base + i] = r[i].tfar == -kInf || prims_.occludedByPlanes(rays[base + i], counters);
     }
   }
 
@@ -333,6 +427,7 @@ class EmbreeBackend final : public Backend {
   Primitives prims_;
   bool native_;
   int packet_;
+  int shadowPacket_;
   RTCBuildQuality quality_ = RTC_BUILD_QUALITY_MEDIUM;
   std::vector<std::vector<uint32_t>> ids_;  // per geometry: primID -> object id
   RTCDevice device_ = nullptr;

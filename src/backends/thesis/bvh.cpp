@@ -363,6 +363,13 @@ class BvhBackend final : public Backend {
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
 
+  // Shadow rays of a tile: packets of 16 (the batch is light by light, so a packet's rays head
+  // for one light), any-hit per lane, a lane leaving the packet once blocked.
+  void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {
+    for (int base = 0; base < n; base += 16)
+      shadow16(rays + base, blocked + base, std::min(16, n - base), counters);
+  }
+
   std::string name() const override { return "thesis-bvh"; }
 
   const BvhStats& stats() const { return stats_; }
@@ -519,6 +526,85 @@ class BvhBackend final : public Backend {
       found[i] = f;
       if (f) hits[i] = h;
     }
+  }
+
+  void shadow16(const Ray* r, bool* blocked, int m, TraceCounters* counters) const {
+    using namespace simd;
+    const unsigned all = m == 16 ? 0xFFFFu : (1u << m) - 1;
+    unsigned done = 0;  // lanes found blocked
+    uint64_t boxTests = 0, objectTests = 0;
+    if (!nodes_.empty()) {
+      alignas(64) float ox[16], oy[16], oz[16], ix[16], iy[16], iz[16], tmin[16], tmax[16];
+      unsigned negX = 0, negY = 0, negZ = 0;
+      for (int i = 0; i < 16; ++i) {
+        const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray, masked off
+        ox[i] = ray.org.x;
+        oy[i] = ray.org.y;
+        oz[i] = ray.org.z;
+        ix[i] = 1.0f / ray.dir.x;
+        iy[i] = 1.0f / ray.dir.y;
+        iz[i] = 1.0f / ray.dir.z;
+        negX |= unsigned(std::signbit(ix[i])) << i;
+        negY |= unsigned(std::signbit(iy[i])) << i;
+        negZ |= unsigned(std::signbit(iz[i])) << i;
+        tmin[i] = ray.tMin;
+        tmax[i] = ray.tMax;
+      }
+      const f16 OX = load16(ox), OY = load16(oy), OZ = load16(oz);
+      const f16 IX = load16(ix), IY = load16(iy), IZ = load16(iz);
+      const f16 TMIN = load16(tmin), TMAX = load16(tmax);
+      const f16 pad = splat16(kFarPad);
+      struct Entry {
+        uint32_t code;
+        unsigned mask;
+      };
+      Entry stack[kStackSize];
+      int sp = 0;
+      stack[sp++] = {0, all};
+      while (sp > 0) {
+        Entry e = stack[--sp];
+        e.mask &= ~done;
+        if (!e.mask) continue;
+        if (isLeaf(e.code)) {
+          const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
+          for (uint32_t k = s0; k < s1; ++k) {
+            if (!casts_[k]) continue;
+            const SphereData& s = spheres_[k];
+            for (unsigned lanes = e.mask & ~done; lanes; lanes &= lanes - 1) {
+              const int i = __builtin_ctz(lanes);
+              ++objectTests;
+              if (intersectSphere(prims_.method, r[i].org, r[i].dir, s.center, s.radius,
+                                  r[i].tMin, r[i].tMax) < kInf)
+                done |= 1u << i;
+            }
+          }
+          if ((done & all) == all) break;
+          continue;
+        }
+        const Node4& n = nodes_[e.code];
+        for (int c = 3; c >= 0; --c) {
+          if (n.child[c] == kEmpty) continue;
+          const f16 t0x = (splat16(n.b[0][c]) - OX) * IX, t1x = (splat16(n.b[3][c]) - OX) * IX;
+          const f16 t0y = (splat16(n.b[1][c]) - OY) * IY, t1y = (splat16(n.b[4][c]) - OY) * IY;
+          const f16 t0z = (splat16(n.b[2][c]) - OZ) * IZ, t1z = (splat16(n.b[5][c]) - OZ) * IZ;
+          const f16 entry = maxNaNFirst(select(negX, t1x, t0x),
+                                        maxNaNFirst(select(negY, t1y, t0y),
+                                                    maxNaNFirst(select(negZ, t1z, t0z), TMIN)));
+          const f16 exit = minNaNFirst(select(negX, t0x, t1x),
+                                       minNaNFirst(select(negY, t0y, t1y),
+                                                   minNaNFirst(select(negZ, t0z, t1z), TMAX))) * pad;
+          const unsigned hit = lessEqualMask(entry, exit) & e.mask;
+          if (hit) stack[sp++] = {n.child[c], hit};
+        }
+        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+      }
+    }
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    for (int i = 0; i < m; ++i)
+      blocked[i] = ((done >> i) & 1) != 0 || prims_.occludedByPlanes(r[i], counters);
   }
 
   // Any casting sphere in (tMin, tMax); `object` names it.
