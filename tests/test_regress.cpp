@@ -227,7 +227,11 @@ TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {
         const regress::Comparison r =
             regress::compareImages(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
         EXPECT_TRUE(r.pass) << c.name << " " << backend << " threads " << threads;
-        EXPECT_EQ(r.maxError, 0.0) << c.name << " " << backend << " threads " << threads;
+        // Exact on the backends that share the ray/sphere function; Embree's own sphere
+        // (embree-native) has its own, looser case thresholds.
+        if (backend != "embree-native") {
+          EXPECT_EQ(r.maxError, 0.0) << c.name << " " << backend << " threads " << threads;
+        }
       }
   }
 }
@@ -397,4 +401,25 @@ TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
   EXPECT_EQ(after.code, 0) << after.out;
   EXPECT_NE(after.out.find("0 references updated"), std::string::npos) << after.out;
   EXPECT_EQ(run(m).code, 0);
+}
+
+TEST(Regress, SharedReferenceCatchesALossySwitchAndUpdateNeverRewritesIt) {
+  TempDir d("shared");
+  const std::string scene = kSource + "/scenes/scene2.xml";
+  writeText(d / "manifest.txt", "defaults width=64 height=48 backends=thesis\n"
+                                "base " + scene + "\n"
+                                "same " + scene + " image=base primary.precompute=1\n"
+                                "lossy " + scene + " image=base shadow.skipnext=1\n");
+  const std::string manifest = d / "manifest.txt";
+  ASSERT_EQ(run("regress --manifest " + manifest + " --filter base --update").code, 0);
+  const auto written = fs::last_write_time(d / "base.png");
+  const Result r = run("regress --manifest " + manifest);
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("PASS  same"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL  lossy"), std::string::npos) << r.out;
+  const Result u = run("regress --manifest " + manifest + " --update");
+  EXPECT_NE(u.out.find("KEEP  lossy"), std::string::npos) << u.out;
+  EXPECT_EQ(fs::last_write_time(d / "base.png"), written);
+  EXPECT_FALSE(fs::exists(d / "lossy.png"));
+  EXPECT_FALSE(fs::exists(d / "same.png"));
 }

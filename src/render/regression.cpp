@@ -68,6 +68,12 @@ void applyKey(Case& c, const std::string& key, const std::string& value, const s
     }
   } else if (key == "reference") {
     c.referenceBackend = value;
+  } else if (key == "image") {
+    // A lossless switch is checked against the image it must not change: the other case's
+    // reference, which only that case's --update may write.
+    if (!validName(value)) throw InputError(where + ": image= needs a case name, got '" + value + "'");
+    c.reference = value;
+    c.sharedReference = true;
   } else if (key == "width" || key == "height") {
     const double d = number(value, key, where);
     if (d < 1 || d > 8192 || d != std::floor(d))
@@ -175,12 +181,16 @@ Manifest parseManifestText(const std::string& text, const std::string& path) {
       c.reference = resolve(dir, c.name + ".png");
       first = 2;
     }
+    const bool sharedBefore = c.sharedReference;
     for (size_t i = first; i < w.size(); ++i) {
       const size_t eq = w[i].find('=');
       if (eq == std::string::npos || eq == 0)
         throw InputError(where + ": expected KEY=VALUE, got '" + w[i] + "'");
       applyKey(c, w[i].substr(0, eq), w[i].substr(eq + 1), where);
     }
+    if (c.sharedReference && !sharedBefore) c.reference = resolve(dir, c.reference + ".png");
+    if (isDefaults && c.sharedReference)
+      throw InputError(where + ": image= belongs on a case line, not on defaults");
     if (isDefaults) {
       defaults = c;
       continue;
@@ -341,7 +351,10 @@ Summary run(const Options& o, std::FILE* out) {
     const bool anyBad = std::any_of(outs.begin(), outs.end(), [](const Outcome& oc) {
       return oc.status == Status::Fail || oc.status == Status::New;
     });
-    if (o.update && (anyBad || !haveRef)) {
+    if (o.update && c.sharedReference && (anyBad || !haveRef)) {
+      std::fprintf(out, "KEEP  %-20s shares %s: --update does not rewrite another case's reference\n",
+                   c.name.c_str(), c.reference.c_str());
+    } else if (o.update && (anyBad || !haveRef)) {
       // The reference is the reference backend's image; write it only when it is new or fails.
       Image fresh;
       auto it = std::find_if(outs.begin(), outs.end(), [&](const Outcome& oc) {

@@ -35,6 +35,7 @@ struct Case {
   std::string name;
   std::string input;      // scene or config file, resolved against the manifest's folder
   std::string reference;  // the reference PNG, resolved
+  bool sharedReference = false;  // image=OTHER: another case's reference; --update never writes it
   std::string referenceBackend = "thesis";
   std::vector<std::string> backends = {"thesis", "embree"};
   std::vector<std::string> sets;  // "element.attribute=value", applied in order
