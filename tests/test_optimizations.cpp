@@ -270,3 +270,34 @@ TEST(Analysis, SkipsWhatTheSceneCannotShow) {
   EXPECT_TRUE(st.skipDarkLights);
   EXPECT_GE(a.skipped.size(), 3u);
 }
+
+TEST(Switches, ReflectionDistanceCutOffStopsReflections) {
+  const Scene scene = thesisScene("scene2.xml");
+  const Image none = renderSet(scene, {"reflection.depth=0"});
+  const Image cut = renderSet(scene, {"reflection.depth=3", "reflection.distance=1"});
+  EXPECT_TRUE(none.pixels() == cut.pixels()) << "no ray travels less than 1 unit to its first hit";
+  RenderStats far;
+  renderSet(scene, {"reflection.depth=3", "reflection.distance=1e6"}, &far);
+  RenderStats depth3;
+  const Image d3 = renderSet(scene, {"reflection.depth=3"}, &depth3);
+  EXPECT_EQ(far.reflectionRays, depth3.reflectionRays);
+  RenderStats mid;
+  renderSet(scene, {"reflection.depth=3", "reflection.distance=300"}, &mid);
+  EXPECT_LT(mid.reflectionRays, depth3.reflectionRays);
+  EXPECT_GT(mid.reflectionRays, 0u);
+}
+
+TEST(Switches, ShowModesDrawTheThesisFigures) {
+  const Scene scene = thesisScene("scene1.xml");
+  const Image base = renderSet(scene, {});
+  const Image extents = renderSet(scene, {"projectionextents.value=1", "projectionextents.show=1"});
+  size_t drawn = 0;
+  for (size_t i = 0; i < base.pixels().size(); ++i) drawn += base.pixels()[i] != extents.pixels()[i];
+  EXPECT_GT(drawn, 500u);  // 37 rectangle outlines
+  RenderStats st;
+  const Image dots = renderSet(scene, {"sampling.type=1", "sampling.show=1"}, &st);
+  size_t black = 0;
+  for (const Color& c : dots.pixels()) black += c == Color(0.0f);
+  EXPECT_EQ(black >= st.filledPixels, true);  // every filled pixel is left black
+  EXPECT_GT(st.filledPixels, 0u);
+}
