@@ -1,6 +1,8 @@
 // The command line as a user runs it: render, diff and their exit codes and files.
 #include <gtest/gtest.h>
 
+#include "support.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -15,33 +17,10 @@ namespace {
 const std::string kBin = TT_BINARY;
 const std::string kScenes = std::string(TT_SOURCE_DIR) + "/scenes/";
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = tt::testing::CmdResult;
+using tt::testing::TempDir;
 
-Result run(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("tt_app_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+Result run(const std::string& args) { return tt::testing::runTwintrace(args); }
 
 }  // namespace
 
@@ -56,7 +35,7 @@ TEST(App, HelpNamesEveryVerb) {
 }
 
 TEST(App, RenderWritesPngAndExrAndDiffOfSameImageIsZero) {
-  TempDir d;
+  TempDir d("app");
   const std::string png = d / "a.png", exr = d / "a.exr";
   ASSERT_EQ(run("render " + kScenes + "scene2.xml --width 64 --height 48 -o " + png).code, 0);
   ASSERT_EQ(run("render " + kScenes + "scene2.xml --width 64 --height 48 -o " + exr).code, 0);
@@ -69,7 +48,7 @@ TEST(App, RenderWritesPngAndExrAndDiffOfSameImageIsZero) {
 }
 
 TEST(App, DiffExitCodesFollowIdiff) {
-  TempDir d;
+  TempDir d("app");
   const std::string a = d / "a.png", b = d / "b.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 -o " + a).code, 0);
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b).code, 0);
@@ -83,7 +62,7 @@ TEST(App, DiffExitCodesFollowIdiff) {
 }
 
 TEST(App, FailedRenderLeavesNoFile) {
-  TempDir d;
+  TempDir d("app");
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 0);
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "x.bmpx")).code, 0);
   EXPECT_NE(run("render " + kScenes + "missing.xml -o " + (d / "y.png")).code, 0);
@@ -92,7 +71,7 @@ TEST(App, FailedRenderLeavesNoFile) {
 }
 
 TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
-  TempDir d;
+  TempDir d("app");
   const std::string out = d / "keep.png";
   { std::ofstream(out) << "old"; }
   EXPECT_NE(run("render " + kScenes + "missing.xml -o " + out).code, 0);
@@ -102,14 +81,14 @@ TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
 }
 
 TEST(App, ConfigFileRendersItsScene) {
-  TempDir d;
+  TempDir d("app");
   const Result r = run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 }
 
 TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
-  TempDir d;
+  TempDir d("app");
   const std::string base = d / "base.png", autoImg = d / "auto.png";
   const std::string common = kScenes + "scene3_config.xml --width 48 --height 36 ";
   ASSERT_EQ(run("render " + common + "-o " + base).code, 0);
@@ -121,7 +100,7 @@ TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
 }
 
 TEST(App, ExplainAndStatsReportTheThesisCounts) {
-  TempDir d;
+  TempDir d("app");
   const Result r = run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
                        (d / "e.png"));
   ASSERT_EQ(r.code, 0) << r.out;

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "support.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "render/regression.h"
@@ -27,36 +28,14 @@ const std::string kBin = TT_BINARY;
 const std::string kSource = TT_SOURCE_DIR;
 const std::string kManifest = kSource + "/reference/manifest.txt";
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = tt::testing::CmdResult;
 
 // Runs `twintrace ARGS` with CI unset (unless `env` sets it) in folder `cwd`.
 Result run(const std::string& args, const std::string& cwd = ".", const std::string& env = "") {
-  const std::string cmd = "cd '" + cwd + "' && env -u CI " + env + " " + kBin + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return tt::testing::runShell("cd '" + cwd + "' && env -u CI " + env + " " + kBin + " " + args);
 }
 
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag)
-      : path_(fs::temp_directory_path() / ("tt_regress_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
+using tt::testing::TempDir;
 
 std::string readText(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

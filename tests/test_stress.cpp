@@ -2,6 +2,8 @@
 // from the command line, and output safety.
 #include <gtest/gtest.h>
 
+#include "support.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,22 +29,9 @@ namespace {
 
 std::string scenePath(const std::string& name) { return std::string(TT_SOURCE_DIR) + "/scenes/" + name; }
 
-struct CmdResult {
-  int code;
-  std::string out;
-};
+using tt::testing::CmdResult;
 
-CmdResult run(const std::string& args) {
-  const std::string cmd = std::string(TT_BINARY) + " " + args + " 2>&1";
-  CmdResult r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CmdResult run(const std::string& args) { return tt::testing::runTwintrace(args); }
 
 fs::path tempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("tt_stress_" + name + "_" + std::to_string(::getpid()));
