@@ -420,11 +420,15 @@ static std::string htmlEscape(const std::string& s) {
   return o;
 }
 
-// One scene's scatter of median frame time (x) against mean FLIP (y), the Pareto front per backend.
-static std::string svgPlot(const std::vector<const Result*>& rs, const std::vector<std::string>& backends) {
+// One scene's scatter of median frame time (x) against the error (y): mean FLIP, or the mean
+// absolute error when FLIP was not computed (--no-flip); the Pareto front per backend.
+static std::string svgPlot(const std::vector<const Result*>& rs, const std::vector<std::string>& backends,
+                           bool flip) {
+  auto err = [flip](const Result* r) { return flip ? r->error.flip : r->error.meanAbs; };
+  const char* errName = flip ? "FLIP" : "MAE";
   const double W = 640, H = 400, L = 70, R = 20, T = 20, B = 50;
   double xmax = 0, ymax = 0;
-  for (const Result* r : rs) xmax = std::max(xmax, r->medianMs), ymax = std::max(ymax, r->error.flip);
+  for (const Result* r : rs) xmax = std::max(xmax, r->medianMs), ymax = std::max(ymax, err(r));
   xmax = xmax > 0 ? xmax * 1.1 : 1;
   ymax = ymax > 0 ? ymax * 1.15 : 0.01;
   auto X = [&](double v) { return L + v / xmax * (W - L - R); };
@@ -442,23 +446,24 @@ static std::string svgPlot(const std::vector<const Result*>& rs, const std::vect
   }
   o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>median frame time (ms)</text>\n"
     << "<text x='15' y='" << (T + H - B) / 2 << "' transform='rotate(-90 15 " << (T + H - B) / 2
-    << ")' text-anchor='middle'>mean FLIP vs thesis/none</text>\n";
+    << ")' text-anchor='middle'>mean " << errName << " vs thesis/none</text>\n";
   for (size_t b = 0; b < backends.size(); ++b) {
     const char* col = colors[b % 5];
     std::vector<const Result*> mine;
     for (const Result* r : rs)
       if (r->backend == backends[b]) mine.push_back(r);
     std::vector<std::pair<double, double>> pts;
-    for (const Result* r : mine) pts.emplace_back(r->medianMs, r->error.flip);
+    for (const Result* r : mine) pts.emplace_back(r->medianMs, err(r));
     const std::vector<size_t> front = paretoFront(pts);
     o << "<polyline fill='none' stroke='" << col << "' stroke-dasharray='4 3' points='";
     for (size_t i : front) o << X(pts[i].first) << ',' << Y(pts[i].second) << ' ';
     o << "'/>\n";
+    int nth = 0;
     for (const Result* r : mine)
-      o << "<circle cx='" << X(r->medianMs) << "' cy='" << Y(r->error.flip) << "' r='4' fill='"
+      o << "<circle cx='" << X(r->medianMs) << "' cy='" << Y(err(r)) << "' r='4' fill='"
         << (r->lossy ? "white" : col) << "' stroke='" << col << "'><title>" << htmlEscape(r->backend + "/" + r->preset)
-        << ": " << num(r->medianMs, "%.2f") << " ms, FLIP " << num(r->error.flip, "%.4f") << "</title></circle>\n"
-        << "<text x='" << X(r->medianMs) + 6 << "' y='" << Y(r->error.flip) - 5 << "' fill='" << col << "'>"
+        << ": " << num(r->medianMs, "%.2f") << " ms, " << errName << " " << num(err(r), "%.4f") << "</title></circle>\n"
+        << "<text x='" << X(r->medianMs) + 6 << "' y='" << Y(err(r)) - 5 - 11 * (nth++ % 4) << "' fill='" << col << "'>"
         << htmlEscape(r->preset) << "</text>\n";
     o << "<text x='" << W - R - 150 << "' y='" << T + 14 * (b + 1) << "' fill='" << col << "'>&#9679; "
       << htmlEscape(backends[b]) << " (dashed: Pareto front)</text>\n";
@@ -488,7 +493,7 @@ void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std:
         rs.push_back(&r);
       }
     h << "<h2>" << htmlEscape(bs.path) << "</h2>\n<div style='display:flex;gap:20px;align-items:flex-start'>\n<div>"
-      << svgPlot(rs, plan.backends) << "</div>\n<table><tr><th>backend</th><th>preset</th><th>kind</th><th>median ms</th>"
+      << svgPlot(rs, plan.backends, plan.flip) << "</div>\n<table><tr><th>backend</th><th>preset</th><th>kind</th><th>median ms</th>"
          "<th>vs none</th><th>vs thesis</th><th>PSNR</th><th>&gt;1/255</th><th>FLIP</th></tr>\n";
     for (const Result* r : rs)
       h << "<tr><td>" << htmlEscape(r->backend) << "</td><td>" << htmlEscape(r->preset) << "</td><td>"
