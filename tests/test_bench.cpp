@@ -189,7 +189,7 @@ TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
   const fs::path xml = fs::temp_directory_path() / ("tt_bench_field_" + std::to_string(::getpid()) + ".xml");
   const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 50 " +
                           xml.string() + " --bench --lights 2 --seed 7";
-  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "python3 not available";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << " failed (python3 is a set-up dependency)";
   const Scene p = loadScene(xml.string());
   fs::remove(xml);
   ASSERT_EQ(p.spheres.size(), 50u);

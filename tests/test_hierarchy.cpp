@@ -431,5 +431,5 @@ TEST(Hierarchy, StressScenesAreLossless) {
       EXPECT_TRUE(i0.pixels() == i1.pixels()) << file << " " << type;
     }
   }
-  if (checked == 0) GTEST_SKIP() << "no stress scenes";
+  ASSERT_GT(checked, 0) << "no stress scenes found in scenes/";
 }

@@ -370,23 +370,18 @@ TEST(Output, ExistingFileReplacedOnlyOnSuccess) {
 }
 
 TEST(Output, FullDiskLeavesNoPartialFile) {
-  // /dev/full: every write fails with ENOSPC. A file there cannot be renamed onto, so write to
-  // a folder on a size-limited tmpfs if one can be mounted; otherwise skip.
+  // A disk that fills up mid-write, made with a file-size limit (ulimit -f, in KiB) and SIGXFSZ
+  // ignored, so the write fails with EFBIG as on a full disk: the render must fail, say which
+  // file, and leave neither the output nor its temporary file.
   const fs::path d = tempDir("full");
-  const std::string mount = "mount -t tmpfs -o size=64k tmpfs " + d.string() + " 2>/dev/null";
-  if (std::system(mount.c_str()) != 0) {
-    fs::remove_all(d);
-    GTEST_SKIP() << "cannot mount a small tmpfs here";
-  }
-  Image big(512, 512);  // noise: 3 MB of floats that do not compress into 64 KiB
-  uint32_t state = 12345;
-  auto next = [&] { return float((state = state * 1664525u + 1013904223u) >> 8) / 16777216.0f; };
-  for (int y = 0; y < 512; ++y)
-    for (int x = 0; x < 512; ++x) big.at(x, y) = Color(next(), next(), next());
-  EXPECT_THROW(writeImage(big, (d / "o.exr").string()), std::runtime_error);
-  EXPECT_FALSE(fs::exists(d / "o.exr"));
-  EXPECT_TRUE(fs::is_empty(d));
-  EXPECT_EQ(std::system(("umount " + d.string()).c_str()), 0);
+  const std::string out = (d / "o.exr").string();
+  const CmdResult r = tt::testing::runShell("bash -c \"trap '' XFSZ; ulimit -f 16; exec " +
+                                            std::string(TT_BINARY) + " render " + scenePath("scene2.xml") +
+                                            " --width 256 --height 256 -o " + out + "\"");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("o.exr"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(fs::is_empty(d)) << "a temporary file was left behind";
   fs::remove_all(d);
 }
 

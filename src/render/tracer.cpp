@@ -229,10 +229,9 @@ void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* foun
   // The rays lights() would trace, in the same order of tests, light by light so that
   // neighbouring rays of the batch go to the same light (coherent packets).
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
-  const bool blocks = n == 256;  // a full 16x16 tile: 4x4 pixel blocks, one packet each
+  // (4x4 pixel blocks per packet instead of tile rows: no faster on 100k spheres.)
   for (size_t li = 0; li < nl; ++li) {
-    for (int j = 0; j < n; ++j) {
-      const int i = blocks ? ((j >> 6) << 6) | (((j >> 2) & 3) << 4) | (((j >> 4) & 3) << 2) | (j & 3) : j;
+    for (int i = 0; i < n; ++i) {
       if (!found[i]) continue;
       const SurfacePoint& sp = tileSp_[size_t(i)];
       if (ranged && (!f_.reach.anyLight(sp.object) || !f_.reach.reaches(sp.object, li))) continue;
