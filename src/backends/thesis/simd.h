@@ -29,6 +29,16 @@ inline f4 minNaNFirst(f4 maybeNaN, f4 b) { return {_mm_min_ps(maybeNaN.v, b.v)};
 // Bit i set where a[i] <= b[i].
 inline unsigned lessEqualMask(f4 a, f4 b) { return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v))); }
 inline void store(float* p, f4 a) { _mm_store_ps(p, a.v); }
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {_mm_setr_ps(x, y, z, w)}; }
+inline f4 operator+(f4 a, f4 b) { return {_mm_add_ps(a.v, b.v)}; }
+// Per lane: clamp(int((c - lo) * scale), 0, top) (the build's bin of a centroid).
+inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
+  const __m128i i = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(c.v, lo.v), scale.v));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                   _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), _mm_set1_epi32(top)));
+}
+inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
+inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
 
 #else
 
@@ -56,6 +66,19 @@ inline unsigned lessEqualMask(f4 a, f4 b) {
 }
 inline void store(float* p, f4 a) {
   for (int i = 0; i < 4; ++i) p[i] = a.v[i];
+}
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {{x, y, z, w}}; }
+inline f4 operator+(f4 a, f4 b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}}; }
+inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
+  for (int i = 0; i < 4; ++i) out[i] = std::min(std::max(int((c.v[i] - lo.v[i]) * scale.v[i]), 0), top);
+}
+inline f4 min(f4 a, f4 b) {
+  for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
+  return a;
+}
+inline f4 max(f4 a, f4 b) {
+  for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] > a.v[i] ? b.v[i] : a.v[i];
+  return a;
 }
 
 #endif
