@@ -301,3 +301,63 @@ TEST(Switches, ShowModesDrawTheThesisFigures) {
   EXPECT_EQ(black >= st.filledPixels, true);  // every filled pixel is left black
   EXPECT_GT(st.filledPixels, 0u);
 }
+
+TEST(SubSampling, EveryPixelIsWrittenForAnyGridSizeAndImageSize) {
+  // Threshold 0 with flat fill: a square is filled only where its four corners are the same
+  // colour on the same object, so the image must match the fully traced one but for detail
+  // hiding between equal corners; a pixel left unwritten (black) shows up.
+  const Scene scene = thesisScene("scene2.xml");
+  const std::vector<std::string> size = {"resolution.width=321", "resolution.height=239"};
+  const Image base = renderSet(scene, size);
+  for (const char* n : {"2", "3", "5", "6", "7", "33"}) {
+    std::vector<std::string> sets = size;
+    sets.insert(sets.end(), {"sampling.type=1", std::string("sampling.size=") + n,
+                             "sampling.threshold=0", "sampling.interpolate=0"});
+    const Image one = renderSet(scene, sets, nullptr, 1);
+    const Image two = renderSet(scene, sets, nullptr, 2);
+    EXPECT_TRUE(one.pixels() == two.pixels()) << "size " << n;
+    size_t holes = 0;  // black where the traced image is not: a pixel no square wrote
+    for (size_t i = 0; i < base.pixels().size(); ++i)
+      holes += one.pixels()[i] == Color(0.0f) && base.pixels()[i] != Color(0.0f);
+    EXPECT_EQ(holes, 0u) << "size " << n;
+    // Only detail smaller than a square between four equal corners may differ (the thesis's
+    // own caveat): a handful of pixels.
+    const Error e = imageError(base, one);
+    EXPECT_LE(e.over, 10) << "size " << n;
+  }
+}
+
+// Scenes that once broke a lossless switch (found in review): a sphere box corner next to the
+// eye plane (extents overflowed int), a light just out of reach of a huge sphere (range check
+// in float), a dark light beside skip pixels (analysis), a camera inside a sphere with spheres
+// straddling the near and eye planes.
+class EdgeScenes : public ::testing::TestWithParam<std::pair<std::string, std::vector<std::string>>> {};
+
+TEST_P(EdgeScenes, LosslessSwitchesKeepTheImage) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/tests/data/edge/" + GetParam().first);
+  std::vector<std::string> base = {"resolution.width=96", "resolution.height=72"};
+  std::vector<std::string> opt = base;
+  for (const std::string& kv : GetParam().second) {
+    if (kv.rfind("shadow.skipnext", 0) == 0) base.push_back(kv);  // lossy: in both, the rest differs
+    opt.push_back(kv);
+  }
+  const Image a = renderSet(scene, base), b = renderSet(scene, opt);
+  EXPECT_TRUE(a.pixels() == b.pixels()) << GetParam().first;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Review, EdgeScenes,
+    ::testing::Values(
+        std::pair<std::string, std::vector<std::string>>{"extents_eye_plane.xml", {"projectionextents.value=1"}},
+        std::pair<std::string, std::vector<std::string>>{"extents_eye_plane.xml",
+                                                         {"projectionextents.value=1", "projectionextents.sorted=1"}},
+        std::pair<std::string, std::vector<std::string>>{"range_huge_sphere.xml", {"light.rangechecking=1"}},
+        std::pair<std::string, std::vector<std::string>>{"dark_light.xml", {"shadow.skipnext=1", "analysis.use=1"}},
+        std::pair<std::string, std::vector<std::string>>{
+            "camera_inside.xml",
+            {"primary.precompute=1", "viewfrustumculling.use=1", "projectionextents.value=1",
+             "projectionextents.sorted=1", "light.rangechecking=1", "shadow.caching=1", "analysis.use=1"}}),
+    [](const auto& p) {
+      std::string n = p.param.first.substr(0, p.param.first.size() - 4) + "_" + std::to_string(p.index);
+      return n;
+    });

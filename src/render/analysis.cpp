@@ -34,6 +34,9 @@ void skipShadows(const Scene& s, RenderSettings& st, Analysis& a) {
 }
 
 void noteDarkLights(const Scene& s, RenderSettings& st, Analysis& a) {
+  // Skip pixels (§4.1.3) keys on "this pixel was shadowed", which a dark light's shadow ray
+  // decides too: with it on, skipping that ray would change which pixels are reused.
+  if (st.shadows && st.skipPixels) return;
   for (size_t i = 0; i < s.lights.size(); ++i) {
     const Light& l = s.lights[i];
     if (l.diffuse != Color(0.0f) || l.specular != Color(0.0f)) continue;

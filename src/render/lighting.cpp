@@ -2,16 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tt {
 
-static float distanceToObject(const Scene& scene, uint32_t object, const vec3& p) {
+// Distance from p to the nearest point of the object, in double, and the size of the numbers
+// involved (float rounding of hit points and of the per-point test scales with it).
+static double distanceToObject(const Scene& scene, uint32_t object, const vec3& p, double& scale) {
+  const dvec3 q(p);
   if (scene.isPlane(object)) {
     const Plane& pl = scene.plane(object);
-    return std::fabs(glm::dot(p - pl.point, pl.normal));
+    scale = glm::length(q) + glm::length(dvec3(pl.point));
+    return std::fabs(glm::dot(q - dvec3(pl.point), dvec3(pl.normal)));
   }
   const Sphere& s = scene.spheres[object];
-  return std::max(0.0f, glm::length(p - s.center) - s.radius);
+  scale = glm::length(q) + glm::length(dvec3(s.center)) + s.radius;
+  return std::max(0.0, glm::length(q - dvec3(s.center)) - double(s.radius));
+}
+
+// Whether the light can reach some point of the object. Conservative: the per-point test runs
+// in float on rounded hit points, so the range is padded by a relative 1e-4 and by float
+// rounding at the scale of the coordinates.
+static bool mayReach(const Scene& scene, uint32_t object, const Light& light) {
+  double scale = 0.0;
+  const double d = distanceToObject(scene, object, light.position, scale);
+  const double pad = 1e-4 * light.range + 16.0 * double(std::numeric_limits<float>::epsilon()) * scale;
+  return d <= double(light.range) + pad;
 }
 
 LightReach::LightReach(const Scene& scene) : lights_(scene.lights.size()) {
@@ -23,8 +39,7 @@ LightReach::LightReach(const Scene& scene) : lights_(scene.lights.size()) {
     const Material& m = scene.materials[scene.materialOf(o)];
     for (size_t l = 0; l < lights_; ++l) {
       const Light& light = scene.lights[l];
-      // Padded by a relative 1e-4 so float rounding in the per-point test never disagrees.
-      const bool r = distanceToObject(scene, o, light.position) <= light.range * (1.0f + 1e-4f);
+      const bool r = mayReach(scene, o, light);
       reaches_[o * lights_ + l] = r;
       any_[o] |= r;
       ambient_[o] += light.ambient * m.ambient;

@@ -85,19 +85,21 @@ void traceAll(TileSamples& t, int x0, int y0, int xEnd, int yEnd, Image& img) {
     for (int x = x0; x < xEnd; ++x) img.at(x, y) = t.color(x, y);
 }
 
-void square(TileSamples& t, const SamplingSettings& s, int x0, int y0, int size, Image& img,
+// The square [x0, x0+w) x [y0, y0+h) with corners at x0+w, y0+h (clamped to the image).
+// Odd sizes split into unequal halves, so width and height are kept apart.
+void square(TileSamples& t, const SamplingSettings& s, int x0, int y0, int w, int h, Image& img,
             RenderStats& stats) {
-  const int xEnd = std::min(x0 + size, img.width()), yEnd = std::min(y0 + size, img.height());
+  const int xEnd = std::min(x0 + w, img.width()), yEnd = std::min(y0 + h, img.height());
   if (x0 >= xEnd || y0 >= yEnd) return;
-  const Square q{x0, y0, t.clampX(x0 + size), t.clampY(y0 + size)};
-  if (size <= 1) return traceAll(t, x0, y0, xEnd, yEnd, img);
+  const Square q{x0, y0, t.clampX(x0 + w), t.clampY(y0 + h)};
+  if (w <= 1 && h <= 1) return traceAll(t, x0, y0, xEnd, yEnd, img);
   if (corners_agree(t, q, s.threshold)) return fill(t, q, xEnd, yEnd, s.interpolate, s.show, img, stats);
   if (s.full) return traceAll(t, x0, y0, xEnd, yEnd, img);
-  const int half = (size + 1) / 2;
-  square(t, s, x0, y0, half, img, stats);
-  square(t, s, x0 + half, y0, size - half, img, stats);
-  square(t, s, x0, y0 + half, half, img, stats);
-  square(t, s, x0 + half, y0 + half, size - half, img, stats);
+  const int hw = (w + 1) / 2, hh = (h + 1) / 2;
+  square(t, s, x0, y0, hw, hh, img, stats);
+  square(t, s, x0 + hw, y0, w - hw, hh, img, stats);
+  square(t, s, x0, y0 + hh, hw, h - hh, img, stats);
+  square(t, s, x0 + hw, y0 + hh, w - hw, h - hh, img, stats);
 }
 
 }  // namespace
@@ -108,7 +110,7 @@ void subsampleTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings&
   const int n = settings.sampling.size;
   for (int y = y0; y < std::min(y0 + size, img.height()); y += n)
     for (int x = x0; x < std::min(x0 + size, img.width()); x += n)
-      square(t, settings.sampling, x, y, n, img, tracer.stats());
+      square(t, settings.sampling, x, y, n, n, img, tracer.stats());
 }
 
 }  // namespace tt

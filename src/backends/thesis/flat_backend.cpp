@@ -126,9 +126,24 @@ class FlatBackend final : public Backend {
                        [](const ScreenRect& a, const ScreenRect& b) { return a.depth < b.depth; });
   }
 
+  // Sorted extents visit spheres out of index order: a sphere hit at exactly the best t still
+  // wins when its index is lower, as it does in the index-order loop.
+  bool testPrimaryTie(const Ray& ray, uint32_t i, Hit& best) const {
+    const float tMax = std::nextafter(best.t, kInf);
+    const float t = opt_.precompute
+                        ? intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, tMax)
+                        : intersectSphere(prims_.method, ray.org, ray.dir, prims_.spheres[i].center,
+                                          prims_.spheres[i].radius, ray.tMin, tMax);
+    if (t >= ray.tMax || t > best.t || (t == best.t && i > best.object)) return false;
+    best = Hit{t, i, 0};
+    return true;
+  }
+
   void primaryWithExtents(const Ray* rays, Hit* hits, bool* found, int n,
                           TraceCounters* counters) const {
-    std::vector<int> px(static_cast<size_t>(n)), py(static_cast<size_t>(n));
+    thread_local std::vector<int> px, py;
+    thread_local std::vector<const ScreenRect*> tile;  // rectangles overlapping these rays
+    px.resize(size_t(n)), py.resize(size_t(n)), tile.clear();
     int x0 = view_.width, x1 = -1, y0 = view_.height, y1 = -1;
     for (int k = 0; k < n; ++k) {
       float fx, fy;
@@ -137,10 +152,13 @@ class FlatBackend final : public Backend {
       x0 = std::min(x0, px[k]), x1 = std::max(x1, px[k]);
       y0 = std::min(y0, py[k]), y1 = std::max(y1, py[k]);
     }
-    std::vector<const ScreenRect*> tile;  // the rectangles that overlap this bundle of rays
     for (const ScreenRect& r : rects_)
       if (r.x1 >= x0 && r.x0 <= x1 && r.y1 >= y0 && r.y0 <= y1) tile.push_back(&r);
     for (int k = 0; k < n; ++k) {
+      if (rays[k].org != view_.eye) {  // extents hold for rays from the eye only
+        found[k] = intersect(rays[k], hits[k], counters);
+        continue;
+      }
       Hit best;
       best.t = rays[k].tMax;
       bool f = false;
@@ -149,7 +167,7 @@ class FlatBackend final : public Backend {
         if (opt_.sorted && r->depth > best.t) break;  // nothing later can be nearer
         if (px[k] < r->x0 || px[k] > r->x1 || py[k] < r->y0 || py[k] > r->y1) continue;
         ++tests;
-        f |= testPrimary(rays[k], r->object, best);
+        f |= opt_.sorted ? testPrimaryTie(rays[k], r->object, best) : testPrimary(rays[k], r->object, best);
       }
       if (counters) counters->objectTests += tests;
       f |= prims_.intersectPlanes(rays[k], best, counters);
