@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
-TARGETS=(twintrace test_loader test_intersect test_stress test_render)
+TARGETS=(twintrace test_loader test_intersect test_stress test_render test_optimizations)
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$JOBS" --target "${TARGETS[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
@@ -16,5 +16,5 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # test_stress: the 10^7-sphere file and the small-tmpfs test are kept; the study runs at its
 # (small) test size.
 ctest --test-dir build/asan --output-on-failure -j "$JOBS" --timeout 300 \
-  -R '^(Loader|BadScene|BadConfig|ConfigSet|Materials|Sphere|Plane|Offset|Stress|StressStudy|Hostile|Output|Scenes/StressScene|Scenes/ThesisScene)[.]' \
+  -R '^(Loader|BadScene|BadConfig|ConfigSet|Materials|Sphere|Plane|Offset|Stress|StressStudy|Hostile|Output|Scenes/StressScene|Scenes/ThesisScene|SubSampling|Review/EdgeScenes)[.]' \
   -E 'VerbPrintsTables'

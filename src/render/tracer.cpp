@@ -51,6 +51,14 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
   return intersectSphere(m, r.org, r.dir, s.center, s.radius, r.tMin, r.tMax) < kInf;
 }
 
+// The surface data of a hit, with the origin its secondary rays share (computed once, not once
+// per light and again for the reflection).
+SurfacePoint Tracer::surface(const Ray& ray, const Hit& hit) const {
+  SurfacePoint sp = surfaceAt(f_.scene, ray, hit);
+  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp);
+  return sp;
+}
+
 Tracer::Tracer(const FrameShared& frame) : f_(frame), cache_(frame.scene.lights.size()) {}
 
 void Tracer::takeCounters() {
@@ -64,7 +72,7 @@ Color Tracer::trace(const Ray& ray, int depth, float travelled) {
   const bool found = f_.backend.intersect(ray, hit, &counters_);
   takeCounters();
   if (!found) return f_.scene.background;
-  return shade(ray, surfaceAt(f_.scene, ray, hit), depth, travelled + hit.t);
+  return shade(ray, surface(ray, hit), depth, travelled + hit.t);
 }
 
 void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
@@ -76,7 +84,7 @@ void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
 Color Tracer::shadePrimary(const Ray& ray, const Hit& hit, bool found) {
   shadowed_ = false;
   if (!found) return f_.scene.background;
-  return shade(ray, surfaceAt(f_.scene, ray, hit), 0, hit.t);
+  return shade(ray, surface(ray, hit), 0, hit.t);
 }
 
 Color Tracer::tracePixel(const Ray& ray, uint32_t& object) {
@@ -125,7 +133,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
     return blocked;
   }
   Ray r;
-  r.org = secondaryOrigin(f_.scene, f_.settings, sp);
+  r.org = sp.leave;
   r.dir = toLight;
   r.tMin = 0.0f;
   r.tMax = distance;
@@ -203,7 +211,7 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   const float limit = f_.settings.reflectionDistance;
   if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
     Ray r;
-    r.org = secondaryOrigin(f_.scene, f_.settings, sp);
+    r.org = sp.leave;
     r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
     r.tMin = 0.0f;
     r.tMax = kInf;
@@ -225,7 +233,7 @@ void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* foun
   slot_.assign(size_t(n) * nl, -1);
   batchRays_.clear();
   for (int i = 0; i < n; ++i)
-    if (found[i]) tileSp_[size_t(i)] = surfaceAt(f_.scene, rays[i], hits[i]);
+    if (found[i]) tileSp_[size_t(i)] = surface(rays[i], hits[i]);
   // The rays lights() would trace, in the same order of tests, light by light so that
   // neighbouring rays of the batch go to the same light (coherent packets).
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
@@ -239,7 +247,7 @@ void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* foun
       float d = 0.0f, cosine = 0.0f;
       if (lightCase(li, sp, l, d, cosine) != LightCase::NeedsShadowRay) continue;
       Ray r;
-      r.org = secondaryOrigin(f_.scene, f_.settings, sp);
+      r.org = sp.leave;
       r.dir = l;
       r.tMin = 0.0f;
       r.tMax = d;

@@ -14,6 +14,7 @@ namespace tt {
 struct SurfacePoint {
   vec3 p;       // hit point
   vec3 normal;  // unit, facing the incoming ray (planes are two-sided; inside spheres flip)
+  vec3 leave;   // where shadow and reflection rays start (the offset origin), set by the tracer
   uint32_t object;
   const Material* material;
 };
@@ -60,6 +61,7 @@ class Tracer {
   bool cachedOccluder(size_t light, const Ray& ray);
   void remember(size_t light, uint32_t object);
   void takeCounters();
+  SurfacePoint surface(const Ray& ray, const Hit& hit) const;
 
   FrameShared f_;
   RenderStats stats_;
