@@ -58,6 +58,14 @@ class Backend {
     for (int i = 0; i < n; ++i) blocked[i] = occluded(rays[i], counters);
   }
 
+  // Closest hits for a batch of `n` rays with their own origins (the reflection rays of one
+  // tile's primary hits): found[i] = intersect(rays[i], hits[i]). Backends override it with
+  // packets or streams; the hits must be exactly those of intersect().
+  virtual void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+                             TraceCounters* counters = nullptr) const {
+    for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
+  }
+
   // Coherent path for primary rays: closest hits of `n` rays that share an origin (one tile of
   // primary rays). found[i] says whether hits[i] is set. The default traces them one by one.
   virtual void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,

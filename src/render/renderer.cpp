@@ -64,6 +64,7 @@ RenderSettings renderSettings(const Config& config) {
   s.shadowCache = config.flag("shadow.caching") ? config.integer("shadow.cachesize") : 0;
   s.skipPixels = config.flag("shadow.skipnext");
   s.shadowBatch = config.flag("shadow.batch");
+  s.reflectionBatch = config.flag("reflection.batch");
   s.showExtents = config.flag("projectionextents.show");
   s.sampling = samplingSettings(config);
   return s;
@@ -114,8 +115,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   bool found[kTile * kTile];
   const int n = tileRays(cam, s.cameraSteps, x0, y0, x1, y1, rays);
   tracer.tracePrimary(rays, hits, found, n);
-  const bool batch = tracer.batchesShadows();
-  if (batch) tracer.traceTileShadows(rays, hits, found, n);
+  const bool batch = tracer.batchesTile();
+  if (batch) tracer.traceTile(rays, hits, found, n);
   int i = 0;
   for (int y = y0; y < y1; ++y) {
     bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile

@@ -41,6 +41,7 @@ struct RenderSettings {
   int shadowCache = 0;              // §4.1.2: occluders remembered per light (0: off)
   bool skipPixels = false;          // §4.1.3 (lossy)
   bool shadowBatch = true;          // primary hits' shadow rays per tile through occludedMany
+  bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
   bool skipDarkLights = false;      // no shadow ray for a light with zero diffuse and specular
   bool showExtents = false;         // §6.1: draw the projective extents
   SamplingSettings sampling;

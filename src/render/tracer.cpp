@@ -209,7 +209,19 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   pixelSlots_ = nullptr;  // a batch answers only the primary point's shadow rays
   if (depth == 0) shadowed_ = blocked_;
   const float limit = f_.settings.reflectionDistance;
+  const int batched = depth == 0 ? pixelRefl_ : -2;
+  pixelRefl_ = -2;  // a batch answers only the primary point's reflection ray
   if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
+    if (batched != -2) {  // traced by the tile's batch (traceTile): the same ray
+      assert(batched >= 0);
+      ++stats_.reflectionRays;
+      const size_t k = size_t(batched);
+      const Ray& r = reflRays_[k];
+      const Hit& h = reflHits_[k];
+      c += m.reflection * (reflFound_[k] ? shade(r, surface(r, h), depth + 1, travelled + h.t)
+                                         : f_.scene.background);
+      return c;
+    }
     Ray r;
     r.org = sp.leave;
     r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
@@ -221,19 +233,57 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   return c;
 }
 
+bool Tracer::batchesReflections() const {
+  const RenderSettings& s = f_.settings;
+  return s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
+}
+
 bool Tracer::batchesShadows() const {
   const RenderSettings& s = f_.settings;
   return s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
          !f_.scene.lights.empty();
 }
 
-void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* found, int n) {
-  const size_t nl = f_.scene.lights.size();
+void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n) {
   tileSp_.resize(size_t(n));
-  slot_.assign(size_t(n) * nl, -1);
-  batchRays_.clear();
   for (int i = 0; i < n; ++i)
     if (found[i]) tileSp_[size_t(i)] = surface(rays[i], hits[i]);
+  if (batchesShadows()) traceTileShadows(found, n);
+  if (batchesReflections()) traceTileReflections(rays, hits, found, n);
+}
+
+// The reflection rays shade() would trace at the tile's primary points, by the same condition
+// and formula, traced with one intersectMany.
+void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n) {
+  const float limit = f_.settings.reflectionDistance;
+  reflSlot_.assign(size_t(n), -1);
+  reflRays_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (!found[i]) continue;
+    const SurfacePoint& sp = tileSp_[size_t(i)];
+    if (!(sp.material->reflection > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
+    Ray r;
+    r.org = sp.leave;
+    r.dir = glm::normalize(glm::reflect(rays[i].dir, sp.normal));
+    r.tMin = 0.0f;
+    r.tMax = kInf;
+    reflSlot_[size_t(i)] = int(reflRays_.size());
+    reflRays_.push_back(r);
+  }
+  const size_t m = reflRays_.size();
+  if (m > reflCapacity_) {
+    reflCapacity_ = m;
+    reflFound_ = std::make_unique<bool[]>(m);
+  }
+  reflHits_.resize(m);
+  if (m > 0) f_.backend.intersectMany(reflRays_.data(), reflHits_.data(), reflFound_.get(), int(m), &counters_);
+  takeCounters();
+}
+
+void Tracer::traceTileShadows(const bool* found, int n) {
+  const size_t nl = f_.scene.lights.size();
+  slot_.assign(size_t(n) * nl, -1);
+  batchRays_.clear();
   // The rays lights() would trace, in the same order of tests, light by light so that
   // neighbouring rays of the batch go to the same light (coherent packets).
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
@@ -267,9 +317,11 @@ void Tracer::traceTileShadows(const Ray* rays, const Hit* hits, const bool* foun
 Color Tracer::shadeBatched(int i, const Ray& ray, const Hit& hit, bool found) {
   shadowed_ = false;
   if (!found) return f_.scene.background;
-  pixelSlots_ = slot_.data() + size_t(i) * f_.scene.lights.size();
+  pixelSlots_ = batchesShadows() ? slot_.data() + size_t(i) * f_.scene.lights.size() : nullptr;
+  pixelRefl_ = batchesReflections() ? reflSlot_[size_t(i)] : -2;
   const Color c = shade(ray, tileSp_[size_t(i)], 0, hit.t);
   pixelSlots_ = nullptr;
+  pixelRefl_ = -2;
   return c;
 }
 

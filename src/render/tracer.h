@@ -44,8 +44,14 @@ class Tracer {
   // shadow rays of a tile's primary hits, gathered light by light and traced with one
   // Backend::occludedMany call, then each pixel shaded with those answers. Same rays, same
   // counters, same image as shadePrimary.
+  // Batched reflection rays (reflection.batch): the reflection rays of a tile's primary hits
+  // traced with one Backend::intersectMany call, their hits then shaded in the pixel's turn.
+  // Same rays, same shading order, same image as shade() tracing them one by one.
   bool batchesShadows() const;
-  void traceTileShadows(const Ray* rays, const Hit* hits, const bool* found, int n);
+  bool batchesReflections() const;
+  bool batchesTile() const { return batchesShadows() || batchesReflections(); }
+  // Surface points of the tile's primary hits, then its shadow and/or reflection batches.
+  void traceTile(const Ray* rays, const Hit* hits, const bool* found, int n);
   Color shadeBatched(int i, const Ray& ray, const Hit& hit, bool found);
   // Whether the last shadePrimary found its point shadowed from some light (for skip pixels).
   bool lastPrimaryShadowed() const { return shadowed_; }
@@ -61,6 +67,8 @@ class Tracer {
   bool cachedOccluder(size_t light, const Ray& ray);
   void remember(size_t light, uint32_t object);
   void takeCounters();
+  void traceTileShadows(const bool* found, int n);
+  void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n);
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
 
   FrameShared f_;
@@ -76,6 +84,14 @@ class Tracer {
   std::unique_ptr<bool[]> batchBlocked_;
   size_t batchCapacity_ = 0;
   const int* pixelSlots_ = nullptr;  // slot_ row of the pixel being shaded; null: trace singly
+  // The tile's reflection batch: per pixel the index of its reflection ray (-1: none), the rays,
+  // their hits, and the slot of the pixel being shaded (-2: not batched, trace singly).
+  std::vector<int> reflSlot_;
+  std::vector<Ray> reflRays_;
+  std::vector<Hit> reflHits_;
+  std::unique_ptr<bool[]> reflFound_;
+  size_t reflCapacity_ = 0;
+  int pixelRefl_ = -2;
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
 };
 

@@ -244,6 +244,15 @@ class EmbreeBackend final : public Backend {
     }
   }
 
+  // Reflection rays of a tile: 16-wide packets without the coherent flag (embree.packet=1:
+  // single). Not for SPHERE_POINT: Embree's packet sphere kernel rounds differently from its
+  // single-ray one (tens of pixels differ on the thesis scenes), so native keeps rtcIntersect1.
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+                     TraceCounters* counters) const override {
+    if (packet_ == 1 || native_) return Backend::intersectMany(rays, hits, found, n, counters);
+    packets<16>(rays, hits, found, n, counters, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+  }
+
   // Shadow rays of a tile (batched light by light): the same packet width or stream as the
   // primary rays (embree.packet), coherent context.
   void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {
@@ -275,10 +284,11 @@ class EmbreeBackend final : public Backend {
   }
 
   template <int N>
-  void packets(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const {
+  void packets(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters,
+               RTCIntersectContextFlags flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    ctx.flags = flags;
     for (int base = 0; base < n; base += N) {
       const int m = std::min(N, n - base);
       alignas(64) typename PacketOf<N>::type rh;

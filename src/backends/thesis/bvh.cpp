@@ -491,6 +491,14 @@ class BvhBackend final : public Backend {
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
 
+  // Reflection rays of a tile: the same 16-lane packets (per-lane origins), incoherent but
+  // neighbouring pixels' rays mostly leave one sphere in similar directions.
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+                     TraceCounters* counters) const override {
+    for (int base = 0; base < n; base += 16)
+      packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
+  }
+
   // Shadow rays of a tile: packets of 16 (the batch is light by light, so a packet's rays head
   // for one light), any-hit per lane, a lane leaving the packet once blocked.
   void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {

@@ -1,0 +1,110 @@
+// Batched reflection rays (reflection.batch, Backend::intersectMany): the same image, bit for
+// bit, and the same ray counters as tracing each primary point's reflection ray singly, for every
+// backend, with and without batched shadow rays, on the thesis scenes and a random field.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "backends/backend.h"
+#include "render/analysis.h"
+#include "render/bench.h"
+#include "render/renderer.h"
+#include "scene/loader.h"
+
+using namespace tt;
+
+namespace {
+
+Image renderWith(const Scene& scene, const std::vector<std::string>& sets, RenderStats& st) {
+  Config config;
+  for (const std::string& kv : sets) {
+    const size_t eq = kv.find('=');
+    config.set(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  RenderSettings settings = renderSettings(config);
+  analyseScene(scene, config, settings);
+  auto backend = makeBackend(config.str("backend.name"), scene, config);
+  return render(scene, *backend, settings, &st);
+}
+
+void expectSame(const Scene& scene, const std::string& what, std::vector<std::string> sets) {
+  RenderStats one, many;
+  sets.push_back("reflection.batch=0");
+  const Image a = renderWith(scene, sets, one);
+  sets.back() = "reflection.batch=1";
+  const Image b = renderWith(scene, sets, many);
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
+  EXPECT_EQ(differ, 0u) << what << ": pixels not bit-identical";
+  EXPECT_EQ(one.primaryRays, many.primaryRays) << what;
+  EXPECT_EQ(one.shadowRays, many.shadowRays) << what;
+  EXPECT_EQ(one.shadowBlocked, many.shadowBlocked) << what;
+  EXPECT_EQ(one.shadowCacheHits, many.shadowCacheHits) << what;
+  EXPECT_EQ(one.reflectionRays, many.reflectionRays) << what;
+  EXPECT_EQ(one.nonFinite, many.nonFinite) << what;
+}
+
+const std::vector<std::vector<std::string>> kBackends = {
+    {"backend.name=thesis"},
+    {"backend.name=thesis", "hierarchy.type=bvh"},
+    {"backend.name=thesis", "hierarchy.type=octree"},
+    {"backend.name=embree"},
+    {"backend.name=embree", "embree.packet=1"},
+    {"backend.name=embree-native"},
+};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& e : v) s += (s.empty() ? "" : " ") + e;
+  return s;
+}
+
+}  // namespace
+
+TEST(ReflectionBatch, SameImageAsSingleReflectionRaysOnThesisScenes) {
+  for (const char* name : {"scene1.xml", "scene2.xml", "scene3.xml"}) {
+    const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+    for (const auto& backend : kBackends) {
+      expectSame(scene, std::string(name) + " " + join(backend), backend);
+      std::vector<std::string> lossless = backend;  // every lossless switch, smaller frame
+      for (const char* s : {"light.rangechecking=1", "camera.steps=1", "resolution.width=160",
+                            "resolution.height=120"})
+        lossless.push_back(s);
+      expectSame(scene, std::string(name) + " lossless " + join(backend), lossless);
+      std::vector<std::string> single = lossless;  // reflections batched, shadows not
+      single.push_back("shadow.batch=0");
+      expectSame(scene, std::string(name) + " shadow.batch=0 " + join(backend), single);
+    }
+  }
+}
+
+TEST(ReflectionBatch, DepthDistanceCachingAndNoShadows) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
+  for (const auto& backend : kBackends) {
+    auto with = [&](const char* s) {
+      std::vector<std::string> v = backend;
+      v.push_back("resolution.width=160");
+      v.push_back("resolution.height=120");
+      v.push_back(s);
+      return v;
+    };
+    expectSame(scene, "depth 3 " + join(backend), with("reflection.depth=3"));
+    expectSame(scene, "distance " + join(backend), with("reflection.distance=20"));
+    expectSame(scene, "caching " + join(backend), with("shadow.caching=1"));
+    expectSame(scene, "no shadows " + join(backend), with("shadow.use=0"));
+    expectSame(scene, "skipnext " + join(backend), with("shadow.skipnext=1"));
+  }
+}
+
+TEST(ReflectionBatch, SameImageOnARandomField) {
+  const Scene scene = bench::makeRandomScene(3000, 3, 7);
+  for (const auto& backend : kBackends) {
+    if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;
+    std::vector<std::string> sets = backend;
+    sets.push_back("resolution.width=200");
+    sets.push_back("resolution.height=150");
+    expectSame(scene, "random " + join(backend), sets);
+  }
+}
