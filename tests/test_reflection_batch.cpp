@@ -3,6 +3,7 @@
 // backend, with and without batched shadow rays, on the thesis scenes and a random field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ void expectSame(const Scene& scene, const std::string& what, std::vector<std::st
   EXPECT_EQ(one.shadowCacheHits, many.shadowCacheHits) << what;
   EXPECT_EQ(one.reflectionRays, many.reflectionRays) << what;
   EXPECT_EQ(one.nonFinite, many.nonFinite) << what;
+  EXPECT_EQ(one.skippedPixels, many.skippedPixels) << what;
+  // The thesis BVH's packets count their tests per packet, not per ray; every other backend
+  // traces a batch ray by ray (or counts nothing) and must count the same tests.
+  if (std::find(sets.begin(), sets.end(), "hierarchy.type=bvh") == sets.end()) {
+    EXPECT_EQ(one.objectTests, many.objectTests) << what;
+    EXPECT_EQ(one.boundTests, many.boundTests) << what;
+  }
 }
 
 const std::vector<std::vector<std::string>> kBackends = {
@@ -76,6 +84,15 @@ TEST(ReflectionBatch, SameImageAsSingleReflectionRaysOnThesisScenes) {
       std::vector<std::string> single = lossless;  // reflections batched, shadows not
       single.push_back("shadow.batch=0");
       expectSame(scene, std::string(name) + " shadow.batch=0 " + join(backend), single);
+      std::vector<std::string> reflected = lossless;  // the reflected points' shadows batched
+      reflected.push_back("reflection.shadowbatch=1");
+      expectSame(scene, std::string(name) + " reflection.shadowbatch=1 " + join(backend), reflected);
+      for (const char* rsb : {"reflection.shadowbatch=0", "reflection.shadowbatch=1"}) {
+        std::vector<std::string> deep = lossless;  // depth 3: batched depth 1, then single rays
+        deep.push_back("reflection.depth=3");
+        deep.push_back(rsb);
+        expectSame(scene, std::string(name) + " lossless depth 3 " + rsb + " " + join(backend), deep);
+      }
     }
   }
 }
@@ -92,7 +109,9 @@ TEST(ReflectionBatch, DepthDistanceCachingAndNoShadows) {
     };
     expectSame(scene, "depth 3 " + join(backend), with("reflection.depth=3"));
     expectSame(scene, "distance " + join(backend), with("reflection.distance=20"));
-    expectSame(scene, "caching " + join(backend), with("shadow.caching=1"));
+    std::vector<std::string> caching = with("shadow.caching=1");
+    caching.push_back("threads.value=1");  // the per-thread cache's counters depend on scheduling
+    expectSame(scene, "caching " + join(backend), caching);
     expectSame(scene, "no shadows " + join(backend), with("shadow.use=0"));
     expectSame(scene, "skipnext " + join(backend), with("shadow.skipnext=1"));
   }

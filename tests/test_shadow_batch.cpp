@@ -3,7 +3,9 @@
 // width, on the thesis scenes and a random field with shadow-less objects.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "backends/backend.h"
@@ -28,12 +30,15 @@ Image renderWith(const Scene& scene, const std::vector<std::string>& sets, Rende
   return render(scene, *backend, settings, &st);
 }
 
-void expectSame(const Scene& scene, const std::string& what, std::vector<std::string> sets) {
+// Renders with `off` then `on` appended to sets and expects the same pixels and counters.
+void expectSameOnOff(const Scene& scene, const std::string& what, std::vector<std::string> sets,
+                     const std::vector<std::string>& off, const std::vector<std::string>& on) {
   RenderStats one, many;
-  sets.push_back("shadow.batch=0");
-  const Image a = renderWith(scene, sets, one);
-  sets.back() = "shadow.batch=1";
-  const Image b = renderWith(scene, sets, many);
+  std::vector<std::string> a0 = sets, b0 = sets;
+  a0.insert(a0.end(), off.begin(), off.end());
+  b0.insert(b0.end(), on.begin(), on.end());
+  const Image a = renderWith(scene, a0, one);
+  const Image b = renderWith(scene, b0, many);
   ASSERT_EQ(a.pixels().size(), b.pixels().size());
   size_t differ = 0;
   for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
@@ -41,7 +46,22 @@ void expectSame(const Scene& scene, const std::string& what, std::vector<std::st
   EXPECT_EQ(one.shadowRays, many.shadowRays) << what;
   EXPECT_EQ(one.shadowBlocked, many.shadowBlocked) << what;
   EXPECT_EQ(one.reflectionRays, many.reflectionRays) << what;
+  EXPECT_EQ(one.primaryRays, many.primaryRays) << what;
+  EXPECT_EQ(one.shadowCacheHits, many.shadowCacheHits) << what;
+  EXPECT_EQ(one.shadowCacheTests, many.shadowCacheTests) << what;
+  EXPECT_EQ(one.skippedPixels, many.skippedPixels) << what;
+  EXPECT_EQ(one.nonFinite, many.nonFinite) << what;
+  // The thesis BVH's packets count their tests per packet, not per ray; every other backend
+  // traces a batch ray by ray (or counts nothing) and must count the same tests.
+  if (std::find(sets.begin(), sets.end(), "hierarchy.type=bvh") == sets.end()) {
+    EXPECT_EQ(one.objectTests, many.objectTests) << what;
+    EXPECT_EQ(one.boundTests, many.boundTests) << what;
+  }
   EXPECT_GT(one.shadowRays, 0u) << what;
+}
+
+void expectSame(const Scene& scene, const std::string& what, std::vector<std::string> sets) {
+  expectSameOnOff(scene, what, std::move(sets), {"shadow.batch=0"}, {"shadow.batch=1"});
 }
 
 const std::vector<std::vector<std::string>> kBackends = {
@@ -94,6 +114,57 @@ TEST(ShadowBatch, SameImageOnARandomFieldWithShadowlessObjects) {
 
 TEST(ShadowBatch, CachingAndSkipPixelsKeepTheSingleRayPath) {
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
-  expectSame(scene, "caching", {"hierarchy.type=bvh", "shadow.caching=1"});
+  expectSame(scene, "caching", {"hierarchy.type=bvh", "shadow.caching=1", "threads.value=1"});
   expectSame(scene, "skipnext", {"hierarchy.type=bvh", "shadow.skipnext=1"});
+}
+
+// The reflected points' shadow batch (reflection.shadowbatch=1, with both batches on):
+// against every batch off, against only that batch off, and shadow.batch on/off with the
+// reflection batch on, for every backend, scenes 1-3, reflection depth 1 and 3, range checking.
+TEST(ShadowBatch, ReflectedPointsShadowBatchSameImage) {
+  const std::vector<std::string> allOff = {"shadow.batch=0", "reflection.batch=0"};
+  const std::vector<std::string> allOn = {"shadow.batch=1", "reflection.batch=1",
+                                          "reflection.shadowbatch=1"};
+  for (const char* name : {"scene1.xml", "scene2.xml", "scene3.xml"}) {
+    const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+    for (const auto& backend : kBackends) {
+      for (const char* depth : {"reflection.depth=1", "reflection.depth=3"}) {
+        for (const char* ranged : {"light.rangechecking=0", "light.rangechecking=1"}) {
+          std::vector<std::string> sets = backend;
+          for (const char* s : {depth, ranged, "resolution.width=160", "resolution.height=120"})
+            sets.push_back(s);
+          const std::string what = std::string(name) + " " + depth + " " + ranged + " " + join(backend);
+          expectSameOnOff(scene, what + " all", sets, allOff, allOn);
+          expectSameOnOff(scene, what + " reflected", sets, {"reflection.shadowbatch=0"},
+                          {"reflection.shadowbatch=1"});
+          std::vector<std::string> reflected = sets;  // shadow.batch on/off, new path on
+          reflected.push_back("reflection.shadowbatch=1");
+          expectSame(scene, what, reflected);
+        }
+      }
+    }
+  }
+}
+
+TEST(ShadowBatch, ReflectedPointsCachingAndSkipPixelsFallBack) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
+  const std::vector<std::string> allOff = {"shadow.batch=0", "reflection.batch=0"};
+  const std::vector<std::string> allOn = {"shadow.batch=1", "reflection.batch=1",
+                                          "reflection.shadowbatch=1"};
+  for (const auto& backend : kBackends) {
+    for (const char* fallback : {"shadow.caching=1", "shadow.skipnext=1"}) {
+      for (const char* depth : {"reflection.depth=1", "reflection.depth=3"}) {
+        std::vector<std::string> sets = backend;
+        // One render thread: the shadow cache is per thread, so its counters depend on which
+        // thread traces which tile.
+        for (const char* s : {fallback, depth, "resolution.width=160", "resolution.height=120",
+                              "threads.value=1"})
+          sets.push_back(s);
+        const std::string what = std::string(fallback) + " " + depth + " " + join(backend);
+        expectSameOnOff(scene, what, sets, allOff, allOn);
+        expectSameOnOff(scene, what + " reflected", sets, {"reflection.shadowbatch=0"},
+                        {"reflection.shadowbatch=1"});
+      }
+    }
+  }
 }

@@ -30,6 +30,23 @@ inline vec3 offsetRayOrigin(const vec3& p, const vec3& n) {
   return out;
 }
 
+// std::nextafter(v, +inf) and std::nextafter(v, -inf), bit for bit (pbrt's NextFloatUp/Down),
+// inline: libm's nextafterf is an out-of-line call per moved component of every secondary origin.
+// On the bits alone, so that denormals-are-zero (the render threads' MXCSR) cannot change it.
+inline float nextFloatUp(float v) {
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  if ((bits & 0x7fffffffu) >= 0x7f800000u && bits != 0xff800000u) return v;  // NaN, +inf
+  if (bits == 0x80000000u) return std::bit_cast<float>(1u);  // -0: smallest positive subnormal
+  return std::bit_cast<float>((bits & 0x80000000u) ? bits - 1 : bits + 1);
+}
+
+inline float nextFloatDown(float v) {
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  if ((bits & 0x7fffffffu) >= 0x7f800000u && bits != 0x7f800000u) return v;  // NaN, -inf
+  if (bits == 0u) return std::bit_cast<float>(0x80000001u);  // +0: smallest negative subnormal
+  return std::bit_cast<float>((bits & 0x80000000u) ? bits + 1 : bits - 1);
+}
+
 // pbrt-v4 (OffsetRayOrigin, §6.8.6): move p along n by the projection of its per-component
 // absolute error bound pError onto n, then one float further from p in each moved component
 // so the rounding of the sum cannot pull the origin back inside the error box.
@@ -38,8 +55,8 @@ inline vec3 offsetRayOriginErrorBound(const vec3& p, const vec3& pError, const v
   const vec3 offset = d * n;
   vec3 po = p + offset;
   for (int i = 0; i < 3; ++i) {
-    if (offset[i] > 0.0f) po[i] = std::nextafter(po[i], kInf);
-    else if (offset[i] < 0.0f) po[i] = std::nextafter(po[i], -kInf);
+    if (offset[i] > 0.0f) po[i] = nextFloatUp(po[i]);
+    else if (offset[i] < 0.0f) po[i] = nextFloatDown(po[i]);
   }
   return po;
 }

@@ -36,12 +36,17 @@ class CameraFrame {
 
   Ray rayAlong(const vec3& raw) const {
     Ray r;
+    rayAlong(raw, r);
+    return r;
+  }
+  // The same ray written in place (a tile's ray array: no Ray built on the stack and copied,
+  // whose wide load would wait on the narrow stores that built it).
+  void rayAlong(const vec3& raw, Ray& r) const {
     r.org = eye_;
     r.dir = glm::normalize(raw);
     const float along = -glm::dot(r.dir, n_);  // cosine to the view axis, > 0 inside the view
     r.tMin = near_ / along;
     r.tMax = far_ / along;
-    return r;
   }
 
   FrameView view() const {

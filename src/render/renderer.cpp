@@ -65,6 +65,7 @@ RenderSettings renderSettings(const Config& config) {
   s.skipPixels = config.flag("shadow.skipnext");
   s.shadowBatch = config.flag("shadow.batch");
   s.reflectionBatch = config.flag("reflection.batch");
+  s.reflectedShadowBatch = config.flag("reflection.shadowbatch");
   s.showExtents = config.flag("projectionextents.show");
   s.sampling = samplingSettings(config);
   return s;
@@ -95,8 +96,12 @@ static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, 
   const dvec3 right = cam.rightStep(), down = cam.downStep();
   for (int y = y0; y < y1; ++y) {
     dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
-    for (int x = x0; x < x1; ++x, raw += right)
-      rays[n++] = steps ? cam.rayAlong(vec3(raw)) : cam.primary(x, y);
+    for (int x = x0; x < x1; ++x, raw += right, ++n) {
+      if (steps)
+        cam.rayAlong(vec3(raw), rays[n]);
+      else
+        rays[n] = cam.primary(x, y);
+    }
   }
   return n;
 }

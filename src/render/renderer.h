@@ -42,6 +42,7 @@ struct RenderSettings {
   bool skipPixels = false;          // §4.1.3 (lossy)
   bool shadowBatch = true;          // primary hits' shadow rays per tile through occludedMany
   bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
+  bool reflectedShadowBatch = false;  // with both: the reflected hits' shadow rays through occludedMany
   bool skipDarkLights = false;      // no shadow ray for a light with zero diffuse and specular
   bool showExtents = false;         // §6.1: draw the projective extents
   SamplingSettings sampling;

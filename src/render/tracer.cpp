@@ -17,8 +17,8 @@ static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const S
   return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
 }
 
-SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
-  SurfacePoint sp;
+// Written in place (see Tracer::surfaceInto).
+static void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   sp.p = ray.org + hit.t * ray.dir;
   sp.object = hit.object;
   if (scene.isPlane(hit.object)) {
@@ -29,6 +29,11 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   }
   if (glm::dot(sp.normal, ray.dir) > 0.0f) sp.normal = -sp.normal;
   sp.material = &scene.materials[scene.materialOf(hit.object)];
+}
+
+SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
+  SurfacePoint sp;
+  surfaceAtInto(scene, ray, hit, sp);
   return sp;
 }
 
@@ -54,9 +59,16 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 // The surface data of a hit, with the origin its secondary rays share (computed once, not once
 // per light and again for the reflection).
 SurfacePoint Tracer::surface(const Ray& ray, const Hit& hit) const {
-  SurfacePoint sp = surfaceAt(f_.scene, ray, hit);
-  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp);
+  SurfacePoint sp;
+  surfaceInto(ray, hit, sp);
   return sp;
+}
+
+// The same, written straight into a tile buffer: a SurfacePoint built on the stack and copied
+// costs a store-forwarding stall per point (its wide loads wait on the narrow stores).
+void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
+  surfaceAtInto(f_.scene, ray, hit, sp);
+  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp);
 }
 
 Tracer::Tracer(const FrameShared& frame) : f_(frame), cache_(frame.scene.lights.size()) {}
@@ -128,7 +140,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
     const int s = pixelSlots_[light];
     assert(s >= 0);
     ++stats_.shadowRays;
-    const bool blocked = batchBlocked_[size_t(s)];
+    const bool blocked = pixelBlocked_[size_t(s)];
     stats_.shadowBlocked += blocked;
     return blocked;
   }
@@ -174,7 +186,16 @@ Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint
   Color c = light.ambient * m.ambient;
   vec3 l(0.0f);
   float d = 0.0f, nl = 0.0f;
-  const LightCase k = lightCase(index, sp, l, d, nl);
+  LightCase k;
+  if (pixelTerms_) {  // computed by the tile's gather (gatherShadowRays): the same values
+    const LightTerm& t = pixelTerms_[index];
+    k = t.k;
+    l = t.l;
+    d = t.d;
+    nl = t.nl;
+  } else {
+    k = lightCase(index, sp, l, d, nl);
+  }
   if (k == LightCase::AmbientOnly) return c;
   if (k == LightCase::NeedsShadowRay && inShadow(index, sp, l, d)) {
     blocked_ = true;
@@ -207,6 +228,7 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   blocked_ = false;
   Color c = lights(ray, sp);
   pixelSlots_ = nullptr;  // a batch answers only the primary point's shadow rays
+  pixelTerms_ = nullptr;
   if (depth == 0) shadowed_ = blocked_;
   const float limit = f_.settings.reflectionDistance;
   const int batched = depth == 0 ? pixelRefl_ : -2;
@@ -216,10 +238,15 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
       assert(batched >= 0);
       ++stats_.reflectionRays;
       const size_t k = size_t(batched);
-      const Ray& r = reflRays_[k];
-      const Hit& h = reflHits_[k];
-      c += m.reflection * (reflFound_[k] ? shade(r, surface(r, h), depth + 1, travelled + h.t)
-                                         : f_.scene.background);
+      if (!reflFound_[k]) return c + m.reflection * f_.scene.background;
+      if (batchesReflectedShadows()) {  // the reflected point's shadow rays: the second batch
+        pixelSlots_ = reflShadowSlot_.data() + k * f_.scene.lights.size();
+        pixelTerms_ = reflTerms_.data() + k * f_.scene.lights.size();
+        pixelBlocked_ = reflBlocked_.get();
+      }
+      c += m.reflection * shade(reflRays_[k], reflSp_[k], depth + 1, travelled + reflHits_[k].t);
+      pixelSlots_ = nullptr;
+      pixelTerms_ = nullptr;
       return c;
     }
     Ray r;
@@ -238,6 +265,10 @@ bool Tracer::batchesReflections() const {
   return s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
 }
 
+bool Tracer::batchesReflectedShadows() const {
+  return f_.settings.reflectedShadowBatch && batchesShadows() && batchesReflections();
+}
+
 bool Tracer::batchesShadows() const {
   const RenderSettings& s = f_.settings;
   return s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
@@ -247,7 +278,7 @@ bool Tracer::batchesShadows() const {
 void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n) {
   tileSp_.resize(size_t(n));
   for (int i = 0; i < n; ++i)
-    if (found[i]) tileSp_[size_t(i)] = surface(rays[i], hits[i]);
+    if (found[i]) surfaceInto(rays[i], hits[i], tileSp_[size_t(i)]);
   if (batchesShadows()) traceTileShadows(found, n);
   if (batchesReflections()) traceTileReflections(rays, hits, found, n);
 }
@@ -262,13 +293,12 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
     if (!found[i]) continue;
     const SurfacePoint& sp = tileSp_[size_t(i)];
     if (!(sp.material->reflection > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
-    Ray r;
+    reflSlot_[size_t(i)] = int(reflRays_.size());
+    Ray& r = reflRays_.emplace_back();  // in place: no stack copy (store-forwarding stall)
     r.org = sp.leave;
     r.dir = glm::normalize(glm::reflect(rays[i].dir, sp.normal));
     r.tMin = 0.0f;
     r.tMax = kInf;
-    reflSlot_[size_t(i)] = int(reflRays_.size());
-    reflRays_.push_back(r);
   }
   const size_t m = reflRays_.size();
   if (m > reflCapacity_) {
@@ -278,33 +308,58 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   reflHits_.resize(m);
   if (m > 0) f_.backend.intersectMany(reflRays_.data(), reflHits_.data(), reflFound_.get(), int(m), &counters_);
   takeCounters();
+  reflSp_.resize(m);
+  for (size_t k = 0; k < m; ++k)
+    if (reflFound_[k]) surfaceInto(reflRays_[k], reflHits_[k], reflSp_[k]);
+  if (!batchesReflectedShadows()) return;
+  // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
+  gatherShadowRays(reflSp_.data(), reflFound_.get(), int(m), reflShadowSlot_, reflTerms_,
+                   reflShadowRays_);
+  const size_t nr = reflShadowRays_.size();
+  if (nr > reflBlockedCapacity_) {
+    reflBlockedCapacity_ = nr;
+    reflBlocked_ = std::make_unique<bool[]>(nr);
+  }
+  if (nr > 0)
+    f_.backend.occludedMany(reflShadowRays_.data(), reflBlocked_.get(), int(nr), &counters_);
+  takeCounters();
 }
 
-void Tracer::traceTileShadows(const bool* found, int n) {
+// The rays lights() would trace at the points sp[i] with found[i], in the same order of tests,
+// light by light so that neighbouring rays of the batch go to the same light (coherent packets);
+// slot[i * lights + light] is the index of a ray in rays, -1 for none.
+void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
+                              std::vector<int>& slot, std::vector<LightTerm>& terms,
+                              std::vector<Ray>& rays) const {
   const size_t nl = f_.scene.lights.size();
-  slot_.assign(size_t(n) * nl, -1);
-  batchRays_.clear();
-  // The rays lights() would trace, in the same order of tests, light by light so that
-  // neighbouring rays of the batch go to the same light (coherent packets).
+  slot.assign(size_t(n) * nl, -1);
+  terms.resize(size_t(n) * nl);
+  rays.clear();
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   // (4x4 pixel blocks per packet instead of tile rows: no faster on 100k spheres.)
   for (size_t li = 0; li < nl; ++li) {
     for (int i = 0; i < n; ++i) {
       if (!found[i]) continue;
-      const SurfacePoint& sp = tileSp_[size_t(i)];
+      const SurfacePoint& sp = sps[i];
       if (ranged && (!f_.reach.anyLight(sp.object) || !f_.reach.reaches(sp.object, li))) continue;
-      vec3 l(0.0f);
-      float d = 0.0f, cosine = 0.0f;
-      if (lightCase(li, sp, l, d, cosine) != LightCase::NeedsShadowRay) continue;
-      Ray r;
+      LightTerm& t = terms[size_t(i) * nl + li];  // kept for lightContribution
+      t.l = vec3(0.0f);
+      t.d = 0.0f;
+      t.nl = 0.0f;
+      t.k = lightCase(li, sp, t.l, t.d, t.nl);
+      if (t.k != LightCase::NeedsShadowRay) continue;
+      slot[size_t(i) * nl + li] = int(rays.size());
+      Ray& r = rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
       r.org = sp.leave;
-      r.dir = l;
+      r.dir = t.l;
       r.tMin = 0.0f;
-      r.tMax = d;
-      slot_[size_t(i) * nl + li] = int(batchRays_.size());
-      batchRays_.push_back(r);
+      r.tMax = t.d;
     }
   }
+}
+
+void Tracer::traceTileShadows(const bool* found, int n) {
+  gatherShadowRays(tileSp_.data(), found, n, slot_, terms_, batchRays_);
   if (batchRays_.size() > batchCapacity_) {
     batchCapacity_ = batchRays_.size();
     batchBlocked_ = std::make_unique<bool[]>(batchCapacity_);
@@ -318,9 +373,12 @@ Color Tracer::shadeBatched(int i, const Ray& ray, const Hit& hit, bool found) {
   shadowed_ = false;
   if (!found) return f_.scene.background;
   pixelSlots_ = batchesShadows() ? slot_.data() + size_t(i) * f_.scene.lights.size() : nullptr;
+  pixelBlocked_ = batchBlocked_.get();
+  pixelTerms_ = pixelSlots_ ? terms_.data() + size_t(i) * f_.scene.lights.size() : nullptr;
   pixelRefl_ = batchesReflections() ? reflSlot_[size_t(i)] : -2;
   const Color c = shade(ray, tileSp_[size_t(i)], 0, hit.t);
   pixelSlots_ = nullptr;
+  pixelTerms_ = nullptr;
   pixelRefl_ = -2;
   return c;
 }

@@ -49,6 +49,9 @@ class Tracer {
   // Same rays, same shading order, same image as shade() tracing them one by one.
   bool batchesShadows() const;
   bool batchesReflections() const;
+  // Batched shadow rays of the reflected points (reflection.shadowbatch, with both batches on):
+  // the shadow rays of the depth-1 hits of the reflection batch, one more occludedMany per tile.
+  bool batchesReflectedShadows() const;
   bool batchesTile() const { return batchesShadows() || batchesReflections(); }
   // Surface points of the tile's primary hits, then its shadow and/or reflection batches.
   void traceTile(const Ray* rays, const Hit* hits, const bool* found, int n);
@@ -63,13 +66,23 @@ class Tracer {
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp);
   enum class LightCase { AmbientOnly, Lit, NeedsShadowRay };
   LightCase lightCase(size_t light, const SurfacePoint& sp, vec3& l, float& d, float& nl) const;
+  // lightCase's answer for one point and light, kept by the tile's gather for the shading.
+  struct LightTerm {
+    vec3 l;
+    float d;
+    float nl;
+    LightCase k;
+  };
   bool inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance);
   bool cachedOccluder(size_t light, const Ray& ray);
   void remember(size_t light, uint32_t object);
   void takeCounters();
+  void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, std::vector<int>& slot,
+                        std::vector<LightTerm>& terms, std::vector<Ray>& rays) const;
   void traceTileShadows(const bool* found, int n);
   void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n);
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
+  void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
 
   FrameShared f_;
   RenderStats stats_;
@@ -83,7 +96,10 @@ class Tracer {
   std::vector<Ray> batchRays_;
   std::unique_ptr<bool[]> batchBlocked_;
   size_t batchCapacity_ = 0;
-  const int* pixelSlots_ = nullptr;  // slot_ row of the pixel being shaded; null: trace singly
+  const int* pixelSlots_ = nullptr;  // slot row of the point being shaded; null: trace singly
+  const bool* pixelBlocked_ = nullptr;  // the answers pixelSlots_ indexes
+  const LightTerm* pixelTerms_ = nullptr;  // with pixelSlots_: lightCase per light, precomputed
+  std::vector<LightTerm> terms_;           // per pixel and light (where lights() asks)
   // The tile's reflection batch: per pixel the index of its reflection ray (-1: none), the rays,
   // their hits, and the slot of the pixel being shaded (-2: not batched, trace singly).
   std::vector<int> reflSlot_;
@@ -92,6 +108,13 @@ class Tracer {
   std::unique_ptr<bool[]> reflFound_;
   size_t reflCapacity_ = 0;
   int pixelRefl_ = -2;
+  // The reflected points' surfaces and their shadow batch (slots per point and light, as slot_).
+  std::vector<SurfacePoint> reflSp_;
+  std::vector<int> reflShadowSlot_;
+  std::vector<LightTerm> reflTerms_;
+  std::vector<Ray> reflShadowRays_;
+  std::unique_ptr<bool[]> reflBlocked_;
+  size_t reflBlockedCapacity_ = 0;
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
 };
 

@@ -44,6 +44,7 @@ const std::vector<ConfigKey>& configKeys() {
       {"reflection.depth", "1", "reflection depth (§4.2)"},
       {"reflection.distance", "0", "stop reflecting after this distance travelled; 0: never"},
       {"reflection.batch", "1", "reflection rays of a tile's primary hits traced as one batch (intersectMany); same image"},
+      {"reflection.shadowbatch", "0", "with shadow.batch and reflection.batch: the reflected hits' shadow rays as one more batch; same image (measured no faster on scene 3: off)"},
       {"projectionextents.value", "0", "projective extents (§6.1)"},
       {"projectionextents.show", "0", "draw the extents"},
       {"projectionextents.sorted", "0", "depth-sorted extents with early exit (§6.1)"},
