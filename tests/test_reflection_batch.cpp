@@ -11,47 +11,16 @@
 #include "render/analysis.h"
 #include "render/bench.h"
 #include "render/renderer.h"
+#include "render_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
 
 namespace {
 
-Image renderWith(const Scene& scene, const std::vector<std::string>& sets, RenderStats& st) {
-  Config config;
-  for (const std::string& kv : sets) {
-    const size_t eq = kv.find('=');
-    config.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  RenderSettings settings = renderSettings(config);
-  analyseScene(scene, config, settings);
-  auto backend = makeBackend(config.str("backend.name"), scene, config);
-  return render(scene, *backend, settings, &st);
-}
 
-void expectSame(const Scene& scene, const std::string& what, std::vector<std::string> sets) {
-  RenderStats one, many;
-  sets.push_back("reflection.batch=0");
-  const Image a = renderWith(scene, sets, one);
-  sets.back() = "reflection.batch=1";
-  const Image b = renderWith(scene, sets, many);
-  ASSERT_EQ(a.pixels().size(), b.pixels().size());
-  size_t differ = 0;
-  for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
-  EXPECT_EQ(differ, 0u) << what << ": pixels not bit-identical";
-  EXPECT_EQ(one.primaryRays, many.primaryRays) << what;
-  EXPECT_EQ(one.shadowRays, many.shadowRays) << what;
-  EXPECT_EQ(one.shadowBlocked, many.shadowBlocked) << what;
-  EXPECT_EQ(one.shadowCacheHits, many.shadowCacheHits) << what;
-  EXPECT_EQ(one.reflectionRays, many.reflectionRays) << what;
-  EXPECT_EQ(one.nonFinite, many.nonFinite) << what;
-  EXPECT_EQ(one.skippedPixels, many.skippedPixels) << what;
-  // The thesis BVH's packets count their tests per packet, not per ray; every other backend
-  // traces a batch ray by ray (or counts nothing) and must count the same tests.
-  if (std::find(sets.begin(), sets.end(), "hierarchy.type=bvh") == sets.end()) {
-    EXPECT_EQ(one.objectTests, many.objectTests) << what;
-    EXPECT_EQ(one.boundTests, many.boundTests) << what;
-  }
+void expectSame(const Scene& scene, const std::string& what, const std::vector<std::string>& sets) {
+  tt::testing::expectSameRender(scene, what, sets, {"reflection.batch=0"}, {"reflection.batch=1"});
 }
 
 const std::vector<std::vector<std::string>> kBackends = {

@@ -12,52 +12,24 @@
 #include "render/analysis.h"
 #include "render/bench.h"
 #include "render/renderer.h"
+#include "render_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
 
 namespace {
 
-Image renderWith(const Scene& scene, const std::vector<std::string>& sets, RenderStats& st) {
-  Config config;
-  for (const std::string& kv : sets) {
-    const size_t eq = kv.find('=');
-    config.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  RenderSettings settings = renderSettings(config);
-  analyseScene(scene, config, settings);
-  auto backend = makeBackend(config.str("backend.name"), scene, config);
-  return render(scene, *backend, settings, &st);
-}
+using tt::testing::renderWith;
 
 // Renders with `off` then `on` appended to sets and expects the same pixels and counters.
-void expectSameOnOff(const Scene& scene, const std::string& what, std::vector<std::string> sets,
+void expectSameOnOff(const Scene& scene, const std::string& what, const std::vector<std::string>& sets,
                      const std::vector<std::string>& off, const std::vector<std::string>& on) {
-  RenderStats one, many;
-  std::vector<std::string> a0 = sets, b0 = sets;
+  tt::testing::expectSameRender(scene, what, sets, off, on);
+  RenderStats st;
+  std::vector<std::string> a0 = sets;
   a0.insert(a0.end(), off.begin(), off.end());
-  b0.insert(b0.end(), on.begin(), on.end());
-  const Image a = renderWith(scene, a0, one);
-  const Image b = renderWith(scene, b0, many);
-  ASSERT_EQ(a.pixels().size(), b.pixels().size());
-  size_t differ = 0;
-  for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
-  EXPECT_EQ(differ, 0u) << what << ": pixels not bit-identical";
-  EXPECT_EQ(one.shadowRays, many.shadowRays) << what;
-  EXPECT_EQ(one.shadowBlocked, many.shadowBlocked) << what;
-  EXPECT_EQ(one.reflectionRays, many.reflectionRays) << what;
-  EXPECT_EQ(one.primaryRays, many.primaryRays) << what;
-  EXPECT_EQ(one.shadowCacheHits, many.shadowCacheHits) << what;
-  EXPECT_EQ(one.shadowCacheTests, many.shadowCacheTests) << what;
-  EXPECT_EQ(one.skippedPixels, many.skippedPixels) << what;
-  EXPECT_EQ(one.nonFinite, many.nonFinite) << what;
-  // The thesis BVH's packets count their tests per packet, not per ray; every other backend
-  // traces a batch ray by ray (or counts nothing) and must count the same tests.
-  if (std::find(sets.begin(), sets.end(), "hierarchy.type=bvh") == sets.end()) {
-    EXPECT_EQ(one.objectTests, many.objectTests) << what;
-    EXPECT_EQ(one.boundTests, many.boundTests) << what;
-  }
-  EXPECT_GT(one.shadowRays, 0u) << what;
+  renderWith(scene, a0, st);
+  EXPECT_GT(st.shadowRays, 0u) << what;
 }
 
 void expectSame(const Scene& scene, const std::string& what, std::vector<std::string> sets) {
