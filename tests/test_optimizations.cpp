@@ -10,6 +10,7 @@
 #include "backends/backend.h"
 #include "render/analysis.h"
 #include "render/renderer.h"
+#include "render_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
@@ -20,19 +21,13 @@ Scene thesisScene(const std::string& name) {
   return loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
 }
 
+// The analysis off unless a test switches it on, so each switch is measured alone.
 Image renderSet(const Scene& scene, const std::vector<std::string>& sets, RenderStats* st = nullptr,
                 int threads = 0) {
-  Config config;
-  config.set("analysis.use", "0");
-  config.set("threads.value", std::to_string(threads));
-  for (const std::string& kv : sets) {
-    const size_t eq = kv.find('=');
-    config.set(kv.substr(0, eq), kv.substr(eq + 1));
-  }
-  RenderSettings settings = renderSettings(config);
-  analyseScene(scene, config, settings);
-  auto backend = makeBackend(config.str("backend.name"), scene, config);
-  return render(scene, *backend, settings, st);
+  std::vector<std::string> all = {"analysis.use=0", "threads.value=" + std::to_string(threads)};
+  all.insert(all.end(), sets.begin(), sets.end());
+  RenderStats local;
+  return tt::testing::renderWith(scene, all, st ? *st : local);
 }
 
 struct Error {
