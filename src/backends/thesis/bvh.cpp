@@ -427,6 +427,47 @@ inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tm
 
 constexpr int kStackSize = 256;
 
+// Up to 16 rays as SIMD lanes for the 4-wide node's slab test, shared by the closest-hit and
+// the any-hit packet traversals. Idle lanes (m < 16) repeat the last ray; callers mask them off.
+struct Lanes16 {
+  simd::f16 ox, oy, oz, ix, iy, iz, tmin;
+  unsigned negX = 0, negY = 0, negZ = 0;  // lanes whose reciprocal direction is negative
+
+  // Writes each lane's tMax to tmax (64-byte aligned, 16 floats).
+  Lanes16(const Ray* r, int m, float* tmax) {
+    alignas(64) float o[3][16], inv[3][16], t0[16];
+    for (int i = 0; i < 16; ++i) {
+      const Ray& ray = r[std::min(i, m - 1)];
+      for (int a = 0; a < 3; ++a) {
+        o[a][i] = ray.org[a];
+        inv[a][i] = 1.0f / ray.dir[a];
+      }
+      negX |= unsigned(std::signbit(inv[0][i])) << i;
+      negY |= unsigned(std::signbit(inv[1][i])) << i;
+      negZ |= unsigned(std::signbit(inv[2][i])) << i;
+      t0[i] = ray.tMin;
+      tmax[i] = ray.tMax;
+    }
+    ox = simd::load16(o[0]), oy = simd::load16(o[1]), oz = simd::load16(o[2]);
+    ix = simd::load16(inv[0]), iy = simd::load16(inv[1]), iz = simd::load16(inv[2]);
+    tmin = simd::load16(t0);
+  }
+
+  // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
+  unsigned slab(const Node4& n, int c, const simd::f16& far, simd::f16& entry) const {
+    using namespace simd;
+    const f16 t0x = (splat16(n.b[0][c]) - ox) * ix, t1x = (splat16(n.b[3][c]) - ox) * ix;
+    const f16 t0y = (splat16(n.b[1][c]) - oy) * iy, t1y = (splat16(n.b[4][c]) - oy) * iy;
+    const f16 t0z = (splat16(n.b[2][c]) - oz) * iz, t1z = (splat16(n.b[5][c]) - oz) * iz;
+    entry = maxNaNFirst(select(negX, t1x, t0x),
+                        maxNaNFirst(select(negY, t1y, t0y), maxNaNFirst(select(negZ, t1z, t0z), tmin)));
+    const f16 exit = minNaNFirst(select(negX, t0x, t1x),
+                                 minNaNFirst(select(negY, t0y, t1y), minNaNFirst(select(negZ, t0z, t1z), far))) *
+                     splat16(kFarPad);
+    return lessEqualMask(entry, exit);
+  }
+};
+
 class BvhBackend final : public Backend {
  public:
   BvhBackend(const Scene& scene, const Config& config) : prims_(scene, config) {
@@ -570,29 +611,12 @@ class BvhBackend final : public Backend {
 
   void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters) const {
     using namespace simd;
-    alignas(64) float ox[16], oy[16], oz[16], ix[16], iy[16], iz[16], tmin[16], best[16];
+    alignas(64) float best[16];
     uint32_t obj[16];
-    unsigned negX = 0, negY = 0, negZ = 0;
-    for (int i = 0; i < 16; ++i) {
-      const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray, masked off
-      ox[i] = ray.org.x;
-      oy[i] = ray.org.y;
-      oz[i] = ray.org.z;
-      ix[i] = 1.0f / ray.dir.x;
-      iy[i] = 1.0f / ray.dir.y;
-      iz[i] = 1.0f / ray.dir.z;
-      negX |= unsigned(std::signbit(ix[i])) << i;
-      negY |= unsigned(std::signbit(iy[i])) << i;
-      negZ |= unsigned(std::signbit(iz[i])) << i;
-      tmin[i] = ray.tMin;
-      best[i] = ray.tMax;
-      obj[i] = UINT32_MAX;
-    }
+    std::fill(obj, obj + 16, UINT32_MAX);
+    const Lanes16 packet(r, m, best);
     uint64_t boxTests = 0, objectTests = 0;
     if (!nodes_.empty()) {
-      const f16 OX = load16(ox), OY = load16(oy), OZ = load16(oz);
-      const f16 IX = load16(ix), IY = load16(iy), IZ = load16(iz), TMIN = load16(tmin);
-      const f16 pad = splat16(kFarPad);
       struct Entry {
         uint32_t code;
         unsigned mask;
@@ -628,16 +652,8 @@ class BvhBackend final : public Backend {
         Entry kids[4];
         int nk = 0;
         for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
-          const f16 t0x = (splat16(n.b[0][c]) - OX) * IX, t1x = (splat16(n.b[3][c]) - OX) * IX;
-          const f16 t0y = (splat16(n.b[1][c]) - OY) * IY, t1y = (splat16(n.b[4][c]) - OY) * IY;
-          const f16 t0z = (splat16(n.b[2][c]) - OZ) * IZ, t1z = (splat16(n.b[5][c]) - OZ) * IZ;
-          const f16 entry = maxNaNFirst(select(negX, t1x, t0x),
-                                        maxNaNFirst(select(negY, t1y, t0y),
-                                                    maxNaNFirst(select(negZ, t1z, t0z), TMIN)));
-          const f16 exit = minNaNFirst(select(negX, t0x, t1x),
-                                       minNaNFirst(select(negY, t0y, t1y),
-                                                   minNaNFirst(select(negZ, t0z, t1z), B))) * pad;
-          const unsigned hit = lessEqualMask(entry, exit) & e.mask;
+          f16 entry;
+          const unsigned hit = packet.slab(n, c, B, entry) & e.mask;
           if (!hit) continue;
           Entry k{n.child[c], hit, minOf(hit, entry)};
           int j = nk++;
@@ -670,26 +686,9 @@ class BvhBackend final : public Backend {
     unsigned done = 0;  // lanes found blocked
     uint64_t boxTests = 0, objectTests = 0;
     if (!nodes_.empty()) {
-      alignas(64) float ox[16], oy[16], oz[16], ix[16], iy[16], iz[16], tmin[16], tmax[16];
-      unsigned negX = 0, negY = 0, negZ = 0;
-      for (int i = 0; i < 16; ++i) {
-        const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray, masked off
-        ox[i] = ray.org.x;
-        oy[i] = ray.org.y;
-        oz[i] = ray.org.z;
-        ix[i] = 1.0f / ray.dir.x;
-        iy[i] = 1.0f / ray.dir.y;
-        iz[i] = 1.0f / ray.dir.z;
-        negX |= unsigned(std::signbit(ix[i])) << i;
-        negY |= unsigned(std::signbit(iy[i])) << i;
-        negZ |= unsigned(std::signbit(iz[i])) << i;
-        tmin[i] = ray.tMin;
-        tmax[i] = ray.tMax;
-      }
-      const f16 OX = load16(ox), OY = load16(oy), OZ = load16(oz);
-      const f16 IX = load16(ix), IY = load16(iy), IZ = load16(iz);
-      const f16 TMIN = load16(tmin), TMAX = load16(tmax);
-      const f16 pad = splat16(kFarPad);
+      alignas(64) float tmax[16];
+      const Lanes16 packet(r, m, tmax);
+      const f16 TMAX = load16(tmax);
       struct Entry {
         uint32_t code;
         unsigned mask;
@@ -720,16 +719,8 @@ class BvhBackend final : public Backend {
         const Node4& n = nodes_[e.code];
         for (int c = 3; c >= 0; --c) {
           if (n.child[c] == kEmpty) continue;
-          const f16 t0x = (splat16(n.b[0][c]) - OX) * IX, t1x = (splat16(n.b[3][c]) - OX) * IX;
-          const f16 t0y = (splat16(n.b[1][c]) - OY) * IY, t1y = (splat16(n.b[4][c]) - OY) * IY;
-          const f16 t0z = (splat16(n.b[2][c]) - OZ) * IZ, t1z = (splat16(n.b[5][c]) - OZ) * IZ;
-          const f16 entry = maxNaNFirst(select(negX, t1x, t0x),
-                                        maxNaNFirst(select(negY, t1y, t0y),
-                                                    maxNaNFirst(select(negZ, t1z, t0z), TMIN)));
-          const f16 exit = minNaNFirst(select(negX, t0x, t1x),
-                                       minNaNFirst(select(negY, t0y, t1y),
-                                                   minNaNFirst(select(negZ, t0z, t1z), TMAX))) * pad;
-          const unsigned hit = lessEqualMask(entry, exit) & e.mask;
+          f16 entry;
+          const unsigned hit = packet.slab(n, c, TMAX, entry) & e.mask;
           if (hit) stack[sp++] = {n.child[c], hit};
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
