@@ -27,6 +27,10 @@ struct FrameView {
 struct TraceCounters {
   uint64_t objectTests = 0;  // ray/object intersection tests (hand-written backends only)
   uint64_t boundTests = 0;   // ray/bounding-volume tests
+  void add(const TraceCounters& o) {
+    objectTests += o.objectTests;
+    boundTests += o.boundTests;
+  }
 };
 
 // Per-frame facts a backend reports after beginFrame (for --stats and --explain).

@@ -1,6 +1,7 @@
 // Flat arrays of the scene's primitives, shared by the backends' inner loops.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "backends/backend.h"
@@ -29,6 +30,26 @@ struct Primitives {
   // Closest plane hit below hit.t; updates hit. Returns true if one was found.
   bool intersectPlanes(const Ray& ray, Hit& hit, TraceCounters* counters) const;
   bool occludedByPlanes(const Ray& ray, TraceCounters* counters) const;
+
+  // Closest hit with the planes first: their nearest hit cuts the sphere search short. A sphere
+  // at exactly the plane's t still wins, as in the flat loop (spheres first, planes strictly
+  // nearer). `searchSpheres(cut, best, local)` searches the spheres below cut.tMax, updating best.
+  template <class SphereSearch>
+  bool closestPlanesFirst(const Ray& ray, Hit& hit, TraceCounters* counters, SphereSearch&& searchSpheres) const {
+    Hit plane;
+    plane.t = ray.tMax;
+    const bool onPlane = intersectPlanes(ray, plane, counters);
+    Ray cut = ray;
+    if (onPlane) cut.tMax = std::nextafter(plane.t, kInf);
+    Hit best;
+    best.t = cut.tMax;
+    TraceCounters local;
+    const bool found = searchSpheres(cut, best, local);
+    if (counters) counters->add(local);
+    if (found) hit = best;
+    else if (onPlane) hit = plane;
+    return found || onPlane;
+  }
 };
 
 }  // namespace tt

@@ -74,7 +74,7 @@ void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const
 Tracer::Tracer(const FrameShared& frame) : f_(frame), cache_(frame.scene.lights.size()) {}
 
 void Tracer::takeCounters() {
-  stats_.objectTests += counters_.objectTests;
+  stats_.objectTests += counters_.objectTests;  // RenderStats keeps its own plain counters
   stats_.boundTests += counters_.boundTests;
   counters_ = {};
 }

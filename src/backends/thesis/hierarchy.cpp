@@ -137,27 +137,12 @@ class HierarchyBackend final : public Backend {
     flatten(root, 0);
   }
 
-  // Planes first: their closest hit cuts the sphere traversal short (a sphere at the same t
-  // still wins, as in the flat loop, which tests spheres first and planes strictly nearer).
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
-    Hit plane;
-    plane.t = ray.tMax;
-    const bool onPlane = prims_.intersectPlanes(ray, plane, counters);
-    Ray cut = ray;
-    if (onPlane) cut.tMax = std::nextafter(plane.t, kInf);
-    const RayBoxQuery q(cut);
-    Hit best;
-    best.t = cut.tMax;
-    bool found = false;
-    TraceCounters local;
-    closest(0, cut, q, best, found, local);
-    if (counters) {
-      counters->objectTests += local.objectTests;
-      counters->boundTests += local.boundTests;
-    }
-    if (found) hit = best;
-    else if (onPlane) hit = plane;
-    return found || onPlane;
+    return prims_.closestPlanesFirst(ray, hit, counters, [&](const Ray& cut, Hit& best, TraceCounters& local) {
+      bool found = false;
+      closest(0, cut, RayBoxQuery(cut), best, found, local);
+      return found;
+    });
   }
 
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
@@ -171,10 +156,7 @@ class HierarchyBackend final : public Backend {
     TraceCounters local;
     object = UINT32_MAX;
     const bool hit = any(0, ray, q, object, local);
-    if (counters) {
-      counters->objectTests += local.objectTests;
-      counters->boundTests += local.boundTests;
-    }
+    if (counters) counters->add(local);
     return hit || prims_.occludedByPlanes(ray, counters);
   }
 

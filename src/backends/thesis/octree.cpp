@@ -57,19 +57,10 @@ class OctreeBackend final : public Backend {
     build(0, root.padded(pad_), all, 1);
   }
 
-  // Planes first: their closest hit ends the walk early (a sphere at the same t still wins, as
-  // in the flat loop, which tests spheres first and planes strictly nearer).
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
-    Hit plane;
-    plane.t = ray.tMax;
-    const bool onPlane = prims_.intersectPlanes(ray, plane, counters);
-    Ray cut = ray;
-    if (onPlane) cut.tMax = std::nextafter(plane.t, kInf);
-    Hit best;
-    best.t = cut.tMax;
-    bool found = false;
-    TraceCounters local;
-    if (!nodes_.empty()) {
+    return prims_.closestPlanesFirst(ray, hit, counters, [&](const Ray& cut, Hit& best, TraceCounters& local) {
+      bool found = false;
+      if (nodes_.empty()) return found;
       const RayBoxQuery q(cut);
       float t0, t1;
       ++local.boundTests;
@@ -77,14 +68,8 @@ class OctreeBackend final : public Backend {
         Mailbox mail;
         closest(0, t0, t1, cut, q, best, found, mail, local);
       }
-    }
-    if (counters) {
-      counters->objectTests += local.objectTests;
-      counters->boundTests += local.boundTests;
-    }
-    if (found) hit = best;
-    else if (onPlane) hit = plane;
-    return found || onPlane;
+      return found;
+    });
   }
 
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
@@ -106,10 +91,7 @@ class OctreeBackend final : public Backend {
         hit = any(0, t0, t1, ray, q, mail, object, local);
       }
     }
-    if (counters) {
-      counters->objectTests += local.objectTests;
-      counters->boundTests += local.boundTests;
-    }
+    if (counters) counters->add(local);
     return hit || prims_.occludedByPlanes(ray, counters);
   }
 
