@@ -7,46 +7,14 @@
 #include <string>
 
 #include "backends/backend.h"
+#include "rays_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
 
 namespace {
 
-struct Bounds {
-  vec3 lo{kInf}, hi{-kInf};
-};
-
-Bounds sceneBounds(const Scene& s) {
-  Bounds b;
-  for (const Sphere& sp : s.spheres) {
-    b.lo = glm::min(b.lo, sp.center - sp.radius);
-    b.hi = glm::max(b.hi, sp.center + sp.radius);
-  }
-  b.lo = glm::min(b.lo, s.camera.eye);
-  b.hi = glm::max(b.hi, s.camera.eye);
-  return b;
-}
-
-std::vector<Ray> randomRays(const Scene& s, int count, unsigned seed) {
-  std::mt19937 rng(seed);
-  const Bounds b = sceneBounds(s);
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
-  std::vector<Ray> rays(count);
-  for (Ray& r : rays) {
-    const vec3 t(u01(rng), u01(rng), u01(rng));
-    r.org = b.lo + t * (b.hi - b.lo);
-    // Half the rays aim at a random sphere so most of them hit something.
-    vec3 d(gauss(rng), gauss(rng), gauss(rng));
-    if (u01(rng) < 0.5f && !s.spheres.empty())
-      d = s.spheres[rng() % s.spheres.size()].center - r.org + 0.5f * d;
-    r.dir = glm::normalize(d);
-    r.tMin = 0.0f;
-    r.tMax = u01(rng) < 0.2f ? 50.0f + 400.0f * u01(rng) : kInf;
-  }
-  return rays;
-}
+using tt::testing::randomRays;
 
 void expectAgreement(const std::string& sceneFile, const std::string& other) {
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + sceneFile);

@@ -13,9 +13,13 @@
 
 #include "backends/backend.h"
 #include "backends/thesis/bvh.h"
+#include "rays_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
+using tt::testing::randomRays;
+using tt::testing::sceneBounds;
+using tt::testing::Bounds;
 
 namespace {
 
@@ -48,21 +52,6 @@ std::unique_ptr<Backend> make(const Variant& v, const Scene& scene) {
   return makeBackend(v.backend, scene, c);
 }
 
-struct Bounds {
-  vec3 lo{kInf}, hi{-kInf};
-};
-
-Bounds sceneBounds(const Scene& s) {
-  Bounds b;
-  for (const Sphere& sp : s.spheres) {
-    b.lo = glm::min(b.lo, sp.center - sp.radius);
-    b.hi = glm::max(b.hi, sp.center + sp.radius);
-  }
-  b.lo = glm::min(b.lo, s.camera.eye);
-  b.hi = glm::max(b.hi, s.camera.eye);
-  return b;
-}
-
 // N random spheres in a cube plus a ground plane; every 7th sphere casts no shadow.
 Scene randomScene(int n, unsigned seed, bool plane = true) {
   Scene s;
@@ -87,39 +76,6 @@ Scene randomScene(int n, unsigned seed, bool plane = true) {
   return s;
 }
 
-// Random rays: origins in the scene's box, half aimed at a sphere, 20% with a finite tMax, and
-// `axisFraction` of them parallel to an axis (two exact zero components, signed zeros mixed).
-std::vector<Ray> randomRays(const Scene& s, int count, unsigned seed, float axisFraction = 0.1f) {
-  std::mt19937 rng(seed);
-  const Bounds b = sceneBounds(s);
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
-  std::vector<Ray> rays(count);
-  for (Ray& r : rays) {
-    const vec3 t(u01(rng), u01(rng), u01(rng));
-    r.org = b.lo + t * (b.hi - b.lo);
-    vec3 d(gauss(rng), gauss(rng), gauss(rng));
-    if (u01(rng) < 0.5f && !s.spheres.empty())
-      d = s.spheres[rng() % s.spheres.size()].center - r.org + 0.5f * d;
-    if (u01(rng) < axisFraction) {
-      const int axis = int(rng() % 3);
-      const float sign = (rng() & 1) ? 1.0f : -1.0f;
-      vec3 a((rng() & 1) ? 0.0f : -0.0f, (rng() & 1) ? 0.0f : -0.0f, (rng() & 1) ? 0.0f : -0.0f);
-      a[axis] = sign;
-      d = a;
-      // Aim it through a sphere: copy the sphere centre's other two coordinates.
-      if (!s.spheres.empty() && (rng() & 1)) {
-        const vec3 c = s.spheres[rng() % s.spheres.size()].center;
-        for (int k = 0; k < 3; ++k)
-          if (k != axis) r.org[k] = c[k];
-      }
-    }
-    r.dir = glm::normalize(d);
-    r.tMin = 0.0f;
-    r.tMax = u01(rng) < 0.2f ? 0.1f * glm::length(b.hi - b.lo) * (0.1f + u01(rng)) : kInf;
-  }
-  return rays;
-}
 
 struct Tally {
   int rays = 0, hits = 0, hitMismatch = 0, objectMismatch = 0, tMismatch = 0, occludedMismatch = 0;

@@ -11,6 +11,7 @@
 #include "backends/backend.h"
 #include "core/bounds.h"
 #include "render/renderer.h"
+#include "rays_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
@@ -29,33 +30,7 @@ Scene thesisScene(const std::string& file) {
   return loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + file);
 }
 
-// Random rays as in test_backends.cpp: origins in the scene's box, half aimed at a sphere,
-// a fifth with a finite tMax.
-std::vector<Ray> randomRays(const Scene& s, int count, unsigned seed) {
-  std::mt19937 rng(seed);
-  vec3 lo = s.camera.eye, hi = s.camera.eye;
-  for (const Sphere& sp : s.spheres) {
-    lo = glm::min(lo, sp.center - sp.radius);
-    hi = glm::max(hi, sp.center + sp.radius);
-  }
-  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
-  std::vector<Ray> rays(count);
-  for (Ray& r : rays) {
-    const vec3 t(u01(rng), u01(rng), u01(rng));
-    r.org = lo + t * (hi - lo);
-    vec3 d(gauss(rng), gauss(rng), gauss(rng));
-    if (u01(rng) < 0.5f && !s.spheres.empty())
-      d = s.spheres[rng() % s.spheres.size()].center - r.org + 0.5f * d;
-    // Some axis-parallel directions, to exercise the slab test's infinities.
-    if (u01(rng) < 0.05f) d[rng() % 3] = 0.0f;
-    if (glm::dot(d, d) == 0.0f) d = vec3(0, 0, 1);
-    r.dir = glm::normalize(d);
-    r.tMin = 0.0f;
-    r.tMax = u01(rng) < 0.2f ? 50.0f + 400.0f * u01(rng) : kInf;
-  }
-  return rays;
-}
+using tt::testing::randomRays;
 
 struct Agreement {
   int hits = 0, mismatch = 0, occludedMismatch = 0, occluderWrong = 0;
