@@ -32,11 +32,7 @@ const std::vector<std::vector<std::string>> kBackends = {
     {"backend.name=embree-native"},
 };
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& e : v) s += (s.empty() ? "" : " ") + e;
-  return s;
-}
+using tt::testing::join;
 
 }  // namespace
 

@@ -49,11 +49,7 @@ const std::vector<std::vector<std::string>> kBackends = {
     {"backend.name=embree-native", "embree.shadowpacket=0"},
 };
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& e : v) s += (s.empty() ? "" : " ") + e;
-  return s;
-}
+using tt::testing::join;
 
 }  // namespace
 

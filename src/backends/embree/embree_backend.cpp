@@ -130,34 +130,23 @@ int shadowPacketOf(const Config& config) {
   return p;
 }
 
+// Embree's packet types by width: rays with hits (closest hit) and rays (occlusion).
 template <int N>
-struct PacketOf;
+struct Packet;
 template <>
-struct PacketOf<4> {
-  using type = RTCRayHit4;
+struct Packet<4> {
+  using RayHit = RTCRayHit4;
+  using Rays = RTCRay4;
 };
 template <>
-struct PacketOf<8> {
-  using type = RTCRayHit8;
+struct Packet<8> {
+  using RayHit = RTCRayHit8;
+  using Rays = RTCRay8;
 };
 template <>
-struct PacketOf<16> {
-  using type = RTCRayHit16;
-};
-
-template <int N>
-struct RayPacketOf;
-template <>
-struct RayPacketOf<4> {
-  using type = RTCRay4;
-};
-template <>
-struct RayPacketOf<8> {
-  using type = RTCRay8;
-};
-template <>
-struct RayPacketOf<16> {
-  using type = RTCRay16;
+struct Packet<16> {
+  using RayHit = RTCRayHit16;
+  using Rays = RTCRay16;
 };
 
 inline void rtcOccludedN(const int* valid, RTCScene scene, RTCIntersectContext* ctx, RTCRay4* r) {
@@ -291,7 +280,7 @@ class EmbreeBackend final : public Backend {
     ctx.flags = flags;
     for (int base = 0; base < n; base += N) {
       const int m = std::min(N, n - base);
-      alignas(64) typename PacketOf<N>::type rh;
+      alignas(64) typename Packet<N>::RayHit rh;
       alignas(64) int valid[N];
       for (int i = 0; i < N; ++i) {
         const Ray& r = rays[base + std::min(i, m - 1)];
@@ -326,7 +315,7 @@ class EmbreeBackend final : public Backend {
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     for (int base = 0; base < n; base += N) {
       const int m = std::min(N, n - base);
-      alignas(64) typename RayPacketOf<N>::type p;
+      alignas(64) typename Packet<N>::Rays p;
       alignas(64) int valid[N];
       for (int i = 0; i < N; ++i) {
         const Ray& r = rays[base + std::min(i, m - 1)];
