@@ -19,6 +19,7 @@ find_package(tinyxml2 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_library(twintrace_warnings INTERFACE)

@@ -1,14 +1,50 @@
-file(GLOB_RECURSE TT_LIB_SOURCES CONFIGURE_DEPENDS
-  core/*.cpp scene/*.cpp backends/*.cpp render/*.cpp)
-add_library(twintrace_lib STATIC ${TT_LIB_SOURCES})
-target_include_directories(twintrace_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(twintrace_lib
-  PUBLIC glm::glm TBB::tbb PkgConfig::OIIO
-  PRIVATE tinyxml2::tinyxml2 embree twintrace_warnings)
+# One static library per folder; each links only the layers beneath it, and tools/check_layers.py
+# (run by every build) refuses an #include that reaches up or into a backend's internals:
+#   core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare <- app
+add_custom_target(tt_layer_check ALL
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
+  COMMENT "Checking that includes respect the layers")
+
+function(tt_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE twintrace_warnings)
+  add_dependencies(${name} tt_layer_check)
+endfunction()
+
+tt_library(tt_core core)
+target_link_libraries(tt_core PUBLIC glm::glm PkgConfig::OIIO)
+
+tt_library(tt_scene scene)
+target_link_libraries(tt_scene PUBLIC tt_core PRIVATE tinyxml2::tinyxml2)
+
+tt_library(tt_backend_common backends/common)
+target_link_libraries(tt_backend_common PUBLIC tt_scene)
+
+tt_library(tt_thesis backends/thesis)
+target_link_libraries(tt_thesis PUBLIC tt_backend_common PRIVATE TBB::tbb)
+
+tt_library(tt_embree backends/embree)
+target_link_libraries(tt_embree PUBLIC tt_backend_common PRIVATE embree)
+
+tt_library(tt_backends backends)
+target_link_libraries(tt_backends PUBLIC tt_backend_common PRIVATE tt_thesis tt_embree)
+
+tt_library(tt_render render)
+target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)
+
+tt_library(tt_compare compare)
+target_link_libraries(tt_compare PUBLIC tt_render PRIVATE tt_scene)
+
+# Everything a verb or a test links: the top library.
+add_library(twintrace_lib INTERFACE)
+target_link_libraries(twintrace_lib INTERFACE tt_compare)
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(twintrace ${TT_APP_SOURCES})
 target_link_libraries(twintrace PRIVATE twintrace_lib twintrace_warnings)
+
 
 # Google Benchmark micro-benchmarks (issue 6): built when libbenchmark-dev is installed, never
 # run by CTest. build/<dir>/src/twintrace_microbench

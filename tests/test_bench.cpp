@@ -14,9 +14,9 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "render/bench.h"
-#include "render/bench_metrics.h"
-#include "render/bench_thesis.h"
+#include "compare/bench.h"
+#include "compare/bench_metrics.h"
+#include "compare/bench_thesis.h"
 #include "scene/loader.h"
 
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 
 #include "backends/backend.h"
 #include "render/analysis.h"
-#include "render/bench.h"
+#include "compare/bench.h"
 #include "render/renderer.h"
 #include "render_support.h"
 #include "scene/loader.h"

@@ -17,7 +17,7 @@
 #include "support.h"
 #include "core/error.h"
 #include "core/image.h"
-#include "render/regression.h"
+#include "compare/regression.h"
 
 namespace fs = std::filesystem;
 using namespace tt;

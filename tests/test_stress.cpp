@@ -18,7 +18,7 @@
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/renderer.h"
-#include "render/stress.h"
+#include "compare/stress.h"
 #include "scene/config.h"
 #include "scene/loader.h"
 

@@ -12,8 +12,8 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "core/error.h"
-#include "render/bench.h"
-#include "render/bench_thesis.h"
+#include "compare/bench.h"
+#include "compare/bench_thesis.h"
 
 namespace tt {
 

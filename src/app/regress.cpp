@@ -12,7 +12,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "render/regression.h"
+#include "compare/regression.h"
 
 namespace tt {
 

@@ -9,8 +9,8 @@
 #include "backends/backend.h"
 #include "core/image.h"
 #include "render/analysis.h"
-#include "render/autopreset.h"
-#include "render/bench.h"
+#include "compare/autopreset.h"
+#include "compare/bench.h"
 #include "render/renderer.h"
 
 namespace tt {

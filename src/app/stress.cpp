@@ -6,7 +6,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "render/stress.h"
+#include "compare/stress.h"
 #include "scene/config.h"
 
 namespace tt {

@@ -24,8 +24,7 @@ struct Ray {
 // What a backend returns: plain data only. Shading is computed afterwards by shared code.
 struct Hit {
   float t = kInf;
-  uint32_t object = UINT32_MAX;  // index into Scene::objects order: spheres, then planes
-  uint32_t prim = 0;
+  uint32_t object = UINT32_MAX;  // object id: spheres first (Scene::spheres), then planes
 };
 
 }  // namespace tt

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "backends/backend.h"
-#include "backends/thesis/frustum.h"
+#include "core/frustum.h"
 #include "render/camera.h"
 #include "render/lighting.h"
 

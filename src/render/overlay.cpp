@@ -1,6 +1,6 @@
 #include "render/overlay.h"
 
-#include "backends/extents.h"
+#include "backends/common/extents.h"
 
 namespace tt {
 

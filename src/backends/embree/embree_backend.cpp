@@ -10,7 +10,7 @@
 
 #include "core/error.h"
 
-#include "backends/primitives.h"
+#include "backends/common/primitives.h"
 
 namespace tt {
 
@@ -264,7 +264,7 @@ class EmbreeBackend final : public Backend {
     best.t = ray.tMax;
     bool found = false;
     if (geomID != RTC_INVALID_GEOMETRY_ID) {
-      best = Hit{tfar, ids_[geomID][primID], 0};
+      best = Hit{tfar, ids_[geomID][primID]};
       found = true;
     }
     found |= prims_.intersectPlanes(ray, best, counters);

@@ -1,4 +1,4 @@
-#include "backends/embree/embree_sphere_probe.h"
+#include "backends/sphere_probe.h"
 
 #include <embree3/rtcore.h>
 

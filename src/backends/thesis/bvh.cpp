@@ -13,7 +13,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
-#include "backends/primitives.h"
+#include "backends/common/primitives.h"
 #include "backends/thesis/simd.h"
 
 namespace tt {
@@ -576,7 +576,7 @@ class BvhBackend final : public Backend {
           const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
                                           ray.tMin, best.t);
           if (t < best.t) {
-            best = Hit{t, ids_[k], 0};
+            best = Hit{t, ids_[k]};
             found = true;
           }
         }
@@ -672,7 +672,7 @@ class BvhBackend final : public Backend {
       counters->objectTests += objectTests;
     }
     for (int i = 0; i < m; ++i) {
-      Hit h{best[i], obj[i], 0};
+      Hit h{best[i], obj[i]};
       bool f = obj[i] != UINT32_MAX;
       f |= prims_.intersectPlanes(r[i], h, counters);
       found[i] = f;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "backends/extents.h"
-#include "backends/primitives.h"
-#include "backends/thesis/frustum.h"
+#include "backends/common/extents.h"
+#include "backends/common/primitives.h"
+#include "core/frustum.h"
 
 namespace tt {
 
@@ -103,7 +103,7 @@ class FlatBackend final : public Backend {
     const SphereData& s = prims_.spheres[i];
     const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, best.t);
     if (t >= best.t) return false;
-    best = Hit{t, i, 0};
+    best = Hit{t, i};
     return true;
   }
 
@@ -112,7 +112,7 @@ class FlatBackend final : public Backend {
     if (!opt_.precompute) return test(ray, i, best);
     const float t = intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, best.t);
     if (t >= best.t) return false;
-    best = Hit{t, i, 0};
+    best = Hit{t, i};
     return true;
   }
 
@@ -135,7 +135,7 @@ class FlatBackend final : public Backend {
                         : intersectSphere(prims_.method, ray.org, ray.dir, prims_.spheres[i].center,
                                           prims_.spheres[i].radius, ray.tMin, tMax);
     if (t >= ray.tMax || t > best.t || (t == best.t && i > best.object)) return false;
-    best = Hit{t, i, 0};
+    best = Hit{t, i};
     return true;
   }
 

@@ -22,7 +22,7 @@
 #include <string_view>
 
 #include "backends/backend.h"
-#include "backends/primitives.h"
+#include "backends/common/primitives.h"
 
 namespace tt {
 
@@ -36,7 +36,7 @@ inline void closestSphereTest(const Primitives& prims, uint32_t i, const Ray& ra
   const float limit = found ? std::nextafter(best.t, kInf) : ray.tMax;  // let a tie through
   const float t = intersectSphere(prims.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, limit);
   if (t < best.t || (t == best.t && t < kInf && i < best.object)) {
-    best = Hit{t, i, 0};
+    best = Hit{t, i};
     found = true;
   }
 }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/primitives.h"
+#include "backends/common/primitives.h"
 #include "backends/thesis/hierarchy.h"
 #include "core/bounds.h"
 #include "core/error.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "render/bench.h"
+#include "compare/bench.h"
 
 namespace tt::bench {
 

@@ -1,4 +1,4 @@
-#include "backends/thesis/frustum.h"
+#include "core/frustum.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "render/bench_metrics.h"
+#include "compare/bench_metrics.h"
 
 #include <algorithm>
 #include <cmath>

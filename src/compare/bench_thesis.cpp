@@ -1,4 +1,4 @@
-#include "render/bench_thesis.h"
+#include "compare/bench_thesis.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "backends/primitives.h"
+#include "backends/common/primitives.h"
 
 #include <algorithm>
 
@@ -32,7 +32,7 @@ bool Primitives::intersectPlanes(const Ray& ray, Hit& hit, TraceCounters* counte
     const float t = intersectPlane(ray.org, ray.dir, planes[i].point, planes[i].normal, ray.tMin,
                                    std::min(ray.tMax, hit.t));
     if (t < hit.t) {
-      hit = Hit{t, base + i, 0};
+      hit = Hit{t, base + i};
       found = true;
     }
   }

@@ -1,4 +1,4 @@
-#include "render/regression.h"
+#include "compare/regression.h"
 
 #include <fnmatch.h>
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "render/bench.h"
+#include "compare/bench.h"
 
 namespace tt {
 

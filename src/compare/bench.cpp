@@ -1,4 +1,4 @@
-#include "render/bench.h"
+#include "compare/bench.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "backends/extents.h"
+#include "backends/common/extents.h"
 
 #include <algorithm>
 #include <cmath>

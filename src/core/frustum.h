@@ -2,15 +2,15 @@
 // frustum as a cheaper first test.
 #pragma once
 
-#include "backends/backend.h"
+#include "core/view.h"
 
 namespace tt {
 
 class Frustum {
  public:
   explicit Frustum(const FrameView& view);
-  // True when no primary ray of the frame can hit the sphere. `coneOnly` answers from the cone
-  // pre-test alone (for counting); the full test is the cone, then the planes.
+  // True when no primary ray of the frame can hit the sphere: coneCulls is Bloom's cheap
+  // pre-test (a cone around the frustum), planesCull the exact six-plane test.
   bool coneCulls(const vec3& c, float r) const;
   bool planesCull(const vec3& c, float r) const;
 

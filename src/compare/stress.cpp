@@ -1,4 +1,4 @@
-#include "render/stress.h"
+#include "compare/stress.h"
 
 #include <pmmintrin.h>
 #include <xmmintrin.h>
@@ -19,7 +19,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "backends/embree/embree_sphere_probe.h"
+#include "backends/sphere_probe.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/camera.h"

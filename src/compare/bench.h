@@ -13,7 +13,7 @@
 
 #include "backends/backend.h"
 #include "core/image.h"
-#include "render/bench_metrics.h"
+#include "compare/bench_metrics.h"
 #include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/scene.h"

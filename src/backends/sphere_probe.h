@@ -1,6 +1,6 @@
 // Embree's own ray/sphere formula (RTC_GEOMETRY_TYPE_SPHERE_POINT), for the numerical stress
-// study: one sphere at a time, rays traced through a one-primitive Embree scene. This header
-// names no Embree type; only the .cpp includes <embree3/rtcore.h>.
+// study: one sphere at a time, rays traced through a one-primitive Embree scene. Part of the
+// backend seam: this header names no Embree type; backends/embree/embree_sphere_probe.cpp does.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-#include "render/autopreset.h"
+#include "compare/autopreset.h"
 
 namespace tt {
 

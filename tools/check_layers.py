@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
+
+Layers, lowest first: core, scene, backends (the seam: backends/*.h, and backends/common),
+backends/thesis and backends/embree (internals: only the factory sees them), render, compare,
+view, app. A layer may include its own headers and those of the layers beneath it; only
+backends/embree includes Embree. Run by every build (target tt_layer_check).
+Usage: check_layers.py PROJECT_ROOT
+"""
+import pathlib
+import re
+import sys
+
+SEAM = {"core", "scene", "backends", "backends/common"}
+ALLOWED = {
+    "core": {"core"},
+    "scene": {"core", "scene"},
+    "backends/common": SEAM,
+    "backends/thesis": SEAM | {"backends/thesis"},
+    "backends/embree": SEAM | {"backends/embree"},
+    "backends": SEAM | {"backends/thesis", "backends/embree"},
+    "render": SEAM | {"render"},
+    "compare": SEAM | {"render", "compare"},
+    "view": SEAM | {"render", "compare", "view"},
+    "app": SEAM | {"render", "compare", "view", "app"},
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
+
+
+def layer_of(rel):
+    parts = rel.split("/")
+    if parts[0] == "backends" and len(parts) > 2:
+        return "backends/" + parts[1]
+    return parts[0]
+
+
+def main():
+    src = pathlib.Path(sys.argv[1]) / "src"
+    bad = []
+    for path in sorted(src.rglob("*")):
+        if path.suffix not in (".h", ".cpp"):
+            continue
+        rel = path.relative_to(src).as_posix()
+        layer = layer_of(rel)
+        if layer not in ALLOWED:  # src/bench: micro-benchmarks may look at anything
+            continue
+        for no, line in enumerate(path.read_text().splitlines(), 1):
+            m = INCLUDE.match(line)
+            if not m:
+                continue
+            kind, name = m.groups()
+            if kind == "<":
+                if name.startswith("embree3/") and layer != "backends/embree":
+                    bad.append(f"src/{rel}:{no}: <{name}>: only src/backends/embree includes Embree")
+                continue
+            target = layer_of(name)
+            if target not in ALLOWED:
+                continue
+            if target not in ALLOWED[layer]:
+                bad.append(f'src/{rel}:{no}: "{name}": layer {layer} may not include {target}')
+    for b in bad:
+        print(b, file=sys.stderr)
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
