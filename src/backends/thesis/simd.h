@@ -31,11 +31,28 @@ inline unsigned lessEqualMask(f4 a, f4 b) { return unsigned(_mm_movemask_ps(_mm_
 inline void store(float* p, f4 a) { _mm_store_ps(p, a.v); }
 inline f4 set(float x, float y, float z, float w = 0.0f) { return {_mm_setr_ps(x, y, z, w)}; }
 inline f4 operator+(f4 a, f4 b) { return {_mm_add_ps(a.v, b.v)}; }
+// Signed 32-bit lane min/max: SSE4.1's pminsd/pmaxsd, or on plain SSE2 (the portable build) a
+// compare and a blend by and/andnot/or, which gives the same lanes.
+inline __m128i sse2MinEpi32(__m128i a, __m128i b) {
+  const __m128i aLess = _mm_cmplt_epi32(a, b);
+  return _mm_or_si128(_mm_and_si128(aLess, a), _mm_andnot_si128(aLess, b));
+}
+inline __m128i sse2MaxEpi32(__m128i a, __m128i b) {
+  const __m128i aMore = _mm_cmpgt_epi32(a, b);
+  return _mm_or_si128(_mm_and_si128(aMore, a), _mm_andnot_si128(aMore, b));
+}
+#if defined(__SSE4_1__)
+inline __m128i minEpi32(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
+#else
+inline __m128i minEpi32(__m128i a, __m128i b) { return sse2MinEpi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return sse2MaxEpi32(a, b); }
+#endif
 // Per lane: clamp(int((c - lo) * scale), 0, top) (the build's bin of a centroid).
 inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
   const __m128i i = _mm_cvttps_epi32(_mm_mul_ps(_mm_sub_ps(c.v, lo.v), scale.v));
   _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
-                   _mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), _mm_set1_epi32(top)));
+                   minEpi32(maxEpi32(i, _mm_setzero_si128()), _mm_set1_epi32(top)));
 }
 inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
 inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
