@@ -1,6 +1,6 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
-#   core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare <- app
+#   util <- core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare <- app
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
@@ -13,8 +13,12 @@ function(tt_library name dir)
   add_dependencies(${name} tt_layer_check)
 endfunction()
 
+# String and file helpers (standard library only): the bottom layer, beneath core.
+tt_library(tt_util util)
+
 tt_library(tt_core core)
 target_link_libraries(tt_core PUBLIC glm::glm PkgConfig::OIIO)
+target_link_libraries(tt_core PUBLIC tt_util)
 
 tt_library(tt_scene scene)
 target_link_libraries(tt_scene PUBLIC tt_core PRIVATE tinyxml2::tinyxml2)

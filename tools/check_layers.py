@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
-Layers, lowest first: core, scene, backends (the seam: backends/*.h, and backends/common),
+Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
 backends/thesis and backends/embree (internals: only the factory sees them), render, compare,
 view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
@@ -11,10 +11,11 @@ import pathlib
 import re
 import sys
 
-SEAM = {"core", "scene", "backends", "backends/common"}
+SEAM = {"util", "core", "scene", "backends", "backends/common"}
 ALLOWED = {
-    "core": {"core"},
-    "scene": {"core", "scene"},
+    "util": {"util"},
+    "core": {"util", "core"},
+    "scene": {"util", "core", "scene"},
     "backends/common": SEAM,
     "backends/thesis": SEAM | {"backends/thesis"},
     "backends/embree": SEAM | {"backends/embree"},

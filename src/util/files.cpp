@@ -1,0 +1,55 @@
+#include "util/files.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tt::util {
+
+namespace fs = std::filesystem;
+
+std::optional<std::string> readText(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string tempPathFor(const std::string& path) {
+  const fs::path target(path);
+  std::string name(1, '.');
+  name.append(target.stem().string()).append(".tmp").append(std::to_string(::getpid()));
+  name.append(target.extension().string());
+  return (target.parent_path() / name).string();
+}
+
+void writeAtomically(const std::string& path, const std::function<void(const std::string& tmp)>& write) {
+  const std::string tmp = tempPathFor(path);
+  try {
+    write(tmp);
+    fs::rename(tmp, path);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+void writeTextAtomically(const std::string& path, std::string_view text) {
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  writeAtomically(path, [&](const std::string& tmp) {
+    std::ofstream f(tmp, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) throw std::runtime_error(path + ": cannot write");
+  });
+}
+
+}  // namespace tt::util
