@@ -140,7 +140,7 @@ void checkSingleRays(const Scene& scene, const std::string& name, int count, uns
   }
 }
 
-// Primary tiles: n rays sharing an origin, through intersectPrimary.
+// Primary tiles: n rays sharing an origin, through intersectMany as a primary-tile batch.
 void checkTiles(const Scene& scene, const std::string& name, const vec3& eye, int tiles,
                 unsigned seed) {
   const auto base = makeBackend("thesis", scene, Config());
@@ -170,7 +170,7 @@ void checkTiles(const Scene& scene, const std::string& name, const vec3& eye, in
       }
       std::vector<Hit> hits(static_cast<size_t>(n));
       bool found[256];
-      test->intersectPrimary(rays.data(), hits.data(), found, n);
+      test->intersectMany(rays.data(), hits.data(), found, n, {RayBatch::Kind::PrimaryTile, nullptr});
       for (int i = 0; i < n; ++i) {
         Hit a;
         const bool ha = base->intersect(rays[i], a);
@@ -239,7 +239,7 @@ TEST(Bvh, EmptySceneAndPlanesOnly) {
       Ray tile[3] = {r, r, r};
       Hit hits[3];
       bool found[3] = {true, true, true};
-      b->intersectPrimary(tile, hits, found, 3);
+      b->intersectMany(tile, hits, found, 3, {RayBatch::Kind::PrimaryTile, nullptr});
       for (bool f : found) EXPECT_EQ(f, !s->planes.empty()) << v.label;
     }
 }

@@ -29,14 +29,38 @@ struct FrameReport {
   uint64_t culledObjects = 0;  // objects left out of the primary-ray set (frustum culling)
 };
 
+// What a backend prepares for one frame: the thesis's per-frame primary-ray terms (§3.1), the
+// frustum's visible set (§5.3), projective extents (§6.1). Made by Backend::beginFrame, read only
+// while the frame renders, so the backend itself never changes after it is built. Backends derive
+// their own; the base carries the report.
+class FrameData {
+ public:
+  virtual ~FrameData() = default;
+  FrameReport report;
+};
+
+// What the rays of one batch have in common, so a backend may choose packets, streams or the
+// frame's primary-ray structures. The answers never depend on it.
+struct RayBatch {
+  enum class Kind {
+    Incoherent,   // own origins and directions (reflection rays of a tile)
+    PrimaryTile,  // one tile's primary rays: origin view.eye, neighbouring pixels
+  };
+  Kind kind = Kind::Incoherent;
+  const FrameData* frame = nullptr;  // the frame being rendered (PrimaryTile)
+};
+
+// A backend is built once per scene and is immutable afterwards (every method is const and may
+// be called from any number of render threads at once).
 class Backend {
  public:
   virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+
   // Closest hit with t in (ray.tMin, ray.tMax). Returns false and leaves `hit` alone on a miss.
   virtual bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters = nullptr) const = 0;
   // Any hit in (ray.tMin, ray.tMax).
   virtual bool occluded(const Ray& ray, TraceCounters* counters = nullptr) const = 0;
-  virtual std::string name() const = 0;
 
   // Any hit like occluded(), also naming a blocking object when the backend knows it cheaply
   // (for shadow caching, thesis §4.1.2); object = UINT32_MAX when it does not.
@@ -45,34 +69,27 @@ class Backend {
     return occluded(ray, counters);
   }
 
-  // Any-hit answers for a batch of `n` rays (the shadow rays of one tile's primary hit points):
-  // blocked[i] = occluded(rays[i]). Backends override it with packets or streams; the answers
-  // must be exactly those of occluded().
+  // Closest hits of a batch of `n` rays: found[i] = intersect(rays[i], hits[i]), exactly (the
+  // batch's kind only lets the backend choose how). Backends override it with packets, streams
+  // or, for a primary tile, the frame's per-frame structures.
+  virtual void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                             TraceCounters* counters = nullptr) const {
+    (void)batch;
+    for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
+  }
+
+  // Any-hit answers for a batch of `n` rays (the shadow rays of one tile's hit points, light by
+  // light): blocked[i] = occluded(rays[i]), exactly.
   virtual void occludedMany(const Ray* rays, bool* blocked, int n,
                             TraceCounters* counters = nullptr) const {
     for (int i = 0; i < n; ++i) blocked[i] = occluded(rays[i], counters);
   }
 
-  // Closest hits for a batch of `n` rays with their own origins (the reflection rays of one
-  // tile's primary hits): found[i] = intersect(rays[i], hits[i]). Backends override it with
-  // packets or streams; the hits must be exactly those of intersect().
-  virtual void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
-                             TraceCounters* counters = nullptr) const {
-    for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
-  }
-
-  // Coherent path for primary rays: closest hits of `n` rays that share an origin (one tile of
-  // primary rays). found[i] says whether hits[i] is set. The default traces them one by one.
-  virtual void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
-                                TraceCounters* counters = nullptr) const {
-    for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
-  }
-  // Called once per frame before any ray: the place for per-frame terms (thesis §3.1), the
-  // frustum's primary-ray set (§5.3) and projective extents (§6.1). Not called concurrently
-  // with queries. Every primary ray of the frame starts at view.eye.
-  virtual FrameReport beginFrame(const FrameView& view) {
+  // Prepares one frame seen from `view` (every primary ray of it starts at view.eye). The result
+  // is passed back in RayBatch::frame; frames may be prepared while another renders.
+  virtual std::unique_ptr<FrameData> beginFrame(const FrameView& view) const {
     (void)view;
-    return {};
+    return std::make_unique<FrameData>();
   }
 };
 

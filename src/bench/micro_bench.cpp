@@ -81,6 +81,7 @@ struct FrameRays {
   Scene scene;
   Config config;
   std::unique_ptr<Backend> backend;
+  std::unique_ptr<FrameData> frame;
   FrameView view;
   std::vector<Ray> primary, shadow, reflection;
 };
@@ -96,7 +97,7 @@ FrameRays* frameRays(const std::string& scenePath, const std::string& backend) {
   f.backend = makeBackend(backend, f.scene, f.config);
   const CameraFrame cam(f.scene.camera, 320, 240);
   f.view = cam.view();
-  f.backend->beginFrame(f.view);
+  f.frame = f.backend->beginFrame(f.view);
   for (int y = 0; y < 240; ++y)
     for (int x = 0; x < 320; ++x) f.primary.push_back(cam.primary(x, y));
   for (const Ray& r : f.primary) {
@@ -132,7 +133,8 @@ void BM_Rays(benchmark::State& state, std::string scenePath, std::string backend
     if (kind == Kind::PrimaryTile) {
       for (size_t i = 0; i < rays.size(); i += 256) {
         const int n = int(std::min<size_t>(256, rays.size() - i));
-        f->backend->intersectPrimary(rays.data() + i, hits.data(), found, n);
+        const RayBatch tile{RayBatch::Kind::PrimaryTile, f->frame.get()};
+        f->backend->intersectMany(rays.data() + i, hits.data(), found, n, tile);
         benchmark::DoNotOptimize(found[0]);
       }
     } else if (kind == Kind::Shadow) {

@@ -120,8 +120,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   bool found[kTile * kTile];
   const int n = tileRays(cam, s.cameraSteps, x0, y0, x1, y1, rays);
   tracer.tracePrimary(rays, hits, found, n);
-  const bool batch = tracer.batchesTile();
-  if (batch) tracer.traceTile(rays, hits, found, n);
+  TileBatch& batch = tracer.tileBatch();
+  if (batch.any()) tracer.traceTile(rays, hits, found, n, batch);
   int i = 0;
   for (int y = y0; y < y1; ++y) {
     bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile
@@ -132,9 +132,10 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
         skipNext = false;
         continue;
       }
-      img.at(x, y) = finite(tracer, batch ? tracer.shadeBatched(i, rays[i], hits[i], found[i])
-                                          : tracer.shadePrimary(rays[i], hits[i], found[i]));
-      skipNext = s.skipPixels && tracer.lastPrimaryShadowed();
+      bool shadowed = false;
+      img.at(x, y) = finite(tracer, batch.any() ? tracer.shadeTile(batch, i, rays[i], hits[i], found[i])
+                                                : tracer.shadePrimary(rays[i], hits[i], found[i], shadowed));
+      skipNext = s.skipPixels && shadowed;
     }
   }
 }
@@ -158,14 +159,14 @@ static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
   });
 }
 
-Image render(const Scene& scene, Backend& backend, const RenderSettings& settings,
+Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
              RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(scene.camera, settings.width, settings.height);
-  const FrameReport report = backend.beginFrame(cam.view());
+  const std::unique_ptr<FrameData> frameData = backend.beginFrame(cam.view());
   const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
-  const FrameShared frame{scene, backend, settings, reach};
+  const FrameShared frame{scene, backend, *frameData, settings, reach};
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
@@ -180,7 +181,7 @@ Image render(const Scene& scene, Backend& backend, const RenderSettings& setting
   if (stats) {
     *stats = {};
     for (Tracer& t : tracers) stats->add(t.stats());
-    stats->culledObjects = report.culledObjects;
+    stats->culledObjects = frameData->report.culledObjects;
     stats->unlitObjects = reach.enabled() ? reach.unlitCount() : 0;
     stats->seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

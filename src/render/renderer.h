@@ -69,7 +69,7 @@ struct RenderStats {
   void add(const RenderStats& o);
 };
 
-Image render(const Scene& scene, Backend& backend, const RenderSettings& settings,
+Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
              RenderStats* stats = nullptr);
 
 }  // namespace tt

@@ -57,21 +57,24 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 }
 
 // The surface data of a hit, with the origin its secondary rays share (computed once, not once
-// per light and again for the reflection).
-SurfacePoint Tracer::surface(const Ray& ray, const Hit& hit) const {
-  SurfacePoint sp;
-  surfaceInto(ray, hit, sp);
-  return sp;
-}
-
-// The same, written straight into a tile buffer: a SurfacePoint built on the stack and copied
-// costs a store-forwarding stall per point (its wide loads wait on the narrow stores).
+// per light and again for the reflection), written straight into its buffer: a SurfacePoint
+// built on the stack and copied costs a store-forwarding stall per point.
 void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
   surfaceAtInto(f_.scene, ray, hit, sp);
   sp.leave = secondaryOrigin(f_.scene, f_.settings, sp);
 }
 
-Tracer::Tracer(const FrameShared& frame) : f_(frame), cache_(frame.scene.lights.size()) {}
+static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
+  TileBatch b;
+  b.shadows = s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
+              !scene.lights.empty();
+  b.reflections = s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
+  b.reflectedShadows = s.reflectedShadowBatch && b.shadows && b.reflections;
+  return b;
+}
+
+Tracer::Tracer(const FrameShared& frame)
+    : f_(frame), cache_(frame.scene.lights.size()), batch_(batchFor(frame.scene, frame.settings)) {}
 
 void Tracer::takeCounters() {
   stats_.objectTests += counters_.objectTests;  // RenderStats keeps its own plain counters
@@ -84,27 +87,33 @@ Color Tracer::trace(const Ray& ray, int depth, float travelled) {
   const bool found = f_.backend.intersect(ray, hit, &counters_);
   takeCounters();
   if (!found) return f_.scene.background;
-  return shade(ray, surface(ray, hit), depth, travelled + hit.t);
+  SurfacePoint sp;
+  surfaceInto(ray, hit, sp);
+  bool blocked = false;
+  return shade(ray, sp, depth, travelled + hit.t, PointAnswers{}, nullptr, blocked);
 }
 
 void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
-  f_.backend.intersectPrimary(rays, hits, found, n, &counters_);
+  const RayBatch batch{RayBatch::Kind::PrimaryTile, &f_.frame};
+  f_.backend.intersectMany(rays, hits, found, n, batch, &counters_);
   takeCounters();
   stats_.primaryRays += uint64_t(n);
 }
 
-Color Tracer::shadePrimary(const Ray& ray, const Hit& hit, bool found) {
-  shadowed_ = false;
+Color Tracer::shadePrimary(const Ray& ray, const Hit& hit, bool found, bool& shadowed) {
+  shadowed = false;
   if (!found) return f_.scene.background;
-  return shade(ray, surface(ray, hit), 0, hit.t);
+  SurfacePoint sp;
+  surfaceInto(ray, hit, sp);
+  return shade(ray, sp, 0, hit.t, PointAnswers{}, nullptr, shadowed);
 }
 
 Color Tracer::tracePixel(const Ray& ray, uint32_t& object) {
   Hit hit;
-  bool found = false;
+  bool found = false, shadowed = false;
   tracePrimary(&ray, &hit, &found, 1);
   object = found ? hit.object : UINT32_MAX;
-  return shadePrimary(ray, hit, found);
+  return shadePrimary(ray, hit, found, shadowed);
 }
 
 bool Tracer::cachedOccluder(size_t light, const Ray& ray) {
@@ -136,14 +145,6 @@ static uint32_t findOccluder(const FrameShared& f, Ray r, TraceCounters* counter
 }
 
 bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance) {
-  if (pixelSlots_) {  // answered by the tile's batch
-    const int s = pixelSlots_[light];
-    assert(s >= 0);
-    ++stats_.shadowRays;
-    const bool blocked = pixelBlocked_[size_t(s)];
-    stats_.shadowBlocked += blocked;
-    return blocked;
-  }
   Ray r;
   r.org = sp.leave;
   r.dir = toLight;
@@ -163,10 +164,18 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   return blocked;
 }
 
-// What light `index` does at sp (lights() has already applied range checking): adds only its
-// ambient term, lights it without a shadow test, or needs a shadow ray towards l over d.
-Tracer::LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d,
-                                    float& nl) const {
+// The answer of the point's shadow ray towards `light` from its batch.
+bool Tracer::batchedShadow(const PointAnswers& a, size_t light) {
+  const int s = a.shadows->slot[a.first + light];
+  assert(s >= 0);
+  ++stats_.shadowRays;
+  const bool blocked = a.shadows->blocked[size_t(s)];
+  stats_.shadowBlocked += blocked;
+  return blocked;
+}
+
+// What light `index` does at sp (lights() has already applied range checking).
+LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d, float& nl) const {
   const Light& light = f_.scene.lights[index];
   const vec3 toLight = light.position - sp.p;
   d = glm::length(toLight);
@@ -180,35 +189,30 @@ Tracer::LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& 
   return LightCase::Lit;
 }
 
-Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint& sp) {
+Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint& sp,
+                                const PointAnswers& answers, bool& blocked) {
   const Light& light = f_.scene.lights[index];
   const Material& m = *sp.material;
   Color c = light.ambient * m.ambient;
-  vec3 l(0.0f);
-  float d = 0.0f, nl = 0.0f;
-  LightCase k;
-  if (pixelTerms_) {  // computed by the tile's gather (gatherShadowRays): the same values
-    const LightTerm& t = pixelTerms_[index];
-    k = t.k;
-    l = t.l;
-    d = t.d;
-    nl = t.nl;
-  } else {
-    k = lightCase(index, sp, l, d, nl);
-  }
-  if (k == LightCase::AmbientOnly) return c;
-  if (k == LightCase::NeedsShadowRay && inShadow(index, sp, l, d)) {
-    blocked_ = true;
+  LightTerm t{vec3(0.0f), 0.0f, 0.0f, LightCase::AmbientOnly};
+  if (answers.shadows)  // computed by the batch's gather (gatherShadowRays): the same values
+    t = answers.shadows->terms[answers.first + index];
+  else
+    t.k = lightCase(index, sp, t.l, t.d, t.nl);
+  if (t.k == LightCase::AmbientOnly) return c;
+  if (t.k == LightCase::NeedsShadowRay &&
+      (answers.shadows ? batchedShadow(answers, index) : inShadow(index, sp, t.l, t.d))) {
+    blocked = true;
     return c;
   }
-  const float att = 1.0f / (light.attConstant + light.attLinear * d + light.attQuadric * d * d);
-  const vec3 r = glm::reflect(-l, sp.normal);
+  const float att = 1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
+  const vec3 r = glm::reflect(-t.l, sp.normal);
   const float rv = std::max(0.0f, glm::dot(r, -ray.dir));
   const Color spec = rv > 0.0f ? light.specular * m.specular * std::pow(rv, m.shininess) : Color(0);
-  return c + att * (light.diffuse * m.diffuse * nl + spec);
+  return c + att * (light.diffuse * m.diffuse * t.nl + spec);
 }
 
-Color Tracer::lights(const Ray& ray, const SurfacePoint& sp) {
+Color Tracer::lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked) {
   const Material& m = *sp.material;
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   if (ranged && !f_.reach.anyLight(sp.object)) return f_.reach.ambientOnly(sp.object);
@@ -217,36 +221,23 @@ Color Tracer::lights(const Ray& ray, const SurfacePoint& sp) {
     if (ranged && !f_.reach.reaches(sp.object, i))
       c += f_.scene.lights[i].ambient * m.ambient;  // what lightContribution returns out of range
     else
-      c += lightContribution(i, ray, sp);
+      c += lightContribution(i, ray, sp, answers, blocked);
   }
   return c;
 }
 
-Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled) {
+// Shades sp: its lights (answered by `answers` where batched), then its reflection, traced
+// singly or, for a primary point of a batched tile (`tile` set), taken from the tile's batch.
+// `blocked` is set when a shadow ray of this point was blocked.
+Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
+                    const PointAnswers& answers, const TileBatch* tile, bool& blocked) {
   const Material& m = *sp.material;
   if (!f_.settings.shading) return m.diffuse;
-  blocked_ = false;
-  Color c = lights(ray, sp);
-  pixelSlots_ = nullptr;  // a batch answers only the primary point's shadow rays
-  pixelTerms_ = nullptr;
-  if (depth == 0) shadowed_ = blocked_;
+  Color c = lights(ray, sp, answers, blocked);
   const float limit = f_.settings.reflectionDistance;
-  const int batched = depth == 0 ? pixelRefl_ : -2;
-  pixelRefl_ = -2;  // a batch answers only the primary point's reflection ray
   if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
-    if (batched != -2) {  // traced by the tile's batch (traceTile): the same ray
-      assert(batched >= 0);
-      ++stats_.reflectionRays;
-      const size_t k = size_t(batched);
-      if (!reflFound_[k]) return c + m.reflection * f_.scene.background;
-      if (batchesReflectedShadows()) {  // the reflected point's shadow rays: the second batch
-        pixelSlots_ = reflShadowSlot_.data() + k * f_.scene.lights.size();
-        pixelTerms_ = reflTerms_.data() + k * f_.scene.lights.size();
-        pixelBlocked_ = reflBlocked_.get();
-      }
-      c += m.reflection * shade(reflRays_[k], reflSp_[k], depth + 1, travelled + reflHits_[k].t);
-      pixelSlots_ = nullptr;
-      pixelTerms_ = nullptr;
+    if (tile) {  // traced by the tile's batch (traceTile): the same ray
+      c += m.reflection * reflectBatched(*tile, answers.reflection, depth, travelled);
       return c;
     }
     Ray r;
@@ -260,81 +251,69 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   return c;
 }
 
-bool Tracer::batchesReflections() const {
-  const RenderSettings& s = f_.settings;
-  return s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
+// The colour the reflection ray k of a tile batch brings back, as trace() would.
+Color Tracer::reflectBatched(const TileBatch& tile, int k, int depth, float travelled) {
+  assert(k >= 0);
+  ++stats_.reflectionRays;
+  const size_t i = size_t(k);
+  if (!tile.reflFound[i]) return f_.scene.background;
+  PointAnswers answers;  // the reflected point's shadow rays: the second batch, if traced
+  if (tile.reflectedShadows) answers = {&tile.reflShadow, i * f_.scene.lights.size(), -1};
+  bool blocked = false;
+  return shade(tile.reflRays[i], tile.reflSp[i], depth + 1, travelled + tile.reflHits[i].t, answers,
+               nullptr, blocked);
 }
 
-bool Tracer::batchesReflectedShadows() const {
-  return f_.settings.reflectedShadowBatch && batchesShadows() && batchesReflections();
-}
-
-bool Tracer::batchesShadows() const {
-  const RenderSettings& s = f_.settings;
-  return s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
-         !f_.scene.lights.empty();
-}
-
-void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n) {
-  tileSp_.resize(size_t(n));
+void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
+  b.sp.resize(size_t(n));
   for (int i = 0; i < n; ++i)
-    if (found[i]) surfaceInto(rays[i], hits[i], tileSp_[size_t(i)]);
-  if (batchesShadows()) traceTileShadows(found, n);
-  if (batchesReflections()) traceTileReflections(rays, hits, found, n);
+    if (found[i]) surfaceInto(rays[i], hits[i], b.sp[size_t(i)]);
+  if (b.shadows) {
+    gatherShadowRays(b.sp.data(), found, n, b.shadow);
+    traceShadows(b.shadow);
+  }
+  if (b.reflections) traceTileReflections(rays, hits, found, n, b);
 }
 
 // The reflection rays shade() would trace at the tile's primary points, by the same condition
 // and formula, traced with one intersectMany.
-void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n) {
+void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
   const float limit = f_.settings.reflectionDistance;
-  reflSlot_.assign(size_t(n), -1);
-  reflRays_.clear();
+  b.reflSlot.assign(size_t(n), -1);
+  b.reflRays.clear();
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
-    const SurfacePoint& sp = tileSp_[size_t(i)];
+    const SurfacePoint& sp = b.sp[size_t(i)];
     if (!(sp.material->reflection > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
-    reflSlot_[size_t(i)] = int(reflRays_.size());
-    Ray& r = reflRays_.emplace_back();  // in place: no stack copy (store-forwarding stall)
+    b.reflSlot[size_t(i)] = int(b.reflRays.size());
+    Ray& r = b.reflRays.emplace_back();  // in place: no stack copy (store-forwarding stall)
     r.org = sp.leave;
     r.dir = glm::normalize(glm::reflect(rays[i].dir, sp.normal));
     r.tMin = 0.0f;
     r.tMax = kInf;
   }
-  const size_t m = reflRays_.size();
-  if (m > reflCapacity_) {
-    reflCapacity_ = m;
-    reflFound_ = std::make_unique<bool[]>(m);
-  }
-  reflHits_.resize(m);
-  if (m > 0) f_.backend.intersectMany(reflRays_.data(), reflHits_.data(), reflFound_.get(), int(m), &counters_);
+  const size_t m = b.reflRays.size();
+  bool* reflFound = b.reflFound.reserve(m);
+  b.reflHits.resize(m);
+  if (m > 0)
+    f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{}, &counters_);
   takeCounters();
-  reflSp_.resize(m);
+  b.reflSp.resize(m);
   for (size_t k = 0; k < m; ++k)
-    if (reflFound_[k]) surfaceInto(reflRays_[k], reflHits_[k], reflSp_[k]);
-  if (!batchesReflectedShadows()) return;
+    if (reflFound[k]) surfaceInto(b.reflRays[k], b.reflHits[k], b.reflSp[k]);
+  if (!b.reflectedShadows) return;
   // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
-  gatherShadowRays(reflSp_.data(), reflFound_.get(), int(m), reflShadowSlot_, reflTerms_,
-                   reflShadowRays_);
-  const size_t nr = reflShadowRays_.size();
-  if (nr > reflBlockedCapacity_) {
-    reflBlockedCapacity_ = nr;
-    reflBlocked_ = std::make_unique<bool[]>(nr);
-  }
-  if (nr > 0)
-    f_.backend.occludedMany(reflShadowRays_.data(), reflBlocked_.get(), int(nr), &counters_);
-  takeCounters();
+  gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);
+  traceShadows(b.reflShadow);
 }
 
-// The rays lights() would trace at the points sp[i] with found[i], in the same order of tests,
-// light by light so that neighbouring rays of the batch go to the same light (coherent packets);
-// slot[i * lights + light] is the index of a ray in rays, -1 for none.
-void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
-                              std::vector<int>& slot, std::vector<LightTerm>& terms,
-                              std::vector<Ray>& rays) const {
+// The rays lights() would trace at the points sps[i] with found[i], in the same order of tests,
+// light by light so that neighbouring rays of the batch go to the same light (coherent packets).
+void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const {
   const size_t nl = f_.scene.lights.size();
-  slot.assign(size_t(n) * nl, -1);
-  terms.resize(size_t(n) * nl);
-  rays.clear();
+  out.slot.assign(size_t(n) * nl, -1);
+  out.terms.resize(size_t(n) * nl);
+  out.rays.clear();
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   // (4x4 pixel blocks per packet instead of tile rows: no faster on 100k spheres.)
   for (size_t li = 0; li < nl; ++li) {
@@ -342,14 +321,14 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
       if (!found[i]) continue;
       const SurfacePoint& sp = sps[i];
       if (ranged && (!f_.reach.anyLight(sp.object) || !f_.reach.reaches(sp.object, li))) continue;
-      LightTerm& t = terms[size_t(i) * nl + li];  // kept for lightContribution
+      LightTerm& t = out.terms[size_t(i) * nl + li];  // kept for lightContribution
       t.l = vec3(0.0f);
       t.d = 0.0f;
       t.nl = 0.0f;
       t.k = lightCase(li, sp, t.l, t.d, t.nl);
       if (t.k != LightCase::NeedsShadowRay) continue;
-      slot[size_t(i) * nl + li] = int(rays.size());
-      Ray& r = rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
+      out.slot[size_t(i) * nl + li] = int(out.rays.size());
+      Ray& r = out.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
       r.org = sp.leave;
       r.dir = t.l;
       r.tMin = 0.0f;
@@ -358,29 +337,20 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
   }
 }
 
-void Tracer::traceTileShadows(const bool* found, int n) {
-  gatherShadowRays(tileSp_.data(), found, n, slot_, terms_, batchRays_);
-  if (batchRays_.size() > batchCapacity_) {
-    batchCapacity_ = batchRays_.size();
-    batchBlocked_ = std::make_unique<bool[]>(batchCapacity_);
-  }
-  if (!batchRays_.empty())
-    f_.backend.occludedMany(batchRays_.data(), batchBlocked_.get(), int(batchRays_.size()), &counters_);
+void Tracer::traceShadows(ShadowBatch& batch) {
+  bool* blocked = batch.blocked.reserve(batch.rays.size());
+  if (!batch.rays.empty())
+    f_.backend.occludedMany(batch.rays.data(), blocked, int(batch.rays.size()), &counters_);
   takeCounters();
 }
 
-Color Tracer::shadeBatched(int i, const Ray& ray, const Hit& hit, bool found) {
-  shadowed_ = false;
+Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hit, bool found) {
   if (!found) return f_.scene.background;
-  pixelSlots_ = batchesShadows() ? slot_.data() + size_t(i) * f_.scene.lights.size() : nullptr;
-  pixelBlocked_ = batchBlocked_.get();
-  pixelTerms_ = pixelSlots_ ? terms_.data() + size_t(i) * f_.scene.lights.size() : nullptr;
-  pixelRefl_ = batchesReflections() ? reflSlot_[size_t(i)] : -2;
-  const Color c = shade(ray, tileSp_[size_t(i)], 0, hit.t);
-  pixelSlots_ = nullptr;
-  pixelTerms_ = nullptr;
-  pixelRefl_ = -2;
-  return c;
+  PointAnswers answers;
+  if (b.shadows) answers.shadows = &b.shadow, answers.first = size_t(i) * f_.scene.lights.size();
+  if (b.reflections) answers.reflection = b.reflSlot[size_t(i)];
+  bool blocked = false;
+  return shade(ray, b.sp[size_t(i)], 0, hit.t, answers, b.reflections ? &b : nullptr, blocked);
 }
 
 }  // namespace tt

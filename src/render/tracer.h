@@ -25,8 +25,65 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit);
 struct FrameShared {
   const Scene& scene;
   const Backend& backend;
+  const FrameData& frame;  // the backend's per-frame data (beginFrame)
   const RenderSettings& settings;
   const LightReach& reach;
+};
+
+// What light `index` does at a point: adds only its ambient term, lights it without a shadow
+// test, or needs a shadow ray towards l over distance d (nl = N·l).
+enum class LightCase { AmbientOnly, Lit, NeedsShadowRay };
+struct LightTerm {
+  vec3 l;
+  float d;
+  float nl;
+  LightCase k;
+};
+
+// A reusable array of bools, as the batch methods take them (grows, never shrinks).
+struct Flags {
+  bool* reserve(size_t n) {
+    if (n > capacity) data = std::make_unique<bool[]>(n), capacity = n;
+    return data.get();
+  }
+  bool operator[](size_t i) const { return data[i]; }
+  std::unique_ptr<bool[]> data;
+  size_t capacity = 0;
+};
+
+// The shadow rays of a batch of points, gathered light by light (so neighbouring rays head for
+// one light) and answered by one Backend::occludedMany: per point and light the LightTerm and
+// the index of its ray (-1: none), the rays and their answers.
+struct ShadowBatch {
+  std::vector<LightTerm> terms;
+  std::vector<int> slot;
+  std::vector<Ray> rays;
+  Flags blocked;
+};
+
+// What a tile batch already knows about one point being shaded: its lights' terms and shadow
+// answers (shadows == nullptr: trace them singly) and, for a primary point, the index of its
+// reflection ray in the tile's reflection batch (reflection < 0: trace it singly).
+struct PointAnswers {
+  const ShadowBatch* shadows = nullptr;
+  size_t first = 0;     // the point's row in shadows->terms / slot
+  int reflection = -1;  // index into TileBatch::reflRays
+};
+
+// The batches of one tile of primary hits (shadow.batch, reflection.batch,
+// reflection.shadowbatch): the surface points, their shadow rays, their reflection rays and
+// hits, and the reflected points' shadow rays. Filled by Tracer::traceTile, read by shadeTile.
+struct TileBatch {
+  bool shadows = false, reflections = false, reflectedShadows = false;
+  std::vector<SurfacePoint> sp;
+  ShadowBatch shadow;
+  std::vector<int> reflSlot;  // per pixel: its reflection ray, -1 none
+  std::vector<Ray> reflRays;
+  std::vector<Hit> reflHits;
+  Flags reflFound;
+  std::vector<SurfacePoint> reflSp;
+  ShadowBatch reflShadow;
+  bool any() const { return shadows || reflections; }
 };
 
 // One per render thread: traces rays and shades hits, counting into its own stats.
@@ -35,87 +92,49 @@ class Tracer {
   explicit Tracer(const FrameShared& frame);
 
   Color trace(const Ray& ray, int depth, float travelled = 0.0f);
-  // Primary rays of one tile through the backend's coherent path, then their shading.
+  // Primary rays of one tile through the backend's batch method (a primary-tile batch).
   void tracePrimary(const Ray* rays, Hit* hits, bool* found, int n);
-  Color shadePrimary(const Ray& ray, const Hit& hit, bool found);
+  // The colour of a primary hit; `shadowed` says whether some light's shadow ray was blocked
+  // (for skip pixels, §4.1.3).
+  Color shadePrimary(const Ray& ray, const Hit& hit, bool found, bool& shadowed);
   // One primary ray: its colour and the object it hit (UINT32_MAX for none).
   Color tracePixel(const Ray& ray, uint32_t& object);
-  // Batched shadow rays (shadow.batch, used when shadow caching and skip pixels are off): the
-  // shadow rays of a tile's primary hits, gathered light by light and traced with one
-  // Backend::occludedMany call, then each pixel shaded with those answers. Same rays, same
-  // counters, same image as shadePrimary.
-  // Batched reflection rays (reflection.batch): the reflection rays of a tile's primary hits
-  // traced with one Backend::intersectMany call, their hits then shaded in the pixel's turn.
-  // Same rays, same shading order, same image as shade() tracing them one by one.
-  bool batchesShadows() const;
-  bool batchesReflections() const;
-  // Batched shadow rays of the reflected points (reflection.shadowbatch, with both batches on):
-  // the shadow rays of the depth-1 hits of the reflection batch, one more occludedMany per tile.
-  bool batchesReflectedShadows() const;
-  bool batchesTile() const { return batchesShadows() || batchesReflections(); }
+
+  // Which batches this frame's settings allow for a tile (same rays, same counters, same image
+  // as shading each pixel singly): shadow rays when caching and skip pixels are off, reflection
+  // rays when reflections are on and skip pixels off, the reflected points' shadow rays with
+  // both.
+  // The tracer's own batch, reused tile after tile (its flags set from the settings).
+  TileBatch& tileBatch() { return batch_; }
   // Surface points of the tile's primary hits, then its shadow and/or reflection batches.
-  void traceTile(const Ray* rays, const Hit* hits, const bool* found, int n);
-  Color shadeBatched(int i, const Ray& ray, const Hit& hit, bool found);
-  // Whether the last shadePrimary found its point shadowed from some light (for skip pixels).
-  bool lastPrimaryShadowed() const { return shadowed_; }
+  void traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& batch);
+  // Pixel i of a traced tile batch.
+  Color shadeTile(const TileBatch& batch, int i, const Ray& ray, const Hit& hit, bool found);
   RenderStats& stats() { return stats_; }
 
  private:
-  Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
-  Color lights(const Ray& ray, const SurfacePoint& sp);
-  Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp);
-  enum class LightCase { AmbientOnly, Lit, NeedsShadowRay };
+  Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
+              const PointAnswers& answers, const TileBatch* tile, bool& blocked);
+  Color reflectBatched(const TileBatch& tile, int k, int depth, float travelled);
+  Color lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked);
+  Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp,
+                          const PointAnswers& answers, bool& blocked);
   LightCase lightCase(size_t light, const SurfacePoint& sp, vec3& l, float& d, float& nl) const;
-  // lightCase's answer for one point and light, kept by the tile's gather for the shading.
-  struct LightTerm {
-    vec3 l;
-    float d;
-    float nl;
-    LightCase k;
-  };
   bool inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight, float distance);
+  bool batchedShadow(const PointAnswers& answers, size_t light);
   bool cachedOccluder(size_t light, const Ray& ray);
   void remember(size_t light, uint32_t object);
   void takeCounters();
-  void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, std::vector<int>& slot,
-                        std::vector<LightTerm>& terms, std::vector<Ray>& rays) const;
-  void traceTileShadows(const bool* found, int n);
-  void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n);
-  SurfacePoint surface(const Ray& ray, const Hit& hit) const;
+  void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const;
+  void traceShadows(ShadowBatch& batch);
+  void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
   void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
 
   FrameShared f_;
   RenderStats stats_;
   TraceCounters counters_;
-  bool shadowed_ = false;  // the last primary point was shadowed from some light
-  bool blocked_ = false;   // a shadow ray of the point being shaded was blocked
-  // The tile being shaded with batched shadow rays: surface points, per pixel and light the
-  // index of its shadow ray (-1: none), the rays and their answers.
-  std::vector<SurfacePoint> tileSp_;
-  std::vector<int> slot_;
-  std::vector<Ray> batchRays_;
-  std::unique_ptr<bool[]> batchBlocked_;
-  size_t batchCapacity_ = 0;
-  const int* pixelSlots_ = nullptr;  // slot row of the point being shaded; null: trace singly
-  const bool* pixelBlocked_ = nullptr;  // the answers pixelSlots_ indexes
-  const LightTerm* pixelTerms_ = nullptr;  // with pixelSlots_: lightCase per light, precomputed
-  std::vector<LightTerm> terms_;           // per pixel and light (where lights() asks)
-  // The tile's reflection batch: per pixel the index of its reflection ray (-1: none), the rays,
-  // their hits, and the slot of the pixel being shaded (-2: not batched, trace singly).
-  std::vector<int> reflSlot_;
-  std::vector<Ray> reflRays_;
-  std::vector<Hit> reflHits_;
-  std::unique_ptr<bool[]> reflFound_;
-  size_t reflCapacity_ = 0;
-  int pixelRefl_ = -2;
-  // The reflected points' surfaces and their shadow batch (slots per point and light, as slot_).
-  std::vector<SurfacePoint> reflSp_;
-  std::vector<int> reflShadowSlot_;
-  std::vector<LightTerm> reflTerms_;
-  std::vector<Ray> reflShadowRays_;
-  std::unique_ptr<bool[]> reflBlocked_;
-  size_t reflBlockedCapacity_ = 0;
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
+  TileBatch batch_;
 };
 
 }  // namespace tt

@@ -221,24 +221,23 @@ class EmbreeBackend final : public Backend {
     return prims_.occludedByPlanes(ray, counters);
   }
 
-  // Primary rays of one tile: coherent packets (or a coherent stream) instead of single rays.
-  void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
-                        TraceCounters* counters) const override {
-    switch (packet_) {
-      case 1: return Backend::intersectPrimary(rays, hits, found, n, counters);
-      case 4: return packets<4>(rays, hits, found, n, counters);
-      case 8: return packets<8>(rays, hits, found, n, counters);
-      case 16: return packets<16>(rays, hits, found, n, counters);
-      default: return stream(rays, hits, found, n, counters);
-    }
-  }
-
-  // Reflection rays of a tile: 16-wide packets without the coherent flag (embree.packet=1:
-  // single). Not for SPHERE_POINT: Embree's packet sphere kernel rounds differently from its
-  // single-ray one (tens of pixels differ on the thesis scenes), so native keeps rtcIntersect1.
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+  // A tile of primary rays: coherent packets (embree.packet: 4 | 8 | 16) or a coherent stream.
+  // Reflection rays of a tile: 16-wide packets without the coherent flag. Not for
+  // SPHERE_POINT: Embree's packet sphere kernel rounds differently from its single-ray one (tens
+  // of pixels differ on the thesis scenes), so native keeps rtcIntersect1 for them.
+  // embree.packet=1: single rays for both.
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
                      TraceCounters* counters) const override {
-    if (packet_ == 1 || native_) return Backend::intersectMany(rays, hits, found, n, counters);
+    if (packet_ == 1) return Backend::intersectMany(rays, hits, found, n, batch, counters);
+    if (batch.kind == RayBatch::Kind::PrimaryTile) {
+      switch (packet_) {
+        case 4: return packets<4>(rays, hits, found, n, counters);
+        case 8: return packets<8>(rays, hits, found, n, counters);
+        case 16: return packets<16>(rays, hits, found, n, counters);
+        default: return stream(rays, hits, found, n, counters);
+      }
+    }
+    if (native_) return Backend::intersectMany(rays, hits, found, n, batch, counters);
     packets<16>(rays, hits, found, n, counters, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
   }
 

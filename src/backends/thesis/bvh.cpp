@@ -13,6 +13,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
+#include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
 #include "backends/thesis/simd.h"
 
@@ -470,7 +471,8 @@ struct Lanes16 {
 
 class BvhBackend final : public Backend {
  public:
-  BvhBackend(const Scene& scene, const Config& config) : prims_(scene, config) {
+  BvhBackend(const Scene& scene, const Config& config)
+      : prims_(scene, config), scene_(scene), primary_(config) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n = prims_.spheres.size();
     if (n >= (size_t(1) << (31 - kCountBits)))
@@ -523,21 +525,20 @@ class BvhBackend final : public Backend {
     return prims_.occludedByPlanes(ray, counters);
   }
 
-  // Primary rays: packets of 16 consecutive rays of the tile, one ray per SIMD lane, traversed
-  // together (each node's boxes tested against the packet's active lanes; children ordered by
-  // their nearest entry). Leaves call intersectSphere per active lane.
-  void intersectPrimary(const Ray* rays, Hit* hits, bool* found, int n,
-                        TraceCounters* counters) const override {
+  // Primary tiles and reflection rays alike: packets of 16 consecutive rays, one ray per SIMD
+  // lane, traversed together (each node's boxes tested against the packet's active lanes;
+  // children ordered by their nearest entry; per-lane origins). Leaves call intersectSphere per
+  // active lane. A primary tile under a per-frame option goes through the frame's structures.
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                     TraceCounters* counters) const override {
+    if (const PrimaryFrame* frame = primaryFrameOf(batch))
+      return frame->intersectTile(*this, rays, hits, found, n, counters);
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
 
-  // Reflection rays of a tile: the same 16-lane packets (per-lane origins), incoherent but
-  // neighbouring pixels' rays mostly leave one sphere in similar directions.
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
-                     TraceCounters* counters) const override {
-    for (int base = 0; base < n; base += 16)
-      packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
+  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
+    return beginPrimaryFrame(scene_, prims_, primary_, view);
   }
 
   // Shadow rays of a tile: packets of 16 (the batch is light by light, so a packet's rays head
@@ -792,6 +793,8 @@ class BvhBackend final : public Backend {
   }
 
   Primitives prims_;
+  const Scene& scene_;
+  PrimaryOptions primary_;
   std::vector<Node4> nodes_;
   std::vector<SphereData> spheres_;  // in leaf order
   std::vector<uint32_t> ids_;        // leaf order -> object id

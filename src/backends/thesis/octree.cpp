@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
 #include "backends/thesis/hierarchy.h"
 #include "core/bounds.h"
@@ -38,7 +39,8 @@ struct Mailbox {
 
 class OctreeBackend final : public Backend {
  public:
-  OctreeBackend(const Scene& scene, const Config& config) : prims_(scene, config) {
+  OctreeBackend(const Scene& scene, const Config& config)
+      : prims_(scene, config), scene_(scene), primary_(config) {
     maxDepth_ = config.integer("octree.depth");
     leafSize_ = config.integer("octree.leaf");
     if (maxDepth_ < 1 || maxDepth_ > 16)
@@ -93,6 +95,17 @@ class OctreeBackend final : public Backend {
     }
     if (counters) counters->add(local);
     return hit || prims_.occludedByPlanes(ray, counters);
+  }
+
+  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
+    return beginPrimaryFrame(scene_, prims_, primary_, view);
+  }
+
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                     TraceCounters* counters) const override {
+    if (const PrimaryFrame* frame = primaryFrameOf(batch))
+      return frame->intersectTile(*this, rays, hits, found, n, counters);
+    Backend::intersectMany(rays, hits, found, n, batch, counters);
   }
 
   std::string name() const override { return "thesis (hierarchy octree)"; }
@@ -209,6 +222,8 @@ class OctreeBackend final : public Backend {
   }
 
   Primitives prims_;
+  const Scene& scene_;
+  PrimaryOptions primary_;
   int maxDepth_ = 3;
   int leafSize_ = 4;
   float pad_ = 0.0f;
