@@ -101,7 +101,13 @@ INSTANTIATE_TEST_SUITE_P(
                {"primary.precompute=1", "camera.steps=1", "light.rangechecking=1", "shadow.caching=1",
                 "viewfrustumculling.use=1", "projectionextents.value=1", "projectionextents.sorted=1",
                 "analysis.use=1"}},
-        Switch{"embreecache", {"backend.name=embree", "shadow.caching=1", "light.rangechecking=1"}}),
+        Switch{"embreecache", {"backend.name=embree", "shadow.caching=1", "light.rangechecking=1"}},
+        // The per-frame primary-ray structures serve every hand-written hierarchy.
+        Switch{"bvhfrustum", {"hierarchy.type=bvh", "viewfrustumculling.use=1"}},
+        Switch{"bvhextentssorted", {"hierarchy.type=bvh", "projectionextents.value=1", "projectionextents.sorted=1"}},
+        Switch{"octreeprecompute", {"hierarchy.type=octree", "primary.precompute=1"}},
+        Switch{"aabbextents", {"hierarchy.type=aabb", "projectionextents.value=1", "viewfrustumculling.use=1"}},
+        Switch{"scenefrustum", {"hierarchy.type=scene", "viewfrustumculling.use=1", "primary.precompute=1"}}),
     [](const auto& p) { return p.param.first; });
 
 // Lossy switches: error against the lossless image measured on all three scenes. Bounds are
@@ -236,6 +242,20 @@ TEST(Counters, SkipPixelsCopiesAtMostEveryOtherPixel) {
   EXPECT_GT(st.skippedPixels, 0u);
   EXPECT_LE(st.skippedPixels, 320u * 240u / 2u);
   EXPECT_EQ(st.primaryRays, 320u * 240u);  // the rays are still cast; the shading is reused
+}
+
+TEST(Counters, FrustumCullsUnderAHierarchyToo) {
+  Scene s = smallScene();
+  addSphere(s, vec3(0, 0, 0), 1);
+  addSphere(s, vec3(2, 1, 5), 1);
+  addSphere(s, vec3(0, 0, -20), 1);  // behind the eye
+  addSphere(s, vec3(3, 2, -15), 2);  // behind the eye
+  for (const char* h : {"bvh", "octree", "aabb", "spheres"}) {
+    RenderStats st;
+    renderSet(s, {"viewfrustumculling.use=1", std::string("hierarchy.type=") + h, "resolution.width=32",
+                  "resolution.height=24"}, &st);
+    EXPECT_EQ(st.culledObjects, 2u) << h;
+  }
 }
 
 TEST(Counters, PerFrameTermsAndExtentsCutObjectTests) {
