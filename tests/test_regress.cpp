@@ -402,3 +402,24 @@ TEST(Regress, SharedReferenceCatchesALossySwitchAndUpdateNeverRewritesIt) {
   EXPECT_FALSE(fs::exists(d / "lossy.png"));
   EXPECT_FALSE(fs::exists(d / "same.png"));
 }
+
+// One HTML escaper (util::htmlEscape) for both reports: a quote of either kind cannot end an
+// attribute, and markup in a message is shown as text.
+TEST(Regress, ReportEscapesBothQuoteKinds) {
+  TempDir dir("regress_escape");
+  regress::Summary s;
+  regress::Outcome oc;
+  oc.c.name = "case";
+  oc.backend = "thesis";
+  oc.status = regress::Status::Error;
+  oc.message = "it's <b>\"bad\"</b> & worse";
+  s.outcomes.push_back(oc);
+  s.failed = 1;
+  s.cases = 1;
+  regress::Options o;
+  o.manifest = "m'anifest.txt";
+  const std::string html = readText(regress::writeReport(dir.str(), s, o));
+  EXPECT_NE(html.find("it&#39;s &lt;b&gt;&quot;bad&quot;&lt;/b&gt; &amp; worse"), std::string::npos) << html;
+  EXPECT_NE(html.find("m&#39;anifest.txt"), std::string::npos);
+  EXPECT_EQ(html.find("it's"), std::string::npos);
+}

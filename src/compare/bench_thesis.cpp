@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -10,44 +9,19 @@
 
 #include "core/error.h"
 #include "scene/loader.h"
+#include "util/files.h"
+#include "util/strings.h"
 
 namespace tt::bench {
 
-static std::string trimmed(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
-}
-
-static std::vector<std::string> splitBar(const std::string& s) {
-  std::vector<std::string> parts;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, '|')) parts.push_back(trimmed(cur));
-  return parts;
-}
-
-static std::vector<std::string> words(const std::string& s) {
-  std::vector<std::string> w;
-  std::istringstream in(s);
-  std::string x;
-  while (in >> x) w.push_back(x);
-  return w;
-}
+static std::vector<std::string> splitBar(const std::string& s) { return util::split(s, '|', true); }
+using util::words;
 
 std::vector<ThesisTable> parseThesisTables(const std::string& text, const std::string& file) {
   std::vector<ThesisTable> out;
-  std::istringstream in(text);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    const std::string where = file + ":" + std::to_string(n);
-    const std::string t = trimmed(line);
-    if (t.empty() || t[0] == '#') continue;
-    const size_t sp = t.find_first_of(" \t");
-    const std::string word = t.substr(0, sp);
-    const std::string rest = sp == std::string::npos ? "" : trimmed(t.substr(sp));
+  for (const util::Line& line : util::contentLines(text)) {
+    const std::string where = file + ":" + std::to_string(line.number);
+    const auto [word, rest] = util::firstWord(line.text);
     if (word == "table") {
       const auto p = splitBar(rest);
       ThesisTable tab;
@@ -90,11 +64,9 @@ std::vector<ThesisTable> parseThesisTables(const std::string& text, const std::s
 }
 
 std::vector<ThesisTable> loadThesisTables(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot read the thesis tables");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseThesisTables(ss.str(), path);
+  const auto text = util::readText(path);
+  if (!text) throw InputError(path + ": cannot read the thesis tables");
+  return parseThesisTables(*text, path);
 }
 
 namespace {
@@ -151,20 +123,20 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       r.scenePath = path;
       r.config = jobs[path].second;
       for (const std::string& s : sets) {
-        const size_t eq = s.find('=');
-        if (eq == std::string::npos) throw InputError("bad setting '" + s + "'");
-        if (s.substr(0, eq) == "preset") {
-          const Preset* p = findPreset(presets, s.substr(eq + 1));
-          if (!p) throw InputError("unknown preset '" + s.substr(eq + 1) + "'");
+        const auto kv = util::splitKeyValue(s);
+        if (!kv) throw InputError("bad setting '" + s + "'");
+        if (kv->key == "preset") {
+          const Preset* p = findPreset(presets, kv->value);
+          if (!p) throw InputError("unknown preset '" + kv->value + "'");
           applyPreset(r.config, *p);
         } else {
-          r.config.set(s.substr(0, eq), s.substr(eq + 1), "thesis table");
+          r.config.set(kv->key, kv->value, "thesis table");
         }
       }
       for (const std::string& s : opt.commonSets) {
-        const size_t eq = s.find('=');
-        if (eq == std::string::npos || eq == 0) throw InputError("--set needs key=value, got '" + s + "'");
-        r.config.set(s.substr(0, eq), s.substr(eq + 1), "--set");
+        const auto kv = util::splitKeyValue(s);
+        if (!kv) throw InputError("--set needs key=value, got '" + s + "'");
+        r.config.set(kv->key, kv->value, "--set");
       }
       r.config.set("backend.name", backend, "--backends");
     } catch (const InputError& e) {

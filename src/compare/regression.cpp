@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -18,6 +17,8 @@
 #include "core/error.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
+#include "util/files.h"
+#include "util/strings.h"
 
 namespace tt::regress {
 
@@ -38,14 +39,7 @@ double number(const std::string& value, const std::string& key, const std::strin
   return d;
 }
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+using util::splitList;
 
 bool validName(const std::string& n) {
   return !n.empty() && n != "defaults" && std::all_of(n.begin(), n.end(), [](unsigned char ch) {
@@ -111,17 +105,7 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-std::string html(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    if (ch == '<') out += "&lt;";
-    else if (ch == '>') out += "&gt;";
-    else if (ch == '&') out += "&amp;";
-    else if (ch == '"') out += "&quot;";
-    else out += ch;
-  }
-  return out;
-}
+std::string html(const std::string& s) { return util::htmlEscape(s); }
 
 std::string describe(const Comparison& r, const Thresholds& t, int w, int h, const Image& ref) {
   if (r.sizeMismatch)
@@ -161,9 +145,7 @@ Manifest parseManifestText(const std::string& text, const std::string& path) {
   for (int lineNo = 1; std::getline(in, line); ++lineNo) {
     const std::string where = path + ":" + std::to_string(lineNo);
     if (const size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string word; words >> word;) w.push_back(word);
+    const std::vector<std::string> w = util::words(line);
     if (w.empty()) continue;
     const bool isDefaults = w[0] == "defaults";
     Case c = defaults;
@@ -183,10 +165,9 @@ Manifest parseManifestText(const std::string& text, const std::string& path) {
     }
     const bool sharedBefore = c.sharedReference;
     for (size_t i = first; i < w.size(); ++i) {
-      const size_t eq = w[i].find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError(where + ": expected KEY=VALUE, got '" + w[i] + "'");
-      applyKey(c, w[i].substr(0, eq), w[i].substr(eq + 1), where);
+      const auto kv = util::splitKeyValue(w[i]);
+      if (!kv) throw InputError(where + ": expected KEY=VALUE, got '" + w[i] + "'");
+      applyKey(c, kv->key, kv->value, where);
     }
     if (c.sharedReference && !sharedBefore) c.reference = resolve(dir, c.reference + ".png");
     if (isDefaults && c.sharedReference)
@@ -201,11 +182,9 @@ Manifest parseManifestText(const std::string& text, const std::string& path) {
 }
 
 Manifest parseManifest(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot read the regression manifest");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseManifestText(ss.str(), path);
+  const auto text = util::readText(path);
+  if (!text) throw InputError(path + ": cannot read the regression manifest");
+  return parseManifestText(*text, path);
 }
 
 bool matchesFilter(const std::string& name, const std::string& filter) {
@@ -271,10 +250,9 @@ Image renderCase(const Case& c, const std::string& backend, const std::vector<st
   config.set("resolution.width", std::to_string(c.width), c.where);
   config.set("resolution.height", std::to_string(c.height), c.where);
   auto apply = [&](const std::string& kv, const std::string& where) {
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(where + ": --set needs element.attribute=value, got '" + kv + "'");
-    config.set(kv.substr(0, eq), kv.substr(eq + 1), where);
+    const auto set = util::splitKeyValue(kv);
+    if (!set) throw InputError(where + ": --set needs element.attribute=value, got '" + kv + "'");
+    config.set(set->key, set->value, where);
   };
   for (const std::string& s : c.sets) apply(s, c.where);
   for (const std::string& s : extraSets) apply(s, "--set");
@@ -474,13 +452,7 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
   }
   h << "</body></html>\n";
   const std::string path = (root / "index.html").string();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << h.str();
-    if (!f) throw std::runtime_error(tmp + ": cannot write the report");
-  }
-  fs::rename(tmp, path);
+  util::writeTextAtomically(path, h.str());
   return path;
 }
 

@@ -1,13 +1,13 @@
 #include "core/image.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
+
+#include "util/files.h"
 
 namespace tt {
 
@@ -52,15 +52,9 @@ void writeImage(const Image& img, const std::string& path) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir)) throw std::runtime_error(path + ": folder '" + dir.string() + "' does not exist");
-  std::string tmpName(1, '.');
-  tmpName.append(target.stem().string()).append(".tmp").append(std::to_string(::getpid())).append(ext);
-  const fs::path tmp = dir / tmpName;
   try {
-    writeWith(img, tmp.string(), ext);
-    fs::rename(tmp, target);
+    util::writeAtomically(path, [&](const std::string& tmp) { writeWith(img, tmp, ext); });
   } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
     throw std::runtime_error(path + ": cannot write the image (" + e.what() + ")");
   }
 }
