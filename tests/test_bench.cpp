@@ -18,6 +18,7 @@
 #include "compare/bench_metrics.h"
 #include "compare/bench_thesis.h"
 #include "scene/loader.h"
+#include "support.h"
 
 namespace fs = std::filesystem;
 using namespace tt;
@@ -261,4 +262,140 @@ TEST(BenchVerb, UnavailablePresetIsAClearErrorOnlyWhenSelected) {
   EXPECT_NE(err.find("unknown setting 'warp.drive'"), std::string::npos) << err;
   EXPECT_NE(err.find("p.txt:2"), std::string::npos) << err;
   fs::remove_all(dir);
+}
+
+namespace {
+
+// RFC 4180 records: quoted fields may hold commas, doubled quotes and line breaks.
+std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool quoted = false, wasQuoted = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
+      else if (c == '"') quoted = false;
+      else field += c;
+    } else if (c == '"') {
+      EXPECT_TRUE(field.empty() && !wasQuoted) << "quote inside an unquoted field";
+      quoted = wasQuoted = true;
+    } else if (c == ',' || c == '\n') {
+      rows.back().push_back(field);
+      field.clear();
+      wasQuoted = false;
+      if (c == '\n') rows.emplace_back();
+    } else {
+      field += c;
+    }
+  }
+  EXPECT_FALSE(quoted) << "unterminated quote";
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+bench::Result fakeResult(const std::string& scene, const std::string& preset, double flip) {
+  bench::Result r;
+  r.scene = scene;
+  r.sceneLabel = "s";
+  r.backend = "thesis";
+  r.preset = preset;
+  r.ms = {2.0, 3.0};
+  r.medianMs = r.minMs = 2.0;
+  r.maxMs = 3.0;
+  r.speedupVsNone = r.speedupVsThesis = std::nan("");
+  r.error.flip = flip;
+  r.image = flat(4, 3, Color(0.5f));
+  return r;
+}
+
+bench::BenchPlan fakePlan(const std::string& scene) {
+  bench::BenchPlan plan;
+  bench::BenchScene bs;
+  bs.path = scene;
+  plan.scenes.push_back(std::move(bs));
+  plan.backends = {"thesis"};
+  plan.runs = 2;
+  plan.warmup = 0;
+  return plan;
+}
+
+}  // namespace
+
+TEST(BenchCsv, FieldsWithCommasQuotesAndNewlinesAreQuoted) {
+  tt::testing::TempDir dir("bench_csv");
+  const std::string scene = "my scenes/a,b \"quoted\"\nline.xml";
+  bench::writeCsv({fakeResult(scene, "p,1", 0.25)}, dir / "out.csv");
+  const auto rows = parseCsv(slurp(dir / "out.csv"));
+  ASSERT_EQ(rows.size(), 3u);  // header + two runs
+  for (const auto& row : rows) EXPECT_EQ(row.size(), rows[0].size());
+  EXPECT_EQ(rows[1][0], scene);
+  EXPECT_EQ(rows[1][1], "thesis");
+  EXPECT_EQ(rows[1][2], "p,1");
+  EXPECT_EQ(rows[2][4], "1");  // run index
+  EXPECT_EQ(std::stod(rows[1].back()), 0.25);
+}
+
+TEST(BenchFlip, NotMeasuredIsNotZero) {
+  const Image a = flat(8, 8, Color(0.2f)), b = flat(8, 8, Color(0.3f));
+  EXPECT_TRUE(std::isnan(compareImages(a, b, false).flip));
+  EXPECT_GT(compareImages(a, b, true).flip, 0.0);
+
+  tt::testing::TempDir dir("bench_noflip");
+  const bench::BenchPlan plan = fakePlan("s.xml");
+  std::vector<bench::Result> results = {fakeResult("s.xml", "none", std::nan(""))};
+  // Table: "-" in the FLIP column, never 0.00000.
+  const std::string tablePath = dir / "table.txt";
+  std::FILE* f = std::fopen(tablePath.c_str(), "w");
+  ASSERT_TRUE(f);
+  bench::printTable(plan, results, f);
+  std::fclose(f);
+  const std::string table = slurp(tablePath);
+  EXPECT_EQ(table.find("0.00000"), std::string::npos) << table;
+  std::string row = table.substr(table.find("\nthesis"));
+  while (!row.empty() && (row.back() == '\n' || row.back() == ' ')) row.pop_back();
+  EXPECT_EQ(row.substr(row.size() - 2), " -") << row;
+  // JSON: null. CSV: an empty last field.
+  bench::writeJson(plan, results, dir / "out.json");
+  EXPECT_NE(slurp(dir / "out.json").find("\"flip\": null"), std::string::npos);
+  bench::writeCsv(results, dir / "out.csv");
+  const auto rows = parseCsv(slurp(dir / "out.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].back(), "");
+  EXPECT_EQ(rows[1].size(), rows[0].size());
+}
+
+TEST(BenchReport, EscapesQuotesInsideSingleQuotedAttributes) {
+  tt::testing::TempDir dir("bench_report");
+  const bench::BenchPlan plan = fakePlan("s.xml");
+  std::vector<bench::Result> results = {fakeResult("s.xml", "it's", 0.1)};
+  bench::writeReport(plan, results, dir / "r");
+  const std::string html = slurp(dir / "r/index.html");
+  EXPECT_EQ(html.find("it's"), std::string::npos) << html;
+  EXPECT_NE(html.find("src='s_thesis_it&#39;s.png'"), std::string::npos) << html;
+}
+
+TEST(BenchVerb, ThesisAndScaleRefuseFileOutputs) {
+  for (const char* mode : {"--thesis", "--scale 10"})
+    for (const char* flag : {"--json", "--csv", "--report"}) {
+      const auto r = tt::testing::runTwintrace(std::string("bench ") + mode + " " + flag + " /tmp/tt_never_written");
+      EXPECT_EQ(r.code, 64) << mode << " " << flag << ": " << r.out;
+      EXPECT_NE(r.out.find(std::string(flag) + " is not supported with"), std::string::npos) << r.out;
+    }
+  EXPECT_FALSE(fs::exists("/tmp/tt_never_written"));
+}
+
+TEST(BenchVerb, SeedIsAnUnsigned64BitNumber) {
+  for (const char* bad : {"-1", "18446744073709551616", "1.5", "x"}) {
+    const auto r = tt::testing::runTwintrace(std::string("bench --scale 10 --seed ") + bad);
+    EXPECT_EQ(r.code, 64) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--seed needs an unsigned 64-bit integer"), std::string::npos) << r.out;
+  }
+  // The largest seed runs; one point has no fitted exponent: "n/a", never "nan".
+  const auto r = tt::testing::runTwintrace(
+      "bench --scale 5 --seed 18446744073709551615 --backends thesis --width 8 --height 6 --runs 1 --warmup 0");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("seed 18446744073709551615"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frame time ~ n/a, memory above start ~ n/a"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/cli.h"
@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "compare/bench.h"
 #include "compare/bench_thesis.h"
+#include "util/strings.h"
 
 namespace tt {
 
@@ -36,6 +37,7 @@ void printBenchHelp() {
       "  --runs N           timed frames per variant (default 15, as the thesis)\n"
       "  --warmup K         warm-up frames per variant (default 2)\n"
       "  --json F, --csv F  every raw run; --report DIR: index.html with the time/error plot\n"
+      "                     (not with --thesis or --scale)\n"
       "  --no-flip          skip the FLIP metric (faster)\n"
       "  --thesis           rerun the thesis's tables (tools/thesis_tables.txt), 2004 figures beside\n"
       "  --tables IDS       with --thesis: only these tables\n"
@@ -45,19 +47,27 @@ void printBenchHelp() {
       commonFlagsHelp());
 }
 
-std::vector<std::string> splitComma(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string x;
-  while (std::getline(in, x, ','))
-    if (!x.empty()) out.push_back(x);
-  return out;
-}
+std::vector<std::string> splitComma(const std::string& s) { return util::splitList(s); }
 
 std::string shellQuote(const std::string& s) {
   std::string o = "'";
   for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return o + "'";
+}
+
+// "N^1.23", or "n/a" when the exponent could not be fitted (fewer than two measured points).
+std::string powerOfN(double k) {
+  if (!std::isfinite(k)) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof b, "N^%.2f", k);
+  return b;
+}
+
+uint64_t seedValue(Args& args, const std::string& flag) {
+  const std::string v = args.value(flag);
+  const auto seed = util::parseUnsigned(v);
+  if (!seed) throw UsageError(flag + " needs an unsigned 64-bit integer, got '" + v + "'");
+  return *seed;
 }
 
 struct Opts {
@@ -123,8 +133,9 @@ int runScale(const Opts& o, char** argv0) {
       ts.push_back(pt.medianMs);
       ms.push_back(pt.peakRssMb - pt.startRssMb);
     }
-    std::printf("%-13s fitted growth: frame time ~ N^%.2f, memory above start ~ N^%.2f (least squares on log-log)\n",
-                b.c_str(), bench::growthExponent(ns, ts), bench::growthExponent(ns, ms));
+    std::printf("%-13s fitted growth: frame time ~ %s, memory above start ~ %s (least squares on log-log)\n",
+                b.c_str(), powerOfN(bench::growthExponent(ns, ts)).c_str(),
+                powerOfN(bench::growthExponent(ns, ms)).c_str());
   }
   return 0;
 }
@@ -151,7 +162,7 @@ int runBench(int argc, char** argv) {
     else if (a == "--tables") o.tables = splitComma(args.value(a));
     else if (a == "--tables-file") o.tablesFile = args.value(a);
     else if (a == "--lights") o.lights = args.intValue(a);
-    else if (a == "--seed") o.seed = uint64_t(args.intValue(a));
+    else if (a == "--seed") o.seed = seedValue(args, a);
     else if (a == "--scale-budget") o.budget = args.numberValue(a);
     else if (a == "--scale-point") o.scalePoint = args.intValue(a);
     else if (a == "--scale") {
@@ -174,6 +185,11 @@ int runBench(int argc, char** argv) {
   if (o.runs < 1 || o.runs > 10000) throw UsageError("--runs must be in [1, 10000]");
   if (o.warmup < 0 || o.warmup > 1000) throw UsageError("--warmup must be in [0, 1000]");
   if (o.lights < 0 || o.lights > 64) throw UsageError("--lights must be in [0, 64]");
+  if (o.thesis || !o.scale.empty()) {  // only the plain bench writes files
+    const char* mode = o.thesis ? "--thesis" : "--scale";
+    for (const auto& [flag, value] : {std::pair{"--json", &o.json}, {"--csv", &o.csv}, {"--report", &o.report}})
+      if (!value->empty()) throw UsageError(std::string(flag) + " is not supported with " + mode);
+  }
   {  // every --set must be a known switch before anything runs
     Config probe;
     for (const std::string& s : o.sets) applySet(probe, s);

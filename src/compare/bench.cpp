@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "util/files.h"
+#include "util/strings.h"
 
 namespace tt::bench {
 
@@ -21,23 +23,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- presets ---------------------------------------------------------------------------------
 
-static std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r");
-  return s.substr(a, b - a + 1);
-}
+using util::trim;
 
 std::vector<Preset> parsePresets(const std::string& text, const std::string& file) {
   std::vector<Preset> out;
-  std::istringstream in(text);
-  std::string line;
-  int lineNo = 0;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    const std::string where = file + ":" + std::to_string(lineNo);
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
+  for (const util::Line& line : util::contentLines(text)) {
+    const std::string where = file + ":" + std::to_string(line.number);
+    const std::string& t = line.text;
     const size_t colon = t.find(':');
     const size_t hash = t.find('#');
     if (colon == std::string::npos || (hash != std::string::npos && hash < colon))
@@ -57,14 +49,11 @@ std::vector<Preset> parsePresets(const std::string& text, const std::string& fil
     else if (kind == "lossy") p.lossy = true;
     else throw InputError(where + ": preset '" + p.name + "' needs '# lossless' or '# lossy'");
     p.comment = trim(tag.substr(kind.size()));
-    std::istringstream words(body);
-    std::string w;
     Config probe;
-    while (words >> w) {
-      const size_t eq = w.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError(where + ": expected key=value, got '" + w + "'");
-      p.sets.emplace_back(w.substr(0, eq), w.substr(eq + 1));
+    for (const std::string& w : util::words(body)) {
+      const auto kv = util::splitKeyValue(w);
+      if (!kv) throw InputError(where + ": expected key=value, got '" + w + "'");
+      p.sets.emplace_back(kv->key, kv->value);
       try {
         probe.set(p.sets.back().first, p.sets.back().second, where);
       } catch (const InputError& e) {
@@ -77,11 +66,9 @@ std::vector<Preset> parsePresets(const std::string& text, const std::string& fil
 }
 
 std::vector<Preset> loadPresets(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": cannot read the presets file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parsePresets(ss.str(), path);
+  const auto text = util::readText(path);
+  if (!text) throw InputError(path + ": cannot read the presets file");
+  return parsePresets(*text, path);
 }
 
 const Preset* findPreset(const std::vector<Preset>& presets, const std::string& name) {
@@ -311,12 +298,13 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
                    "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
                    "vs none", "vs thes", "PSNR", ">1/255", "FLIP");
     }
-    std::fprintf(out, "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %8.5f%s\n",
+    std::fprintf(out, "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %8s%s\n",
                  r.backend.c_str(), r.preset.c_str(), r.lossy ? "lossy" : "exact", r.medianMs, r.minMs,
                  r.maxMs, mrays(r.stats, r.medianMs), (unsigned long long)r.stats.primaryRays,
                  (unsigned long long)r.stats.shadowRays, (unsigned long long)r.stats.reflectionRays,
                  pct(r.speedupVsNone).c_str(), pct(r.speedupVsThesis).c_str(),
-                 num(r.error.psnr, "%.1f").c_str(), (unsigned long long)r.error.pixelsOver, r.error.flip,
+                 num(r.error.psnr, "%.1f").c_str(), (unsigned long long)r.error.pixelsOver,
+                 num(r.error.flip, "%.5f").c_str(),  // "-" when not measured (--no-flip)
                  r.noEffect ? "  (=none: same counts+image)" : "");
   }
 }
@@ -349,17 +337,8 @@ static std::string jnum(double v) {
   return b;
 }
 
-static void writeAtomically(const std::string& path, const std::string& text) {
-  const fs::path target(path);
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f) throw std::runtime_error(path + ": cannot write");
-  }
-  fs::rename(tmp, target);
-}
+// A value that may not have been measured (NaN): an empty CSV field then.
+static std::string csvMaybe(double v) { return std::isnan(v) ? "" : jnum(v); }
 
 void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const std::string& path) {
   std::ostringstream o;
@@ -390,7 +369,7 @@ void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const 
       << "}}";
   }
   o << "\n  ]\n}\n";
-  writeAtomically(path, o.str());
+  util::writeTextAtomically(path, o.str());
 }
 
 void writeCsv(const std::vector<Result>& results, const std::string& path) {
@@ -399,26 +378,17 @@ void writeCsv(const std::vector<Result>& results, const std::string& path) {
        "bound_tests,speedup_vs_none,speedup_vs_thesis,mae,rmse,psnr,max_error,pixels_over_1_255,flip\n";
   for (const Result& r : results)
     for (size_t k = 0; k < r.ms.size(); ++k)
-      o << r.scene << ',' << r.backend << ',' << r.preset << ',' << (r.lossy ? 1 : 0) << ',' << k << ','
+      o << util::csvField(r.scene) << ',' << util::csvField(r.backend) << ',' << util::csvField(r.preset) << ','
+        << (r.lossy ? 1 : 0) << ',' << k << ','
         << jnum(r.ms[k]) << ',' << r.stats.primaryRays << ',' << r.stats.shadowRays << ','
         << r.stats.reflectionRays << ',' << r.stats.objectTests << ',' << r.stats.boundTests << ','
         << jnum(r.speedupVsNone) << ',' << jnum(r.speedupVsThesis) << ',' << jnum(r.error.meanAbs) << ','
         << jnum(r.error.rmse) << ',' << jnum(r.error.psnr) << ',' << jnum(r.error.maxError) << ','
-        << r.error.pixelsOver << ',' << jnum(r.error.flip) << '\n';
-  writeAtomically(path, o.str());
+        << r.error.pixelsOver << ',' << csvMaybe(r.error.flip) << '\n';
+  util::writeTextAtomically(path, o.str());
 }
 
-static std::string htmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
+using util::htmlEscape;
 
 // One scene's scatter of median frame time (x) against the error (y): mean FLIP, or the mean
 // absolute error when FLIP was not computed (--no-flip); the Pareto front per backend.
@@ -508,7 +478,7 @@ void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std:
     h << "</div>\n";
   }
   h << "</body></html>\n";
-  writeAtomically((fs::path(dir) / "index.html").string(), h.str());
+  util::writeTextAtomically((fs::path(dir) / "index.html").string(), h.str());
 }
 
 // ---- scaling ---------------------------------------------------------------------------------

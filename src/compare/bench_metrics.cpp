@@ -256,7 +256,7 @@ ErrorMetrics compareImages(const Image& reference, const Image& test, bool withF
   m.maxError = r.maxerror;
   m.psnr = r.rms_error > 0.0 ? r.PSNR : std::numeric_limits<double>::infinity();
   m.pixelsOver = uint64_t(r.nfail);
-  m.flip = withFlip ? meanFlip(reference, test) : 0.0;
+  m.flip = withFlip ? meanFlip(reference, test) : std::numeric_limits<double>::quiet_NaN();
   return m;
 }
 

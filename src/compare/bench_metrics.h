@@ -16,7 +16,7 @@ struct ErrorMetrics {
   double psnr = 0.0;      // dB; +inf when the images are equal
   double maxError = 0.0;  // largest channel difference
   uint64_t pixelsOver = 0;  // pixels with a channel difference over 1/255
-  double flip = 0.0;      // mean LDR-FLIP in [0, 1]
+  double flip = 0.0;      // mean LDR-FLIP in [0, 1]; NaN when not measured (withFlip false)
 };
 
 // Compares `test` with `reference` (same size), both clamped to [0, 1] first (what a PNG shows).
