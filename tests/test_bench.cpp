@@ -17,6 +17,7 @@
 #include "compare/bench.h"
 #include "compare/bench_metrics.h"
 #include "compare/bench_thesis.h"
+#include "compare/regression.h"
 #include "scene/loader.h"
 #include "support.h"
 
@@ -134,7 +135,7 @@ TEST(BenchFlip, IdenticalImagesAreZero) {
   for (int y = 0; y < 16; ++y)
     for (int x = 0; x < 24; ++x) a.at(x, y) = Color(x / 24.0f, y / 16.0f, ((x ^ y) & 1) * 0.8f);
   EXPECT_EQ(meanFlip(a, a), 0.0);
-  const ErrorMetrics m = compareImages(a, a);
+  const ErrorMetrics m = errorMetrics(a, a);
   EXPECT_EQ(m.meanAbs, 0.0);
   EXPECT_EQ(m.pixelsOver, 0u);
   EXPECT_TRUE(std::isinf(m.psnr));
@@ -338,8 +339,8 @@ TEST(BenchCsv, FieldsWithCommasQuotesAndNewlinesAreQuoted) {
 
 TEST(BenchFlip, NotMeasuredIsNotZero) {
   const Image a = flat(8, 8, Color(0.2f)), b = flat(8, 8, Color(0.3f));
-  EXPECT_TRUE(std::isnan(compareImages(a, b, false).flip));
-  EXPECT_GT(compareImages(a, b, true).flip, 0.0);
+  EXPECT_TRUE(std::isnan(errorMetrics(a, b, false).flip));
+  EXPECT_GT(errorMetrics(a, b, true).flip, 0.0);
 
   tt::testing::TempDir dir("bench_noflip");
   const bench::BenchPlan plan = fakePlan("s.xml");
@@ -398,4 +399,44 @@ TEST(BenchVerb, SeedIsAnUnsigned64BitNumber) {
   EXPECT_NE(r.out.find("seed 18446744073709551615"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frame time ~ n/a, memory above start ~ n/a"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+}
+
+// bench, regress and diff share one pixel-difference pass: its counts match a count by hand, and
+// the bench metrics and the regression comparison report the same numbers from it.
+TEST(ImageDiff, OnePassServesBenchRegressAndDiff) {
+  Image a(29, 17), b(29, 17);
+  uint64_t overWarn = 0, overFail = 0;
+  double sum = 0.0, maxErr = 0.0;
+  for (int y = 0; y < 17; ++y)
+    for (int x = 0; x < 29; ++x) {
+      bool w = false, f = false;
+      for (int c = 0; c < 3; ++c) {
+        a.at(x, y)[c] = float((x * 7 + y * 13 + c * 5) % 256) / 255.0f;
+        b.at(x, y)[c] = float((x * 7 + y * 13 + c * 5 + ((x * y + c) % 4 == 0 ? (x % 3) : 0)) % 256) / 255.0f;
+        const double d = std::abs(double(a.at(x, y)[c]) - double(b.at(x, y)[c]));
+        sum += d;
+        maxErr = std::max(maxErr, d);
+        w |= d > 0.003;
+        f |= d > 0.006;
+      }
+      overWarn += w;
+      overFail += f;
+    }
+  const PixelDiff d = diffPixels(a, b, 0.006f, 0.003f, false);
+  EXPECT_EQ(d.overWarn, overWarn);
+  EXPECT_EQ(d.overFail, overFail);
+  EXPECT_GT(d.overFail, 0u);
+  EXPECT_LT(d.overFail, d.overWarn);
+  EXPECT_NEAR(d.meanError, sum / (29 * 17 * 3), 1e-9);
+  EXPECT_NEAR(d.maxError, maxErr, 1e-7);
+  const ErrorMetrics m = errorMetrics(a, b, false);
+  regress::Thresholds t;
+  t.fail = 1.0 / 255.0;
+  const regress::Comparison c = regress::compareToReference(a, b, t);
+  EXPECT_EQ(m.meanAbs, c.meanError);
+  EXPECT_EQ(m.maxError, c.maxError);
+  EXPECT_EQ(m.psnr, c.psnr);
+  EXPECT_EQ(m.pixelsOver, c.over);
+  EXPECT_TRUE(std::isinf(diffPixels(a, a, 0.0f, 0.0f, false).psnr));
+  EXPECT_THROW(diffPixels(a, Image(3, 3), 0.1f, 0.1f, false), std::invalid_argument);
 }

@@ -1,7 +1,12 @@
 // Scene and config loaders: the thesis's own files load unchanged, bad input names file:line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -466,6 +471,113 @@ TEST(ConfigSet, NotANumberIsAnError) {
   EXPECT_EQ(config.integer("resolution.width"), 640);
   config.set("backend.name", "embree");  // a text key takes any text
   EXPECT_EQ(config.str("backend.name"), "embree");
+}
+
+}  // namespace
+}  // namespace tt
+
+// ---------------------------------------------------------------------------------------------
+// One read, one parse: loadSceneOrConfig
+
+namespace tt {
+namespace {
+
+struct TempFolder {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("tt_loader_" + std::to_string(::getpid()));
+  TempFolder() { std::filesystem::create_directories(path); }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream((path / name).string()) << text;
+    return (path / name).string();
+  }
+};
+
+const char* kTinyScene =
+    "<scene><camera><eye x='0' y='0' z='-5'/><target x='0' y='0' z='0'/></camera>"
+    "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
+
+TEST(LoadInput, OversizedFileIsRefusedBeforeAnyRead) {
+  // A sparse 8 GiB file: reading it (as isConfigFile once did) would take minutes or fail to
+  // allocate; the size limit refuses it at once, before a byte is read or parsed.
+  TempFolder dir;
+  const std::string big = dir.write("huge.xml", "");
+  std::filesystem::resize_file(big, std::uintmax_t(8) << 30);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(isConfigFile(big));
+  try {
+    loadSceneOrConfig(big);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "huge.xml: file too large (8192 MiB; the limit is 512 MiB)");
+  }
+  EXPECT_THROW(loadScene(big), InputError);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+}
+
+TEST(LoadInput, SphereLimitBeforeTheParse) {
+  TempFolder dir;
+  std::string xml = "<scene>\n";
+  for (int i = 0; i < 2000001; ++i) xml += "<sphere/>\n";
+  const std::string path = dir.write("many.xml", xml + "</scene>\n");
+  try {
+    loadSceneOrConfig(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "many.xml:2000002: <sphere>: too many spheres");
+  }
+}
+
+TEST(LoadInput, SceneFileGivesTheDefaultConfig) {
+  TempFolder dir;
+  const std::string path = dir.write("s.xml", std::string(kTinyScene) + "<!-- trailing -->");
+  Collector warnings;
+  const SceneInput in = loadSceneOrConfig(path, warnings.sink());
+  EXPECT_FALSE(in.isConfig);
+  EXPECT_EQ(in.scene.spheres.size(), 1u);
+  EXPECT_EQ(in.scene.path, path);
+  EXPECT_TRUE(in.config.path.empty());
+  EXPECT_EQ(in.config.values(), Config().values());
+  EXPECT_TRUE(warnings.messages.empty());
+}
+
+TEST(LoadInput, ConfigFileLoadsItsSceneAndWarnsOnce) {
+  TempFolder dir;
+  dir.write("s.xml", kTinyScene);
+  const std::string path = dir.write(
+      "c.xml", "<?xml version='1.0'?>\n<!-- a config -->\n<rayman><system><scene name='s.xml'/>"
+               "<resolution width='64' height='48'/></system><mystery/></rayman>\n");
+  EXPECT_TRUE(isConfigFile(path));
+  Collector warnings;
+  const SceneInput in = loadSceneOrConfig(path, warnings.sink());
+  EXPECT_TRUE(in.isConfig);
+  EXPECT_EQ(in.config.path, path);
+  EXPECT_EQ(in.config.integer("resolution.width"), 64);
+  EXPECT_EQ(in.scene.spheres.size(), 1u);
+  EXPECT_EQ(in.scene.path, (dir.path / "s.xml").lexically_normal().string());
+  ASSERT_EQ(warnings.messages.size(), 1u);  // the unknown <mystery>, once
+  EXPECT_HAS(warnings.messages[0], "c.xml:3: unknown element <mystery>");
+}
+
+TEST(LoadInput, ErrorsNameTheFile) {
+  TempFolder dir;
+  auto error = [](const std::string& path) -> std::string {
+    try {
+      loadSceneOrConfig(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_HAS(error(dir.write("w.xml", "<foo/>")), "w.xml:1: <foo>: root element must be <scene>, <rayman> or <config>");
+  EXPECT_HAS(error(dir.write("n.xml", "<rayman><system/></rayman>")), "n.xml: the config names no <scene name=...>");
+  EXPECT_HAS(error(dir.write("m.xml", "<config><system>")), "m.xml:1: malformed XML");
+  EXPECT_HAS(error((dir.path / "none.xml").string()), "none.xml: cannot open");
+  EXPECT_TRUE(isConfigFile(dir.write("bom.xml", "\xEF\xBB\xBF<config/>")));
+  EXPECT_FALSE(isConfigFile(dir.write("comment.xml", "<!-- <config> -->\n<scene/>")));
 }
 
 }  // namespace

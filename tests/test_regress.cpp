@@ -119,18 +119,18 @@ std::string writePerturbed(const TempDir& dir, int scene, const std::string& xml
 TEST(Regress, DefaultThresholdsAllowOnlyTheLosslessBound) {
   const regress::Thresholds t;
   Image ref(320, 240), img(320, 240);
-  EXPECT_TRUE(regress::compareImages(ref, img, t).pass);
+  EXPECT_TRUE(regress::compareToReference(ref, img, t).pass);
   for (int i = 0; i < 7; ++i) img.at(i, 0)[0] = 1.0f / 255.0f;  // 7 px one step off: 0.0091%
-  EXPECT_TRUE(regress::compareImages(ref, img, t).pass);
+  EXPECT_TRUE(regress::compareToReference(ref, img, t).pass);
   img.at(7, 0)[1] = 1.0f / 255.0f;  // 8 px: 0.0104% > 0.01%
-  const regress::Comparison eight = regress::compareImages(ref, img, t);
+  const regress::Comparison eight = regress::compareToReference(ref, img, t);
   EXPECT_FALSE(eight.pass);
   EXPECT_EQ(eight.over, 8u);
   Image two(320, 240);
   two.at(100, 100)[2] = 2.0f / 255.0f;  // one pixel two steps off: over hardfail
-  EXPECT_FALSE(regress::compareImages(ref, two, t).pass);
-  EXPECT_TRUE(regress::compareImages(ref, Image(160, 120), t).sizeMismatch);
-  EXPECT_FALSE(regress::compareImages(ref, Image(160, 120), t).pass);
+  EXPECT_FALSE(regress::compareToReference(ref, two, t).pass);
+  EXPECT_TRUE(regress::compareToReference(ref, Image(160, 120), t).sizeMismatch);
+  EXPECT_FALSE(regress::compareToReference(ref, Image(160, 120), t).pass);
 }
 
 TEST(Regress, FilterIsCommaSeparatedGlobs) {
@@ -204,7 +204,7 @@ TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {
     for (const std::string& backend : c.backends)
       for (int threads : {1, 2}) {
         const regress::Comparison r =
-            regress::compareImages(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
+            regress::compareToReference(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
         EXPECT_TRUE(r.pass) << c.name << " " << backend << " threads " << threads;
         // Exact on the backends that share the ray/sphere function; Embree's own sphere
         // (embree-native) has its own, looser case thresholds.
@@ -242,7 +242,7 @@ TEST(Regress, PerturbedScenesFailWithDefaultThresholds) {
       c.input = writePerturbed(dir, scene, changed);
       for (const std::string& backend : c.backends) {
         const regress::Comparison r =
-            regress::compareImages(ref, regress::renderCase(c, backend, {}, 0), c.thresholds);
+            regress::compareToReference(ref, regress::renderCase(c, backend, {}, 0), c.thresholds);
         EXPECT_FALSE(r.pass) << n << ", " << p.what << ", " << backend << ": max " << r.maxError
                              << ", " << r.overPercent << "% over";
       }
@@ -266,7 +266,7 @@ TEST(Regress, MovingAnySphereOneUnitFails) {
     for (int i = 0; i < spheres; i += scene == 3 ? 4 : 1) {
       c.input = writePerturbed(dir, scene, moveSphere(xml, i));
       const regress::Comparison r =
-          regress::compareImages(ref, regress::renderCase(c, "embree", {}, 0), c.thresholds);
+          regress::compareToReference(ref, regress::renderCase(c, "embree", {}, 0), c.thresholds);
       EXPECT_FALSE(r.pass) << n << " sphere " << i << ": max " << r.maxError << ", "
                            << r.overPercent << "% over";
     }

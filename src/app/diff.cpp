@@ -1,4 +1,5 @@
-// twintrace diff: compare two images with OpenImageIO's ImageBufAlgo::compare, idiff-style.
+// twintrace diff: compare two images, idiff-style, with the pixel-difference pass bench and regress
+// use (diffPixels: OpenImageIO's ImageBufAlgo::compare).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "compare/bench_metrics.h"
 #include "core/image.h"
 
 namespace tt {
@@ -81,18 +83,17 @@ int runDiff(int argc, char** argv) {
                  a.spec().height, b.spec().width, b.spec().height);
     return 3;
   }
-  const auto warnRes = OIIO::ImageBufAlgo::compare(a, b, o.warn, o.warn);
-  const auto r = OIIO::ImageBufAlgo::compare(a, b, o.fail, o.warn);
+  const PixelDiff r = diffPixels(a, b, o.fail, o.warn);
   const double pixels = double(a.spec().width) * a.spec().height;
   std::printf("%s vs %s: %dx%d\n", o.a.c_str(), o.b.c_str(), a.spec().width, a.spec().height);
   std::printf("  mean error %.6g, max error %.6g at (%d, %d), RMS %.6g, PSNR %.2f dB\n",
-              r.meanerror, r.maxerror, r.maxx, r.maxy, r.rms_error, r.PSNR);
+              r.meanError, r.maxError, r.maxX, r.maxY, r.rmsError, r.psnr);
   std::printf("  pixels over warn %g: %llu (%.4f%%), over fail %g: %llu (%.4f%%)\n", o.warn,
-              (unsigned long long)warnRes.nfail, 100.0 * double(warnRes.nfail) / pixels, o.fail,
-              (unsigned long long)r.nfail, 100.0 * double(r.nfail) / pixels);
-  if (!o.output.empty()) writeDiffImage(a, b, o, float(r.maxerror));
-  const bool failed = 100.0 * double(r.nfail) / pixels > o.failPercent;
-  const bool warned = 100.0 * double(warnRes.nfail) / pixels > o.warnPercent;
+              (unsigned long long)r.overWarn, 100.0 * double(r.overWarn) / pixels, o.fail,
+              (unsigned long long)r.overFail, 100.0 * double(r.overFail) / pixels);
+  if (!o.output.empty()) writeDiffImage(a, b, o, float(r.maxError));
+  const bool failed = 100.0 * double(r.overFail) / pixels > o.failPercent;
+  const bool warned = 100.0 * double(r.overWarn) / pixels > o.warnPercent;
   std::printf("  result: %s\n", failed ? "FAIL" : warned ? "WARN" : "PASS");
   return failed ? 2 : warned ? 1 : 0;
 }

@@ -256,7 +256,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       r.speedupVsNone = none && none != &c ? pairedSpeedup(c.ms, none->ms) : kNaN;
       r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
       r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
-      r.error = compareImages(reference, c.image, plan.flip);
+      r.error = errorMetrics(reference, c.image, plan.flip);
       r.image = c.image;
       results.push_back(std::move(r));
     }

@@ -14,14 +14,16 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-OIIO::ImageBuf toBuf(const Image& img) {
+OIIO::ImageBuf toBuf(const Image& img, bool clamp) {
   OIIO::ImageSpec spec(img.width(), img.height(), 3, OIIO::TypeDesc::FLOAT);
   OIIO::ImageBuf buf(spec);
   std::vector<float> data(size_t(img.width()) * img.height() * 3);
   for (size_t i = 0; i < img.pixels().size(); ++i)
-    for (int c = 0; c < 3; ++c) data[i * 3 + c] = std::clamp(img.pixels()[i][c], 0.0f, 1.0f);
-  buf.set_pixels(OIIO::ROI(0, img.width(), 0, img.height(), 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
-                 data.data());
+    for (int c = 0; c < 3; ++c)
+      data[i * 3 + c] = clamp ? std::clamp(img.pixels()[i][c], 0.0f, 1.0f) : img.pixels()[i][c];
+  if (!data.empty())
+    buf.set_pixels(OIIO::ROI(0, img.width(), 0, img.height(), 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+                   data.data());
   return buf;
 }
 
@@ -244,18 +246,35 @@ double meanFlip(const Image& reference, const Image& test, double ppd) {
   return m.empty() ? 0.0 : s / double(m.size());
 }
 
-ErrorMetrics compareImages(const Image& reference, const Image& test, bool withFlip) {
-  if (reference.width() != test.width() || reference.height() != test.height())
+PixelDiff diffPixels(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, float fail, float warn) {
+  const auto r = OIIO::ImageBufAlgo::compare(a, b, fail, warn);
+  PixelDiff d;
+  d.meanError = r.meanerror;
+  d.rmsError = r.rms_error;
+  d.psnr = r.rms_error > 0.0 ? r.PSNR : std::numeric_limits<double>::infinity();
+  d.maxError = r.maxerror;
+  d.maxX = r.maxx;
+  d.maxY = r.maxy;
+  d.overFail = uint64_t(r.nfail);
+  d.overWarn = uint64_t(r.nwarn);
+  return d;
+}
+
+PixelDiff diffPixels(const Image& a, const Image& b, float fail, float warn, bool clamp) {
+  if (a.width() != b.width() || a.height() != b.height())
     throw std::invalid_argument("compare: images differ in size");
-  const OIIO::ImageBuf a = toBuf(reference), b = toBuf(test);
+  return diffPixels(toBuf(a, clamp), toBuf(b, clamp), fail, warn);
+}
+
+ErrorMetrics errorMetrics(const Image& reference, const Image& test, bool withFlip) {
   const float over = 1.0f / 255.0f;
-  const auto r = OIIO::ImageBufAlgo::compare(b, a, over, over);
+  const PixelDiff d = diffPixels(test, reference, over, over, true);
   ErrorMetrics m;
-  m.meanAbs = r.meanerror;
-  m.rmse = r.rms_error;
-  m.maxError = r.maxerror;
-  m.psnr = r.rms_error > 0.0 ? r.PSNR : std::numeric_limits<double>::infinity();
-  m.pixelsOver = uint64_t(r.nfail);
+  m.meanAbs = d.meanError;
+  m.rmse = d.rmsError;
+  m.maxError = d.maxError;
+  m.psnr = d.psnr;
+  m.pixelsOver = d.overFail;
   m.flip = withFlip ? meanFlip(reference, test) : std::numeric_limits<double>::quiet_NaN();
   return m;
 }

@@ -1,14 +1,37 @@
-// Image error metrics for `twintrace bench`: OpenImageIO's compare (mean, RMS, PSNR, max, pixels
-// over a threshold) and mean LDR-FLIP (Andersson et al. 2020, "FLIP: A Difference Evaluator for
+// Image comparison: one pixel-difference pass (OpenImageIO's compare) that bench, regress and
+// diff all use, and the error metrics of `twintrace bench`: that pass's mean, RMS, PSNR, max,
+// pixels over a threshold, and mean LDR-FLIP (Andersson et al. 2020, "FLIP: A Difference Evaluator for
 // Alternating Images"), implemented here from the paper because OpenImageIO 2.4 has none.
 #pragma once
+
+#include <OpenImageIO/oiioversion.h>
 
 #include <cstdint>
 #include <vector>
 
 #include "core/image.h"
 
+OIIO_NAMESPACE_BEGIN
+class ImageBuf;
+OIIO_NAMESPACE_END
+
 namespace tt {
+
+// What one pass over every pixel and channel of two same-size images finds.
+struct PixelDiff {
+  double meanError = 0.0;  // mean absolute channel difference
+  double rmsError = 0.0;
+  double psnr = 0.0;       // dB, +inf when the images are equal
+  double maxError = 0.0;   // largest channel difference, at (maxX, maxY)
+  int maxX = 0, maxY = 0;
+  uint64_t overFail = 0;   // pixels with a channel difference over `fail`
+  uint64_t overWarn = 0;   // pixels with a channel difference over `warn`
+};
+
+// ImageBufAlgo::compare(a, b, fail, warn): the single pass every comparison here is built on.
+PixelDiff diffPixels(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, float fail, float warn);
+// The same over two images of the same size (RGB floats), clamped to [0, 1] first when `clamp`.
+PixelDiff diffPixels(const Image& a, const Image& b, float fail, float warn, bool clamp);
 
 struct ErrorMetrics {
   double meanAbs = 0.0;   // mean absolute error over pixels and channels
@@ -21,7 +44,7 @@ struct ErrorMetrics {
 
 // Compares `test` with `reference` (same size), both clamped to [0, 1] first (what a PNG shows).
 // Throws std::invalid_argument when the sizes differ.
-ErrorMetrics compareImages(const Image& reference, const Image& test, bool withFlip = true);
+ErrorMetrics errorMetrics(const Image& reference, const Image& test, bool withFlip = true);
 
 // Default observer of the FLIP paper: a 0.7 m wide 4K monitor seen from 0.7 m (67 px/degree).
 double flipDefaultPixelsPerDegree();

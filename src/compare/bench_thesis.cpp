@@ -111,14 +111,9 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       if (r.scenePath.empty()) throw InputError("no scene= for this cell");
       const std::string path = findDataFile(r.scenePath);
       if (!jobs.count(path)) {
-        Config cfg;
-        std::string scenePath = path;
-        if (isConfigFile(path)) {
-          loadConfig(path, cfg);
-          scenePath = cfg.str("scene.name");
-        }
-        jobs[path] = {scenePath, cfg};
-        scenes[path + "#-1"] = std::make_unique<Scene>(loadScene(scenePath));
+        SceneInput input = loadSceneOrConfig(path);
+        jobs[path] = {input.scene.path, input.config};
+        scenes[path + "#-1"] = std::make_unique<Scene>(std::move(input.scene));
       }
       r.scenePath = path;
       r.config = jobs[path].second;

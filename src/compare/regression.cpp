@@ -10,10 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "backends/backend.h"
+#include "compare/bench_metrics.h"
 #include "core/error.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
@@ -90,13 +88,6 @@ void applyKey(Case& c, const std::string& key, const std::string& value, const s
                      "' (backends, reference, width, height, fail, failpercent, hardfail, "
                      "or a config switch element.attribute)");
   }
-}
-
-OIIO::ImageBuf toBuf(const Image& img) {
-  OIIO::ImageBuf buf(OIIO::ImageSpec(img.width(), img.height(), 3, OIIO::TypeDesc::FLOAT));
-  if (img.width() > 0)
-    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, img.pixels().data());
-  return buf;
 }
 
 std::string fmt(const char* f, double v) {
@@ -205,22 +196,21 @@ Image quantize8(const Image& img) {
 
 Image readReference(const std::string& path) { return quantize8(readImage(path)); }
 
-Comparison compareImages(const Image& reference, const Image& result, const Thresholds& t) {
+Comparison compareToReference(const Image& reference, const Image& result, const Thresholds& t) {
   Comparison r;
   if (reference.width() != result.width() || reference.height() != result.height()) {
     r.sizeMismatch = true;
     return r;
   }
-  const auto cr = OIIO::ImageBufAlgo::compare(toBuf(reference), toBuf(result), float(t.fail),
-                                              float(t.fail), 0.0f, 0.0f);
+  const PixelDiff d = diffPixels(reference, result, float(t.fail), float(t.fail), false);
   const double pixels = std::max(1.0, double(result.width()) * result.height());
-  r.maxError = cr.maxerror;
-  r.meanError = cr.meanerror;
-  r.psnr = cr.PSNR;
-  r.maxX = cr.maxx;
-  r.maxY = cr.maxy;
-  r.over = cr.nfail;
-  r.overPercent = 100.0 * double(cr.nfail) / pixels;
+  r.maxError = d.maxError;
+  r.meanError = d.meanError;
+  r.psnr = d.psnr;
+  r.maxX = d.maxX;
+  r.maxY = d.maxY;
+  r.over = d.overFail;
+  r.overPercent = 100.0 * double(d.overFail) / pixels;
   r.pass = r.overPercent <= t.failPercent && r.maxError <= t.hardFail;
   return r;
 }
@@ -238,15 +228,9 @@ Image diffImage(const Image& a, const Image& b, float gain) {
 Image renderCase(const Case& c, const std::string& backend, const std::vector<std::string>& extraSets,
                  int threads, double* milliseconds) {
   const auto t0 = std::chrono::steady_clock::now();
-  Config config;
-  Scene scene;
-  if (isConfigFile(c.input)) {
-    loadConfig(c.input, config);
-    scene = loadScene(config.str("scene.name"));
-    config.path = c.input;
-  } else {
-    scene = loadScene(c.input);
-  }
+  SceneInput input = loadSceneOrConfig(c.input);
+  Config& config = input.config;
+  const Scene& scene = input.scene;
   config.set("resolution.width", std::to_string(c.width), c.where);
   config.set("resolution.height", std::to_string(c.height), c.where);
   auto apply = [&](const std::string& kv, const std::string& where) {
@@ -307,7 +291,7 @@ Summary run(const Options& o, std::FILE* out) {
         return;
       }
       oc.reference = ref;
-      oc.cmp = compareImages(ref, oc.result, c.thresholds);
+      oc.cmp = compareToReference(ref, oc.result, c.thresholds);
       oc.status = oc.cmp.pass ? Status::Pass : Status::Fail;
       oc.message = oc.cmp.pass ? "" : describe(oc.cmp, c.thresholds, oc.result.width(), oc.result.height(), ref);
     };
@@ -351,7 +335,7 @@ Summary run(const Options& o, std::FILE* out) {
                        c.referenceBackend.c_str(), e.what());
         }
       }
-      const Comparison was = haveRef ? compareImages(ref, fresh, c.thresholds) : Comparison{};
+      const Comparison was = haveRef ? compareToReference(ref, fresh, c.thresholds) : Comparison{};
       if (rendered && (!haveRef || !was.pass)) {
         writeImage(fresh, c.reference);
         const std::string note =

@@ -72,8 +72,9 @@ Image quantize8(const Image& img);
 // Reads a reference image, quantized exactly as quantize8 would (so an unchanged render is 0).
 Image readReference(const std::string& path);
 
-// ImageBufAlgo::compare of two images (both already quantized for PNG references).
-Comparison compareImages(const Image& reference, const Image& result, const Thresholds& t);
+// The shared pixel-difference pass (diffPixels) of two images (both already quantized for PNG
+// references), judged against the thresholds.
+Comparison compareToReference(const Image& reference, const Image& result, const Thresholds& t);
 
 // |a - b| scaled by `gain` (clamped to 1), for the report's amplified diff.
 Image diffImage(const Image& a, const Image& b, float gain);

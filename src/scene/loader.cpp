@@ -511,8 +511,8 @@ void applySetting(const Source& src, const XMLElement* el, const char* attribute
 }
 
 bool anyKeyFor(const std::string& element) {
-  for (const ConfigKey& k : configKeys())
-    if (k.key.rfind(element + ".", 0) == 0) return true;
+  for (const Setting& s : settingsRegistry())
+    if (s.key.rfind(element + ".", 0) == 0) return true;
   return false;
 }
 
@@ -538,12 +538,11 @@ void loadSection(const Source& src, const XMLElement* section, Config& config) {
 // ---------------------------------------------------------------------------------------------
 // Public API
 
-Scene parseScene(const std::string& xml, const std::string& nameForMessages,
-                 const WarningSink& warn) {
+namespace {
+
+// The contents of a parsed <scene> root.
+Scene sceneFromRoot(const XMLElement* root, const std::string& nameForMessages, const WarningSink& warn) {
   SceneCtx ctx(nameForMessages, warn);
-  checkSphereCount(xml, nameForMessages);
-  XMLDocument doc;
-  const XMLElement* root = parseRoot(doc, xml, ctx, {"scene"}, "<scene>");
   allowOnly(ctx, root, {});
   loadChildren<Scene>(ctx, root, ctx.scene, {
       {"camera", loadCamera},
@@ -558,6 +557,49 @@ Scene parseScene(const std::string& xml, const std::string& nameForMessages,
   return std::move(ctx.scene);
 }
 
+// The contents of a parsed <rayman> or <config> root.
+void configFromRoot(const XMLElement* root, const Source& src, Config& config) {
+  allowOnly(src, root, {});
+  for (const XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    if (isOneOf(c->Name(), {"system", "raytracer"}))
+      loadSection(src, c, config);
+    else
+      warnUnknownElement(src, c, root);
+  }
+}
+
+// The name of the first element of an XML text (after a BOM, the declaration, comments and
+// DOCTYPE), without parsing the document; "" when there is none.
+std::string firstElementName(const std::string& xml) {
+  size_t at = xml.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  while (true) {
+    at = xml.find_first_not_of(" \t\r\n", at);
+    if (at == std::string::npos || xml[at] != '<') return "";
+    if (xml.compare(at, 4, "<!--") == 0) {
+      at = xml.find("-->", at + 4);
+      if (at == std::string::npos) return "";
+      at += 3;
+    } else if (xml.compare(at, 2, "<?") == 0 || xml.compare(at, 2, "<!") == 0) {
+      at = xml.find('>', at + 2);
+      if (at == std::string::npos) return "";
+      at += 1;
+    } else {
+      const size_t end = xml.find_first_of(" \t\r\n/>", at + 1);
+      return xml.substr(at + 1, (end == std::string::npos ? xml.size() : end) - at - 1);
+    }
+  }
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& xml, const std::string& nameForMessages,
+                 const WarningSink& warn) {
+  checkSphereCount(xml, nameForMessages);
+  XMLDocument doc;
+  const Source src{nameForMessages, warn};
+  return sceneFromRoot(parseRoot(doc, xml, src, {"scene"}, "<scene>"), nameForMessages, warn);
+}
+
 Scene loadScene(const std::string& path, const WarningSink& warn) {
   Scene scene = parseScene(readFile(path), path, warn);
   scene.path = path;
@@ -568,14 +610,7 @@ void parseConfig(const std::string& xml, const std::string& nameForMessages, Con
                  const WarningSink& warn) {
   const Source src{nameForMessages, warn};
   XMLDocument doc;
-  const XMLElement* root = parseRoot(doc, xml, src, {"rayman", "config"}, "<rayman> or <config>");
-  allowOnly(src, root, {});
-  for (const XMLElement* c = root->FirstChildElement(); c; c = c->NextSiblingElement()) {
-    if (isOneOf(c->Name(), {"system", "raytracer"}))
-      loadSection(src, c, config);
-    else
-      warnUnknownElement(src, c, root);
-  }
+  configFromRoot(parseRoot(doc, xml, src, {"rayman", "config"}, "<rayman> or <config>"), src, config);
 }
 
 void loadConfig(const std::string& path, Config& config, const WarningSink& warn) {
@@ -584,15 +619,36 @@ void loadConfig(const std::string& path, Config& config, const WarningSink& warn
 }
 
 bool isConfigFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string xml = text.str();
+  std::string xml;
+  try {
+    xml = readFile(path);  // the size limit first; the loader reports a refused file
+  } catch (const InputError&) {
+    return false;
+  }
+  const std::string root = firstElementName(xml);  // no parse: the loader parses it once
+  return root == "rayman" || root == "config";
+}
+
+SceneInput loadSceneOrConfig(const std::string& path, const WarningSink& warn) {
+  const std::string xml = readFile(path);
+  checkSphereCount(xml, path);
   XMLDocument doc;
-  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) return false;
-  const XMLElement* root = doc.RootElement();
-  return root && isOneOf(root->Name(), {"rayman", "config"});
+  const Source src{path, warn};
+  const XMLElement* root =
+      parseRoot(doc, xml, src, {"scene", "rayman", "config"}, "<scene>, <rayman> or <config>");
+  SceneInput in;
+  if (isOneOf(root->Name(), {"scene"})) {
+    in.scene = sceneFromRoot(root, path, warn);
+    in.scene.path = path;
+    return in;
+  }
+  in.isConfig = true;
+  configFromRoot(root, src, in.config);
+  in.config.path = path;
+  const std::string& scenePath = in.config.str("scene.name");
+  if (scenePath.empty()) throw InputError(path + ": the config names no <scene name=...>");
+  in.scene = loadScene(scenePath, warn);
+  return in;
 }
 
 }  // namespace tt

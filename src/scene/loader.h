@@ -24,7 +24,18 @@ void loadConfig(const std::string& path, Config& config,
 void parseConfig(const std::string& xml, const std::string& nameForMessages, Config& config,
                  const WarningSink& warn = defaultWarningSink);
 
-// True when the file's root element is <rayman> or <config>.
+// True when the file's first element is <rayman> or <config>. Reads the file (false when it cannot
+// or it is over the size limit) but does not parse it.
 bool isConfigFile(const std::string& path);
+
+// What `render`, `bench` and `regress` take: a scene file (the default config), or a config file
+// and the scene it names. Each file is read once, refused over the size limit (512 MiB) and the
+// sphere limit before any parse, and parsed once; the root element decides which it is.
+struct SceneInput {
+  Scene scene;
+  Config config;          // path set to the config file when isConfig
+  bool isConfig = false;
+};
+SceneInput loadSceneOrConfig(const std::string& path, const WarningSink& warn = defaultWarningSink);
 
 }  // namespace tt
