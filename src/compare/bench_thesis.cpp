@@ -93,10 +93,8 @@ struct Resolved {
 
 void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
                      const ThesisOptions& opt, std::FILE* out, const Progress* progress) {
-  std::map<std::string, Measured> cache;
   std::map<std::string, std::unique_ptr<Scene>> scenes;  // path#lights
   std::map<std::string, std::pair<std::string, Config>> jobs;  // path -> (scene file, its config)
-  std::map<std::string, std::vector<std::vector<const Measured*>>> done;  // table/backend -> [row][col]
 
   auto resolve = [&](const std::vector<std::vector<std::string>>& layers, const std::string& backend) {
     Resolved r;
@@ -147,61 +145,67 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
   for (const ThesisTable& tab : tables) {
     if (!opt.tables.empty() && std::find(opt.tables.begin(), opt.tables.end(), tab.id) == opt.tables.end())
       continue;
+    const ThesisTable* vsTab = nullptr;
+    for (const ThesisTable& t : tables)
+      if (t.id == tab.vs) vsTab = &t;
     for (const std::string& backend : opt.backends) {
-      // Resolve every cell; run the ones not measured yet, interleaved.
-      std::vector<std::vector<Resolved>> grid(tab.rows.size());
+      // Resolve every cell of the table and of its baseline (the first row, or the same cells of
+      // the `vs` table), and measure them all in one interleaved run, so that each row's speed-up
+      // pairs its runs with its baseline's runs of the same rounds. Nothing is reused from
+      // another table's run; equal cells within this run are measured once.
       std::vector<Cell> cells;
       std::vector<std::string> cellKeys;
-      for (size_t ri = 0; ri < tab.rows.size(); ++ri)
-        for (const ThesisTable::Col& col : tab.cols) {
-          Resolved r = resolve({tab.base, col.sets, tab.rows[ri].sets}, backend);
-          if (r.missing.empty() && !cache.count(r.key) &&
-              std::find(cellKeys.begin(), cellKeys.end(), r.key) == cellKeys.end()) {
-            const std::string sk = r.scenePath + "#" + std::to_string(r.lights);
-            if (!scenes.count(sk)) {
-              auto s = std::make_unique<Scene>(*scenes[r.scenePath + "#-1"]);
-              if (r.lights >= 0 && size_t(r.lights) < s->lights.size()) s->lights.resize(size_t(r.lights));
-              scenes[sk] = std::move(s);
-            }
-            Cell c;
-            c.label = "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name;
-            c.scene = scenes[sk].get();
-            c.config = r.config;
-            cells.push_back(std::move(c));
-            cellKeys.push_back(r.key);
+      auto plan = [&](const std::vector<std::vector<std::string>>& layers, const std::string& label) {
+        Resolved r = resolve(layers, backend);
+        if (r.missing.empty() && std::find(cellKeys.begin(), cellKeys.end(), r.key) == cellKeys.end()) {
+          const std::string sk = r.scenePath + "#" + std::to_string(r.lights);
+          if (!scenes.count(sk)) {
+            auto s = std::make_unique<Scene>(*scenes[r.scenePath + "#-1"]);
+            if (r.lights >= 0 && size_t(r.lights) < s->lights.size()) s->lights.resize(size_t(r.lights));
+            scenes[sk] = std::move(s);
           }
-          grid[ri].push_back(std::move(r));
+          Cell c;
+          c.label = label;
+          c.scene = scenes[sk].get();
+          c.config = r.config;
+          cells.push_back(std::move(c));
+          cellKeys.push_back(r.key);
+        }
+        return r;
+      };
+      std::vector<std::vector<Resolved>> grid(tab.rows.size()), vsCells(tab.rows.size());
+      for (size_t ri = 0; ri < tab.rows.size(); ++ri)
+        for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
+          const ThesisTable::Col& col = tab.cols[ci];
+          grid[ri].push_back(plan({tab.base, col.sets, tab.rows[ri].sets},
+                                  "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name));
+          if (vsTab && ri < vsTab->rows.size() && ci < vsTab->cols.size())
+            vsCells[ri].push_back(plan({vsTab->base, vsTab->cols[ci].sets, vsTab->rows[ri].sets},
+                                       "Tab " + tab.id + " base " + vsTab->rows[ri].name + "/" + col.name));
         }
       runInterleaved(cells, opt.runs, opt.warmup, progress);
+      std::map<std::string, Measured> measured;
       for (size_t i = 0; i < cells.size(); ++i) {
         Measured m;
         if (!cells[i].setupError.empty()) m.missing = cells[i].setupError;
         m.ms = cells[i].ms;
         m.stats = cells[i].stats;
         m.image = std::move(cells[i].image);
-        cache[cellKeys[i]] = std::move(m);
+        measured[cellKeys[i]] = std::move(m);
       }
+      auto lookup = [&](const Resolved& r) -> const Measured* {
+        return r.missing.empty() ? &measured[r.key] : nullptr;
+      };
       std::vector<std::vector<const Measured*>> got(tab.rows.size());
       std::vector<std::vector<Measured>> missingCells(tab.rows.size());
       for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
         missingCells[ri].resize(tab.cols.size());
         for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
-          const Resolved& r = grid[ri][ci];
-          if (!r.missing.empty()) {
-            missingCells[ri][ci].missing = r.missing;
-            got[ri].push_back(nullptr);
-          } else {
-            got[ri].push_back(&cache[r.key]);
-          }
+          got[ri].push_back(lookup(grid[ri][ci]));
+          missingCells[ri][ci].missing = grid[ri][ci].missing;
         }
       }
       // Print: per column the thesis's seconds, ours in ms, and both speed-ups.
-      const std::string doneKey = tab.id + "/" + backend;
-      const std::vector<std::vector<const Measured*>>* vsGrid = nullptr;
-      if (!tab.vs.empty() && done.count(tab.vs + "/" + backend)) vsGrid = &done[tab.vs + "/" + backend];
-      const ThesisTable* vsTab = nullptr;
-      for (const ThesisTable& t : tables)
-        if (t.id == tab.vs) vsTab = &t;
       std::fprintf(out, "\nTable %s  %s  [backend %s]%s\n", tab.id.c_str(), tab.title.c_str(), backend.c_str(),
                    tab.vs.empty() ? "  (% = 1 - row/first row)"
                                   : ("  (% = 1 - row/same row of Tab " + tab.vs + ")").c_str());
@@ -219,11 +223,9 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
           // The baseline of this cell: first row of this table, or the same cell of `vs`.
           double pubBase = kNaN;
           const Measured* base = nullptr;
-          bool paired = true;
           if (vsTab) {
             if (ri < vsTab->rows.size() && ci < vsTab->rows[ri].published.size()) pubBase = vsTab->rows[ri].published[ci];
-            if (vsGrid && ri < vsGrid->size() && ci < (*vsGrid)[ri].size()) base = (*vsGrid)[ri][ci];
-            paired = false;
+            if (ci < vsCells[ri].size()) base = lookup(vsCells[ri][ci]);
           } else if (ri > 0) {
             pubBase = tab.rows[0].published[ci];
             base = got[0][ci];
@@ -239,7 +241,7 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
           }
           std::snprintf(ours, sizeof ours, "%.2f", median(m->ms));
           if (base && base->missing.empty() && !base->ms.empty()) {
-            const double s = paired ? pairedSpeedup(m->ms, base->ms) : 1.0 - median(m->ms) / median(base->ms);
+            const double s = pairedSpeedup(m->ms, base->ms);  // same run: paired round by round
             const bool same = base != m && base->stats.objectTests == m->stats.objectTests &&
                               base->stats.shadowRays == m->stats.shadowRays &&
                               base->stats.primaryRays == m->stats.primaryRays &&
@@ -252,7 +254,6 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       }
       for (const std::string& r : reasons) std::fprintf(out, "  n/a: %s\n", r.c_str());
       if (!tab.note.empty()) std::fprintf(out, "  note: %s\n", tab.note.c_str());
-      done[doneKey] = got;
     }
   }
   std::fprintf(out, "\n  '=' after a percentage: same ray/test counts and image as its baseline, so the "

@@ -33,7 +33,9 @@ struct ThesisOptions {
   std::string json;  // optional: every cell's raw runs
 };
 
-// Runs and prints every selected table; cells with identical settings are measured once.
+// Runs and prints every selected table. Each table (per backend) is one interleaved run of its
+// cells and its baseline's (its first row, or the same cells of its `vs` table), so every row
+// is paired with a baseline measured in the same rounds; identical cells within it run once.
 void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
                      const ThesisOptions& options, std::FILE* out, const Progress* progress);
 
