@@ -31,6 +31,12 @@ struct Aabb {
   bool empty() const { return lo.x > hi.x || lo.y > hi.y || lo.z > hi.z; }
   vec3 center() const { return 0.5f * (lo + hi); }
   vec3 extent() const { return hi - lo; }
+  // Half the surface area (the SAH's measure); 0 for an empty box.
+  float halfArea() const {
+    const vec3 e = hi - lo;
+    if (e.x < 0.0f || e.y < 0.0f || e.z < 0.0f) return 0.0f;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+  }
   // Grown by `eps` on every side.
   Aabb padded(float eps) const { return Aabb{lo - vec3(eps), hi + vec3(eps)}; }
 };

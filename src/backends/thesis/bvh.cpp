@@ -1,384 +1,29 @@
+// The BVH backend and its traversals: closest hit, any hit, and 16-lane packets of both (the
+// build is in bvh_build.cpp).
 #include "backends/thesis/bvh.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <vector>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/task_group.h>
-
 #include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
+#include "backends/thesis/bvh_build.h"
 #include "backends/thesis/simd.h"
+#include "core/bounds.h"
 
 namespace tt {
 
 namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Build: binary binned-SAH tree over sphere boxes, then collapsed into 4-wide nodes.
-
-struct Box {
-  vec3 lo{kInf}, hi{-kInf};
-  void grow(const Box& b) {
-    lo = glm::min(lo, b.lo);
-    hi = glm::max(hi, b.hi);
-  }
-  void grow(const vec3& p) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
-  }
-  float halfArea() const {
-    const vec3 e = hi - lo;
-    if (e.x < 0.0f || e.y < 0.0f || e.z < 0.0f) return 0.0f;
-    return e.x * e.y + e.y * e.z + e.z * e.x;
-  }
-};
-
-// The sphere's box, pushed outward by a few ulps of its coordinates so that a hit the sphere
-// test reports at a tangent point is never culled by the rounding of the box itself.
-Box sphereBox(const SphereData& s) {
-  const float mag = std::max({std::fabs(s.center.x), std::fabs(s.center.y), std::fabs(s.center.z)});
-  const float e = s.radius + 4e-7f * (mag + s.radius);
-  return {s.center - e, s.center + e};
-}
-
-struct BNode {  // every field is set by the builder (no zeroing of the 2n-node array)
-  Box box;
-  uint32_t left, right;  // inner: children (node indices)
-  uint32_t start, count;  // leaf when count > 0: range of the index array
-};
-
-constexpr int kBins = 16;
-constexpr uint32_t kMaxLeaf = 4;        // a leaf holds at most this many spheres (1, 2: no faster)
-constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
-constexpr uint32_t kParallelBelow = 4096;
-constexpr uint32_t kParallelBinning = 1u << 17;  // nodes this big bin their spheres in parallel
-
-// A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
-struct Box4 {
-  simd::f4 lo, hi;  // left unset by default (bins are set up only as far as used): see empty()
-  static Box4 empty() { return {simd::splat(kInf), simd::splat(-kInf)}; }
-  void grow(const Box4& b) {
-    lo = simd::min(lo, b.lo);
-    hi = simd::max(hi, b.hi);
-  }
-  void grow(simd::f4 p) {
-    lo = simd::min(lo, p);
-    hi = simd::max(hi, p);
-  }
-  Box box() const {
-    alignas(16) float l[4], h[4];
-    simd::store(l, lo);
-    simd::store(h, hi);
-    return {vec3(l[0], l[1], l[2]), vec3(h[0], h[1], h[2])};
-  }
-};
-
-// Per axis and bin: the spheres' boxes, their centroids' box and their count. Child bounds are
-// unions of bins, so no node walks its spheres again for its own box.
-// Only the first nb bins are set up: a small node uses fewer bins (the per-node cost of 16
-// bins x 3 axes dominated the build below ~16 spheres).
-struct Bins {
-  int nb;
-  Box4 box[3][kBins], cbox[3][kBins];
-  uint32_t count[3][kBins];
-  explicit Bins(int bins) : nb(bins) {
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < nb; ++b) {
-        box[a][b] = Box4::empty();
-        cbox[a][b] = Box4::empty();
-        count[a][b] = 0;
-      }
-  }
-  void merge(const Bins& o) {
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < nb; ++b) {
-        box[a][b].grow(o.box[a][b]);
-        cbox[a][b].grow(o.cbox[a][b]);
-        count[a][b] += o.count[a][b];
-      }
-  }
-};
-
-// One sphere as the build moves it: its box, the sphere's index in lo's fourth lane. The build
-// partitions these 32-byte records in place (sequential memory), not indices into them (a cache
-// miss per sphere per level: 90% of the 1M build before).
-struct PrimRef {
-  Box4 b;
-  simd::f4 centroid() const { return (b.lo + b.hi) * simd::splat(0.5f); }
-  uint32_t id() const {
-    alignas(16) float l[4];
-    simd::store(l, b.lo);
-    uint32_t i;
-    std::memcpy(&i, &l[3], sizeof i);
-    return i;
-  }
-};
-
-class Builder {
- public:
-  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
-      : index_(index), refs_(spheres.size()), nodes_(new BNode[2 * spheres.size()]) {
-    for (size_t i = 0; i < spheres.size(); ++i) {
-      const Box b = sphereBox(spheres[i]);
-      float w;
-      const uint32_t id = uint32_t(i);
-      std::memcpy(&w, &id, sizeof w);
-      refs_[i].b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
-      refs_[i].b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
-    }
-  }
-
-  // The binary nodes (root at 0), owned by the caller.
-  std::unique_ptr<BNode[]> build() {
-    next_ = 1;
-    Box4 box = Box4::empty(), cbox = Box4::empty();
-    boundsOf(0, uint32_t(index_.size()), box, cbox);
-    build(0, 0, uint32_t(index_.size()), box, cbox);
-    for (size_t i = 0; i < refs_.size(); ++i) index_[i] = refs_[i].id();
-    nodeCount = next_.load();
-    return std::move(nodes_);
-  }
-
- private:
-  void boundsOf(uint32_t start, uint32_t count, Box4& box, Box4& cbox) const {
-    box = Box4::empty();
-    cbox = Box4::empty();
-    for (uint32_t i = start; i < start + count; ++i) {
-      box.grow(refs_[i].b);
-      cbox.grow(refs_[i].centroid());
-    }
-  }
-
-  void makeLeaf(BNode& n, uint32_t start, uint32_t count) {
-    n.start = start;
-    n.count = count;
-    n.left = n.right = 0;
-  }
-
-  struct Binner {
-    alignas(16) float lo[4], scale[4];
-    int nb;
-    void bin(simd::f4 c, int out[4]) const {
-      simd::binIndex(c, simd::load(lo), simd::load(scale), nb - 1, out);
-    }
-    int binOn(simd::f4 c, int axis) const {
-      int b[4];
-      bin(c, b);
-      return b[axis];
-    }
-  };
-
-  void binRange(const Binner& bn, uint32_t i0, uint32_t i1, Bins& bins) const {
-    for (uint32_t i = i0; i < i1; ++i) {
-      const PrimRef& r = refs_[i];
-      const simd::f4 c = r.centroid();
-      int b[4];
-      bn.bin(c, b);
-      for (int a = 0; a < 3; ++a) {
-        bins.box[a][b[a]].grow(r.b);
-        bins.cbox[a][b[a]].grow(c);
-        ++bins.count[a][b[a]];
-      }
-    }
-  }
-
-  void build(uint32_t node, uint32_t start, uint32_t count, const Box4& box4, const Box4& cbox4) {
-    BNode& n = nodes_[node];
-    n.box = box4.box();
-    if (count <= 1) return makeLeaf(n, start, count);
-    const Box cbox = cbox4.box();
-
-    // Bin the centroids along all three axes in one pass.
-    Binner bn;
-    const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, count)));
-    bn.nb = nb;
-    bool any = false;
-    for (int a = 0; a < 3; ++a) {
-      const float ext = cbox.hi[a] - cbox.lo[a];
-      bn.lo[a] = cbox.lo[a];
-      bn.scale[a] = ext > 0.0f ? float(nb) * 0.99999f / ext : 0.0f;
-      any |= bn.scale[a] != 0.0f;
-    }
-    bn.lo[3] = bn.scale[3] = 0.0f;
-    Bins bins(nb);
-    if (any) {
-      if (count >= kParallelBinning) {
-        bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(start, start + count, 1u << 14), Bins(nb),
-            [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
-              binRange(bn, r.begin(), r.end(), acc);
-              return acc;
-            },
-            [](Bins x, const Bins& y) {
-              x.merge(y);
-              return x;
-            });
-      } else {
-        binRange(bn, start, start + count, bins);
-      }
-    }
-    float bestCost = kInf;
-    int bestAxis = -1, bestBin = -1;
-    for (int a = 0; a < 3; ++a) {
-      if (bn.scale[a] == 0.0f) continue;
-      float rightArea[kBins];
-      uint32_t rightCount[kBins];
-      Box4 acc = Box4::empty();
-      uint32_t cnt = 0;
-      for (int b = nb - 1; b > 0; --b) {
-        acc.grow(bins.box[a][b]);
-        cnt += bins.count[a][b];
-        rightArea[b] = acc.box().halfArea();
-        rightCount[b] = cnt;
-      }
-      acc = Box4::empty();
-      cnt = 0;
-      for (int b = 0; b < nb - 1; ++b) {  // split between bin b and b + 1
-        acc.grow(bins.box[a][b]);
-        cnt += bins.count[a][b];
-        if (cnt == 0 || rightCount[b + 1] == 0) continue;
-        const float cost = acc.box().halfArea() * float(cnt) + rightArea[b + 1] * float(rightCount[b + 1]);
-        if (cost < bestCost) {
-          bestCost = cost;
-          bestAxis = a;
-          bestBin = b;
-        }
-      }
-    }
-    const float area = n.box.halfArea();
-    const float splitCost = kTraversalCost + (area > 0.0f ? bestCost / area : 0.0f);
-    if (count <= kMaxLeaf && (bestAxis < 0 || splitCost >= float(count)))
-      return makeLeaf(n, start, count);
-
-    uint32_t mid = 0;
-    Box4 lbox = Box4::empty(), lcbox = Box4::empty(), rbox = Box4::empty(), rcbox = Box4::empty();
-    if (bestAxis >= 0) {
-      PrimRef* first = refs_.data() + start;
-      mid = uint32_t(std::partition(first, first + count,
-                                    [&](const PrimRef& r) {
-                                      return bn.binOn(r.centroid(), bestAxis) <= bestBin;
-                                    }) -
-                     first);
-      for (int b = 0; b < nb; ++b) {
-        (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
-        (b <= bestBin ? lcbox : rcbox).grow(bins.cbox[bestAxis][b]);
-      }
-    }
-    if (mid == 0 || mid == count) {  // every centroid in one place: split the range in half
-      mid = count / 2;
-      boundsOf(start, mid, lbox, lcbox);
-      boundsOf(start + mid, count - mid, rbox, rcbox);
-    }
-    const uint32_t left = next_.fetch_add(2);
-    n.count = 0;
-    n.start = 0;
-    n.left = left;
-    n.right = left + 1;
-    if (count >= kParallelBelow) {
-      tbb::task_group tg;
-      tg.run([=, this] { build(left, start, mid, lbox, lcbox); });
-      build(left + 1, start + mid, count - mid, rbox, rcbox);
-      tg.wait();
-    } else {
-      build(left, start, mid, lbox, lcbox);
-      build(left + 1, start + mid, count - mid, rbox, rcbox);
-    }
-  }
-
-  std::vector<uint32_t>& index_;
-  std::vector<PrimRef> refs_;
-  std::unique_ptr<BNode[]> nodes_;
- public:
-  uint32_t nodeCount = 0;
- private:
-  std::atomic<uint32_t> next_{0};
-};
-
-// 4-wide node: the boxes of four children as rows lo.x, lo.y, lo.z, hi.x, hi.y, hi.z.
-struct alignas(64) Node4 {
-  float b[6][4];
-  uint32_t child[4];
-};
-
-constexpr uint32_t kEmpty = 0xFFFFFFFFu;
-constexpr uint32_t kLeafBit = 0x80000000u;
-constexpr uint32_t kCountBits = 3;  // count 1..kMaxLeaf in the low bits of a leaf code
-inline bool isLeaf(uint32_t c) { return (c & kLeafBit) != 0; }
-inline uint32_t leafCode(uint32_t start, uint32_t count) {
-  return kLeafBit | (start << kCountBits) | count;
-}
-inline uint32_t leafStart(uint32_t c) { return (c & ~kLeafBit) >> kCountBits; }
-inline uint32_t leafCount(uint32_t c) { return c & ((1u << kCountBits) - 1); }
-
-class Collapser {
- public:
-  Collapser(const BNode* bin, std::vector<Node4>& out) : bin_(bin), out_(out) {}
-
-  // Returns the index of the Node4 made from binary node b, and the depth below it.
-  uint32_t collapse(uint32_t b, int depth) {
-    maxDepth_ = std::max(maxDepth_, depth);
-    uint32_t kids[4];
-    int nk = 0;
-    if (bin_[b].count > 0) {
-      kids[nk++] = b;  // a root that is a leaf
-    } else {
-      kids[nk++] = bin_[b].left;
-      kids[nk++] = bin_[b].right;
-      while (nk < 4) {  // open the inner child with the largest surface
-        int best = -1;
-        float bestArea = -1.0f;
-        for (int i = 0; i < nk; ++i)
-          if (bin_[kids[i]].count == 0 && bin_[kids[i]].box.halfArea() > bestArea) {
-            best = i;
-            bestArea = bin_[kids[i]].box.halfArea();
-          }
-        if (best < 0) break;
-        const uint32_t open = kids[best];
-        kids[best] = bin_[open].left;
-        kids[nk++] = bin_[open].right;
-      }
-    }
-    const uint32_t self = uint32_t(out_.size());
-    out_.emplace_back();
-    uint32_t codes[4];
-    for (int i = 0; i < nk; ++i) {
-      const BNode& k = bin_[kids[i]];
-      codes[i] = k.count > 0 ? leafCode(k.start, k.count) : collapse(kids[i], depth + 1);
-      if (k.count > 0) ++leaves_;
-    }
-    Node4& n = out_[self];
-    for (int i = 0; i < 4; ++i) {
-      const Box box = i < nk ? bin_[kids[i]].box : Box{};  // empty: lo = +inf, hi = -inf
-      n.b[0][i] = box.lo.x;
-      n.b[1][i] = box.lo.y;
-      n.b[2][i] = box.lo.z;
-      n.b[3][i] = box.hi.x;
-      n.b[4][i] = box.hi.y;
-      n.b[5][i] = box.hi.z;
-      n.child[i] = i < nk ? codes[i] : kEmpty;
-    }
-    return self;
-  }
-  int maxDepth() const { return maxDepth_; }
-  size_t leaves() const { return leaves_; }
-
- private:
-  const BNode* bin_;
-  std::vector<Node4>& out_;
-  int maxDepth_ = 0;
-  size_t leaves_ = 0;
-};
-
-// ---------------------------------------------------------------------------------------------
-// Traversal.
+using bvh::isLeaf;
+using bvh::kEmpty;
+using bvh::leafCount;
+using bvh::leafStart;
+using bvh::Node4;
 
 // Per-ray terms of the slab test. 1/d is +-inf for a zero component (IEEE), and the near plane
 // of each axis is picked by the sign of 1/d, so -0 counts as negative and no min/max per axis is
@@ -408,8 +53,8 @@ inline RayPre prepare(const Ray& r) {
 }
 
 // Ize 2013, "Robust BVH ray traversal": scaling the far distances by 1 + 2 gamma(3) makes the
-// float slab test conservative.
-constexpr float kFarPad = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+// float slab test conservative (as intersectBox in core/bounds.h).
+constexpr float kFarPad = 1.0f + 2.0f * gammaBound(3);
 
 // Mask of the children whose box the ray's interval (tmin, tmax) reaches; entry distances in te.
 inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tmax, float* te) {
@@ -427,6 +72,18 @@ inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tm
 }
 
 constexpr int kStackSize = 256;
+
+// Adds `e` to the n children in `sorted`, kept by decreasing entry distance t: pushed in that
+// order, the nearest child is popped first.
+template <class Entry>
+inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
+  int j = n++;
+  while (j > 0 && sorted[j - 1].t < e.t) {
+    sorted[j] = sorted[j - 1];
+    --j;
+  }
+  sorted[j] = e;
+}
 
 // Up to 16 rays as SIMD lanes for the 4-wide node's slab test, shared by the closest-hit and
 // the any-hit packet traversals. Idle lanes (m < 16) repeat the last ray; callers mask them off.
@@ -474,29 +131,17 @@ class BvhBackend final : public Backend {
   BvhBackend(const Scene& scene, const Config& config)
       : prims_(scene, config), scene_(scene), primary_(config) {
     const auto t0 = std::chrono::steady_clock::now();
-    const size_t n = prims_.spheres.size();
-    if (n >= (size_t(1) << (31 - kCountBits)))
-      throw std::runtime_error("bvh: too many spheres for the leaf encoding");
-    if (n > 0) {
-      std::vector<uint32_t> index(n);
-      for (uint32_t i = 0; i < n; ++i) index[i] = i;
-      Builder builder(prims_.spheres, index);
-      const std::unique_ptr<BNode[]> bin = builder.build();
-      nodes_.reserve(builder.nodeCount / 2 + 1);
-      Collapser c(bin.get(), nodes_);
-      c.collapse(0, 1);
-      stats_.depth = c.maxDepth();
-      stats_.leaves = c.leaves();
-      if (3 * stats_.depth + 4 > kStackSize)
-        throw std::runtime_error("bvh: tree too deep for the traversal stack");
-      spheres_.resize(n);
-      ids_.resize(n);
-      casts_.resize(n);
-      for (size_t i = 0; i < n; ++i) {
-        spheres_[i] = prims_.spheres[index[i]];
-        ids_[i] = index[i];
-        casts_[i] = prims_.casts[index[i]];
-      }
+    bvh::Tree tree = bvh::buildTree(prims_.spheres);
+    if (3 * tree.depth + 4 > kStackSize) throw std::runtime_error("bvh: tree too deep for the traversal stack");
+    nodes_ = std::move(tree.nodes);
+    stats_.depth = tree.depth;
+    stats_.leaves = tree.leaves;
+    ids_ = std::move(tree.order);
+    spheres_.resize(ids_.size());
+    casts_.resize(ids_.size());
+    for (size_t i = 0; i < ids_.size(); ++i) {
+      spheres_[i] = prims_.spheres[ids_[i]];
+      casts_[i] = prims_.casts[ids_[i]];
     }
     stats_.buildSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -593,13 +238,7 @@ class BvhBackend final : public Backend {
       while (mask) {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
-        Entry c{n.child[i], te[i]};
-        int j = nh++;
-        while (j > 0 && hits[j - 1].t < c.t) {  // keep hits sorted by decreasing t
-          hits[j] = hits[j - 1];
-          --j;
-        }
-        hits[j] = c;
+        insertFarToNear(hits, nh, Entry{n.child[i], te[i]});
       }
       for (int i = 0; i < nh; ++i) stack[sp++] = hits[i];
     }
@@ -656,13 +295,7 @@ class BvhBackend final : public Backend {
           f16 entry;
           const unsigned hit = packet.slab(n, c, B, entry) & e.mask;
           if (!hit) continue;
-          Entry k{n.child[c], hit, minOf(hit, entry)};
-          int j = nk++;
-          while (j > 0 && kids[j - 1].t < k.t) {  // sorted by decreasing entry
-            kids[j] = kids[j - 1];
-            --j;
-          }
-          kids[j] = k;
+          insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
         for (int i = 0; i < nk; ++i) stack[sp++] = kids[i];
@@ -768,22 +401,18 @@ class BvhBackend final : public Backend {
       boxTests += 4;
       // Near children first, so a blocker near the origin ends the search sooner (on 100k random
       // spheres most shadow rays are unblocked and the box-test count barely changes).
-      uint32_t kids[4];
-      float kt[4];
+      struct Kid {
+        uint32_t code;
+        float t;
+      };
+      Kid kids[4];
       int nk = 0;
       while (mask) {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
-        int j = nk++;
-        while (j > 0 && kt[j - 1] < te[i]) {
-          kids[j] = kids[j - 1];
-          kt[j] = kt[j - 1];
-          --j;
-        }
-        kids[j] = n.child[i];
-        kt[j] = te[i];
+        insertFarToNear(kids, nk, Kid{n.child[i], te[i]});
       }
-      for (int i = 0; i < nk; ++i) stack[sp++] = kids[i];
+      for (int i = 0; i < nk; ++i) stack[sp++] = kids[i].code;
     }
     if (counters) {
       counters->boundTests += boxTests;

@@ -1,7 +1,8 @@
 // The hand-written BVH for the thesis backend (hierarchy.type=bvh): a binned-SAH build over the
-// spheres' boxes, collapsed into a 4-wide node layout traversed with an SSE slab test (IEEE
-// infinities for zero direction components, tMax padded as in Ize 2013), closest-hit traversal
-// in front-to-back order and any-hit shadow traversal with early exit. Planes stay beside it.
+// spheres' boxes, collapsed into a 4-wide node layout (bvh_build.h), traversed with an SSE slab
+// test (IEEE infinities for zero direction components, tMax padded as in Ize 2013), closest-hit
+// traversal in front-to-back order and any-hit shadow traversal with early exit (bvh.cpp).
+// Planes stay beside it.
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,42 @@
+// The hand-written BVH's build (hierarchy.type=bvh): a binary binned-SAH tree over the spheres'
+// boxes, collapsed into the 4-wide node layout the traversal in bvh.cpp reads.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "backends/common/primitives.h"
+
+namespace tt::bvh {
+
+// 4-wide node: the boxes of four children as rows lo.x, lo.y, lo.z, hi.x, hi.y, hi.z (an unused
+// child has lo = +inf, hi = -inf and code kEmpty).
+struct alignas(64) Node4 {
+  float b[6][4];
+  uint32_t child[4];
+};
+
+// A child code is a Node4 index, kEmpty, or a leaf: kLeafBit | start << kCountBits | count, a
+// range of the leaf-ordered sphere arrays.
+constexpr uint32_t kEmpty = 0xFFFFFFFFu;
+constexpr uint32_t kLeafBit = 0x80000000u;
+constexpr uint32_t kCountBits = 3;  // count 1..kMaxLeaf in the low bits of a leaf code
+constexpr uint32_t kMaxLeaf = 4;    // a leaf holds at most this many spheres (1, 2: no faster)
+inline bool isLeaf(uint32_t c) { return (c & kLeafBit) != 0; }
+inline uint32_t leafCode(uint32_t start, uint32_t count) { return kLeafBit | (start << kCountBits) | count; }
+inline uint32_t leafStart(uint32_t c) { return (c & ~kLeafBit) >> kCountBits; }
+inline uint32_t leafCount(uint32_t c) { return c & ((1u << kCountBits) - 1); }
+
+struct Tree {
+  std::vector<Node4> nodes;    // root at 0; empty when there are no spheres
+  std::vector<uint32_t> order;  // leaf order -> sphere index
+  int depth = 0;                // Node4 levels
+  size_t leaves = 0;
+};
+
+// Builds the tree over `spheres`. Throws std::runtime_error when there are too many spheres for
+// the leaf encoding.
+Tree buildTree(const std::vector<SphereData>& spheres);
+
+}  // namespace tt::bvh
