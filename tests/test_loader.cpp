@@ -1,8 +1,6 @@
 // Scene and config loaders: the thesis's own files load unchanged, bad input names file:line.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include "scene/config.h"
 #include "scene/loader.h"
 #include "scene/materials.h"
+#include "support.h"
 
 namespace tt {
 namespace {
@@ -242,9 +241,9 @@ TEST(Loader, ConfigUnknownSettingsWarn) {
 
 TEST(Loader, DefaultSinkAcceptsMessages) {
   // Prints "warning: ..." to stderr; must not throw.
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   defaultWarningSink("x.xml:1: test");
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "warning: x.xml:1: test\n");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "warning: x.xml:1: test\n");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -482,17 +481,12 @@ TEST(ConfigSet, NotANumberIsAnError) {
 namespace tt {
 namespace {
 
-struct TempFolder {
-  std::filesystem::path path = std::filesystem::temp_directory_path() /
-                               ("tt_loader_" + std::to_string(::getpid()));
-  TempFolder() { std::filesystem::create_directories(path); }
-  ~TempFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
+// A temporary folder (tests/support.h) that writes small files.
+struct TempFolder : tt::testing::TempDir {
+  TempFolder() : TempDir("loader") {}
   std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream((path / name).string()) << text;
-    return (path / name).string();
+    std::ofstream((*this) / name) << text;
+    return (*this) / name;
   }
 };
 
@@ -557,7 +551,7 @@ TEST(LoadInput, ConfigFileLoadsItsSceneAndWarnsOnce) {
   EXPECT_EQ(in.config.path, path);
   EXPECT_EQ(in.config.integer("resolution.width"), 64);
   EXPECT_EQ(in.scene.spheres.size(), 1u);
-  EXPECT_EQ(in.scene.path, (dir.path / "s.xml").lexically_normal().string());
+  EXPECT_EQ(in.scene.path, (dir.path() / "s.xml").lexically_normal().string());
   ASSERT_EQ(warnings.messages.size(), 1u);  // the unknown <mystery>, once
   EXPECT_HAS(warnings.messages[0], "c.xml:3: unknown element <mystery>");
 }
@@ -575,7 +569,7 @@ TEST(LoadInput, ErrorsNameTheFile) {
   EXPECT_HAS(error(dir.write("w.xml", "<foo/>")), "w.xml:1: <foo>: root element must be <scene>, <rayman> or <config>");
   EXPECT_HAS(error(dir.write("n.xml", "<rayman><system/></rayman>")), "n.xml: the config names no <scene name=...>");
   EXPECT_HAS(error(dir.write("m.xml", "<config><system>")), "m.xml:1: malformed XML");
-  EXPECT_HAS(error((dir.path / "none.xml").string()), "none.xml: cannot open");
+  EXPECT_HAS(error((dir.path() / "none.xml").string()), "none.xml: cannot open");
   EXPECT_TRUE(isConfigFile(dir.write("bom.xml", "\xEF\xBB\xBF<config/>")));
   EXPECT_FALSE(isConfigFile(dir.write("comment.xml", "<!-- <config> -->\n<scene/>")));
 }
