@@ -1,5 +1,5 @@
 // Shared by the tests that compare two renders of one scene: render with a list of
-// "element.attribute=value" switches (through the scene analysis, as `twintrace render` does),
+// "element.attribute=value" switches (through the Pipeline, as `twintrace render` does),
 // and expect the same pixels, bit for bit, and the same counters.
 #pragma once
 
@@ -9,9 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
-#include "render/analysis.h"
-#include "render/renderer.h"
+#include "render/pipeline.h"
 
 namespace tt::testing {
 
@@ -21,10 +19,7 @@ inline Image renderWith(const Scene& scene, const std::vector<std::string>& sets
     const size_t eq = kv.find('=');
     config.set(kv.substr(0, eq), kv.substr(eq + 1));
   }
-  RenderSettings settings = renderSettings(config);
-  analyseScene(scene, config, settings);
-  auto backend = makeBackend(config.str("backend.name"), scene, config);
-  return render(scene, *backend, settings, &st);
+  return Pipeline(scene, config).render(&st);
 }
 
 // "a b c" from {"a", "b", "c"}, for messages.

@@ -108,3 +108,16 @@ TEST(App, ExplainAndStatsReportTheThesisCounts) {
   EXPECT_NE(r.out.find("26 beyond every light"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rays: primary 3072 of 3072 pixels"), std::string::npos) << r.out;
 }
+
+// --repeat with an even count: the median is the mean of the two middle frames (it was the upper).
+TEST(App, RepeatMedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
+  TempDir dir("repeat");
+  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " + (dir / "r.png"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  double median = 0, lo = 0, hi = 0;
+  const size_t at = r.out.find("backend thesis, ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)", &median, &lo, &hi), 3)
+      << r.out;
+  EXPECT_NEAR(median, 0.5 * (lo + hi), 0.006);
+}

@@ -445,7 +445,7 @@ TEST(BadConfig, NegativeThreads) {
 
 TEST(BadConfig, NotANumber) {
   EXPECT_HAS(configError("bad/bad_config_number.xml"),
-             "bad_config_number.xml:3: <shadow>: setting 'shadow.caching' needs a number, got 'yes'");
+             "bad_config_number.xml:3: <shadow>: 'shadow.caching' needs 0 or 1 (got 'yes')");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "render/analysis.h"
 #include "compare/autopreset.h"
 #include "compare/bench.h"
+#include "render/pipeline.h"
 #include "render/renderer.h"
 
 namespace tt {
@@ -34,9 +35,14 @@ static void printRenderHelp() {
 }
 
 static void listSettings() {
-  for (const ConfigKey& k : configKeys())
-    std::printf("  %-28s %-8s %s%s\n", k.key.c_str(), k.defaultValue.c_str(), k.help.c_str(),
-                k.thesisOnly ? " (accepted, no effect)" : "");
+  std::printf("  %-26s %-10s %-9s %-34s %s\n", "key", "default", "kind", "values", "help (applies to)");
+  for (const Setting& k : settingsRegistry()) {
+    std::string help = k.help;
+    if (k.appliesTo != kAllTargets) help += " (" + describeTargets(k.appliesTo) + ")";
+    if (k.kind == SettingKind::Thesis) help += " (accepted, no effect)";
+    std::printf("  %-26s %-10s %-9s %-34s %s\n", k.key.c_str(), k.defaultValue.empty() ? "\"\"" : k.defaultValue.c_str(),
+                kindName(k.kind), describeValues(k).c_str(), help.c_str());
+  }
 }
 
 static void printStats(const RenderStats& s, int width, int height) {
@@ -105,23 +111,22 @@ int runRender(int argc, char** argv) {
   Job job = loadJob(input);
   for (const std::string& s : sets) applySet(job.config, s);
   if (!preset.empty()) applyNamedPreset(job, preset);
-  RenderSettings settings = renderSettings(job.config);
-  const Analysis analysis = analyseScene(job.scene, job.config, settings);
-  if (explain) printExplain(analysis);
-  const auto backend = makeBackend(job.config.str("backend.name"), job.scene, job.config);
   if (repeat < 1 || repeat > 1000) throw UsageError("--repeat must be in [1, 1000]");
+  const Pipeline pipeline(job.scene, job.config);
+  if (explain) printExplain(pipeline.analysis());
+  const RenderSettings& settings = pipeline.settings();
   RenderStats st;
   Image img;
   std::vector<double> ms;
   for (int i = 0; i < repeat; ++i) {
-    img = render(job.scene, *backend, settings, &st);
+    img = pipeline.render(&st);
     ms.push_back(st.seconds * 1e3);
   }
   writeImage(img, output);
-  std::sort(ms.begin(), ms.end());
+  const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
   std::printf("%s: %dx%d, backend %s, %.2f ms", input.c_str(), settings.width, settings.height,
-              backend->name().c_str(), ms[ms.size() / 2]);
-  if (repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", repeat, ms.front(), ms.back());
+              pipeline.backend().name().c_str(), bench::median(ms));
+  if (repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", repeat, *lo, *hi);
   std::printf(" -> %s\n", output.c_str());
   if (stats) printStats(st, settings.width, settings.height);
   if (st.nonFinite) {

@@ -85,33 +85,27 @@ void applyPreset(Config& config, const Preset& preset) {
 // ---- the interleaved runner ------------------------------------------------------------------
 
 void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress) {
-  struct Live {
-    RenderSettings settings;
-    std::unique_ptr<Backend> backend;
-  };
-  std::vector<Live> live(cells.size());
+  std::vector<std::unique_ptr<Pipeline>> live(cells.size());
   for (size_t i = 0; i < cells.size(); ++i) {
     Cell& c = cells[i];
     try {
-      live[i].settings = renderSettings(c.config);
-      const auto t0 = std::chrono::steady_clock::now();
-      live[i].backend = makeBackend(c.config.str("backend.name"), *c.scene, c.config);
-      c.buildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      live[i] = std::make_unique<Pipeline>(*c.scene, c.config);
+      c.buildMs = live[i]->buildMs();
     } catch (const InputError& e) {
       c.setupError = e.what();
     }
   }
   int active = 0;
-  for (const Live& l : live) active += l.backend ? 1 : 0;
+  for (const auto& l : live) active += l ? 1 : 0;
   const int total = active * (runs + warmup);
   int done = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int round = 0; round < warmup + runs; ++round) {
     for (size_t i = 0; i < cells.size(); ++i) {
-      if (!live[i].backend) continue;
+      if (!live[i]) continue;
       Cell& c = cells[i];
       RenderStats st;
-      Image img = render(*c.scene, *live[i].backend, live[i].settings, &st);
+      Image img = live[i]->render(&st);
       if (round == 0) c.image = std::move(img);
       if (round >= warmup) {
         c.ms.push_back(st.seconds * 1e3);
@@ -234,8 +228,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       rc.set("backend.name", "thesis");
       for (const Preset* p : plan.presets)
         if (p->name == "none") applyPreset(rc, *p);
-      const auto backend = makeBackend("thesis", bs.scene, rc);
-      reference = render(bs.scene, *backend, renderSettings(rc));
+      reference = Pipeline(bs.scene, rc).render();
     }
     for (size_t i = 0; i < cells.size(); ++i) {
       const Cell& c = cells[i];

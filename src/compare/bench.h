@@ -14,6 +14,7 @@
 #include "backends/backend.h"
 #include "core/image.h"
 #include "compare/bench_metrics.h"
+#include "render/pipeline.h"
 #include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/scene.h"
@@ -46,7 +47,7 @@ struct Cell {
   const Scene* scene = nullptr;
   Config config;
   // filled by runInterleaved
-  std::string setupError;  // InputError from renderSettings/makeBackend: the cell is skipped
+  std::string setupError;  // InputError from building its Pipeline: the cell is skipped
   std::vector<double> ms;  // timed frames, in run order
   RenderStats stats;       // counters of the last frame (times excluded)
   Image image;             // the first frame

@@ -13,6 +13,7 @@
 #include "backends/backend.h"
 #include "compare/bench_metrics.h"
 #include "core/error.h"
+#include "render/pipeline.h"
 #include "render/renderer.h"
 #include "scene/loader.h"
 #include "util/files.h"
@@ -242,10 +243,8 @@ Image renderCase(const Case& c, const std::string& backend, const std::vector<st
   for (const std::string& s : extraSets) apply(s, "--set");
   config.set("backend.name", backend, c.where);
   if (threads >= 0) config.set("threads.value", std::to_string(threads), "--threads");
-  const RenderSettings settings = renderSettings(config);
-  const auto be = makeBackend(backend, scene, config);
   RenderStats st;
-  const Image img = render(scene, *be, settings, &st);
+  const Image img = Pipeline(scene, config).render(&st);
   if (st.nonFinite)
     throw std::runtime_error(std::to_string(st.nonFinite) + " pixels were NaN/Inf");
   if (milliseconds)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "backends/backend.h"
 #include "core/frustum.h"
 #include "render/camera.h"
 #include "render/lighting.h"
@@ -55,10 +54,9 @@ void rangeCheckUnlit(const Scene& s, RenderSettings& st, Analysis& a) {
                       std::to_string(s.objectCount()) + " objects: beyond every light's range");
 }
 
+// Only under the flat structure: a hierarchy answers primary rays faster than the visible set.
 void cullInvisible(const Scene& s, Config& c, const RenderSettings& st, Analysis& a) {
-  if (c.flag("viewfrustumculling.use") || c.str("backend.name") != "thesis" ||
-      c.str("hierarchy.type") != "none")
-    return;
+  if (c.flag("viewfrustumculling.use") || c.target() != kFlat) return;
   const CameraFrame cam(s.camera, st.width, st.height);
   const Frustum f(cam.view());
   size_t culled = 0;
@@ -69,15 +67,19 @@ void cullInvisible(const Scene& s, Config& c, const RenderSettings& st, Analysis
                       " spheres outside the view frustum (kept for secondary rays)");
 }
 
+// From the registry: a switch set away from its default that means nothing for this backend
+// and structure, or that only the thesis's display loop used.
 void notApplicable(const Config& c, Analysis& a) {
-  const bool flat = c.str("backend.name") == "thesis" && c.str("hierarchy.type") == "none";
-  const char* flatOnly[] = {"primary.precompute", "viewfrustumculling.use", "projectionextents.value"};
-  for (const char* key : flatOnly)
-    if (!flat && c.flag(key))
-      a.notApplicable.push_back(std::string(key) + ": only the flat thesis backend (hierarchy none) uses it");
-  if (c.str("backend.name") != "thesis" && c.str("hierarchy.type") != "none")
-    a.notApplicable.push_back("hierarchy.type=" + c.str("hierarchy.type") + ": a hand-written hierarchy; " +
-                              c.str("backend.name") + " builds its own");
+  const uint32_t target = c.target();
+  for (const Setting& s : settingsRegistry()) {
+    if (c.isDefault(s.key)) continue;
+    const std::string set = s.key + "=" + c.str(s.key);
+    if (s.kind == SettingKind::Thesis)
+      a.notApplicable.push_back(set + ": accepted for the thesis's config files, no effect here");
+    else if (!(s.appliesTo & target))
+      a.notApplicable.push_back(set + ": applies to " + describeTargets(s.appliesTo) + ", not to " +
+                                targetName(target));
+  }
 }
 
 }  // namespace

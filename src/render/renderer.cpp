@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "backends/common/primitives.h"
 #include "core/error.h"
 #include "render/camera.h"
 #include "render/overlay.h"
@@ -20,25 +21,17 @@
 
 namespace tt {
 
+// Choices are checked by the settings registry when they are set.
 static OffsetMethod offsetMethodOf(const std::string& name) {
   if (name == "ulp") return OffsetMethod::IntegerUlp;
   if (name == "epsilon") return OffsetMethod::Epsilon;
-  if (name == "pbrt") return OffsetMethod::ErrorBound;
   if (name == "none") return OffsetMethod::None;
-  throw InputError("offset.method: expected ulp, pbrt, epsilon or none, got '" + name + "'");
-}
-
-static SphereMethod sphereMethodOf(const std::string& name) {
-  if (name == "robust") return SphereMethod::Robust;
-  if (name == "naive") return SphereMethod::Naive;
-  throw InputError("intersect.method: expected robust or naive, got '" + name + "'");
+  return OffsetMethod::ErrorBound;  // pbrt
 }
 
 static SamplingSettings samplingSettings(const Config& config) {
   SamplingSettings s;
-  const int type = config.integer("sampling.type");
-  if (type < 0 || type > 1) throw InputError("sampling.type: expected 0 or 1, got " + config.str("sampling.type"));
-  s.adaptive = type == 1;
+  s.adaptive = config.integer("sampling.type") == 1;
   s.size = config.integer("sampling.size");
   s.threshold = float(config.number("sampling.threshold"));
   s.interpolate = config.flag("sampling.interpolate");
@@ -58,7 +51,7 @@ RenderSettings renderSettings(const Config& config) {
   s.threads = config.integer("threads.value");
   s.offset = offsetMethodOf(config.str("offset.method"));
   s.offsetEpsilon = float(config.number("offset.epsilon"));
-  s.sphereMethod = sphereMethodOf(config.str("intersect.method"));
+  s.sphereMethod = sphereMethodOf(config);
   s.cameraSteps = config.flag("camera.steps");
   s.lightRangeChecking = config.flag("light.rangechecking");
   s.shadowCache = config.flag("shadow.caching") ? config.integer("shadow.cachesize") : 0;
@@ -159,11 +152,11 @@ static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
   });
 }
 
-Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
+Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
              RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
-  const CameraFrame cam(scene.camera, settings.width, settings.height);
+  const CameraFrame cam(camera, settings.width, settings.height);
   const std::unique_ptr<FrameData> frameData = backend.beginFrame(cam.view());
   const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
   const FrameShared frame{scene, backend, *frameData, settings, reach};

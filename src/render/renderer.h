@@ -69,7 +69,13 @@ struct RenderStats {
   void add(const RenderStats& o);
 };
 
-Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
+// One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
+// builds the backend once).
+Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
              RenderStats* stats = nullptr);
+inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
+                    RenderStats* stats = nullptr) {
+  return render(scene, scene.camera, backend, settings, stats);
+}
 
 }  // namespace tt

@@ -6,13 +6,6 @@
 
 namespace tt {
 
-static SphereMethod sphereMethodOf(const Config& config) {
-  const std::string& m = config.str("intersect.method");
-  if (m == "robust") return SphereMethod::Robust;
-  if (m == "naive") return SphereMethod::Naive;
-  throw InputError("intersect.method: expected robust or naive, got '" + m + "'");
-}
-
 Primitives::Primitives(const Scene& scene, const Config& config) : method(sphereMethodOf(config)) {
   spheres.reserve(scene.spheres.size());
   for (const Sphere& s : scene.spheres) {

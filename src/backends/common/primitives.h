@@ -10,6 +10,11 @@
 
 namespace tt {
 
+// intersect.method (robust | naive, checked by the settings registry).
+inline SphereMethod sphereMethodOf(const Config& config) {
+  return config.str("intersect.method") == "naive" ? SphereMethod::Naive : SphereMethod::Robust;
+}
+
 struct SphereData {
   vec3 center;
   float radius;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bounds.h"
 #include "core/error.h"
 
 #include "backends/common/primitives.h"
@@ -25,13 +26,14 @@ void sphereBounds(const RTCBoundsFunctionArguments* args) {
   // geometry's user data.
   const auto* prims = static_cast<const Primitives*>(args->geometryUserPtr);
   const SphereData& s = prims->spheres[args->primID];
+  const Aabb box = sphereBox(s.center, s.radius);  // the padding rule of core/bounds.h
   RTCBounds* b = args->bounds_o;
-  b->lower_x = s.center.x - s.radius;
-  b->lower_y = s.center.y - s.radius;
-  b->lower_z = s.center.z - s.radius;
-  b->upper_x = s.center.x + s.radius;
-  b->upper_y = s.center.y + s.radius;
-  b->upper_z = s.center.z + s.radius;
+  b->lower_x = box.lo.x;
+  b->lower_y = box.lo.y;
+  b->lower_z = box.lo.z;
+  b->upper_x = box.hi.x;
+  b->upper_y = box.hi.y;
+  b->upper_z = box.hi.z;
 }
 
 float laneHit(const Primitives& prims, unsigned primID, RTCRayN* ray, unsigned N, unsigned i) {
@@ -92,43 +94,24 @@ RTCRay toEmbree(const Ray& r) {
 // geometry of shadow-casting spheres answers shadow rays.
 constexpr unsigned kMaskSeen = 1u, kMaskCasts = 2u;
 
+// The values are checked by the settings registry when they are set.
 RTCBuildQuality qualityOf(const Config& config) {
   const std::string& q = config.str("embree.quality");
   if (q == "low") return RTC_BUILD_QUALITY_LOW;
-  if (q == "medium") return RTC_BUILD_QUALITY_MEDIUM;
   if (q == "high") return RTC_BUILD_QUALITY_HIGH;
-  throw InputError("embree.quality: expected low, medium or high, got '" + q + "'");
+  return RTC_BUILD_QUALITY_MEDIUM;
 }
 
 RTCSceneFlags sceneFlagsOf(const Config& config) {
   const std::string& f = config.str("embree.flags");
   int flags = RTC_SCENE_FLAG_NONE;
-  size_t pos = 0;
-  while (pos <= f.size()) {
-    const size_t end = std::min(f.find(',', pos), f.size());
-    const std::string w = f.substr(pos, end - pos);
-    if (w == "compact") flags |= RTC_SCENE_FLAG_COMPACT;
-    else if (w == "robust") flags |= RTC_SCENE_FLAG_ROBUST;
-    else if (w != "none" && !w.empty())
-      throw InputError("embree.flags: expected none or a comma list of compact, robust; got '" + f + "'");
-    pos = end + 1;
-  }
+  if (f.find("compact") != std::string::npos) flags |= RTC_SCENE_FLAG_COMPACT;
+  if (f.find("robust") != std::string::npos) flags |= RTC_SCENE_FLAG_ROBUST;
   return RTCSceneFlags(flags);
 }
 
-int packetOf(const Config& config) {
-  const int p = config.integer("embree.packet");
-  if (p != 0 && p != 1 && p != 4 && p != 8 && p != 16)
-    throw InputError("embree.packet: expected 0 (stream), 1, 4, 8 or 16, got " + std::to_string(p));
-  return p;
-}
-
-int shadowPacketOf(const Config& config) {
-  const int p = config.integer("embree.shadowpacket");
-  if (p != 0 && p != 1 && p != 4 && p != 8 && p != 16)
-    throw InputError("embree.shadowpacket: expected 0 (stream), 1, 4, 8 or 16, got " + std::to_string(p));
-  return p;
-}
+int packetOf(const Config& config) { return config.integer("embree.packet"); }
+int shadowPacketOf(const Config& config) { return config.integer("embree.shadowpacket"); }
 
 // Embree's packet types by width: rays with hits (closest hit) and rays (occlusion).
 template <int N>
@@ -241,8 +224,9 @@ class EmbreeBackend final : public Backend {
     packets<16>(rays, hits, found, n, counters, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
   }
 
-  // Shadow rays of a tile (batched light by light): the same packet width or stream as the
-  // primary rays (embree.packet), coherent context.
+  // Shadow rays of a tile (batched light by light), coherent context: packets of
+  // embree.shadowpacket rays (4 | 8 | 16), a stream (0) or single rays (1), independent of the
+  // primary rays' embree.packet.
   void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {
     switch (shadowPacket_) {
       case 1: return Backend::occludedMany(rays, blocked, n, counters);

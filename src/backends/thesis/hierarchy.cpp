@@ -124,7 +124,6 @@ class HierarchyBackend final : public Backend {
       }
     } else if (type == "spheres" || type == "aabb") {
       const int leaf = config.integer("hierarchy.leaf");
-      if (leaf < 1) throw InputError("hierarchy.leaf: must be at least 1, got " + std::to_string(leaf));
       std::vector<uint32_t> all(scene.spheres.size());
       for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
       if (!all.empty())

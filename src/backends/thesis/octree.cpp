@@ -43,9 +43,6 @@ class OctreeBackend final : public Backend {
       : prims_(scene, config), scene_(scene), primary_(config) {
     maxDepth_ = config.integer("octree.depth");
     leafSize_ = config.integer("octree.leaf");
-    if (maxDepth_ < 1 || maxDepth_ > 16)
-      throw InputError("octree.depth: must be in [1, 16], got " + std::to_string(maxDepth_));
-    if (leafSize_ < 1) throw InputError("octree.leaf: must be at least 1, got " + std::to_string(leafSize_));
     if (prims_.spheres.empty()) return;
     Aabb root;
     for (const SphereData& s : prims_.spheres) root.extend(sphereBox(s.center, s.radius));

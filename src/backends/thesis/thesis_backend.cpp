@@ -4,7 +4,6 @@
 #include "backends/thesis/bvh.h"
 #include "backends/thesis/hierarchy.h"
 #include "backends/thesis/octree.h"
-#include "core/error.h"
 
 namespace tt {
 
@@ -14,9 +13,6 @@ std::unique_ptr<Backend> makeThesisBackend(const Scene& scene, const Config& con
   if (hierarchy == "scene" || hierarchy == "spheres" || hierarchy == "aabb")
     return makeHierarchyBackend(scene, config, hierarchy);
   if (hierarchy == "octree") return makeOctreeBackend(scene, config);
-  if (hierarchy != "none")
-    throw InputError("hierarchy.type: expected none | scene | spheres | aabb | octree | bvh, got '" +
-                     hierarchy + "'");
   return makeFlatBackend(scene, config);
 }
 

@@ -1,0 +1,21 @@
+#include "render/pipeline.h"
+
+#include <chrono>
+
+namespace tt {
+
+Pipeline::Pipeline(const Scene& scene, Config config)
+    : scene_(scene), config_(std::move(config)), settings_(renderSettings(config_)) {
+  analysis_ = analyseScene(scene_, config_, settings_);
+  const auto t0 = std::chrono::steady_clock::now();
+  backend_ = makeBackend(config_.str("backend.name"), scene_, config_);
+  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Image Pipeline::render(RenderStats* stats) const { return render(scene_.camera, stats); }
+
+Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
+  return tt::render(scene_, camera, *backend_, settings_, stats);
+}
+
+}  // namespace tt

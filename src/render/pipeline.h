@@ -1,0 +1,44 @@
+// One frame pipeline: scene + config -> render settings, the scene analysis (lossless skips),
+// the backend built once -> frames. Every verb (render, bench, regress, the auto preset) and the
+// tests render through it, so what bench times and regress checks is what render ships.
+#pragma once
+
+#include <memory>
+
+#include "backends/backend.h"
+#include "core/image.h"
+#include "render/analysis.h"
+#include "render/renderer.h"
+#include "scene/config.h"
+#include "scene/scene.h"
+
+namespace tt {
+
+class Pipeline {
+ public:
+  // Reads the settings, runs the analysis (config analysis.use=0 turns its skips off) and builds
+  // the backend. `scene` must outlive the pipeline. Throws InputError on a bad setting.
+  Pipeline(const Scene& scene, Config config);
+
+  // One frame from the scene's camera, or from another (the viewer's); the backend prepares the
+  // per-frame work (§3.1, §5.3, §6.1) for each.
+  Image render(RenderStats* stats = nullptr) const;
+  Image render(const Camera& camera, RenderStats* stats = nullptr) const;
+
+  const Scene& scene() const { return scene_; }
+  const Config& config() const { return config_; }  // with the analysis's changes
+  const RenderSettings& settings() const { return settings_; }
+  const Analysis& analysis() const { return analysis_; }
+  const Backend& backend() const { return *backend_; }
+  double buildMs() const { return buildMs_; }  // backend construction
+
+ private:
+  const Scene& scene_;
+  Config config_;
+  RenderSettings settings_;
+  Analysis analysis_;
+  std::unique_ptr<Backend> backend_;
+  double buildMs_ = 0.0;
+};
+
+}  // namespace tt

@@ -1,0 +1,93 @@
+// The typed settings registry: one declaration per switch; every refusal comes from it, naming
+// where the value came from; --explain's "does not apply" notes are read from it.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.h"
+#include "render/pipeline.h"
+#include "scene/config.h"
+#include "scene/loader.h"
+#include "scene/settings.h"
+#include "support.h"
+
+using namespace tt;
+
+namespace {
+
+std::string refusal(const std::string& key, const std::string& value) {
+  try {
+    checkSetting(key, value, "here");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Settings, EveryDefaultIsAValueOfItsSetting) {
+  for (const Setting& s : settingsRegistry()) EXPECT_EQ(refusal(s.key, s.defaultValue), "") << s.key;
+}
+
+TEST(Settings, KeysAreDeclaredOnce) {
+  for (const Setting& s : settingsRegistry()) EXPECT_EQ(findSetting(s.key), &s) << s.key;
+}
+
+TEST(Settings, TypesRangesAndChoicesAreChecked) {
+  EXPECT_EQ(refusal("shadow.use", "2"), "here: 'shadow.use' needs 0 or 1 (got '2')");
+  EXPECT_EQ(refusal("octree.depth", "17"), "here: 'octree.depth' must be an integer in [1, 16] (got '17')");
+  EXPECT_EQ(refusal("octree.depth", "2.5"), "here: 'octree.depth' must be an integer in [1, 16] (got '2.5')");
+  EXPECT_EQ(refusal("sampling.threshold", "-1"), "here: 'sampling.threshold' must be a number in [0, inf] (got '-1')");
+  EXPECT_EQ(refusal("reflection.depth", "deep"), "here: 'reflection.depth' needs a number (got 'deep')");
+  EXPECT_EQ(refusal("hierarchy.type", "kdtree"),
+            "here: 'hierarchy.type' must be one of none | scene | spheres | aabb | octree | bvh (got 'kdtree')");
+  EXPECT_EQ(refusal("embree.packet", "3"), "here: 'embree.packet' must be one of 0 | 1 | 4 | 8 | 16 (got '3')");
+  EXPECT_EQ(refusal("embree.flags", "compact,robust"), "");
+  EXPECT_EQ(refusal("embree.flags", "compact,fast"),
+            "here: 'embree.flags' must be none or a comma list of compact, robust (got 'compact,fast')");
+  EXPECT_EQ(refusal("shadow.cashing", "1"),
+            "here: unknown setting 'shadow.cashing' (see 'twintrace render --list-settings')");
+}
+
+TEST(Settings, ConfigSetRefusesThroughTheRegistry) {
+  Config c;
+  EXPECT_THROW(c.set("offset.method", "magic"), InputError);
+  EXPECT_EQ(c.str("offset.method"), "pbrt");  // unchanged after a refusal
+  c.set("offset.method", "ulp");
+  EXPECT_EQ(c.str("offset.method"), "ulp");
+  EXPECT_FALSE(c.isDefault("offset.method"));
+}
+
+TEST(Settings, TargetsNameTheStructure) {
+  EXPECT_EQ(targetOf("thesis", "none"), uint32_t(kFlat));
+  EXPECT_EQ(targetOf("thesis", "bvh"), uint32_t(kBvh));
+  EXPECT_EQ(targetOf("embree-native", "bvh"), uint32_t(kEmbreeNative));
+  EXPECT_EQ(targetName(kOctree), "thesis (octree)");
+  EXPECT_EQ(describeTargets(kThesis), "thesis (any structure)");
+}
+
+TEST(Settings, ExplainNotesWhatDoesNotApplyFromTheRegistry) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene1.xml");
+  Config c;
+  c.set("backend.name", "embree");
+  c.set("hierarchy.type", "bvh");
+  c.set("octree.depth", "5");
+  c.set("embree.quality", "high");
+  const auto notes = Pipeline(scene, c).analysis().notApplicable;
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_EQ(notes[0], "hierarchy.type=bvh: applies to thesis (any structure), not to embree");
+  EXPECT_EQ(notes[1], "octree.depth=5: applies to thesis (octree), not to embree");
+  Config bvh;
+  bvh.set("hierarchy.type", "bvh");
+  bvh.set("primary.precompute", "1");  // per-frame terms serve every hand-written structure
+  EXPECT_TRUE(Pipeline(scene, bvh).analysis().notApplicable.empty());
+}
+
+TEST(Settings, ListSettingsPrintsEveryKeyWithItsValues) {
+  const auto r = tt::testing::runTwintrace("render --list-settings");
+  ASSERT_EQ(r.code, 0);
+  for (const Setting& s : settingsRegistry()) EXPECT_NE(r.out.find(s.key), std::string::npos) << s.key;
+  EXPECT_NE(r.out.find("none | scene | spheres | aabb | octree | bvh"), std::string::npos);
+  EXPECT_NE(r.out.find("int [1, 16]"), std::string::npos);
+}
