@@ -41,11 +41,17 @@ struct Aabb {
   Aabb padded(float eps) const { return Aabb{lo - vec3(eps), hi + vec3(eps)}; }
 };
 
-// The box of a sphere, grown by 1e-5 of its coordinates' size so neither rounding in c ± r nor
-// the rounding of a computed hit point ever puts a sphere hit outside it.
+// The one padding rule for a sphere's box, used wherever one is made (the BVH build, the built
+// AABB hierarchy, the octree's root, Embree's user-geometry bounds): c ± (r + pad) with
+// pad = kSphereBoxPad * (max |c_i| + r). Rounding c ± r to float moves a face by at most half an
+// ulp of max |c_i| + r (6e-8 of it), and a hit point the ray/sphere functions compute lies within
+// a few ulps of the sphere; the pad is ~170 times the first, so neither ever puts a sphere hit
+// outside the box. It costs nothing measurable (1e-5 of a radius for spheres near the origin).
+constexpr float kSphereBoxPad = 1e-5f;
+
 inline Aabb sphereBox(const vec3& c, float r) {
-  const float eps = 1e-5f * (std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + r);
-  return Aabb{c - vec3(r + eps), c + vec3(r + eps)};
+  const float pad = kSphereBoxPad * (std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) + r);
+  return Aabb{c - vec3(r + pad), c + vec3(r + pad)};
 }
 
 // gamma(n) = n*eps/(1 - n*eps) of pbrt / Ize, for float.

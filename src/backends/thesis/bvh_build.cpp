@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -17,14 +16,6 @@
 namespace tt::bvh {
 
 namespace {
-
-// The sphere's box, pushed outward by a few ulps of its coordinates so that a hit the sphere
-// test reports at a tangent point is never culled by the rounding of the box itself.
-Aabb sphereBox(const SphereData& s) {
-  const float mag = std::max({std::fabs(s.center.x), std::fabs(s.center.y), std::fabs(s.center.z)});
-  const float e = s.radius + 4e-7f * (mag + s.radius);
-  return {s.center - e, s.center + e};
-}
 
 struct BNode {  // every field is set by the builder (no zeroing of the 2n-node array)
   Aabb box;
@@ -103,7 +94,7 @@ class Builder {
   Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
       : index_(index), refs_(spheres.size()), nodes_(new BNode[2 * spheres.size()]) {
     for (size_t i = 0; i < spheres.size(); ++i) {
-      const Aabb b = sphereBox(spheres[i]);
+      const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
       float w;
       const uint32_t id = uint32_t(i);
       std::memcpy(&w, &id, sizeof w);
