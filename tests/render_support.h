@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "render/pipeline.h"
+#include "util/strings.h"
 
 namespace tt::testing {
 
 inline Image renderWith(const Scene& scene, const std::vector<std::string>& sets, RenderStats& st) {
   Config config;
-  for (const std::string& kv : sets) {
-    const size_t eq = kv.find('=');
-    config.set(kv.substr(0, eq), kv.substr(eq + 1));
+  for (const std::string& set : sets) {
+    const auto kv = util::splitKeyValue(set);
+    config.set(kv->key, kv->value);
   }
   return Pipeline(scene, config).render(&st);
 }

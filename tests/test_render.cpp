@@ -4,8 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "backends/backend.h"
-#include "render/renderer.h"
+#include "render/pipeline.h"
 #include "scene/loader.h"
 
 using namespace tt;
@@ -33,8 +32,8 @@ Image renderWith(const std::string& sceneFile, const std::string& backend, int t
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + sceneFile);
   Config config;
   config.set("threads.value", std::to_string(threads));
-  auto b = makeBackend(backend, scene, config);
-  return render(scene, *b, renderSettings(config), stats);
+  config.set("backend.name", backend);
+  return Pipeline(scene, config).render(stats);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "core/offset.h"
 #include "render/renderer.h"
 #include "compare/stress.h"
+#include "render/pipeline.h"
 #include "scene/config.h"
 #include "scene/loader.h"
 
@@ -143,17 +144,17 @@ TEST_P(StressScene, FiniteNoAcneBackendsAgree) {
   config.set("resolution.width", "160");
   config.set("resolution.height", "120");
   config.set("reflection.depth", "3");
-  const RenderSettings settings = renderSettings(config);
   Image first;
   std::string firstName;
   for (const std::string& name : backendNames()) {
-    const auto backend = makeBackend(name, scene, config);
+    config.set("backend.name", name);
+    const Pipeline pipeline(scene, config);
     RenderStats st;
-    const Image img = render(scene, *backend, settings, &st);
+    const Image img = pipeline.render(&st);
     EXPECT_EQ(st.nonFinite, 0u) << name;
     for (const Color& c : img.pixels())
       ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) << name;
-    const SelfHitStats sh = countSelfHits(scene, *backend, settings);
+    const SelfHitStats sh = countSelfHits(scene, pipeline.backend(), pipeline.settings());
     EXPECT_GT(sh.primaryHits, 1000u) << name;
     EXPECT_GT(sh.shadowRays + sh.reflectionRays, 1000u) << name;
     EXPECT_EQ(sh.selfHits, 0u) << name << ": default offset " << config.str("offset.method");

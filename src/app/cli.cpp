@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "scene/loader.h"
+#include "util/strings.h"
 
 namespace tt {
 
@@ -34,24 +35,14 @@ double Args::numberValue(const std::string& flag) {
 }
 
 Job loadJob(const std::string& path) {
-  Job job;
-  if (isConfigFile(path)) {
-    loadConfig(path, job.config);
-    const std::string& scenePath = job.config.str("scene.name");
-    if (scenePath.empty()) throw InputError(path + ": the config names no <scene name=...>");
-    job.scene = loadScene(scenePath);
-    job.config.path = path;
-  } else {
-    job.scene = loadScene(path);
-  }
-  return job;
+  SceneInput in = loadSceneOrConfig(path);
+  return Job{std::move(in.scene), std::move(in.config)};
 }
 
 void applySet(Config& config, const std::string& assignment) {
-  const size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw UsageError("--set needs element.attribute=value, got '" + assignment + "'");
-  config.set(assignment.substr(0, eq), assignment.substr(eq + 1), "--set");
+  const auto kv = util::splitKeyValue(assignment);
+  if (!kv) throw UsageError("--set needs element.attribute=value, got '" + assignment + "'");
+  config.set(kv->key, kv->value, "--set");
 }
 
 bool takeCommonFlag(const std::string& flag, Args& args, std::vector<std::string>& sets) {
