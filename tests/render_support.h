@@ -24,11 +24,7 @@ inline Image renderWith(const Scene& scene, const std::vector<std::string>& sets
 }
 
 // "a b c" from {"a", "b", "c"}, for messages.
-inline std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& e : v) s += (s.empty() ? "" : " ") + e;
-  return s;
-}
+inline std::string join(const std::vector<std::string>& v) { return util::join(v, " "); }
 
 // Renders `sets + off` and `sets + on`; expects identical pixels and counters. The thesis BVH's
 // packets count their tests per packet, not per ray, so with hierarchy.type=bvh the ray/object

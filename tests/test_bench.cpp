@@ -484,3 +484,14 @@ TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
     EXPECT_EQ(std::count(line.begin(), line.end(), '%'), 2) << line;
   }
 }
+
+// The bench plan reads the settings registry: a preset's switch that means nothing for a backend
+// is named beside its row.
+TEST(BenchPlan, NotesPresetSwitchesThatDoNotApply) {
+  const auto presets = tt::bench::parsePresets(
+      "bvh: hierarchy.type=bvh  # lossless\noct: hierarchy.type=octree octree.depth=5 camera.steps=1  # lossless\n",
+      "p.txt");
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[0], tt::kEmbree), std::vector<std::string>{"hierarchy.type"});
+  EXPECT_TRUE(tt::bench::notApplicableKeys(presets[0], tt::kBvh).empty());
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[1], tt::kBvh), std::vector<std::string>{"octree.depth"});
+}

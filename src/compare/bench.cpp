@@ -193,6 +193,16 @@ static bool sameImage(const Image& a, const Image& b) {
   return a.width() == b.width() && a.height() == b.height() && a.pixels() == b.pixels();
 }
 
+std::vector<std::string> notApplicableKeys(const Preset& preset, uint32_t target) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : preset.sets) {
+    const Setting* s = findSetting(key);
+    const bool isDefault = s && s->defaultValue == value;
+    if (s && !isDefault && !(s->appliesTo & target)) keys.push_back(key);
+  }
+  return keys;
+}
+
 std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
   std::vector<Result> results;
   for (const BenchScene& bs : plan.scenes) {
@@ -250,6 +260,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
       r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
       r.error = errorMetrics(reference, c.image, plan.flip);
+      r.notApplicable = notApplicableKeys(*keys[i].second, c.config.target());
       r.image = c.image;
       results.push_back(std::move(r));
     }
@@ -299,6 +310,8 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
                  num(r.error.psnr, "%.1f").c_str(), (unsigned long long)r.error.pixelsOver,
                  num(r.error.flip, "%.5f").c_str(),  // "-" when not measured (--no-flip)
                  r.noEffect ? "  (=none: same counts+image)" : "");
+    if (!r.notApplicable.empty()) std::fprintf(out, "%33s(does not apply to %s: %s)\n", "", r.backend.c_str(),
+                                                util::join(r.notApplicable, ", ").c_str());
   }
 }
 

@@ -88,6 +88,7 @@ struct Result {
   double speedupVsThesis = 0;  // backend thesis, same preset, same run (NaN if absent)
   ErrorMetrics error;          // against the thesis backend's `none` image of the scene
   bool noEffect = false;       // same counters and image as this backend's `none`
+  std::vector<std::string> notApplicable;  // the preset's switches the registry says do not apply here
   std::string imageFile;       // file name inside the report folder, "" if none written
   Image image;
 };
@@ -106,6 +107,10 @@ struct BenchPlan {
   int runs = 15, warmup = 2;
   bool flip = true;
 };
+
+// The switches of `preset`, set away from their defaults, that the settings registry says mean
+// nothing for `target` (Config::target()): the bench table notes them beside the row.
+std::vector<std::string> notApplicableKeys(const Preset& preset, uint32_t target);
 
 // Runs the plan scene by scene; results in scene, backend, preset order.
 std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "util/strings.h"
 
 namespace tt {
 
@@ -129,12 +130,6 @@ std::string numberText(double d) {
   return t;
 }
 
-std::string joined(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (const std::string& e : v) s += (s.empty() ? "" : sep) + e;
-  return s;
-}
-
 bool isChoice(const Setting& s, const std::string& v) {
   for (const std::string& c : s.choices)
     if (c == v) return true;
@@ -166,9 +161,9 @@ std::string refusal(const Setting& s, const std::string& value) {
                numberText(s.lo) + ", " + numberText(s.hi) + "]";
       return "";
     case T::Choice:
-      return isChoice(s, value) ? "" : "must be one of " + joined(s.choices, " | ");
+      return isChoice(s, value) ? "" : "must be one of " + util::join(s.choices, " | ");
     case T::List:
-      return validList(s, value) ? "" : "must be none or a comma list of " + joined(s.choices, ", ");
+      return validList(s, value) ? "" : "must be none or a comma list of " + util::join(s.choices, ", ");
     case T::Text:
       return "";
   }
@@ -230,8 +225,8 @@ std::string describeValues(const Setting& s) {
     case T::Bool: return "0 | 1";
     case T::Int: return "int [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
     case T::Float: return "number [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
-    case T::Choice: return joined(s.choices, " | ");
-    case T::List: return "none | list of " + joined(s.choices, ",");
+    case T::Choice: return util::join(s.choices, " | ");
+    case T::List: return "none | list of " + util::join(s.choices, ",");
     case T::Text: return "text";
   }
   return "";

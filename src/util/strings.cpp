@@ -34,6 +34,15 @@ std::vector<std::string> splitList(std::string_view s, char sep) {
   return out;
 }
 
+std::string join(const std::vector<std::string>& items, std::string_view sep) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i) out += sep;
+    out += items[i];
+  }
+  return out;
+}
+
 std::vector<std::string> words(std::string_view s) {
   std::vector<std::string> out;
   size_t at = s.find_first_not_of(kSpace);

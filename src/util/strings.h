@@ -21,6 +21,9 @@ std::vector<std::string> split(std::string_view s, char sep, bool trimFields = f
 // A comma list (or `sep` list) without its empty items: "a,,b," gives {"a", "b"}.
 std::vector<std::string> splitList(std::string_view s, char sep = ',');
 
+// The items with `sep` between them: {"a", "b"} gives "a, b" with ", ".
+std::string join(const std::vector<std::string>& items, std::string_view sep);
+
 // Whitespace-separated words.
 std::vector<std::string> words(std::string_view s);
 
