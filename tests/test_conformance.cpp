@@ -28,8 +28,8 @@ constexpr int kSizes[] = {1, 2, 15, 16, 17, 255, 256};
 constexpr float kTolerance = 1e-4f;  // embree-native: relative |dt|
 
 const std::vector<std::string>& sceneNames() {
-  static const std::vector<std::string> n = {"empty",  "one_sphere", "scene1",   "scene2",
-                                             "scene3", "random100",  "random3000"};
+  static const std::vector<std::string> n = {"empty",  "one_sphere",     "scene1",    "scene2",
+                                             "scene3", "thesis_example", "random100", "random5000"};
   return n;
 }
 
@@ -49,7 +49,7 @@ Scene makeScene(const std::string& name) {
   if (name == "empty") return Scene{};
   if (name == "one_sphere") return oneSphere();
   if (name == "random100") return randomScene(100, 107);
-  if (name == "random3000") return randomScene(3000, 3007);
+  if (name == "random5000") return randomScene(5000, 5007);  // > 4096: the BVH builds in parallel
   return loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name + ".xml");
 }
 
@@ -221,6 +221,26 @@ void axisTiles(const Backend& b, const Scene& scene, Tally& tl) {
     }
 }
 
+// Rays parallel to z along the faces of the first spheres' boxes (the slab test's 0 * inf case,
+// tangent to the sphere), with both signs of zero in the other components.
+std::vector<Ray> boxFaceRays(const Scene& s) {
+  std::vector<Ray> rays;
+  for (size_t i = 0; i < std::min<size_t>(s.spheres.size(), 40); ++i) {
+    const vec3 c = s.spheres[i].center;
+    const float r = s.spheres[i].radius;
+    for (const vec3& off : {vec3(-r, 0, 0), vec3(r, 0, 0), vec3(0, -r, 0), vec3(0, r, 0), vec3(0)})
+      for (float zero : {0.0f, -0.0f}) {
+        Ray ray;
+        ray.org = c + off - vec3(0.0f, 0.0f, 3.0f * r);
+        ray.dir = vec3(zero, zero, 1.0f);
+        rays.push_back(ray);
+        ray.org = c + off;  // from inside (or on) the sphere
+        rays.push_back(ray);
+      }
+  }
+  return rays;
+}
+
 std::string paramName(const std::string& variant, const std::string& scene) { return variant + "_" + scene; }
 
 }  // namespace
@@ -249,6 +269,8 @@ TEST_P(Conformance, AxisParallelRays) {
   Tally tl(scene(), variant().tolerant);
   const std::vector<Ray> rays = randomRays(scene(), 2000, 13, 1.0f);
   singleRays(*b, rays, tl);
+  // Exact tangents: decided by the formula, so only where it is intersectSphere.
+  if (!variant().tolerant) singleRays(*b, boxFaceRays(scene()), tl);
   const std::unique_ptr<FrameData> frame = b->beginFrame(CameraFrame(scene().camera, 64, 48).view());
   batches(*b, rays, {RayBatch::Kind::Incoherent, frame.get()}, tl);
   axisTiles(*b, scene(), tl);
