@@ -1,4 +1,4 @@
-// Random rays for the backend-agreement tests (test_backends, test_bvh, test_hierarchy).
+// Random rays for the agreement tests (test_conformance, test_hierarchy).
 #pragma once
 
 #include <random>
