@@ -1,4 +1,6 @@
-// The hand-written tracer: the thesis's baseline (§2.3), every ray against every object.
+// The hand-written tracer ("thesis"): picks the structure named by hierarchy.type, the flat
+// baseline of thesis §2.3 (none: every ray against every object), the authored or built
+// hierarchies of §5.1-5.2 (scene, spheres, aabb), the octree or the BVH.
 #pragma once
 
 #include <memory>
