@@ -32,7 +32,8 @@ TEST(Backends, EveryHierarchyTypeIsInTheConformanceList) {
   for (const std::string& choice : type->choices) {
     bool listed = false;
     for (const Variant& v : allVariants())
-      for (const auto& [key, value] : v.sets) listed |= v.thesis() && key == "hierarchy.type" && value == choice;
+      for (const auto& [key, value] : v.sets)
+        listed |= v.thesis() && key == "hierarchy.type" && value == choice;
     EXPECT_TRUE(listed) << "hierarchy.type=" << choice << " is not in tests/conformance_support.h";
   }
 }

@@ -320,8 +320,9 @@ TEST_P(PerFrameConformance, CameraTilesMatchBruteForce) {
 INSTANTIATE_TEST_SUITE_P(
     ThesisBackends, PerFrameConformance,
     ::testing::Combine(::testing::Range(size_t(0), thesisVariants().size()),
-                       ::testing::Range(size_t(0), perFrameOptions().size()), ::testing::ValuesIn(sceneNames())),
+                       ::testing::Range(size_t(0), perFrameOptions().size()),
+                       ::testing::ValuesIn(sceneNames())),
     [](const auto& p) {
-      return paramName(thesisVariants()[std::get<0>(p.param)].label + "_" + perFrameOptions()[std::get<1>(p.param)].first,
-                       std::get<2>(p.param));
+      const std::string option = perFrameOptions()[std::get<1>(p.param)].first;
+      return paramName(thesisVariants()[std::get<0>(p.param)].label + "_" + option, std::get<2>(p.param));
     });

@@ -132,7 +132,8 @@ class BvhBackend final : public Backend {
       : prims_(scene, config), scene_(scene), primary_(config) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
-    if (3 * tree.depth + 4 > kStackSize) throw std::runtime_error("bvh: tree too deep for the traversal stack");
+    if (3 * tree.depth + 4 > kStackSize)
+      throw std::runtime_error("bvh: tree too deep for the traversal stack");
     nodes_ = std::move(tree.nodes);
     stats_.depth = tree.depth;
     stats_.leaves = tree.leaves;
