@@ -70,6 +70,14 @@ inline const std::vector<std::pair<std::string, Sets>>& perFrameOptions() {
   return o;
 }
 
+// The variant as --set strings ("backend.name=...", then "key=value" each), for tests that
+// render through the pipeline.
+inline std::vector<std::string> setStrings(const Variant& v) {
+  std::vector<std::string> out = {"backend.name=" + v.backend};
+  for (const auto& [key, value] : v.sets) out.push_back(key + "=" + value);
+  return out;
+}
+
 inline std::unique_ptr<Backend> makeVariant(const Variant& v, const Scene& scene, const Sets& extra = {}) {
   Config c;
   for (const auto& [key, value] : v.sets) c.set(key, value);
