@@ -10,6 +10,7 @@
 #include "backends/backend.h"
 #include "render/analysis.h"
 #include "render/renderer.h"
+#include "conformance_support.h"
 #include "render_support.h"
 #include "scene/loader.h"
 
@@ -250,11 +251,12 @@ TEST(Counters, FrustumCullsUnderAHierarchyToo) {
   addSphere(s, vec3(2, 1, 5), 1);
   addSphere(s, vec3(0, 0, -20), 1);  // behind the eye
   addSphere(s, vec3(3, 2, -15), 2);  // behind the eye
-  for (const char* h : {"bvh", "octree", "aabb", "spheres"}) {
+  for (const tt::testing::Variant& v : tt::testing::thesisVariants()) {
+    std::vector<std::string> sets = tt::testing::setStrings(v);
+    sets.insert(sets.end(), {"viewfrustumculling.use=1", "resolution.width=32", "resolution.height=24"});
     RenderStats st;
-    renderSet(s, {"viewfrustumculling.use=1", std::string("hierarchy.type=") + h, "resolution.width=32",
-                  "resolution.height=24"}, &st);
-    EXPECT_EQ(st.culledObjects, 2u) << h;
+    renderSet(s, sets, &st);
+    EXPECT_EQ(st.culledObjects, 2u) << v.label;
   }
 }
 

@@ -11,6 +11,7 @@
 #include "render/analysis.h"
 #include "compare/bench.h"
 #include "render/renderer.h"
+#include "conformance_support.h"
 #include "render_support.h"
 #include "scene/loader.h"
 
@@ -23,14 +24,13 @@ void expectSame(const Scene& scene, const std::string& what, const std::vector<s
   tt::testing::expectSameRender(scene, what, sets, {"reflection.batch=0"}, {"reflection.batch=1"});
 }
 
-const std::vector<std::vector<std::string>> kBackends = {
-    {"backend.name=thesis"},
-    {"backend.name=thesis", "hierarchy.type=bvh"},
-    {"backend.name=thesis", "hierarchy.type=octree"},
-    {"backend.name=embree"},
-    {"backend.name=embree", "embree.packet=1"},
-    {"backend.name=embree-native"},
-};
+// Every backend and structure of the conformance list, as --set strings.
+std::vector<std::vector<std::string>> allBackends() {
+  std::vector<std::vector<std::string>> out;
+  for (const tt::testing::Variant& v : tt::testing::allVariants()) out.push_back(tt::testing::setStrings(v));
+  return out;
+}
+const std::vector<std::vector<std::string>> kBackends = allBackends();
 
 using tt::testing::join;
 
@@ -85,7 +85,7 @@ TEST(ReflectionBatch, DepthDistanceCachingAndNoShadows) {
 TEST(ReflectionBatch, SameImageOnARandomField) {
   const Scene scene = bench::makeRandomScene(3000, 3, 7);
   for (const auto& backend : kBackends) {
-    if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;
+    if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;  // slow at 3000 spheres
     std::vector<std::string> sets = backend;
     sets.push_back("resolution.width=200");
     sets.push_back("resolution.height=150");

@@ -12,6 +12,7 @@
 #include "render/analysis.h"
 #include "compare/bench.h"
 #include "render/renderer.h"
+#include "conformance_support.h"
 #include "render_support.h"
 #include "scene/loader.h"
 
@@ -36,18 +37,13 @@ void expectSame(const Scene& scene, const std::string& what, std::vector<std::st
   expectSameOnOff(scene, what, std::move(sets), {"shadow.batch=0"}, {"shadow.batch=1"});
 }
 
-const std::vector<std::vector<std::string>> kBackends = {
-    {"backend.name=thesis"},
-    {"backend.name=thesis", "hierarchy.type=bvh"},
-    {"backend.name=thesis", "hierarchy.type=octree"},
-    {"backend.name=embree"},
-    {"backend.name=embree", "embree.shadowpacket=0"},
-    {"backend.name=embree", "embree.shadowpacket=1"},
-    {"backend.name=embree", "embree.shadowpacket=4"},
-    {"backend.name=embree", "embree.shadowpacket=8"},
-    {"backend.name=embree-native"},
-    {"backend.name=embree-native", "embree.shadowpacket=0"},
-};
+// Every backend and structure of the conformance list, as --set strings.
+std::vector<std::vector<std::string>> allBackends() {
+  std::vector<std::vector<std::string>> out;
+  for (const tt::testing::Variant& v : tt::testing::allVariants()) out.push_back(tt::testing::setStrings(v));
+  return out;
+}
+const std::vector<std::vector<std::string>> kBackends = allBackends();
 
 using tt::testing::join;
 
@@ -72,7 +68,7 @@ TEST(ShadowBatch, SameImageOnARandomFieldWithShadowlessObjects) {
   for (size_t i = 0; i < scene.spheres.size(); i += 5) scene.spheres[i].castShadow = false;
   for (size_t i = 2; i < scene.spheres.size(); i += 7) scene.spheres[i].receiveShadow = false;
   for (const auto& backend : kBackends) {
-    if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;
+    if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;  // slow at 3000 spheres
     std::vector<std::string> sets = backend;
     sets.push_back("resolution.width=200");
     sets.push_back("resolution.height=150");
