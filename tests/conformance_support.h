@@ -78,6 +78,13 @@ inline std::vector<std::string> setStrings(const Variant& v) {
   return out;
 }
 
+// Every variant as --set strings.
+inline std::vector<std::vector<std::string>> allSetStrings() {
+  std::vector<std::vector<std::string>> out;
+  for (const Variant& v : allVariants()) out.push_back(setStrings(v));
+  return out;
+}
+
 inline std::unique_ptr<Backend> makeVariant(const Variant& v, const Scene& scene, const Sets& extra = {}) {
   Config c;
   for (const auto& [key, value] : v.sets) c.set(key, value);

@@ -24,13 +24,7 @@ void expectSame(const Scene& scene, const std::string& what, const std::vector<s
   tt::testing::expectSameRender(scene, what, sets, {"reflection.batch=0"}, {"reflection.batch=1"});
 }
 
-// Every backend and structure of the conformance list, as --set strings.
-std::vector<std::vector<std::string>> allBackends() {
-  std::vector<std::vector<std::string>> out;
-  for (const tt::testing::Variant& v : tt::testing::allVariants()) out.push_back(tt::testing::setStrings(v));
-  return out;
-}
-const std::vector<std::vector<std::string>> kBackends = allBackends();
+const std::vector<std::vector<std::string>> kBackends = tt::testing::allSetStrings();  // every backend x structure
 
 using tt::testing::join;
 

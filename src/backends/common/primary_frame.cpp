@@ -118,15 +118,25 @@ void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hit
   }
 }
 
-std::unique_ptr<FrameData> beginPrimaryFrame(const Scene& scene, const Primitives& prims,
-                                             const PrimaryOptions& opt, const FrameView& view) {
-  if (!opt.any()) return std::make_unique<FrameData>();
-  return std::make_unique<PrimaryFrame>(scene, prims, opt, view);
+StructureBackend::StructureBackend(const Scene& scene, const Config& config)
+    : scene_(scene), prims_(scene, config), primary_(config) {}
+
+std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) const {
+  if (!primary_.any()) return std::make_unique<FrameData>();
+  return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
 }
 
-const PrimaryFrame* primaryFrameOf(const RayBatch& batch) {
-  if (batch.kind != RayBatch::Kind::PrimaryTile) return nullptr;
-  return dynamic_cast<const PrimaryFrame*>(batch.frame);
+void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                                     TraceCounters* counters) const {
+  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile ? dynamic_cast<const PrimaryFrame*>(batch.frame)
+                                                                 : nullptr;
+  if (frame) return frame->intersectTile(*this, rays, hits, found, n, counters);
+  intersectBatch(rays, hits, found, n, counters);
+}
+
+void StructureBackend::intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
+                                      TraceCounters* counters) const {
+  for (int i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i], counters);
 }
 
 }  // namespace tt

@@ -48,11 +48,25 @@ class PrimaryFrame final : public FrameData {
   std::vector<ScreenRect> rects_;
 };
 
-// beginFrame for a hand-written structure: a PrimaryFrame when a per-frame option is on, else
-// an empty frame (the structure answers primary rays itself).
-std::unique_ptr<FrameData> beginPrimaryFrame(const Scene& scene, const Primitives& prims,
-                                             const PrimaryOptions& opt, const FrameView& view);
-// The PrimaryFrame of a primary-tile batch, nullptr for any other batch.
-const PrimaryFrame* primaryFrameOf(const RayBatch& batch);
+// What every hand-written structure shares: the primitives, and the per-frame primary-ray
+// options. beginFrame makes a PrimaryFrame when one of them is on (else an empty frame), and a
+// primary tile of such a frame is answered from it; every other batch goes to the structure's
+// own intersectBatch (by default one intersect per ray).
+class StructureBackend : public Backend {
+ public:
+  StructureBackend(const Scene& scene, const Config& config);
+  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const final;
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                     TraceCounters* counters) const final;
+
+ protected:
+  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const;
+
+  const Scene& scene_;
+  Primitives prims_;
+
+ private:
+  PrimaryOptions primary_;
+};
 
 }  // namespace tt

@@ -126,10 +126,10 @@ struct Lanes16 {
   }
 };
 
-class BvhBackend final : public Backend {
+class BvhBackend final : public StructureBackend {
  public:
   BvhBackend(const Scene& scene, const Config& config)
-      : prims_(scene, config), scene_(scene), primary_(config) {
+      : StructureBackend(scene, config) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
     if (3 * tree.depth + 4 > kStackSize)
@@ -174,17 +174,10 @@ class BvhBackend final : public Backend {
   // Primary tiles and reflection rays alike: packets of 16 consecutive rays, one ray per SIMD
   // lane, traversed together (each node's boxes tested against the packet's active lanes;
   // children ordered by their nearest entry; per-lane origins). Leaves call intersectSphere per
-  // active lane. A primary tile under a per-frame option goes through the frame's structures.
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                     TraceCounters* counters) const override {
-    if (const PrimaryFrame* frame = primaryFrameOf(batch))
-      return frame->intersectTile(*this, rays, hits, found, n, counters);
+  // active lane. (A primary tile under a per-frame option goes through the frame's structures.)
+  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const override {
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
-  }
-
-  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
-    return beginPrimaryFrame(scene_, prims_, primary_, view);
   }
 
   // Shadow rays of a tile: packets of 16 (the batch is light by light, so a packet's rays head
@@ -422,9 +415,6 @@ class BvhBackend final : public Backend {
     return hit;
   }
 
-  Primitives prims_;
-  const Scene& scene_;
-  PrimaryOptions primary_;
   std::vector<Node4> nodes_;
   std::vector<SphereData> spheres_;  // in leaf order
   std::vector<uint32_t> ids_;        // leaf order -> object id

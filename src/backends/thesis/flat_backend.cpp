@@ -7,10 +7,10 @@ namespace tt {
 
 namespace {
 
-class FlatBackend final : public Backend {
+class FlatBackend final : public StructureBackend {
  public:
   FlatBackend(const Scene& scene, const Config& config)
-      : scene_(scene), prims_(scene, config), primary_(config) {}
+      : StructureBackend(scene, config) {}
 
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
     Hit best;
@@ -44,17 +44,6 @@ class FlatBackend final : public Backend {
 
   std::string name() const override { return "thesis"; }
 
-  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
-    return beginPrimaryFrame(scene_, prims_, primary_, view);
-  }
-
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                     TraceCounters* counters) const override {
-    if (const PrimaryFrame* frame = primaryFrameOf(batch))
-      return frame->intersectTile(*this, rays, hits, found, n, counters);
-    Backend::intersectMany(rays, hits, found, n, batch, counters);
-  }
-
  private:
   bool test(const Ray& ray, uint32_t i, Hit& best) const {
     const SphereData& s = prims_.spheres[i];
@@ -64,9 +53,6 @@ class FlatBackend final : public Backend {
     return true;
   }
 
-  const Scene& scene_;
-  Primitives prims_;
-  PrimaryOptions primary_;
 };
 
 }  // namespace

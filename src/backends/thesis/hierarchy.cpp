@@ -104,10 +104,10 @@ BuildNode splitMedian(const std::vector<SphereData>& spheres, std::vector<uint32
   return n;
 }
 
-class HierarchyBackend final : public Backend {
+class HierarchyBackend final : public StructureBackend {
  public:
   HierarchyBackend(const Scene& scene, const Config& config, std::string_view type)
-      : prims_(scene, config), scene_(scene), primary_(config), type_(type) {
+      : StructureBackend(scene, config), type_(type) {
     BuildNode root;
     root.bounded = false;
     if (type == "scene") {
@@ -159,17 +159,6 @@ class HierarchyBackend final : public Backend {
     const bool hit = any(0, ray, q, object, local);
     if (counters) counters->add(local);
     return hit || prims_.occludedByPlanes(ray, counters);
-  }
-
-  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
-    return beginPrimaryFrame(scene_, prims_, primary_, view);
-  }
-
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                     TraceCounters* counters) const override {
-    if (const PrimaryFrame* frame = primaryFrameOf(batch))
-      return frame->intersectTile(*this, rays, hits, found, n, counters);
-    Backend::intersectMany(rays, hits, found, n, batch, counters);
   }
 
   std::string name() const override { return "thesis (hierarchy " + type_ + ")"; }
@@ -256,9 +245,6 @@ class HierarchyBackend final : public Backend {
     return false;
   }
 
-  Primitives prims_;
-  const Scene& scene_;
-  PrimaryOptions primary_;
   std::string type_;
   std::vector<Node> nodes_;      // nodes_[0] is the unbounded root
   std::vector<uint32_t> items_;  // sphere ids, per node contiguous

@@ -37,10 +37,10 @@ struct Mailbox {
   }
 };
 
-class OctreeBackend final : public Backend {
+class OctreeBackend final : public StructureBackend {
  public:
   OctreeBackend(const Scene& scene, const Config& config)
-      : prims_(scene, config), scene_(scene), primary_(config) {
+      : StructureBackend(scene, config) {
     maxDepth_ = config.integer("octree.depth");
     leafSize_ = config.integer("octree.leaf");
     if (prims_.spheres.empty()) return;
@@ -92,17 +92,6 @@ class OctreeBackend final : public Backend {
     }
     if (counters) counters->add(local);
     return hit || prims_.occludedByPlanes(ray, counters);
-  }
-
-  std::unique_ptr<FrameData> beginFrame(const FrameView& view) const override {
-    return beginPrimaryFrame(scene_, prims_, primary_, view);
-  }
-
-  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                     TraceCounters* counters) const override {
-    if (const PrimaryFrame* frame = primaryFrameOf(batch))
-      return frame->intersectTile(*this, rays, hits, found, n, counters);
-    Backend::intersectMany(rays, hits, found, n, batch, counters);
   }
 
   std::string name() const override { return "thesis (hierarchy octree)"; }
@@ -218,9 +207,6 @@ class OctreeBackend final : public Backend {
     return false;
   }
 
-  Primitives prims_;
-  const Scene& scene_;
-  PrimaryOptions primary_;
   int maxDepth_ = 3;
   int leafSize_ = 4;
   float pad_ = 0.0f;
