@@ -113,6 +113,23 @@ RTCSceneFlags sceneFlagsOf(const Config& config) {
 int packetOf(const Config& config) { return config.integer("embree.packet"); }
 int shadowPacketOf(const Config& config) { return config.integer("embree.shadowpacket"); }
 
+// Lane i of an Embree ray packet (RTCRayN layout: one array per field) from our ray.
+template <class Packet>
+void setLane(Packet& p, int i, const Ray& r, unsigned mask) {
+  p.org_x[i] = r.org.x;
+  p.org_y[i] = r.org.y;
+  p.org_z[i] = r.org.z;
+  p.dir_x[i] = r.dir.x;
+  p.dir_y[i] = r.dir.y;
+  p.dir_z[i] = r.dir.z;
+  p.tnear[i] = r.tMin;
+  p.tfar[i] = r.tMax;
+  p.time[i] = 0.0f;
+  p.mask[i] = mask;
+  p.id[i] = unsigned(i);
+  p.flags[i] = 0;
+}
+
 // Embree's packet types by width: rays with hits (closest hit) and rays (occlusion).
 template <int N>
 struct Packet;
@@ -268,18 +285,7 @@ class EmbreeBackend final : public Backend {
       for (int i = 0; i < N; ++i) {
         const Ray& r = rays[base + std::min(i, m - 1)];
         valid[i] = i < m ? -1 : 0;
-        rh.ray.org_x[i] = r.org.x;
-        rh.ray.org_y[i] = r.org.y;
-        rh.ray.org_z[i] = r.org.z;
-        rh.ray.dir_x[i] = r.dir.x;
-        rh.ray.dir_y[i] = r.dir.y;
-        rh.ray.dir_z[i] = r.dir.z;
-        rh.ray.tnear[i] = r.tMin;
-        rh.ray.tfar[i] = r.tMax;
-        rh.ray.time[i] = 0.0f;
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = unsigned(i);
-        rh.ray.flags[i] = 0;
+        setLane(rh.ray, i, r, 0xFFFFFFFFu);
         rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
@@ -303,18 +309,7 @@ class EmbreeBackend final : public Backend {
       for (int i = 0; i < N; ++i) {
         const Ray& r = rays[base + std::min(i, m - 1)];
         valid[i] = i < m ? -1 : 0;
-        p.org_x[i] = r.org.x;
-        p.org_y[i] = r.org.y;
-        p.org_z[i] = r.org.z;
-        p.dir_x[i] = r.dir.x;
-        p.dir_y[i] = r.dir.y;
-        p.dir_z[i] = r.dir.z;
-        p.tnear[i] = r.tMin;
-        p.tfar[i] = r.tMax;
-        p.time[i] = 0.0f;
-        p.mask[i] = kMaskCasts;
-        p.id[i] = unsigned(i);
-        p.flags[i] = 0;
+        setLane(p, i, r, kMaskCasts);
       }
       rtcOccludedN(valid, scene_, &ctx, &p);
       for (int i = 0; i < m; ++i)
