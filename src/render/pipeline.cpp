@@ -18,4 +18,8 @@ Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return tt::render(scene_, camera, *backend_, settings_, stats);
 }
 
+Image Pipeline::render(const Camera& camera, RenderStats* stats, const std::atomic<bool>* cancel) const {
+  return tt::render(scene_, camera, *backend_, settings_, stats, cancel);
+}
+
 }  // namespace tt

@@ -134,7 +134,7 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 }
 
 template <class TileFn>
-static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
+static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel, TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
@@ -146,14 +146,16 @@ static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
                         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
                         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
                         for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
+                            if (cancel && cancel->load(std::memory_order_relaxed)) return;
                             fn(tx * tile, ty * tile);
+                          }
                       });
   });
 }
 
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats) {
+             RenderStats* stats, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);
@@ -163,11 +165,11 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
-    forEachTile(settings, square, [&](int x0, int y0) {
+    forEachTile(settings, square, cancel, [&](int x0, int y0) {
       subsampleTile(tracers.local(), cam, settings, img, x0, y0, square);
     });
   } else {
-    forEachTile(settings, kTile,
+    forEachTile(settings, kTile, cancel,
                 [&](int x0, int y0) { renderTile(tracers.local(), cam, settings, img, x0, y0); });
   }
   if (settings.showExtents) drawExtents(scene, cam.view(), img);

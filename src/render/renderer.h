@@ -3,6 +3,7 @@
 // Parallel over fixed tiles, so the image is the same for any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,9 +71,10 @@ struct RenderStats {
 };
 
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
-// builds the backend once).
+// builds the backend once). When `cancel` is given and becomes true, tiles not yet started are
+// skipped (checked once per tile): the frame returns early and is incomplete.
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats = nullptr);
+             RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr);
 inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
                     RenderStats* stats = nullptr) {
   return render(scene, scene.camera, backend, settings, stats);
