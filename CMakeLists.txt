@@ -21,6 +21,12 @@ find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# The viewer's window (src/view/window): GLFW, OpenGL 2 and Dear ImGui, whose GLFW and OpenGL2
+# backends Debian ships as sources (compiled into the viewer, see src/CMakeLists.txt).
+find_package(glfw3 3.3 REQUIRED)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 add_library(twintrace_warnings INTERFACE)
 target_compile_options(twintrace_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)

@@ -1,6 +1,7 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
-#   util <- core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare <- app
+#   util <- core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare
+#   <- view <- app
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
@@ -41,13 +42,27 @@ target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)
 tt_library(tt_compare compare)
 target_link_libraries(tt_compare PUBLIC tt_render PRIVATE tt_scene)
 
+# The viewer without its window (frame loop, camera, compare views, benchmark): tested headless.
+tt_library(tt_view view)
+target_link_libraries(tt_view PUBLIC tt_compare)
+
+# The viewer's window: GLFW + OpenGL 2 + Dear ImGui. ImGui's two backends are third-party sources,
+# compiled without the project's warnings.
+set(TT_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+add_library(tt_imgui_backends STATIC ${TT_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+                                     ${TT_IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
+target_include_directories(tt_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+target_link_libraries(tt_imgui_backends PUBLIC PkgConfig::IMGUI glfw OpenGL::GL)
+tt_library(tt_view_window view/window)
+target_link_libraries(tt_view_window PUBLIC tt_view PRIVATE tt_imgui_backends)
+
 # Everything a verb or a test links: the top library.
 add_library(twintrace_lib INTERFACE)
-target_link_libraries(twintrace_lib INTERFACE tt_compare)
+target_link_libraries(twintrace_lib INTERFACE tt_compare tt_view)
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(twintrace ${TT_APP_SOURCES})
-target_link_libraries(twintrace PRIVATE twintrace_lib twintrace_warnings)
+target_link_libraries(twintrace PRIVATE twintrace_lib tt_view_window twintrace_warnings)
 
 
 # Google Benchmark micro-benchmarks (issue 6): built when libbenchmark-dev is installed, never

@@ -5,7 +5,8 @@ set -euo pipefail
 
 PACKAGES=(build-essential cmake ninja-build pkg-config python3
           libembree-dev libtbb-dev libglm-dev libopenimageio-dev openimageio-tools
-          libtinyxml2-dev libgtest-dev libbenchmark-dev)
+          libtinyxml2-dev libgtest-dev libbenchmark-dev
+          libglfw3-dev libgl-dev libimgui-dev xvfb xauth xdotool libgl1-mesa-dri)  # viewer + its window tests
 
 missing=()
 for p in "${PACKAGES[@]}"; do

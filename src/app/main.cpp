@@ -21,6 +21,7 @@ const Verb kVerbs[] = {
     {"stress", tt::runStress, "numerical stress study: ray/sphere formulas, offsets (acne)"},
     {"regress", tt::runRegress, "image regression against reference/ (--update, --report)"},
     {"bench", tt::runBench, "time backends x presets, error vs reference, thesis tables, scaling"},
+    {"view", tt::runView, "real-time window: fly, live switches, A|B and diff views (--headless)"},
 };
 
 void printHelp() {

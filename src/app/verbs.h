@@ -7,4 +7,5 @@ int runDiff(int argc, char** argv);
 int runStress(int argc, char** argv);
 int runRegress(int argc, char** argv);
 int runBench(int argc, char** argv);
+int runView(int argc, char** argv);
 }  // namespace tt

@@ -1,0 +1,31 @@
+// What the window shows of a frame: A alone, B alone, A|B split at a divider, or |A-B| amplified;
+// the count of pixels whose 8-bit values differ and the A/B frame-time ratio. No window needed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/image.h"
+
+namespace tt::view {
+
+enum class ViewMode { A, B, Split, Flicker, Diff };
+const char* viewModeName(ViewMode mode);
+
+struct ComposeOptions {
+  ViewMode mode = ViewMode::A;
+  float divider = 0.5f;      // Split: the fraction of the width shown from A
+  bool flickerShowsB = false;  // Flicker: the phase the window's clock picked
+  float gain = 8.0f;         // Diff: |A-B| times this
+};
+
+// The image to show. Without a B image (not comparing) every mode shows A.
+Image compose(const Image& a, const Image& b, const ComposeOptions& options);
+
+// Pixels whose PNG bytes (clamp(c,0,1)*255 rounded, as writeImage) differ in any channel.
+uint64_t differingPixels(const Image& a, const Image& b);
+
+// RGBA bytes of `img`, quantized as writeImage quantizes PNG: what the window uploads.
+std::vector<uint8_t> toRgba8(const Image& img);
+
+}  // namespace tt::view

@@ -1,0 +1,137 @@
+#include "view/frame_loop.h"
+
+#include <chrono>
+#include <exception>
+
+namespace tt::view {
+
+RenderWorker::RenderWorker() : thread_([this] { run(); }) {}
+
+RenderWorker::~RenderWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    cancel_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void RenderWorker::submit(std::shared_ptr<const Model> model, const Camera& camera, uint64_t id) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_ = Request{std::move(model), camera, id};
+    if (working_) cancel_ = true;
+  }
+  wake_.notify_all();
+}
+
+std::optional<Frame> RenderWorker::take() {
+  std::lock_guard lock(mutex_);
+  std::optional<Frame> f = std::move(finished_);
+  finished_.reset();
+  return f;
+}
+
+std::optional<Frame> RenderWorker::wait(double seconds) {
+  std::unique_lock lock(mutex_);
+  done_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return finished_.has_value(); });
+  std::optional<Frame> f = std::move(finished_);
+  finished_.reset();
+  return f;
+}
+
+bool RenderWorker::busy() const {
+  std::lock_guard lock(mutex_);
+  return working_ || pending_.has_value();
+}
+
+bool RenderWorker::renderOne(const Request& r, Frame& out) {
+  out.model = r.model;
+  out.camera = r.camera;
+  out.id = r.id;
+  out.a = r.model->a->render(r.camera, &out.statsA, &cancel_);
+  if (cancel_) return false;
+  if (r.model->b) out.b = r.model->b->render(r.camera, &out.statsB, &cancel_);
+  return !cancel_;
+}
+
+void RenderWorker::run() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+    if (stop_) return;
+    const Request r = std::move(*pending_);
+    pending_.reset();
+    cancel_ = false;
+    working_ = true;
+    lock.unlock();
+    Frame frame;
+    const bool complete = renderOne(r, frame);
+    lock.lock();
+    working_ = false;
+    if (complete) finished_ = std::move(frame);
+    done_.notify_all();
+  }
+}
+
+static bool sameCamera(const Camera& a, const Camera& b) {
+  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.nearPlane == b.nearPlane &&
+         a.farPlane == b.farPlane && a.fovDegrees == b.fovDegrees;
+}
+
+FrameLoop::FrameLoop(ModelSpec spec)
+    : spec_(std::move(spec)), model_(loadModel(spec_)), controller_(model_->scene.camera) {
+  stamp_ = newestChange(model_->files);
+}
+
+void FrameLoop::request() {
+  requestedModel_ = model_;
+  requestedCamera_ = controller_.camera();
+  worker_.submit(model_, requestedCamera_, nextId_++);
+}
+
+void FrameLoop::requestIfChanged() {
+  const Camera& c = controller_.camera();
+  if (requestedModel_ == model_ && sameCamera(c, requestedCamera_)) return;
+  request();
+}
+
+bool FrameLoop::rebuild(const ModelSpec& next) {
+  try {
+    model_ = loadModel(next);
+    spec_ = next;
+    error_.clear();
+    return true;
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return false;
+  }
+}
+
+bool FrameLoop::checkReload() {
+  const auto stamp = newestChange(model_->files);
+  if (stamp == stamp_) return false;
+  stamp_ = stamp;
+  const Camera oldHome = model_->scene.camera;
+  if (rebuild(spec_) && !sameCamera(oldHome, model_->scene.camera)) {
+    controller_.setHome(model_->scene.camera);  // the file's camera changed: show it
+    controller_.reset();
+  }
+  return true;
+}
+
+bool FrameLoop::setOverride(const std::string& key, const std::string& value) {
+  ModelSpec next = spec_;
+  std::erase_if(next.overrides, [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
+  next.overrides.push_back(key + "=" + value);
+  return rebuild(next);
+}
+
+bool FrameLoop::setPreset(const std::string& preset) {
+  ModelSpec next = spec_;
+  next.preset = preset;
+  return rebuild(next);
+}
+
+}  // namespace tt::view

@@ -1,0 +1,101 @@
+// The viewer's frame loop, shared by the window and --headless: a render thread that renders the
+// latest requested camera through the model's pipelines (a new request cancels the frame in
+// flight), the camera, the file watch with reload, and the switches changed live.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "core/image.h"
+#include "render/renderer.h"
+#include "view/camera_control.h"
+#include "view/model.h"
+
+namespace tt::view {
+
+struct Frame {
+  std::shared_ptr<const Model> model;  // what it was rendered from
+  Camera camera;
+  Image a, b;  // b empty unless comparing
+  RenderStats statsA, statsB;
+  uint64_t id = 0;
+  double msA() const { return statsA.seconds * 1e3; }
+  double msB() const { return statsB.seconds * 1e3; }
+};
+
+// One thread rendering one request at a time; submit() replaces the pending request and cancels
+// the one in flight, whose partial frame is dropped.
+class RenderWorker {
+ public:
+  RenderWorker();
+  ~RenderWorker();
+  RenderWorker(const RenderWorker&) = delete;
+  RenderWorker& operator=(const RenderWorker&) = delete;
+  void submit(std::shared_ptr<const Model> model, const Camera& camera, uint64_t id);
+  std::optional<Frame> take();             // a finished frame, if one is ready
+  std::optional<Frame> wait(double seconds);  // waits for one
+  bool busy() const;
+
+ private:
+  struct Request {
+    std::shared_ptr<const Model> model;
+    Camera camera;
+    uint64_t id = 0;
+  };
+  void run();
+  bool renderOne(const Request& r, Frame& out);
+
+  mutable std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::optional<Request> pending_;
+  std::optional<Frame> finished_;
+  bool working_ = false, stop_ = false;
+  std::atomic<bool> cancel_{false};
+  std::thread thread_;
+};
+
+class FrameLoop {
+ public:
+  explicit FrameLoop(ModelSpec spec);  // throws on a bad first load
+  CameraController& controller() { return controller_; }
+  const ModelSpec& spec() const { return spec_; }
+  const std::shared_ptr<const Model>& model() const { return model_; }
+
+  // Asks for a frame of the current camera (cancels the frame in flight).
+  void request();
+  // Asks again only when the camera or the model changed since the last request.
+  void requestIfChanged();
+  // The newest finished frame, if one arrived since the last call.
+  std::optional<Frame> poll() { return worker_.take(); }
+  std::optional<Frame> wait(double seconds = 600.0) { return worker_.wait(seconds); }
+  bool rendering() const { return worker_.busy(); }
+
+  // Reloads when a watched file changed: true when it did (also on failure: see error()).
+  bool checkReload();
+  // Adds or replaces key=value (the panel's switches) and rebuilds; false (error() set) if refused.
+  bool setOverride(const std::string& key, const std::string& value);
+  bool setPreset(const std::string& preset);
+  // The last load or switch error ("" none): the last good model keeps rendering meanwhile.
+  const std::string& error() const { return error_; }
+
+ private:
+  bool rebuild(const ModelSpec& next);
+
+  ModelSpec spec_;
+  std::shared_ptr<const Model> model_;
+  CameraController controller_;
+  RenderWorker worker_;
+  std::filesystem::file_time_type stamp_{};
+  std::string error_;
+  uint64_t nextId_ = 1;
+  std::shared_ptr<const Model> requestedModel_;
+  Camera requestedCamera_;
+};
+
+}  // namespace tt::view

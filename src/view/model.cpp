@@ -1,0 +1,65 @@
+#include "view/model.h"
+
+#include <stdexcept>
+
+#include "compare/bench.h"
+#include "scene/loader.h"
+#include "util/strings.h"
+
+namespace tt::view {
+
+static const std::vector<bench::Preset>& presets() {
+  static const std::vector<bench::Preset> all = bench::loadPresets(bench::findDataFile("tools/presets.txt"));
+  return all;
+}
+
+void applyPresetByName(Config& config, const std::string& name) {
+  const bench::Preset* p = bench::findPreset(presets(), name);
+  if (!p) throw std::invalid_argument("unknown preset '" + name + "' (see twintrace bench --list-presets)");
+  bench::applyPreset(config, *p);
+}
+
+std::vector<std::string> presetNames() {
+  std::vector<std::string> names;
+  for (const bench::Preset& p : presets()) names.push_back(p.name);
+  return names;
+}
+
+static void applySets(Config& config, const std::vector<std::string>& sets) {
+  for (const std::string& s : sets) {
+    const auto kv = util::splitKeyValue(s);
+    if (!kv) throw std::invalid_argument("--set needs element.attribute=value, got '" + s + "'");
+    config.set(kv->key, kv->value, "--set");
+  }
+}
+
+std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
+  SceneInput in = loadSceneOrConfig(spec.input);
+  auto model = std::make_shared<Model>();
+  model->scene = std::move(in.scene);
+  model->config = std::move(in.config);
+  model->files = {spec.input};
+  if (in.isConfig && !model->scene.path.empty()) model->files.push_back(model->scene.path);
+  applySets(model->config, spec.sets);
+  if (!spec.preset.empty()) applyPresetByName(model->config, spec.preset);
+  applySets(model->config, spec.overrides);
+  model->a = std::make_unique<Pipeline>(model->scene, model->config);
+  if (!spec.comparing()) return model;
+  Config b = model->config;
+  if (!spec.compareBackend.empty()) b.set("backend.name", spec.compareBackend, "--compare");
+  if (!spec.comparePreset.empty()) applyPresetByName(b, spec.comparePreset);
+  model->b = std::make_unique<Pipeline>(model->scene, b);
+  return model;
+}
+
+std::filesystem::file_time_type newestChange(const std::vector<std::string>& files) {
+  auto newest = std::filesystem::file_time_type::min();  // (libstdc++'s file clock counts from 2174)
+  for (const std::string& f : files) {
+    std::error_code ec;
+    const auto t = std::filesystem::last_write_time(f, ec);
+    if (!ec && t > newest) newest = t;
+  }
+  return newest;
+}
+
+}  // namespace tt::view

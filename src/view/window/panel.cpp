@@ -1,0 +1,153 @@
+// The overlay and the switches panel: frame figures, the compare view's controls, and one widget
+// per setting of the registry (scene/settings.h), a change of which rebuilds and re-renders.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "scene/settings.h"
+#include "view/window/state.h"
+
+namespace tt::view {
+
+static uint64_t rays(const RenderStats& s) { return s.primaryRays + s.shadowRays + s.reflectionRays; }
+
+static void drawFigures(const WindowState& s) {
+  const Frame& f = *s.frame;
+  const double mrays = f.statsA.seconds > 0 ? double(rays(f.statsA)) / f.statsA.seconds * 1e-6 : 0.0;
+  ImGui::Text("%.1f fps   %.2f ms/frame   %.2f Mrays/s", s.fps, f.msA(), mrays);
+  ImGui::Text("rays: primary %llu, shadow %llu, reflection %llu", (unsigned long long)f.statsA.primaryRays,
+              (unsigned long long)f.statsA.shadowRays, (unsigned long long)f.statsA.reflectionRays);
+  ImGui::TextDisabled("(no primary/shadow/reflection time split: the tracer has no timers)");
+  const std::vector<float> ms(s.frameMs.begin(), s.frameMs.end());
+  const float top = ms.empty() ? 1.0f : *std::max_element(ms.begin(), ms.end()) * 1.2f;
+  ImGui::PlotLines("ms", ms.data(), int(ms.size()), 0, nullptr, 0.0f, top, ImVec2(0, 50));
+}
+
+static void drawCompare(WindowState& s) {
+  const Frame& f = *s.frame;
+  if (!f.model->b) return;
+  ImGui::Separator();
+  ImGui::Text("A: %s   B: %s", f.model->a->backend().name().c_str(), f.model->b->backend().name().c_str());
+  for (ViewMode m : {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff}) {
+    if (m != ViewMode::A) ImGui::SameLine();
+    if (ImGui::RadioButton(viewModeName(m), s.compose.mode == m)) s.compose.mode = m;
+  }
+  if (s.compose.mode == ViewMode::Split) ImGui::SliderFloat("divider", &s.compose.divider, 0.0f, 1.0f);
+  if (s.compose.mode == ViewMode::Diff) ImGui::SliderFloat("gain", &s.compose.gain, 1.0f, 256.0f, "%.0f");
+  const double total = double(f.a.width()) * f.a.height();
+  ImGui::Text("differing pixels: %llu (%.3f%%)", (unsigned long long)s.differing,
+              100.0 * double(s.differing) / total);
+  ImGui::Text("A/B time: %.2f / %.2f ms = %.3f", f.msA(), f.msB(), f.msB() > 0 ? f.msA() / f.msB() : 0.0);
+}
+
+static void drawError(const WindowState& s) {
+  if (s.loop.error().empty()) return;
+  ImGui::Separator();
+  ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.4f, 1.0f));
+  ImGui::TextWrapped("%s (showing the last good frame)", s.loop.error().c_str());
+  ImGui::PopStyleColor();
+}
+
+static std::string label(const Setting& k) {
+  if (k.kind == SettingKind::Lossless) return k.key + " [lossless]";
+  if (k.kind == SettingKind::Lossy) return k.key + " [lossy]";
+  return k.key;
+}
+
+static void tooltip(const Setting& k) {
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s\n%s", k.help.c_str(), describeValues(k).c_str());
+}
+
+// One widget for a setting; returns true with the new value when the user changed it.
+static bool settingWidget(const Setting& k, const std::string& current, std::string& value) {
+  static std::map<std::string, std::pair<std::string, std::vector<char>>> texts;  // synced value, edit
+  const std::string name = label(k);
+  switch (k.type) {
+    case SettingType::Bool: {
+      bool on = current == "1";
+      if (!ImGui::Checkbox(name.c_str(), &on)) return false;
+      value = std::to_string(int(on));
+      return true;
+    }
+    case SettingType::Int: {
+      int v = std::stoi(current);
+      if (!ImGui::InputInt(name.c_str(), &v, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) return false;
+      value = std::to_string(std::clamp(v, int(k.lo), int(k.hi)));  // past the limits: clamped
+      return true;
+    }
+    case SettingType::Choice: {
+      if (!ImGui::BeginCombo(name.c_str(), current.c_str())) return false;
+      bool changed = false;
+      for (const std::string& c : k.choices)
+        if (ImGui::Selectable(c.c_str(), c == current) && c != current) value = c, changed = true;
+      ImGui::EndCombo();
+      return changed;
+    }
+    default: {  // Float, List, Text: typed, applied on Enter
+      auto& [synced, buf] = texts[k.key];
+      if (buf.empty() || synced != current) {
+        synced = current;
+        buf.assign(current.begin(), current.end());
+        buf.resize(256, '\0');
+      }
+      if (!ImGui::InputText(name.c_str(), buf.data(), buf.size(), ImGuiInputTextFlags_EnterReturnsTrue))
+        return false;
+      value = buf.data();
+      return true;
+    }
+  }
+}
+
+static void settingRow(WindowState& s, const Setting& k) {
+  std::string value;
+  if (settingWidget(k, s.loop.model()->config.str(k.key), value) && s.loop.setOverride(k.key, value))
+    s.loop.request();
+  tooltip(k);
+}
+
+static void drawPresets(WindowState& s) {
+  const std::string& current = s.loop.spec().preset;
+  if (!ImGui::BeginCombo("preset", current.empty() ? "(none)" : current.c_str())) return;
+  std::vector<std::string> names = presetNames();
+  names.insert(names.begin(), "");
+  for (const std::string& n : names) {
+    const bool picked = ImGui::Selectable(n.empty() ? "(none)" : n.c_str(), n == current);
+    if (picked && n != current && s.loop.setPreset(n)) s.loop.request();
+  }
+  ImGui::EndCombo();
+}
+
+static void drawSettings(WindowState& s) {
+  ImGui::Separator();
+  drawPresets(s);
+  settingRow(s, *findSetting("backend.name"));
+  ImGui::Text("show:");
+  settingRow(s, *findSetting("projectionextents.show"));
+  settingRow(s, *findSetting("sampling.show"));
+  if (!ImGui::CollapsingHeader("every switch")) return;
+  for (const Setting& k : settingsRegistry()) {
+    if (k.kind == SettingKind::Thesis) continue;
+    ImGui::PushID(k.key.c_str());
+    settingRow(s, k);
+    ImGui::PopID();
+  }
+}
+
+void drawPanel(WindowState& s) {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("twintrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  drawFigures(s);
+  drawCompare(s);
+  drawError(s);
+  drawSettings(s);
+  ImGui::TextDisabled("WASD/arrows fly, QE down/up, drag orbit, wheel dolly, R reset, C camera,");
+  ImGui::TextDisabled("Space screenshot, V view, F fullscreen, Esc quit");
+  ImGui::End();
+}
+
+}  // namespace tt::view

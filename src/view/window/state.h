@@ -1,0 +1,44 @@
+// The window's state shared by its input handling, drawing and panel.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <string>
+
+#include "view/compose.h"
+#include "view/frame_loop.h"
+#include "view/window/window.h"
+
+struct GLFWwindow;
+
+namespace tt::view {
+
+struct Rect {
+  int x = 0, y = 0, w = 0, h = 0;  // framebuffer pixels, y down
+};
+
+struct WindowState {
+  WindowState(FrameLoop& l, const WindowOptions& o) : loop(l), options(o) {}
+  FrameLoop& loop;
+  WindowOptions options;
+  GLFWwindow* window = nullptr;
+  std::optional<Frame> frame;  // the newest finished frame
+  ComposeOptions compose;
+  uint64_t differing = 0;      // A vs B, of the newest frame
+  std::deque<float> frameMs;   // the last frames' times (graph)
+  double fps = 0, lastFrameAt = 0, lastReloadCheck = 0;
+  int framesShown = 0, screenshots = 0;
+  std::string pendingScreenshot;  // written at the next draw
+  Rect imageRect;
+  bool draggingDivider = false, orbiting = false;
+  double mouseX = 0, mouseY = 0;
+  bool fullscreen = false;
+  int windowedX = 0, windowedY = 0, windowedW = 0, windowedH = 0;
+  bool quit = false;
+  unsigned texture = 0;
+  int textureW = 0, textureH = 0;
+};
+
+void drawPanel(WindowState& s);
+
+}  // namespace tt::view

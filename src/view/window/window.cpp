@@ -1,0 +1,318 @@
+#include "view/window/window.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "view/window/state.h"
+
+namespace tt::view {
+
+static std::string glfwMessage;
+
+static void onGlfwError(int, const char* description) { glfwMessage = description; }
+
+static WindowState& stateOf(GLFWwindow* w) { return *static_cast<WindowState*>(glfwGetWindowUserPointer(w)); }
+
+// ---- input ------------------------------------------------------------------------------------
+
+static void printCamera(const WindowState& s) {
+  std::printf("%s", cameraXml(s.loop.controller().camera()).c_str());
+  std::fflush(stdout);
+}
+
+static void toggleFullscreen(WindowState& s) {
+  GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+  if (!monitor) return;
+  s.fullscreen = !s.fullscreen;
+  if (s.fullscreen) {
+    glfwGetWindowPos(s.window, &s.windowedX, &s.windowedY);
+    glfwGetWindowSize(s.window, &s.windowedW, &s.windowedH);
+    const GLFWvidmode* mode = glfwGetVideoMode(monitor);
+    glfwSetWindowMonitor(s.window, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
+  } else {
+    glfwSetWindowMonitor(s.window, nullptr, s.windowedX, s.windowedY, s.windowedW, s.windowedH, 0);
+  }
+}
+
+static void cycleView(WindowState& s) {
+  if (!s.loop.model()->b) return;
+  s.compose.mode = ViewMode((int(s.compose.mode) + 1) % 5);
+}
+
+// One step of a fly key (a tap moves this much; holding it moves on each frame too).
+static bool flyStep(WindowState& s, int key, float step) {
+  CameraController& c = s.loop.controller();
+  switch (key) {
+    case GLFW_KEY_W: case GLFW_KEY_UP: c.fly(step, 0, 0); return true;
+    case GLFW_KEY_S: case GLFW_KEY_DOWN: c.fly(-step, 0, 0); return true;
+    case GLFW_KEY_D: case GLFW_KEY_RIGHT: c.fly(0, step, 0); return true;
+    case GLFW_KEY_A: case GLFW_KEY_LEFT: c.fly(0, -step, 0); return true;
+    case GLFW_KEY_E: c.fly(0, 0, step); return true;
+    case GLFW_KEY_Q: c.fly(0, 0, -step); return true;
+  }
+  return false;
+}
+
+static void onKey(GLFWwindow* w, int key, int, int action, int) {
+  WindowState& s = stateOf(w);
+  if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
+  if (flyStep(s, key, 0.02f)) return;
+  switch (key) {
+    case GLFW_KEY_ESCAPE: s.quit = true; break;
+    case GLFW_KEY_R: s.loop.controller().reset(); break;
+    case GLFW_KEY_C: printCamera(s); break;
+    case GLFW_KEY_SPACE:
+    case GLFW_KEY_P: s.pendingScreenshot = numberedScreenshotName(++s.screenshots); break;
+    case GLFW_KEY_F: case GLFW_KEY_F11: toggleFullscreen(s); break;
+    case GLFW_KEY_V: cycleView(s); break;
+  }
+}
+
+static int dividerX(const WindowState& s) {
+  return s.imageRect.x + int(s.compose.divider * float(s.imageRect.w));
+}
+
+static void onMouseButton(GLFWwindow* w, int button, int action, int) {
+  WindowState& s = stateOf(w);
+  if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+  if (action == GLFW_RELEASE) {
+    s.orbiting = s.draggingDivider = false;
+    return;
+  }
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  glfwGetCursorPos(w, &s.mouseX, &s.mouseY);
+  const bool split = s.loop.model()->b && s.compose.mode == ViewMode::Split;
+  s.draggingDivider = split && std::abs(s.mouseX - dividerX(s)) < 8;
+  s.orbiting = !s.draggingDivider;
+}
+
+static void onCursor(GLFWwindow* w, double x, double y) {
+  WindowState& s = stateOf(w);
+  const double dx = x - s.mouseX, dy = y - s.mouseY;
+  s.mouseX = x, s.mouseY = y;
+  if (s.draggingDivider && s.imageRect.w > 0)
+    s.compose.divider = std::clamp(float(x - s.imageRect.x) / float(s.imageRect.w), 0.0f, 1.0f);
+  else if (s.orbiting)
+    s.loop.controller().orbit(float(-dx) * 0.01f, float(dy) * 0.01f);
+}
+
+static void onScroll(GLFWwindow* w, double, double dy) {
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  stateOf(w).loop.controller().dolly(float(dy));
+}
+
+static void flyHeldKeys(WindowState& s, float dt) {
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+  for (int key : {GLFW_KEY_W, GLFW_KEY_UP, GLFW_KEY_S, GLFW_KEY_DOWN, GLFW_KEY_A, GLFW_KEY_LEFT, GLFW_KEY_D,
+                  GLFW_KEY_RIGHT, GLFW_KEY_Q, GLFW_KEY_E})
+    if (glfwGetKey(s.window, key) == GLFW_PRESS) flyStep(s, key, 0.5f * dt);
+}
+
+// ---- frames -----------------------------------------------------------------------------------
+
+static void upload(WindowState& s) {
+  const Image img = screenshotImage(*s.frame, s.compose);
+  const std::vector<uint8_t> rgba = toRgba8(img);
+  glBindTexture(GL_TEXTURE_2D, s.texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width(), img.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba.data());
+  s.textureW = img.width(), s.textureH = img.height();
+}
+
+static void takeFrame(WindowState& s, Frame f) {
+  const double now = glfwGetTime();
+  if (s.lastFrameAt > 0) s.fps = 1.0 / std::max(now - s.lastFrameAt, 1e-6);
+  s.lastFrameAt = now;
+  s.frameMs.push_back(float(f.msA()));
+  while (s.frameMs.size() > 240) s.frameMs.pop_front();
+  s.differing = differingPixels(f.a, f.b);
+  s.frame = std::move(f);
+  ++s.framesShown;
+  if (s.framesShown == 1 && s.frame->model->config.flag("misc.screenshot"))
+    s.pendingScreenshot = numberedScreenshotName(++s.screenshots);
+}
+
+static void stepLoop(WindowState& s, float dt) {
+  flyHeldKeys(s, dt);
+  const double now = glfwGetTime();
+  s.compose.flickerShowsB = std::fmod(now, 1.0) >= 0.5;
+  if (now - s.lastReloadCheck > 0.2) {
+    s.lastReloadCheck = now;
+    if (s.loop.checkReload()) s.loop.request();
+  }
+  const bool continuous = s.options.doloop || s.frame->model->config.flag("misc.doloop");
+  if (continuous && !s.loop.rendering()) s.loop.request();
+  else s.loop.requestIfChanged();
+  if (std::optional<Frame> f = s.loop.poll()) takeFrame(s, std::move(*f));
+  if (s.options.loop.frames > 0 && s.framesShown >= s.options.loop.frames) {
+    if (!s.options.loop.screenshot.empty()) s.pendingScreenshot = s.options.loop.screenshot;
+    s.quit = true;
+  }
+}
+
+// ---- drawing ----------------------------------------------------------------------------------
+
+static Rect fitRect(int fbW, int fbH, int imgW, int imgH) {
+  if (fbW >= imgW && fbH >= imgH) return {(fbW - imgW) / 2, (fbH - imgH) / 2, imgW, imgH};  // 1:1
+  const double scale = std::min(double(fbW) / imgW, double(fbH) / imgH);
+  const int w = std::max(1, int(imgW * scale)), h = std::max(1, int(imgH * scale));
+  return {(fbW - w) / 2, (fbH - h) / 2, w, h};
+}
+
+static void drawImage(WindowState& s, int fbW, int fbH) {
+  s.imageRect = fitRect(fbW, fbH, s.textureW, s.textureH);
+  const Rect& r = s.imageRect;
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, fbW, fbH, 0, -1, 1);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glEnable(GL_TEXTURE_2D);
+  glBindTexture(GL_TEXTURE_2D, s.texture);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+  glBegin(GL_QUADS);
+  glTexCoord2f(0, 0), glVertex2i(r.x, r.y);
+  glTexCoord2f(1, 0), glVertex2i(r.x + r.w, r.y);
+  glTexCoord2f(1, 1), glVertex2i(r.x + r.w, r.y + r.h);
+  glTexCoord2f(0, 1), glVertex2i(r.x, r.y + r.h);
+  glEnd();
+  glDisable(GL_TEXTURE_2D);
+}
+
+// The screenshot: the window's own pixels of the image (read back before the overlay is drawn)
+// when it is shown 1:1 and the file is PNG; otherwise the frame itself.
+static void writePendingScreenshot(WindowState& s, int fbH) {
+  const std::string path = std::move(s.pendingScreenshot);
+  s.pendingScreenshot.clear();
+  const Rect& r = s.imageRect;
+  const bool exact = r.w == s.textureW && r.h == s.textureH && path.ends_with(".png");
+  if (!exact) return writeScreenshot(*s.frame, s.compose, path);
+  std::vector<uint8_t> rgb(size_t(r.w) * r.h * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(r.x, fbH - r.y - r.h, r.w, r.h, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  Image img(r.w, r.h);
+  for (int y = 0; y < r.h; ++y)
+    for (int x = 0; x < r.w; ++x) {
+      const uint8_t* p = &rgb[(size_t(r.h - 1 - y) * r.w + x) * 3];
+      img.at(x, y) = Color(p[0], p[1], p[2]) / 255.0f;
+    }
+  writeImage(img, path);
+  std::printf("screenshot: %s (read back from the window)\n", path.c_str());
+}
+
+static void drawWindow(WindowState& s) {
+  int fbW = 0, fbH = 0;
+  glfwGetFramebufferSize(s.window, &fbW, &fbH);
+  fbW = std::max(fbW, 1), fbH = std::max(fbH, 1);  // minimised or 1x1: still a valid viewport
+  glViewport(0, 0, fbW, fbH);
+  glClearColor(0.1f, 0.1f, 0.1f, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (!s.frame->a.width()) return;
+  upload(s);
+  drawImage(s, fbW, fbH);
+  if (!s.pendingScreenshot.empty()) writePendingScreenshot(s, fbH);
+  ImGui_ImplOpenGL2_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  drawPanel(s);
+  ImGui::Render();
+  ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+  glfwSwapBuffers(s.window);
+}
+
+// ---- setup ------------------------------------------------------------------------------------
+
+static GLFWwindow* openWindow(const Pipeline& a, bool fullscreen) {
+  glfwSetErrorCallback(onGlfwError);
+  if (!glfwInit())
+    throw std::runtime_error("cannot open a window (" + glfwMessage +
+                             "): no display? use --headless to render without one");
+  GLFWmonitor* monitor = fullscreen ? glfwGetPrimaryMonitor() : nullptr;
+  const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+  const int w = mode ? mode->width : std::clamp(a.settings().width, 64, 16384);
+  const int h = mode ? mode->height : std::clamp(a.settings().height, 64, 16384);
+  const std::string title = "twintrace view: " + a.backend().name();
+  GLFWwindow* window = glfwCreateWindow(w, h, title.c_str(), monitor, nullptr);
+  if (!window) {
+    glfwTerminate();
+    throw std::runtime_error("cannot open a window (" + glfwMessage +
+                             "): use --headless to render without one");
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(0);
+  return window;
+}
+
+static void installInput(WindowState& s) {
+  glfwSetWindowUserPointer(s.window, &s);
+  glfwSetKeyCallback(s.window, onKey);  // before ImGui's: it chains to these
+  glfwSetMouseButtonCallback(s.window, onMouseButton);
+  glfwSetCursorPosCallback(s.window, onCursor);
+  glfwSetScrollCallback(s.window, onScroll);
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(s.window, true);
+  ImGui_ImplOpenGL2_Init();
+  glGenTextures(1, &s.texture);
+  glBindTexture(GL_TEXTURE_2D, s.texture);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+}
+
+static void closeWindow(WindowState& s) {
+  glDeleteTextures(1, &s.texture);
+  ImGui_ImplOpenGL2_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(s.window);
+  glfwTerminate();
+}
+
+static void updateTitle(WindowState& s, double& lastTitle) {
+  const double now = glfwGetTime();
+  if (now - lastTitle < 0.5) return;
+  lastTitle = now;
+  char title[200];
+  const std::string backend = s.frame->model->a->backend().name();
+  std::snprintf(title, sizeof title, "twintrace view: %s  %.1f fps", backend.c_str(), s.fps);
+  glfwSetWindowTitle(s.window, title);
+}
+
+int runWindow(FrameLoop& loop, const WindowOptions& options) {
+  const bool fullscreen = options.fullscreen || loop.model()->config.flag("resolution.fullscreen");
+  WindowState s(loop, options);
+  s.window = openWindow(*loop.model()->a, fullscreen);
+  s.fullscreen = fullscreen;
+  s.compose = options.loop.compose;
+  installInput(s);
+  loop.request();
+  s.frame = loop.wait();  // the first frame before the window shows anything
+  if (!s.frame) throw std::runtime_error("the first frame did not finish");
+  takeFrame(s, std::move(*s.frame));
+  double last = glfwGetTime(), lastTitle = 0;
+  while (!s.quit && !glfwWindowShouldClose(s.window)) {
+    glfwPollEvents();
+    const double now = glfwGetTime();
+    stepLoop(s, float(now - last));
+    last = now;
+    drawWindow(s);
+    updateTitle(s, lastTitle);
+    if (!s.loop.rendering() && s.pendingScreenshot.empty()) glfwWaitEventsTimeout(0.01);
+  }
+  if (!s.pendingScreenshot.empty()) drawWindow(s);
+  closeWindow(s);
+  return 0;
+}
+
+}  // namespace tt::view

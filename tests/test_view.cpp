@@ -1,0 +1,349 @@
+// twintrace view: the camera controller's math, the frame loop (headless frames equal render's,
+// reload keeps the last good frame, a cancelled frame stops), the benchmark's output, the verb's
+// refusals, and the real window under Xvfb (its screenshot equals render's image; a key sent with
+// xdotool moves the camera).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "core/image.h"
+#include "render/pipeline.h"
+#include "scene/loader.h"
+#include "support.h"
+#include "util/files.h"
+#include "view/benchmark.h"
+#include "view/camera_control.h"
+#include "view/compose.h"
+#include "view/frame_loop.h"
+#include "view/headless.h"
+
+using namespace tt;
+using tt::testing::runShell;
+using tt::testing::runTwintrace;
+using tt::testing::TempDir;
+
+namespace {
+
+const std::string kSource = TT_SOURCE_DIR;
+const std::string kScene1 = kSource + "/scenes/scene1.xml";
+
+Camera testCamera() {
+  Camera c;
+  c.eye = vec3(10, 5, -20);
+  c.target = vec3(1, 2, 3);
+  c.up = vec3(0, 1, 0);
+  return c;
+}
+
+float distance(const Camera& c) { return glm::length(c.eye - c.target); }
+
+bool samePixels(const Image& a, const Image& b) {
+  return a.width() == b.width() && a.height() == b.height() && a.pixels() == b.pixels();
+}
+
+void expectSameCamera(const Camera& a, const Camera& b) {
+  EXPECT_EQ(a.eye, b.eye);
+  EXPECT_EQ(a.target, b.target);
+  EXPECT_EQ(a.up, b.up);
+  EXPECT_EQ(a.nearPlane, b.nearPlane);
+  EXPECT_EQ(a.farPlane, b.farPlane);
+  EXPECT_EQ(a.fovDegrees, b.fovDegrees);
+}
+
+view::ModelSpec specFor(const std::string& input, std::vector<std::string> sets = {}) {
+  view::ModelSpec spec;
+  spec.input = input;
+  spec.sets = std::move(sets);
+  return spec;
+}
+
+void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// Sets the file's time a second past its last value, so the reload sees a change at once.
+void touchLater(const std::string& path) {
+  namespace fs = std::filesystem;
+  static fs::file_time_type next = fs::last_write_time(path);
+  next = std::max(next, fs::last_write_time(path)) + std::chrono::seconds(1);
+  fs::last_write_time(path, next);
+}
+
+}  // namespace
+
+// ---- camera controller ---------------------------------------------------------------------
+
+TEST(ViewCamera, OrbitKeepsTheDistanceAndTheTarget) {
+  view::CameraController c(testCamera());
+  c.orbit(0.7f, 0.0f);
+  EXPECT_NEAR(distance(c.camera()), distance(testCamera()), 1e-3f);
+  EXPECT_EQ(c.camera().target, testCamera().target);
+  EXPECT_NEAR(c.camera().eye.y, testCamera().eye.y, 1e-3f);  // yaw turns about the up axis
+  EXPECT_GT(glm::length(c.camera().eye - testCamera().eye), 1.0f);
+}
+
+TEST(ViewCamera, OrbitPitchRaisesTheEyeAndStopsBeforeThePole) {
+  view::CameraController c(testCamera());
+  c.orbit(0.0f, 0.3f);
+  EXPECT_GT(c.camera().eye.y, testCamera().eye.y);
+  EXPECT_NEAR(distance(c.camera()), distance(testCamera()), 1e-3f);
+  c.orbit(0.0f, 10.0f);  // far past the pole: clamped
+  const vec3 dir = glm::normalize(c.camera().eye - c.camera().target);
+  EXPECT_LT(glm::dot(dir, vec3(0, 1, 0)), 0.9999f);
+  EXPECT_GT(glm::dot(dir, vec3(0, 1, 0)), 0.999f);
+}
+
+TEST(ViewCamera, FlyMovesEyeAndTargetTogether) {
+  view::CameraController c(testCamera());
+  c.fly(0.5f, 0.0f, 0.0f);
+  const vec3 moved = c.camera().eye - testCamera().eye;
+  EXPECT_NEAR(glm::length(c.camera().target - testCamera().target - moved), 0.0f, 1e-4f);
+  const vec3 view = glm::normalize(testCamera().target - testCamera().eye);
+  EXPECT_NEAR(glm::dot(moved, view), 0.5f * distance(testCamera()), 1e-3f);
+  c.reset();
+  c.fly(0.0f, 0.1f, 0.0f);  // strafing: perpendicular to the view
+  EXPECT_NEAR(glm::dot(c.camera().eye - testCamera().eye, view), 0.0f, 1e-4f);
+}
+
+TEST(ViewCamera, DollyScalesTheDistanceAndResetReturnsHome) {
+  view::CameraController c(testCamera());
+  c.dolly(2.0f);
+  EXPECT_NEAR(distance(c.camera()), distance(testCamera()) * 0.81f, 1e-3f);
+  c.dolly(-2.0f);
+  EXPECT_NEAR(distance(c.camera()), distance(testCamera()), 1e-3f);
+  c.dolly(1000.0f);  // never through the target
+  EXPECT_GT(distance(c.camera()), 0.0f);
+  c.reset();
+  expectSameCamera(c.camera(), testCamera());
+}
+
+TEST(ViewCamera, OrbitPathComesBackAfterOneTurn) {
+  const Camera c = view::orbitCamera(testCamera(), 6.28318531f);
+  EXPECT_NEAR(glm::length(c.eye - testCamera().eye), 0.0f, 1e-3f);
+}
+
+TEST(ViewCamera, PrintedCameraParsesBackToTheSameFloats) {
+  view::CameraController c(testCamera());
+  c.orbit(0.123f, 0.456f);
+  c.fly(0.01f, 0.02f, 0.03f);
+  const std::string xml = "<scene>\n" + view::cameraXml(c.camera()) + "</scene>\n";
+  const Scene s = parseScene(xml, "printed");
+  expectSameCamera(s.camera, c.camera());
+}
+
+// ---- frames ----------------------------------------------------------------------------------
+
+TEST(ViewFrames, ComposeSplitDiffAndDifferingPixels) {
+  Image a(4, 1), b(4, 1);
+  for (int x = 0; x < 4; ++x) a.at(x, 0) = Color(0.5f), b.at(x, 0) = Color(0.5f);
+  b.at(3, 0) = Color(0.25f);
+  EXPECT_EQ(view::differingPixels(a, b), 1u);
+  view::ComposeOptions o;
+  o.mode = view::ViewMode::Split;
+  o.divider = 0.5f;
+  const Image split = view::compose(a, b, o);
+  EXPECT_EQ(split.at(1, 0), a.at(1, 0));
+  EXPECT_EQ(split.at(3, 0), b.at(3, 0));
+  o.mode = view::ViewMode::Diff;
+  o.gain = 4.0f;
+  EXPECT_EQ(view::compose(a, b, o).at(3, 0), Color(1.0f));
+  EXPECT_EQ(view::compose(a, b, o).at(0, 0), Color(0.0f));
+  EXPECT_TRUE(samePixels(view::compose(a, Image(), o), a));  // not comparing: A
+}
+
+TEST(ViewFrames, HeadlessFrameEqualsThePipelinesFromAnyCamera) {
+  view::FrameLoop loop(specFor(kScene1, {"resolution.width=96", "resolution.height=72"}));
+  loop.controller().orbit(0.4f, 0.1f);
+  loop.controller().dolly(1.0f);
+  loop.request();
+  const std::optional<view::Frame> f = loop.wait();
+  ASSERT_TRUE(f);
+  const Pipeline& p = *loop.model()->a;
+  EXPECT_TRUE(samePixels(f->a, p.render(loop.controller().camera())));
+  EXPECT_GT(f->statsA.primaryRays, 0u);
+}
+
+TEST(ViewFrames, CompareRendersBothBackends) {
+  view::ModelSpec spec = specFor(kScene1, {"resolution.width=64", "resolution.height=48"});
+  spec.compareBackend = "embree";
+  view::FrameLoop loop(spec);
+  loop.request();
+  const std::optional<view::Frame> f = loop.wait();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(loop.model()->b->backend().name(), "embree");
+  Config config = loop.model()->config;
+  config.set("backend.name", "embree");
+  EXPECT_TRUE(samePixels(f->b, Pipeline(loop.model()->scene, config).render()));
+}
+
+TEST(ViewFrames, CancelledFrameSkipsItsTiles) {
+  const Scene scene = loadScene(kScene1);
+  const Pipeline p(scene, Config());
+  const std::atomic<bool> cancel{true};
+  const Image img = p.render(scene.camera, nullptr, &cancel);
+  for (const Color& c : img.pixels()) ASSERT_EQ(c, Color(0.0f));
+}
+
+TEST(ViewFrames, ReloadKeepsTheLastGoodFrameOnABrokenFile) {
+  TempDir dir("view_reload");
+  const std::string scene = dir / "scene.xml";
+  const std::string good = *util::readText(kScene1);
+  writeFile(scene, good);
+  view::FrameLoop loop(specFor(scene, {"resolution.width=48", "resolution.height=36"}));
+  loop.request();
+  const std::optional<view::Frame> first = loop.wait();
+  ASSERT_TRUE(first);
+
+  writeFile(scene, good.substr(0, good.size() / 2));  // half-written
+  touchLater(scene);
+  EXPECT_TRUE(loop.checkReload());
+  EXPECT_NE(loop.error().find("scene.xml:"), std::string::npos) << loop.error();
+  loop.request();
+  const std::optional<view::Frame> kept = loop.wait();
+  ASSERT_TRUE(kept);
+  EXPECT_TRUE(samePixels(kept->a, first->a));
+
+  std::string moved = good;
+  moved.replace(moved.find("<fov value=\"50\"/>"), 17, "<fov value=\"40\"/>");
+  writeFile(scene, moved);
+  touchLater(scene);
+  EXPECT_TRUE(loop.checkReload());
+  EXPECT_EQ(loop.error(), "");
+  EXPECT_EQ(loop.controller().camera().fovDegrees, 40.0f);  // the file's new camera
+  loop.request();
+  const std::optional<view::Frame> next = loop.wait();
+  ASSERT_TRUE(next);
+  EXPECT_FALSE(samePixels(next->a, first->a));
+}
+
+TEST(ViewFrames, BenchmarkFollowsThePath) {
+  view::FrameLoop loop(specFor(kScene1, {"resolution.width=32", "resolution.height=24"}));
+  const view::CameraPath orbit("orbit", loop.controller().home());
+  const view::BenchmarkResult r = view::runBenchmark(loop, 1, 4, orbit);
+  ASSERT_EQ(r.ms.size(), 4u);
+  EXPECT_LE(r.minMs, r.medianMs);
+  EXPECT_LE(r.medianMs, r.maxMs);
+  EXPECT_GT(r.mraysPerS, 0.0);
+  EXPECT_NE(orbit.at(1, 4).eye, orbit.at(0, 4).eye);
+  expectSameCamera(loop.controller().camera(), loop.controller().home());  // reset afterwards
+}
+
+// ---- the verb ---------------------------------------------------------------------------------
+
+TEST(ViewCommand, HeadlessScreenshotEqualsRender) {
+  TempDir dir("view_cmd");
+  for (const std::string backend : {"thesis", "embree"}) {
+    const std::string flags = " --backend " + backend + " --width 80 --height 60 --set shadow.caching=1";
+    const auto v =
+        runTwintrace("view " + kScene1 + " --headless --frames 2 --screenshot " + (dir / "v.png") + flags);
+    ASSERT_EQ(v.code, 0) << v.out;
+    const auto r = runTwintrace("render " + kScene1 + " -o " + (dir / "r.png") + flags);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(samePixels(readImage(dir / "v.png"), readImage(dir / "r.png"))) << backend;
+  }
+}
+
+TEST(ViewCommand, BenchmarkPrintsTheSummary) {
+  const std::string base = "view " + kScene1 + " --headless --width 40 --height 30 --benchmark 1 3";
+  const auto text = runTwintrace(base + " --path orbit");
+  ASSERT_EQ(text.code, 0) << text.out;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex("path orbit, 1 warm-up \\+ 3 frames"))) << text.out;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex("min [0-9.]+ ms, median [0-9.]+ ms, max [0-9.]+ ms; "
+                                                     "[0-9.]+ fps; [0-9.]+ Mrays/s")))
+      << text.out;
+  const auto json = runTwintrace(base + " --json");
+  ASSERT_EQ(json.code, 0) << json.out;
+  for (const char* key : {"\"median_ms\": ", "\"fps\": ", "\"mrays_per_s\": ", "\"path\": \"static\""})
+    EXPECT_NE(json.out.find(key), std::string::npos) << key << "\n" << json.out;
+  EXPECT_TRUE(std::regex_search(json.out, std::regex("\"ms\": \\[[0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\\]\\}")))
+      << json.out;
+}
+
+TEST(ViewCommand, PathFileAndItsErrors) {
+  TempDir dir("view_path");
+  writeFile(dir / "path.txt", "# eye target\n150 120 -280 0 0 0\n100 120 -280 0 0 0\n");
+  const std::string small = " --width 32 --height 24";
+  const auto ok = runTwintrace("view " + kScene1 + small + " --benchmark 0 2 --path " + (dir / "path.txt"));
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  writeFile(dir / "bad.txt", "150 120 -280 0 0\n");
+  const auto bad = runTwintrace("view " + kScene1 + " --benchmark 0 2 --path " + (dir / "bad.txt"));
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("bad.txt:1:"), std::string::npos) << bad.out;
+}
+
+TEST(ViewCommand, RefusesBadOptions) {
+  for (const std::string args :
+       {"--frames -1", "--benchmark 0 0", "--json", "--compare embree --compare-preset bvh", "--view sideways",
+        "--preset nosuch", "--set nosuch.key=1", "--width 0", "--compare nosuch"}) {
+    const auto r = runTwintrace("view " + kScene1 + " --headless " + args);
+    EXPECT_NE(r.code, 0) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("Segmentation"), std::string::npos) << r.out;
+  }
+}
+
+TEST(ViewCommand, NoDisplayNamesHeadless) {
+  const auto r = runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TT_BINARY) + " view " + kScene1);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--headless"), std::string::npos) << r.out;
+}
+
+// ---- the real window, under Xvfb with Mesa's llvmpipe ----------------------------------------
+
+namespace {
+
+// Skips without xvfb-run and xdotool, unless TT_REQUIRE_XVFB is set (CI sets it): then fails.
+bool haveXvfb() {
+  if (runShell("command -v xvfb-run && command -v xdotool").code == 0) return true;
+  EXPECT_EQ(std::getenv("TT_REQUIRE_XVFB"), nullptr) << "xvfb-run or xdotool missing; run tools/setup.sh";
+  return false;
+}
+
+// xvfb-run -a searches a free display from -n: start each test elsewhere, so that tests run in
+// parallel by CTest do not race for the same display.
+tt::testing::CmdResult underXvfb(const std::string& script, int display) {
+  const std::string first = std::to_string(100 + (::getpid() % 400) * 2 + display);
+  return runShell("timeout 120 xvfb-run -a -n " + first + " -s '-screen 0 1280x800x24' sh -c '" + script +
+                  "'");
+}
+
+}  // namespace
+
+TEST(ViewWindow, ScreenshotEqualsRender) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run or xdotool missing (tools/setup.sh installs them)";
+  TempDir dir("view_window");
+  const std::string flags = " --width 120 --height 90";
+  const auto w = underXvfb(std::string(TT_BINARY) + " view " + kScene1 + flags + " --frames 3 --screenshot " +
+                               (dir / "w.png"),
+                           0);
+  ASSERT_EQ(w.code, 0) << w.out;
+  EXPECT_NE(w.out.find("read back from the window"), std::string::npos) << w.out;
+  const auto r = runTwintrace("render " + kScene1 + flags + " -o " + (dir / "r.png"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(samePixels(readImage(dir / "w.png"), readImage(dir / "r.png")));
+}
+
+TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run or xdotool missing (tools/setup.sh installs them)";
+  const std::string script = std::string(TT_BINARY) + " view " + kScene1 +
+                             " --width 120 --height 90 & pid=$!; "
+                             "wid=$(xdotool search --sync --name \"twintrace view\" | head -1); "
+                             "xdotool windowfocus --sync $wid; sleep 1; xdotool key c; sleep 0.5; "
+                             "xdotool key w; sleep 0.5; xdotool key c; sleep 0.5; xdotool key Escape; "
+                             "wait $pid";
+  const auto r = underXvfb(script, 1);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::regex eye("<eye x=\"([^\"]+)\" y=\"([^\"]+)\" z=\"([^\"]+)\"/>");
+  std::vector<std::string> eyes;
+  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), eye); it != std::sregex_iterator(); ++it)
+    eyes.push_back((*it)[0]);
+  ASSERT_EQ(eyes.size(), 2u) << r.out;
+  EXPECT_EQ(eyes[0], "<eye x=\"150\" y=\"120\" z=\"-280\"/>");
+  EXPECT_NE(eyes[0], eyes[1]);
+}
