@@ -223,6 +223,23 @@ TEST(ViewFrames, ReloadKeepsTheLastGoodFrameOnABrokenFile) {
   EXPECT_FALSE(samePixels(next->a, first->a));
 }
 
+TEST(ViewFrames, LiveSwitchRebuildsAndABadOneKeepsTheModel) {
+  view::FrameLoop loop(specFor(kScene1, {"resolution.width=48", "resolution.height=36"}));
+  ASSERT_TRUE(loop.setOverride("shadow.use", "0"));
+  ASSERT_TRUE(loop.setPreset("bvh"));
+  loop.request();
+  const std::optional<view::Frame> f = loop.wait();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->statsA.shadowRays, 0u);
+  Config config = loop.model()->config;
+  EXPECT_EQ(config.str("hierarchy.type"), "bvh");
+  EXPECT_TRUE(samePixels(f->a, Pipeline(loop.model()->scene, config).render()));
+  const auto before = loop.model();
+  EXPECT_FALSE(loop.setOverride("reflection.depth", "-5"));
+  EXPECT_NE(loop.error().find("reflection.depth"), std::string::npos) << loop.error();
+  EXPECT_EQ(loop.model(), before);
+}
+
 TEST(ViewFrames, BenchmarkFollowsThePath) {
   view::FrameLoop loop(specFor(kScene1, {"resolution.width=32", "resolution.height=24"}));
   const view::CameraPath orbit("orbit", loop.controller().home());
@@ -329,21 +346,27 @@ TEST(ViewWindow, ScreenshotEqualsRender) {
   EXPECT_TRUE(samePixels(readImage(dir / "w.png"), readImage(dir / "r.png")));
 }
 
+// C prints the camera; W flies; a drag orbits; the window shrunk to 1x1 keeps running; Esc quits.
 TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
   if (!haveXvfb()) GTEST_SKIP() << "xvfb-run or xdotool missing (tools/setup.sh installs them)";
   const std::string script = std::string(TT_BINARY) + " view " + kScene1 +
-                             " --width 120 --height 90 & pid=$!; "
+                             " --width 160 --height 120 & pid=$!; "
                              "wid=$(xdotool search --sync --name \"twintrace view\" | head -1); "
                              "xdotool windowfocus --sync $wid; sleep 1; xdotool key c; sleep 0.5; "
-                             "xdotool key w; sleep 0.5; xdotool key c; sleep 0.5; xdotool key Escape; "
-                             "wait $pid";
+                             "xdotool key w; sleep 0.5; xdotool key c; sleep 0.5; "
+                             "xdotool mousemove --window $wid 140 100; sleep 0.2; xdotool mousedown 1; sleep 0.2; "
+                             "xdotool mousemove --window $wid 100 80; sleep 0.2; xdotool mouseup 1; sleep 0.3; "
+                             "xdotool key c; sleep 0.3; "
+                             "xdotool windowsize $wid 1 1; sleep 0.5; xdotool windowsize $wid 300 200; sleep 0.3; "
+                             "xdotool key Escape; wait $pid";
   const auto r = underXvfb(script, 1);
   ASSERT_EQ(r.code, 0) << r.out;
   const std::regex eye("<eye x=\"([^\"]+)\" y=\"([^\"]+)\" z=\"([^\"]+)\"/>");
   std::vector<std::string> eyes;
   for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), eye); it != std::sregex_iterator(); ++it)
     eyes.push_back((*it)[0]);
-  ASSERT_EQ(eyes.size(), 2u) << r.out;
+  ASSERT_EQ(eyes.size(), 3u) << r.out;
   EXPECT_EQ(eyes[0], "<eye x=\"150\" y=\"120\" z=\"-280\"/>");
-  EXPECT_NE(eyes[0], eyes[1]);
+  EXPECT_NE(eyes[0], eyes[1]);  // the key
+  EXPECT_NE(eyes[1], eyes[2]);  // the drag
 }

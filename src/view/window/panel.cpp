@@ -140,6 +140,9 @@ static void drawSettings(WindowState& s) {
 void drawPanel(WindowState& s) {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowBgAlpha(0.75f);
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  // A small window shows the image, the panel folded.
+  ImGui::SetNextWindowCollapsed(size.x < 640 || size.y < 480, ImGuiCond_FirstUseEver);
   ImGui::Begin("twintrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   drawFigures(s);
   drawCompare(s);

@@ -36,6 +36,8 @@ struct WindowState {
   int windowedX = 0, windowedY = 0, windowedW = 0, windowedH = 0;
   bool quit = false;
   unsigned texture = 0;
+  uint64_t uploadedId = 0;  // the frame and view in the texture
+  ComposeOptions uploadedCompose;
   int textureW = 0, textureH = 0;
 };
 

@@ -118,7 +118,15 @@ static void flyHeldKeys(WindowState& s, float dt) {
 
 // ---- frames -----------------------------------------------------------------------------------
 
+static bool sameCompose(const ComposeOptions& a, const ComposeOptions& b) {
+  return a.mode == b.mode && a.divider == b.divider && a.flickerShowsB == b.flickerShowsB && a.gain == b.gain;
+}
+
+// Uploads the composed frame when the frame or the view changed since the last upload.
 static void upload(WindowState& s) {
+  if (s.uploadedId == s.frame->id && sameCompose(s.uploadedCompose, s.compose)) return;
+  s.uploadedId = s.frame->id;
+  s.uploadedCompose = s.compose;
   const Image img = screenshotImage(*s.frame, s.compose);
   const std::vector<uint8_t> rgba = toRgba8(img);
   glBindTexture(GL_TEXTURE_2D, s.texture);
@@ -188,6 +196,16 @@ static void drawImage(WindowState& s, int fbW, int fbH) {
   glDisable(GL_TEXTURE_2D);
 }
 
+static void drawDivider(const WindowState& s) {
+  if (!s.frame->model->b || s.compose.mode != ViewMode::Split) return;
+  const int x = dividerX(s);
+  glColor3f(1.0f, 1.0f, 1.0f);
+  glBegin(GL_LINES);
+  glVertex2f(float(x) + 0.5f, float(s.imageRect.y));
+  glVertex2f(float(x) + 0.5f, float(s.imageRect.y + s.imageRect.h));
+  glEnd();
+}
+
 // The screenshot: the window's own pixels of the image (read back before the overlay is drawn)
 // when it is shown 1:1 and the file is PNG; otherwise the frame itself.
 static void writePendingScreenshot(WindowState& s, int fbH) {
@@ -220,6 +238,7 @@ static void drawWindow(WindowState& s) {
   upload(s);
   drawImage(s, fbW, fbH);
   if (!s.pendingScreenshot.empty()) writePendingScreenshot(s, fbH);
+  drawDivider(s);
   ImGui_ImplOpenGL2_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
