@@ -168,6 +168,12 @@ TEST(ViewFrames, HeadlessFrameEqualsThePipelinesFromAnyCamera) {
   const Pipeline& p = *loop.model()->a;
   EXPECT_TRUE(samePixels(f->a, p.render(loop.controller().camera())));
   EXPECT_GT(f->statsA.primaryRays, 0u);
+  const RenderStats& s = f->statsA;  // the frame-time split: batched calls inside tile time
+  EXPECT_GT(s.primarySeconds, 0.0);
+  EXPECT_GT(s.shadowSeconds, 0.0);
+  EXPECT_LE(s.primarySeconds + s.shadowSeconds + s.reflectionSeconds, s.tileSeconds);
+  const view::TimeSplit t = view::timeSplit(s);
+  EXPECT_NEAR(t.primary + t.shadow + t.reflection + t.rest, 100.0, 1e-6);
 }
 
 TEST(ViewFrames, CompareRendersBothBackends) {
@@ -274,6 +280,9 @@ TEST(ViewCommand, BenchmarkPrintsTheSummary) {
   EXPECT_TRUE(std::regex_search(text.out, std::regex("path orbit, 1 warm-up \\+ 3 frames"))) << text.out;
   EXPECT_TRUE(std::regex_search(text.out, std::regex("min [0-9.]+ ms, median [0-9.]+ ms, max [0-9.]+ ms; "
                                                      "[0-9.]+ fps; [0-9.]+ Mrays/s")))
+      << text.out;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex("CPU time: primary [0-9.]+%, shadow [0-9.]+%, "
+                                                     "reflection [0-9.]+%, shading\\+rest [0-9.]+%")))
       << text.out;
   const auto json = runTwintrace(base + " --json");
   ASSERT_EQ(json.code, 0) << json.out;

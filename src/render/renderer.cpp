@@ -76,6 +76,10 @@ void RenderStats::add(const RenderStats& o) {
   skippedPixels += o.skippedPixels;
   filledPixels += o.filledPixels;
   nonFinite += o.nonFinite;
+  tileSeconds += o.tileSeconds;
+  primarySeconds += o.primarySeconds;
+  shadowSeconds += o.shadowSeconds;
+  reflectionSeconds += o.reflectionSeconds;
 }
 
 static constexpr int kTile = 16;
@@ -134,7 +138,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 }
 
 template <class TileFn>
-static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel, TileFn fn) {
+static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
+                        TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
@@ -166,11 +171,18 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
     forEachTile(settings, square, cancel, [&](int x0, int y0) {
-      subsampleTile(tracers.local(), cam, settings, img, x0, y0, square);
+      Tracer& t = tracers.local();
+      const auto t0 = std::chrono::steady_clock::now();
+      subsampleTile(t, cam, settings, img, x0, y0, square);
+      t.stats().tileSeconds += secondsSince(t0);
     });
   } else {
-    forEachTile(settings, kTile, cancel,
-                [&](int x0, int y0) { renderTile(tracers.local(), cam, settings, img, x0, y0); });
+    forEachTile(settings, kTile, cancel, [&](int x0, int y0) {
+      Tracer& t = tracers.local();
+      const auto t0 = std::chrono::steady_clock::now();
+      renderTile(t, cam, settings, img, x0, y0);
+      t.stats().tileSeconds += secondsSince(t0);
+    });
   }
   if (settings.showExtents) drawExtents(scene, cam.view(), img);
   if (stats) {

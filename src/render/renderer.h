@@ -67,6 +67,11 @@ struct RenderStats {
   uint64_t unlitObjects = 0;      // objects no light reaches (§3.3, with range checking)
   uint64_t nonFinite = 0;         // pixels whose colour was NaN/Inf (replaced by black); must stay 0
   double seconds = 0.0;
+  // Where the frame's time went, in CPU seconds summed over the render threads: all tiles, and
+  // the batched traversal calls in them (a tile's primary rays, its shadow batches, its reflection
+  // batch). Rays traced one at a time (shadow caching, sub-sampling, deeper reflections) are not
+  // timed apart: they count in tile time with the shading.
+  double tileSeconds = 0.0, primarySeconds = 0.0, shadowSeconds = 0.0, reflectionSeconds = 0.0;
   void add(const RenderStats& o);
 };
 

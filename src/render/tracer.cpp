@@ -95,7 +95,9 @@ Color Tracer::trace(const Ray& ray, int depth, float travelled) {
 
 void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
   const RayBatch batch{RayBatch::Kind::PrimaryTile, &f_.frame};
+  const auto t0 = std::chrono::steady_clock::now();
   f_.backend.intersectMany(rays, hits, found, n, batch, &counters_);
+  stats_.primarySeconds += secondsSince(t0);
   takeCounters();
   stats_.primaryRays += uint64_t(n);
 }
@@ -295,8 +297,11 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   const size_t m = b.reflRays.size();
   bool* reflFound = b.reflFound.reserve(m);
   b.reflHits.resize(m);
-  if (m > 0)
+  if (m > 0) {
+    const auto t0 = std::chrono::steady_clock::now();
     f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{}, &counters_);
+    stats_.reflectionSeconds += secondsSince(t0);
+  }
   takeCounters();
   b.reflSp.resize(m);
   for (size_t k = 0; k < m; ++k)
@@ -339,8 +344,11 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
 
 void Tracer::traceShadows(ShadowBatch& batch) {
   bool* blocked = batch.blocked.reserve(batch.rays.size());
-  if (!batch.rays.empty())
+  if (!batch.rays.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
     f_.backend.occludedMany(batch.rays.data(), blocked, int(batch.rays.size()), &counters_);
+    stats_.shadowSeconds += secondsSince(t0);
+  }
   takeCounters();
 }
 

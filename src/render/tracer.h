@@ -2,6 +2,7 @@
 // from the plain Hit a backend returned.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -10,6 +11,11 @@
 #include "render/renderer.h"
 
 namespace tt {
+
+// Seconds from t0 to now (the frame-time split of RenderStats).
+inline double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 struct SurfacePoint {
   vec3 p;       // hit point

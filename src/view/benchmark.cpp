@@ -9,6 +9,7 @@
 
 #include "compare/bench.h"
 #include "view/camera_control.h"
+#include "view/compose.h"
 
 namespace tt::view {
 
@@ -79,6 +80,7 @@ BenchmarkResult runBenchmark(FrameLoop& loop, int warmup, int frames, const Came
     r.ms.push_back(f.msA());
     if (f.model->b) r.msB.push_back(f.msB());
     totalRays += rays(f.statsA);
+    r.total.add(f.statsA);
     totalSeconds += f.statsA.seconds;
   }
   loop.controller().reset();
@@ -93,15 +95,21 @@ BenchmarkResult runBenchmark(FrameLoop& loop, int warmup, int frames, const Came
 
 std::string benchmarkText(const BenchmarkResult& r) {
   char buf[512];
-  int n = std::snprintf(buf, sizeof buf,
-                        "benchmark: %s, %dx%d, backend %s, path %s, %d warm-up + %d frames\n"
-                        "frame: min %.2f ms, median %.2f ms, max %.2f ms; %.1f fps; %.2f Mrays/s\n",
-                        r.scene.c_str(), r.width, r.height, r.backend.c_str(), r.path.c_str(), r.warmup,
-                        r.frames, r.minMs, r.medianMs, r.maxMs, r.fps, r.mraysPerS);
-  if (!r.msB.empty() && n > 0 && n < int(sizeof buf))
-    std::snprintf(buf + n, sizeof buf - size_t(n), "B: median %.2f ms; A/B time ratio %.3f\n", r.medianMsB,
-                  r.medianMs / r.medianMsB);
-  return buf;
+  std::snprintf(buf, sizeof buf,
+                "benchmark: %s, %dx%d, backend %s, path %s, %d warm-up + %d frames\n"
+                "frame: min %.2f ms, median %.2f ms, max %.2f ms; %.1f fps; %.2f Mrays/s\n",
+                r.scene.c_str(), r.width, r.height, r.backend.c_str(), r.path.c_str(), r.warmup, r.frames,
+                r.minMs, r.medianMs, r.maxMs, r.fps, r.mraysPerS);
+  std::string out = buf;
+  const TimeSplit t = timeSplit(r.total);
+  std::snprintf(buf, sizeof buf,
+                "CPU time: primary %.1f%%, shadow %.1f%%, reflection %.1f%%, shading+rest %.1f%%\n",
+                t.primary, t.shadow, t.reflection, t.rest);
+  out += buf;
+  if (r.msB.empty()) return out;
+  std::snprintf(buf, sizeof buf, "B: median %.2f ms; A/B time ratio %.3f\n", r.medianMsB,
+                r.medianMs / r.medianMsB);
+  return out + buf;
 }
 
 std::string benchmarkJson(const BenchmarkResult& r) {
@@ -113,6 +121,9 @@ std::string benchmarkJson(const BenchmarkResult& r) {
     << ", \"frames\": " << r.frames << ", \"min_ms\": " << r.minMs << ", \"median_ms\": " << r.medianMs
     << ", \"max_ms\": " << r.maxMs << ", \"fps\": " << r.fps << ", \"mrays_per_s\": " << r.mraysPerS;
   if (!r.msB.empty()) o << ", \"median_ms_b\": " << r.medianMsB;
+  const TimeSplit t = timeSplit(r.total);
+  o << ", \"cpu_percent\": {\"primary\": " << t.primary << ", \"shadow\": " << t.shadow
+    << ", \"reflection\": " << t.reflection << ", \"rest\": " << t.rest << "}";
   o << ", \"ms\": [";
   for (size_t i = 0; i < r.ms.size(); ++i) o << (i ? ", " : "") << r.ms[i];
   o << "]}\n";

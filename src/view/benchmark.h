@@ -33,6 +33,7 @@ struct BenchmarkResult {
   int width = 0, height = 0, warmup = 0, frames = 0;
   std::vector<double> ms;  // A's frame times of the timed frames
   double minMs = 0, medianMs = 0, maxMs = 0, fps = 0, mraysPerS = 0;
+  RenderStats total;        // the timed frames' counters and times, summed
   std::vector<double> msB;  // comparing: B's
   double medianMsB = 0;
 };

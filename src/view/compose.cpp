@@ -56,6 +56,14 @@ uint64_t differingPixels(const Image& a, const Image& b) {
   return n;
 }
 
+TimeSplit timeSplit(const RenderStats& s) {
+  if (s.tileSeconds <= 0) return {};
+  const double k = 100.0 / s.tileSeconds;
+  TimeSplit t{s.primarySeconds * k, s.shadowSeconds * k, s.reflectionSeconds * k, 0.0};
+  t.rest = std::max(0.0, 100.0 - t.primary - t.shadow - t.reflection);
+  return t;
+}
+
 std::vector<uint8_t> toRgba8(const Image& img) {
   std::vector<uint8_t> out;
   out.reserve(img.pixels().size() * 4);

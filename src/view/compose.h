@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "render/renderer.h"
 
 namespace tt::view {
 
@@ -24,6 +25,12 @@ Image compose(const Image& a, const Image& b, const ComposeOptions& options);
 
 // Pixels whose PNG bytes (clamp(c,0,1)*255 rounded, as writeImage) differ in any channel.
 uint64_t differingPixels(const Image& a, const Image& b);
+
+// Where a frame's CPU time went, in percent of its tiles' time (RenderStats: batched calls).
+struct TimeSplit {
+  double primary = 0, shadow = 0, reflection = 0, rest = 0;  // rest: shading, unbatched rays
+};
+TimeSplit timeSplit(const RenderStats& s);
 
 // RGBA bytes of `img`, quantized as writeImage quantizes PNG: what the window uploads.
 std::vector<uint8_t> toRgba8(const Image& img);

@@ -21,7 +21,12 @@ static void drawFigures(const WindowState& s) {
   ImGui::Text("%.1f fps   %.2f ms/frame   %.2f Mrays/s", s.fps, f.msA(), mrays);
   ImGui::Text("rays: primary %llu, shadow %llu, reflection %llu", (unsigned long long)f.statsA.primaryRays,
               (unsigned long long)f.statsA.shadowRays, (unsigned long long)f.statsA.reflectionRays);
-  ImGui::TextDisabled("(no primary/shadow/reflection time split: the tracer has no timers)");
+  const TimeSplit t = timeSplit(f.statsA);
+  ImGui::Text("CPU time: primary %.0f%%, shadow %.0f%%, reflection %.0f%%, shading+rest %.0f%%", t.primary,
+              t.shadow, t.reflection, t.rest);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("batched traversal calls; rays traced one by one (shadow caching, sub-sampling,\n"
+                      "deeper reflections) count in shading+rest");
   const std::vector<float> ms(s.frameMs.begin(), s.frameMs.end());
   const float top = ms.empty() ? 1.0f : *std::max_element(ms.begin(), ms.end()) * 1.2f;
   ImGui::PlotLines("ms", ms.data(), int(ms.size()), 0, nullptr, 0.0f, top, ImVec2(0, 50));
