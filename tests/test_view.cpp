@@ -4,12 +4,14 @@
 // xdotool moves the camera).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <regex>
 #include <string>
 
@@ -193,8 +195,34 @@ TEST(ViewFrames, CancelledFrameSkipsItsTiles) {
   const Scene scene = loadScene(kScene1);
   const Pipeline p(scene, Config());
   const std::atomic<bool> cancel{true};
-  const Image img = p.render(scene.camera, nullptr, &cancel);
+  FrameControl control;
+  control.cancel = &cancel;
+  const Image img = p.render(scene.camera, nullptr, control);
   for (const Color& c : img.pixels()) ASSERT_EQ(c, Color(0.0f));
+}
+
+// tileDone sees every pixel once, already final: the tiles put together are the frame.
+TEST(ViewFrames, FinishedTilesMakeTheFrame) {
+  const Scene scene = loadScene(kScene1);
+  for (const std::string sampling : {"0", "1"}) {
+    Config config;
+    config.set("resolution.width", "70");  // not a multiple of the tile sizes
+    config.set("resolution.height", "45");
+    config.set("sampling.type", sampling);
+    const Pipeline p(scene, config);
+    Image tiles(70, 45);
+    std::vector<int> seen(70 * 45, 0);
+    std::mutex mutex;
+    FrameControl control;
+    control.tileDone = [&](const Image& img, int x0, int y0, int x1, int y1) {
+      std::lock_guard lock(mutex);
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) tiles.at(x, y) = img.at(x, y), ++seen[size_t(y) * 70 + x];
+    };
+    const Image frame = p.render(scene.camera, nullptr, control);
+    EXPECT_TRUE(samePixels(tiles, frame)) << "sampling.type=" << sampling;
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), 70 * 45);
+  }
 }
 
 TEST(ViewFrames, ReloadKeepsTheLastGoodFrameOnABrokenFile) {

@@ -18,8 +18,8 @@ Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return tt::render(scene_, camera, *backend_, settings_, stats);
 }
 
-Image Pipeline::render(const Camera& camera, RenderStats* stats, const std::atomic<bool>* cancel) const {
-  return tt::render(scene_, camera, *backend_, settings_, stats, cancel);
+Image Pipeline::render(const Camera& camera, RenderStats* stats, const FrameControl& control) const {
+  return tt::render(scene_, camera, *backend_, settings_, stats, &control);
 }
 
 }  // namespace tt

@@ -24,8 +24,8 @@ class Pipeline {
   // per-frame work (§3.1, §5.3, §6.1) for each.
   Image render(RenderStats* stats = nullptr) const;
   Image render(const Camera& camera, RenderStats* stats = nullptr) const;
-  // The viewer's frame: skips the remaining tiles once `cancel` is set (see tt::render).
-  Image render(const Camera& camera, RenderStats* stats, const std::atomic<bool>* cancel) const;
+  // The viewer's frame: cancellable, tile by tile (see tt::FrameControl).
+  Image render(const Camera& camera, RenderStats* stats, const FrameControl& control) const;
 
   const Scene& scene() const { return scene_; }
   const Config& config() const { return config_; }  // with the analysis's changes

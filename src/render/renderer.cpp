@@ -160,7 +160,7 @@ static void forEachTile(const RenderSettings& settings, int tile, const std::ato
 }
 
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats, const std::atomic<bool>* cancel) {
+             RenderStats* stats, const FrameControl* control) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);
@@ -168,6 +168,11 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
   const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
   const FrameShared frame{scene, backend, *frameData, settings, reach};
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
+  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  const auto tileDone = [&](int x0, int y0, int size) {
+    if (control && control->tileDone)
+      control->tileDone(img, x0, y0, std::min(x0 + size, img.width()), std::min(y0 + size, img.height()));
+  };
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
     forEachTile(settings, square, cancel, [&](int x0, int y0) {
@@ -175,6 +180,7 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
       const auto t0 = std::chrono::steady_clock::now();
       subsampleTile(t, cam, settings, img, x0, y0, square);
       t.stats().tileSeconds += secondsSince(t0);
+      tileDone(x0, y0, square);
     });
   } else {
     forEachTile(settings, kTile, cancel, [&](int x0, int y0) {
@@ -182,6 +188,7 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
       const auto t0 = std::chrono::steady_clock::now();
       renderTile(t, cam, settings, img, x0, y0);
       t.stats().tileSeconds += secondsSince(t0);
+      tileDone(x0, y0, kTile);
     });
   }
   if (settings.showExtents) drawExtents(scene, cam.view(), img);

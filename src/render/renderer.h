@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -75,11 +76,19 @@ struct RenderStats {
   void add(const RenderStats& o);
 };
 
+// The viewer's hold on a frame in flight. When `cancel` becomes true, tiles not yet started are
+// skipped (checked once per tile): the frame returns early and is incomplete. `tileDone` is called
+// after each tile, on the render thread that drew it, with the image and the tile's pixels
+// [x0, x1) x [y0, y1), which no other thread writes (the rest of the image is being written).
+struct FrameControl {
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(const Image& img, int x0, int y0, int x1, int y1)> tileDone;
+};
+
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
-// builds the backend once). When `cancel` is given and becomes true, tiles not yet started are
-// skipped (checked once per tile): the frame returns early and is incomplete.
+// builds the backend once).
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr);
+             RenderStats* stats = nullptr, const FrameControl* control = nullptr);
 inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
                     RenderStats* stats = nullptr) {
   return render(scene, scene.camera, backend, settings, stats);

@@ -46,13 +46,37 @@ bool RenderWorker::busy() const {
   return working_ || pending_.has_value();
 }
 
+std::optional<Image> RenderWorker::progress(uint64_t& seen) const {
+  std::lock_guard lock(previewMutex_);
+  if (previewVersion_ == seen) return std::nullopt;
+  seen = previewVersion_;
+  return preview_;
+}
+
+void RenderWorker::copyTile(const Image& img, int x0, int y0, int x1, int y1) {
+  std::lock_guard lock(previewMutex_);
+  if (preview_.width() != img.width() || preview_.height() != img.height())
+    preview_ = Image(img.width(), img.height());
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) preview_.at(x, y) = img.at(x, y);
+  ++previewVersion_;
+}
+
+Image RenderWorker::renderTracked(const Pipeline& p, const Camera& camera, RenderStats& stats) {
+  FrameControl control;
+  control.cancel = &cancel_;
+  if (track_)
+    control.tileDone = [this](const Image& img, int x0, int y0, int x1, int y1) { copyTile(img, x0, y0, x1, y1); };
+  return p.render(camera, &stats, control);
+}
+
 bool RenderWorker::renderOne(const Request& r, Frame& out) {
   out.model = r.model;
   out.camera = r.camera;
   out.id = r.id;
-  out.a = r.model->a->render(r.camera, &out.statsA, &cancel_);
+  out.a = renderTracked(*r.model->a, r.camera, out.statsA);
   if (cancel_) return false;
-  if (r.model->b) out.b = r.model->b->render(r.camera, &out.statsB, &cancel_);
+  if (r.model->b) out.b = renderTracked(*r.model->b, r.camera, out.statsB);
   return !cancel_;
 }
 

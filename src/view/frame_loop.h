@@ -41,6 +41,10 @@ class RenderWorker {
   std::optional<Frame> take();             // a finished frame, if one is ready
   std::optional<Frame> wait(double seconds);  // waits for one
   bool busy() const;
+  // The image being rendered, its finished tiles over the last frame's pixels: a copy when tiles
+  // arrived since `seen` (updated), else nullopt.
+  std::optional<Image> progress(uint64_t& seen) const;
+  void trackProgress(bool on) { track_ = on; }  // off (headless, benchmark): no tile copies
 
  private:
   struct Request {
@@ -50,6 +54,8 @@ class RenderWorker {
   };
   void run();
   bool renderOne(const Request& r, Frame& out);
+  Image renderTracked(const Pipeline& p, const Camera& camera, RenderStats& stats);
+  void copyTile(const Image& img, int x0, int y0, int x1, int y1);
 
   mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
@@ -57,6 +63,10 @@ class RenderWorker {
   std::optional<Frame> finished_;
   bool working_ = false, stop_ = false;
   std::atomic<bool> cancel_{false};
+  mutable std::mutex previewMutex_;  // the tiles of the frame in flight
+  Image preview_;
+  uint64_t previewVersion_ = 0;
+  std::atomic<bool> track_{false};
   std::thread thread_;
 };
 
@@ -75,6 +85,8 @@ class FrameLoop {
   std::optional<Frame> poll() { return worker_.take(); }
   std::optional<Frame> wait(double seconds = 600.0) { return worker_.wait(seconds); }
   bool rendering() const { return worker_.busy(); }
+  std::optional<Image> progress(uint64_t& seen) const { return worker_.progress(seen); }
+  void trackProgress(bool on) { worker_.trackProgress(on); }
 
   // Reloads when a watched file changed: true when it did (also on failure: see error()).
   bool checkReload();

@@ -38,6 +38,8 @@ struct WindowState {
   unsigned texture = 0;
   uint64_t uploadedId = 0;  // the frame and view in the texture
   ComposeOptions uploadedCompose;
+  uint64_t progressSeen = 0;
+  bool showingTiles = false;  // the texture holds the frame in flight
   int textureW = 0, textureH = 0;
 };
 

@@ -122,18 +122,33 @@ static bool sameCompose(const ComposeOptions& a, const ComposeOptions& b) {
   return a.mode == b.mode && a.divider == b.divider && a.flickerShowsB == b.flickerShowsB && a.gain == b.gain;
 }
 
-// Uploads the composed frame when the frame or the view changed since the last upload.
-static void upload(WindowState& s) {
-  if (s.uploadedId == s.frame->id && sameCompose(s.uploadedCompose, s.compose)) return;
-  s.uploadedId = s.frame->id;
-  s.uploadedCompose = s.compose;
-  const Image img = screenshotImage(*s.frame, s.compose);
+static void uploadImage(WindowState& s, const Image& img) {
   const std::vector<uint8_t> rgba = toRgba8(img);
   glBindTexture(GL_TEXTURE_2D, s.texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width(), img.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE,
                rgba.data());
   s.textureW = img.width(), s.textureH = img.height();
+}
+
+// Uploads the composed frame when the frame or the view changed since the last upload; on a slow
+// frame (over 0.2 s), the tiles of the frame in flight as they finish.
+static void upload(WindowState& s) {
+  const bool slow =
+      s.pendingScreenshot.empty() && s.loop.rendering() && glfwGetTime() - s.lastFrameAt > 0.2;
+  if (slow) {
+    if (std::optional<Image> tiles = s.loop.progress(s.progressSeen)) {
+      uploadImage(s, *tiles);
+      s.uploadedId = 0;  // the finished frame replaces it
+      s.showingTiles = true;
+    }
+    if (s.showingTiles) return;
+  }
+  if (s.uploadedId == s.frame->id && sameCompose(s.uploadedCompose, s.compose)) return;
+  s.uploadedId = s.frame->id;
+  s.uploadedCompose = s.compose;
+  s.showingTiles = false;
+  uploadImage(s, screenshotImage(*s.frame, s.compose));
 }
 
 static void takeFrame(WindowState& s, Frame f) {
@@ -315,6 +330,7 @@ int runWindow(FrameLoop& loop, const WindowOptions& options) {
   s.fullscreen = fullscreen;
   s.compose = options.loop.compose;
   installInput(s);
+  loop.trackProgress(true);
   loop.request();
   s.frame = loop.wait();  // the first frame before the window shows anything
   if (!s.frame) throw std::runtime_error("the first frame did not finish");
