@@ -257,6 +257,25 @@ TEST(ViewFrames, ReloadKeepsTheLastGoodFrameOnABrokenFile) {
   EXPECT_FALSE(samePixels(next->a, first->a));
 }
 
+// A config file's scene is watched too; the error names the scene file's line.
+TEST(ViewFrames, ReloadWatchesTheConfigsScene) {
+  TempDir dir("view_reload_config");
+  const std::string scene = dir / "s.xml", config = dir / "c.xml";
+  const std::string good = *util::readText(kScene1);
+  writeFile(scene, good);
+  writeFile(config, "<rayman><system><resolution width=\"40\" height=\"30\"/><scene name=\"s.xml\"/>"
+                    "</system></rayman>\n");
+  view::FrameLoop loop(specFor(config));
+  EXPECT_EQ(loop.model()->files.size(), 2u);
+  std::string broken = good;
+  broken.replace(broken.find("<fov value=\"50\"/>"), 17, "<fov value=\"abc\"/>");
+  writeFile(scene, broken);
+  touchLater(scene);
+  EXPECT_TRUE(loop.checkReload());
+  EXPECT_NE(loop.error().find("s.xml:6"), std::string::npos) << loop.error();
+  EXPECT_EQ(loop.model()->a->settings().width, 40);  // the last good model
+}
+
 TEST(ViewFrames, LiveSwitchRebuildsAndABadOneKeepsTheModel) {
   view::FrameLoop loop(specFor(kScene1, {"resolution.width=48", "resolution.height=36"}));
   ASSERT_TRUE(loop.setOverride("shadow.use", "0"));
