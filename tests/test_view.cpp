@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/image.h"
+#include "render/camera.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
 #include "support.h"
@@ -127,7 +128,7 @@ TEST(ViewCamera, DollyScalesTheDistanceAndResetReturnsHome) {
 }
 
 TEST(ViewCamera, OrbitPathComesBackAfterOneTurn) {
-  const Camera c = view::orbitCamera(testCamera(), 6.28318531f);
+  const Camera c = orbitCamera(testCamera(), 6.28318531f);
   EXPECT_NEAR(glm::length(c.eye - testCamera().eye), 0.0f, 1e-3f);
 }
 
@@ -337,6 +338,19 @@ TEST(ViewCommand, BenchmarkPrintsTheSummary) {
     EXPECT_NE(json.out.find(key), std::string::npos) << key << "\n" << json.out;
   EXPECT_TRUE(std::regex_search(json.out, std::regex("\"ms\": \\[[0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\\]\\}")))
       << json.out;
+}
+
+// bench's moving-camera case beside the static one: the same image kept (the scene's camera), the
+// header says which.
+TEST(ViewCommand, BenchOrbitCase) {
+  const std::string base = "bench " + kScene1 + " --width 32 --height 24 --runs 2 --warmup 0 --backends thesis "
+                           "--presets none --no-flip";
+  for (const std::string camera : {"static", "orbit"}) {
+    const auto r = runTwintrace(base + " --camera " + camera);
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("camera " + camera), std::string::npos) << r.out;
+  }
+  EXPECT_NE(runTwintrace(base + " --camera sideways").code, 0);
 }
 
 TEST(ViewCommand, PathFileAndItsErrors) {

@@ -36,6 +36,7 @@ void printBenchHelp() {
       "  --list-presets     print the presets and exit\n"
       "  --runs N           timed frames per variant (default 15, as the thesis)\n"
       "  --warmup K         warm-up frames per variant (default 2)\n"
+      "  --camera C         static (default) | orbit: the timed frames turn once about the target\n"
       "  --json F, --csv F  every raw run; --report DIR: index.html with the time/error plot\n"
       "                     (not with --thesis or --scale)\n"
       "  --no-flip          skip the FLIP metric (faster)\n"
@@ -77,7 +78,7 @@ struct Opts {
   int runs = 15, warmup = 2, lights = 3, scalePoint = -1;
   bool runsGiven = false, warmupGiven = false;
   uint64_t seed = 1;
-  bool thesis = false, flip = true, listPresets = false;
+  bool thesis = false, flip = true, listPresets = false, orbit = false;
   std::vector<int> scale;
   double budget = 60.0;
 };
@@ -142,6 +143,11 @@ int runScale(const Opts& o, char** argv0) {
 
 }  // namespace
 
+static bool cameraIsOrbit(const std::string& c) {
+  if (c != "static" && c != "orbit") throw UsageError("--camera takes static | orbit, got '" + c + "'");
+  return c == "orbit";
+}
+
 int runBench(int argc, char** argv) {
   Args args(argc, argv, 1);
   Opts o;
@@ -158,6 +164,7 @@ int runBench(int argc, char** argv) {
     else if (a == "--csv") o.csv = args.value(a);
     else if (a == "--report") o.report = args.value(a);
     else if (a == "--no-flip") o.flip = false;
+    else if (a == "--camera") o.orbit = cameraIsOrbit(args.value(a));
     else if (a == "--thesis") o.thesis = true;
     else if (a == "--tables") o.tables = splitComma(args.value(a));
     else if (a == "--tables-file") o.tablesFile = args.value(a);
@@ -238,6 +245,7 @@ int runBench(int argc, char** argv) {
   plan.runs = o.runs;
   plan.warmup = o.warmup;
   plan.flip = o.flip;
+  plan.orbit = o.orbit;
   plan.backends = o.backends;
   const bench::Preset* none = bench::findPreset(presets, "none");
   if (!none) throw InputError(presetsPath + ": no preset 'none' (the lossless reference)");

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "render/camera.h"
 #include "util/files.h"
 #include "util/strings.h"
 
@@ -84,7 +85,8 @@ void applyPreset(Config& config, const Preset& preset) {
 
 // ---- the interleaved runner ------------------------------------------------------------------
 
-void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress) {
+void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress,
+                    bool orbit) {
   std::vector<std::unique_ptr<Pipeline>> live(cells.size());
   for (size_t i = 0; i < cells.size(); ++i) {
     Cell& c = cells[i];
@@ -105,7 +107,8 @@ void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progre
       if (!live[i]) continue;
       Cell& c = cells[i];
       RenderStats st;
-      Image img = live[i]->render(&st);
+      const float angle = orbit ? 6.28318531f * float(std::max(0, round - warmup)) / float(runs) : 0.0f;
+      Image img = live[i]->render(orbitCamera(c.scene->camera, angle), &st);
       if (round == 0) c.image = std::move(img);
       if (round >= warmup) {
         c.ms.push_back(st.seconds * 1e3);
@@ -209,7 +212,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
         cells.push_back(std::move(c));
         keys.emplace_back(b, p);
       }
-    runInterleaved(cells, plan.runs, plan.warmup, progress);
+    runInterleaved(cells, plan.runs, plan.warmup, progress, plan.orbit);
     for (size_t i = 0; i < cells.size(); ++i)
       if (!cells[i].setupError.empty())
         throw InputError(cells[i].setupError + " (preset '" + keys[i].second->name + "', backend " +
@@ -283,10 +286,11 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
     if (r.scene != scene) {
       scene = r.scene;
       const Config& c = plan.scenes.front().config;
-      std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s; speed-up = 1 - t/t_base, "
-                        "median of paired runs; error vs thesis/none)\n",
+      std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s, camera %s; "
+                        "speed-up = 1 - t/t_base, median of paired runs; error vs thesis/none)\n",
                    r.scene.c_str(), c.integer("resolution.width"), c.integer("resolution.height"),
-                   plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str());
+                   plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str(),
+                   plan.orbit ? "orbit" : "static");
       std::fprintf(out, "%-13s %-18s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %8s\n", "backend",
                    "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
                    "vs none", "vs thes", "PSNR", ">1/255", "FLIP");
@@ -337,6 +341,7 @@ void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const 
   std::ostringstream o;
   const Config& c = plan.scenes.front().config;
   o << "{\n  \"tool\": \"twintrace bench\",\n  \"runs\": " << plan.runs << ",\n  \"warmup\": " << plan.warmup
+    << ",\n  \"camera\": \"" << (plan.orbit ? "orbit" : "static") << "\""
     << ",\n  \"width\": " << c.integer("resolution.width") << ",\n  \"height\": "
     << c.integer("resolution.height") << ",\n  \"threads\": " << c.integer("threads.value")
     << ",\n  \"error_reference\": \"backend thesis, preset none\",\n  \"results\": [";

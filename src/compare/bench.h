@@ -61,7 +61,11 @@ struct Progress {
 
 // Renders every cell `warmup` times, then `runs` rounds of one frame per cell in order
 // (A B C A B C ...). A cell whose setup throws InputError keeps the message and is skipped.
-void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress);
+// With `orbit`, timed run i sees the scene's camera turned by 2 pi i / runs about its target
+// (orbitCamera): the moving-camera case, every per-frame optimization recomputed each frame. The
+// warm-up frames and the kept image use the scene's camera.
+void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress,
+                    bool orbit = false);
 
 // A progress line on stderr: "\r" updates on a terminal, a line every few seconds otherwise.
 Progress stderrProgress(const std::string& prefix);
@@ -105,6 +109,7 @@ struct BenchPlan {
   std::vector<const Preset*> presets;  // "none" first
   int runs = 15, warmup = 2;
   bool flip = true;
+  bool orbit = false;  // the moving camera (see runInterleaved)
 };
 
 // Runs the plan scene by scene; results in scene, backend, preset order.

@@ -75,4 +75,14 @@ class CameraFrame {
   float tanX_ = 0.0f, tanY_ = 0.0f;
 };
 
+// `home` with its eye turned about the up axis through the target by `angle` radians (Rodrigues):
+// the moving camera of `bench --camera orbit` and `view --benchmark --path orbit`.
+inline Camera orbitCamera(const Camera& home, float angle) {
+  const vec3 axis = glm::normalize(home.up), v = home.eye - home.target;
+  const float c = std::cos(angle), s = std::sin(angle);
+  Camera cam = home;
+  cam.eye = home.target + v * c + glm::cross(axis, v) * s + axis * (glm::dot(axis, v) * (1.0f - c));
+  return cam;
+}
+
 }  // namespace tt

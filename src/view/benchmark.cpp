@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "compare/bench.h"
+#include "render/camera.h"
 #include "view/camera_control.h"
 #include "view/compose.h"
 

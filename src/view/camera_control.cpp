@@ -44,12 +44,6 @@ void CameraController::dolly(float steps) {
   cam_.eye = cam_.target + glm::normalize(offset) * distance;
 }
 
-Camera orbitCamera(const Camera& home, float angle) {
-  Camera cam = home;
-  cam.eye = home.target + rotateAbout(home.eye - home.target, glm::normalize(home.up), angle);
-  return cam;
-}
-
 static std::string vecXml(const char* name, const vec3& v) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "<%s x=\"%.9g\" y=\"%.9g\" z=\"%.9g\"/>", name, double(v.x), double(v.y),

@@ -32,10 +32,6 @@ class CameraController {
   Camera cam_;
 };
 
-// `home` with its eye turned about the up axis through the target by `angle` radians: the
-// benchmark's orbit path.
-Camera orbitCamera(const Camera& home, float angle);
-
 // <camera> with eye, target, up, plane and fov, printed so that loading it gives the same floats.
 std::string cameraXml(const Camera& cam);
 
