@@ -39,7 +39,7 @@ static void listSettings() {
   for (const Setting& k : settingsRegistry()) {
     std::string help = k.help;
     if (k.appliesTo != kAllTargets) help += " (" + describeTargets(k.appliesTo) + ")";
-    if (k.kind == SettingKind::Thesis) help += " (accepted, no effect)";
+    if (k.kind == SettingKind::Thesis) help += " (accepted, no effect in render)";
     std::printf("  %-26s %-10s %-9s %-34s %s\n", k.key.c_str(), k.defaultValue.empty() ? "\"\"" : k.defaultValue.c_str(),
                 kindName(k.kind), describeValues(k).c_str(), help.c_str());
   }
