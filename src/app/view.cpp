@@ -33,8 +33,8 @@ static void printViewHelp() {
       "  --frames N         quit after N finished frames (renders continuously)\n"
       "  --screenshot F     write the last frame to F (.png | .exr) on quit\n"
       "  --headless         the same frame loop without a window (no display needed)\n"
-      "  --benchmark N M    N warm-up and M timed frames along --path; prints min/median/max ms,\n"
-      "                     fps, Mrays/s\n"
+      "  --benchmark N M    N warm-up and M timed frames along --path (the frame loop, no window);\n"
+      "                     prints min/median/max ms, fps, Mrays/s and where the CPU time went\n"
       "  --path P           static (default) | orbit | FILE (a camera a line: eye xyz target xyz)\n"
       "  --json             print the benchmark as JSON\n",
       commonFlagsHelp());

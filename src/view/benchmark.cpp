@@ -70,6 +70,7 @@ BenchmarkResult runBenchmark(FrameLoop& loop, int warmup, int frames, const Came
   r.scene = loop.spec().input;
   r.backend = a.backend().name();
   if (loop.model()->b) r.backend += " vs " + loop.model()->b->backend().name();
+  if (!loop.spec().comparePreset.empty()) r.backend += " + preset " + loop.spec().comparePreset;
   r.path = path.name();
   r.width = a.settings().width, r.height = a.settings().height;
   r.warmup = warmup, r.frames = frames;
