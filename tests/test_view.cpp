@@ -159,6 +159,10 @@ TEST(ViewFrames, ComposeSplitDiffAndDifferingPixels) {
   EXPECT_EQ(view::compose(a, b, o).at(3, 0), Color(1.0f));
   EXPECT_EQ(view::compose(a, b, o).at(0, 0), Color(0.0f));
   EXPECT_TRUE(samePixels(view::compose(a, Image(), o), a));  // not comparing: A
+  o.mode = view::ViewMode::Flip;
+  const Image flip = view::compose(a, b, o);
+  EXPECT_GT(flip.at(3, 0).r, 0.0f);  // the differing pixel glows
+  EXPECT_TRUE(samePixels(view::compose(a, a, o), Image(4, 1)));  // equal images: black
 }
 
 TEST(ViewFrames, HeadlessFrameEqualsThePipelinesFromAnyCamera) {

@@ -25,9 +25,9 @@ static void printViewHelp() {
       "options:\n"
       "%s"
       "  --preset NAME      apply a preset of tools/presets.txt\n"
-      "  --compare B2       also render with backend B2: A|B split, flicker and diff views\n"
+      "  --compare B2       also render with backend B2: A|B split, flicker, diff and FLIP views\n"
       "  --compare-preset P also render with preset P on top of A's switches\n"
-      "  --view MODE        a | b | split | flicker | diff (what screenshots show when comparing)\n"
+      "  --view MODE        a | b | split | flicker | diff | flip (what screenshots show when comparing)\n"
       "  --fullscreen       start fullscreen (config: resolution.fullscreen)\n"
       "  --loop             render continuously, not only on change (config: misc.doloop)\n"
       "  --frames N         quit after N finished frames (renders continuously)\n"
@@ -56,7 +56,8 @@ view::ViewMode parseMode(const std::string& m) {
   if (m == "split") return view::ViewMode::Split;
   if (m == "flicker") return view::ViewMode::Flicker;
   if (m == "diff") return view::ViewMode::Diff;
-  throw UsageError("--view takes a | b | split | flicker | diff, got '" + m + "'");
+  if (m == "flip") return view::ViewMode::Flip;
+  throw UsageError("--view takes a | b | split | flicker | diff | flip, got '" + m + "'");
 }
 
 bool takeViewFlag(const std::string& a, Args& args, ViewArgs& v) {

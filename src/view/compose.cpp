@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compare/bench_metrics.h"
+
 namespace tt::view {
 
 const char* viewModeName(ViewMode mode) {
@@ -12,6 +14,7 @@ const char* viewModeName(ViewMode mode) {
     case ViewMode::Split: return "A|B";
     case ViewMode::Flicker: return "flicker";
     case ViewMode::Diff: return "diff";
+    case ViewMode::Flip: return "FLIP";
   }
   return "?";
 }
@@ -33,6 +36,17 @@ static Image difference(const Image& a, const Image& b, float gain) {
   return out;
 }
 
+static Image flipMap(const Image& a, const Image& b) {
+  const std::vector<float> e = flipErrorMap(a, b);
+  Image out(a.width(), a.height());
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const float v = e[size_t(y) * size_t(a.width()) + size_t(x)];  // a heat ramp
+      out.at(x, y) = glm::clamp(Color(3.0f * v, 3.0f * v - 1.0f, 3.0f * v - 2.0f), 0.0f, 1.0f);
+    }
+  return out;
+}
+
 Image compose(const Image& a, const Image& b, const ComposeOptions& options) {
   if (b.width() != a.width() || b.height() != a.height()) return a;
   switch (options.mode) {
@@ -41,6 +55,7 @@ Image compose(const Image& a, const Image& b, const ComposeOptions& options) {
     case ViewMode::Split: return split(a, b, options.divider);
     case ViewMode::Flicker: return options.flickerShowsB ? b : a;
     case ViewMode::Diff: return difference(a, b, options.gain);
+    case ViewMode::Flip: return flipMap(a, b);
   }
   return a;
 }

@@ -1,4 +1,5 @@
-// What the window shows of a frame: A alone, B alone, A|B split at a divider, or |A-B| amplified;
+// What the window shows of a frame: A alone, B alone, A|B split at a divider, |A-B| amplified, or
+// the LDR-FLIP error map (compare/bench_metrics: black none, red, yellow, white the most);
 // the count of pixels whose 8-bit values differ and the A/B frame-time ratio. No window needed.
 #pragma once
 
@@ -10,7 +11,8 @@
 
 namespace tt::view {
 
-enum class ViewMode { A, B, Split, Flicker, Diff };
+enum class ViewMode { A, B, Split, Flicker, Diff, Flip };
+constexpr int kViewModes = 6;
 const char* viewModeName(ViewMode mode);
 
 struct ComposeOptions {

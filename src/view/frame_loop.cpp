@@ -66,7 +66,9 @@ Image RenderWorker::renderTracked(const Pipeline& p, const Camera& camera, Rende
   FrameControl control;
   control.cancel = &cancel_;
   if (track_)
-    control.tileDone = [this](const Image& img, int x0, int y0, int x1, int y1) { copyTile(img, x0, y0, x1, y1); };
+    control.tileDone = [this](const Image& img, int x0, int y0, int x1, int y1) {
+      copyTile(img, x0, y0, x1, y1);
+    };
   return p.render(camera, &stats, control);
 }
 

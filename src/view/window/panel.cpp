@@ -39,7 +39,8 @@ static void drawCompare(WindowState& s) {
   const std::string& preset = s.loop.spec().comparePreset;
   const std::string b = f.model->b->backend().name() + (preset.empty() ? "" : " + preset " + preset);
   ImGui::Text("A: %s   B: %s", f.model->a->backend().name().c_str(), b.c_str());
-  for (ViewMode m : {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff}) {
+  for (ViewMode m :
+       {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff, ViewMode::Flip}) {
     if (m != ViewMode::A) ImGui::SameLine();
     if (ImGui::RadioButton(viewModeName(m), s.compose.mode == m)) s.compose.mode = m;
   }

@@ -44,7 +44,7 @@ static void toggleFullscreen(WindowState& s) {
 
 static void cycleView(WindowState& s) {
   if (!s.loop.model()->b) return;
-  s.compose.mode = ViewMode((int(s.compose.mode) + 1) % 5);
+  s.compose.mode = ViewMode((int(s.compose.mode) + 1) % kViewModes);
 }
 
 // One step of a fly key (a tap moves this much; holding it moves on each frame too).
