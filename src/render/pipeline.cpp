@@ -18,4 +18,8 @@ Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return tt::render(scene_, camera, *backend_, settings_, stats);
 }
 
+Image Pipeline::render(const Camera& camera, RenderStats* stats, const FrameControl& control) const {
+  return tt::render(scene_, camera, *backend_, settings_, stats, &control);
+}
+
 }  // namespace tt

@@ -76,6 +76,10 @@ void RenderStats::add(const RenderStats& o) {
   skippedPixels += o.skippedPixels;
   filledPixels += o.filledPixels;
   nonFinite += o.nonFinite;
+  tileSeconds += o.tileSeconds;
+  primarySeconds += o.primarySeconds;
+  shadowSeconds += o.shadowSeconds;
+  reflectionSeconds += o.reflectionSeconds;
 }
 
 static constexpr int kTile = 16;
@@ -134,7 +138,8 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 }
 
 template <class TileFn>
-static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
+static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
+                        TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
   tbb::task_arena arena(settings.threads > 0 ? settings.threads : tbb::task_arena::automatic);
@@ -146,14 +151,16 @@ static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
                         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
                         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
                         for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                          for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
+                            if (cancel && cancel->load(std::memory_order_relaxed)) return;
                             fn(tx * tile, ty * tile);
+                          }
                       });
   });
 }
 
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats) {
+             RenderStats* stats, const FrameControl* control) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);
@@ -161,14 +168,28 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
   const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
   const FrameShared frame{scene, backend, *frameData, settings, reach};
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
+  const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  const auto tileDone = [&](int x0, int y0, int size) {
+    if (control && control->tileDone)
+      control->tileDone(img, x0, y0, std::min(x0 + size, img.width()), std::min(y0 + size, img.height()));
+  };
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
-    forEachTile(settings, square, [&](int x0, int y0) {
-      subsampleTile(tracers.local(), cam, settings, img, x0, y0, square);
+    forEachTile(settings, square, cancel, [&](int x0, int y0) {
+      Tracer& t = tracers.local();
+      const auto t0 = std::chrono::steady_clock::now();
+      subsampleTile(t, cam, settings, img, x0, y0, square);
+      t.stats().tileSeconds += secondsSince(t0);
+      tileDone(x0, y0, square);
     });
   } else {
-    forEachTile(settings, kTile,
-                [&](int x0, int y0) { renderTile(tracers.local(), cam, settings, img, x0, y0); });
+    forEachTile(settings, kTile, cancel, [&](int x0, int y0) {
+      Tracer& t = tracers.local();
+      const auto t0 = std::chrono::steady_clock::now();
+      renderTile(t, cam, settings, img, x0, y0);
+      t.stats().tileSeconds += secondsSince(t0);
+      tileDone(x0, y0, kTile);
+    });
   }
   if (settings.showExtents) drawExtents(scene, cam.view(), img);
   if (stats) {

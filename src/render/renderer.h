@@ -3,7 +3,9 @@
 // Parallel over fixed tiles, so the image is the same for any thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,13 +68,27 @@ struct RenderStats {
   uint64_t unlitObjects = 0;      // objects no light reaches (§3.3, with range checking)
   uint64_t nonFinite = 0;         // pixels whose colour was NaN/Inf (replaced by black); must stay 0
   double seconds = 0.0;
+  // Where the frame's time went, in CPU seconds summed over the render threads: all tiles, and
+  // the batched traversal calls in them (a tile's primary rays, its shadow batches, its reflection
+  // batch). Rays traced one at a time (shadow caching, sub-sampling, deeper reflections) are not
+  // timed apart: they count in tile time with the shading.
+  double tileSeconds = 0.0, primarySeconds = 0.0, shadowSeconds = 0.0, reflectionSeconds = 0.0;
   void add(const RenderStats& o);
+};
+
+// The viewer's hold on a frame in flight. When `cancel` becomes true, tiles not yet started are
+// skipped (checked once per tile): the frame returns early and is incomplete. `tileDone` is called
+// after each tile, on the render thread that drew it, with the image and the tile's pixels
+// [x0, x1) x [y0, y1), which no other thread writes (the rest of the image is being written).
+struct FrameControl {
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(const Image& img, int x0, int y0, int x1, int y1)> tileDone;
 };
 
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
 // builds the backend once).
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats = nullptr);
+             RenderStats* stats = nullptr, const FrameControl* control = nullptr);
 inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
                     RenderStats* stats = nullptr) {
   return render(scene, scene.camera, backend, settings, stats);
