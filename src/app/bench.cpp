@@ -13,6 +13,7 @@
 #include "app/verbs.h"
 #include "core/error.h"
 #include "compare/bench.h"
+#include "compare/budget.h"
 #include "compare/bench_thesis.h"
 #include "util/strings.h"
 
@@ -43,8 +44,8 @@ void printBenchHelp() {
       "  --tables IDS       with --thesis: only these tables\n"
       "  --scale N1,N2,...  random scenes of N spheres (one child process per point: peak RSS)\n"
       "  --lights L, --seed S, --scale-budget SEC (skip points predicted slower, default 60)\n"
-      "%s",
-      commonFlagsHelp());
+      "%s%s",
+      bench::budgetHelp(), commonFlagsHelp());
 }
 
 std::vector<std::string> splitComma(const std::string& s) { return util::splitList(s); }
@@ -80,6 +81,7 @@ struct Opts {
   bool thesis = false, flip = true, listPresets = false;
   std::vector<int> scale;
   double budget = 60.0;
+  bench::BudgetRequest frameBudget;  // --budget and its flags
 };
 
 int runScale(const Opts& o, char** argv0) {
@@ -165,6 +167,10 @@ int runBench(int argc, char** argv) {
     else if (a == "--seed") o.seed = seedValue(args, a);
     else if (a == "--scale-budget") o.budget = args.numberValue(a);
     else if (a == "--scale-point") o.scalePoint = args.intValue(a);
+    else if (a == "--budget") o.frameBudget.budgets = args.value(a);
+    else if (a == "--resolutions") o.frameBudget.resolutions = args.value(a);
+    else if (a == "--spheres") o.frameBudget.spheres = args.value(a);
+    else if (a == "--max-minutes") o.frameBudget.maxMinutes = args.value(a);
     else if (a == "--scale") {
       for (const std::string& s : splitComma(args.value(a))) {
         char* end = nullptr;
@@ -193,6 +199,15 @@ int runBench(int argc, char** argv) {
   {  // every --set must be a known switch before anything runs
     Config probe;
     for (const std::string& s : o.sets) applySet(probe, s);
+  }
+  if (!o.frameBudget.budgets.empty()) {
+    bench::BudgetRequest& q = o.frameBudget;
+    q.scenes = o.scenes, q.backends = o.backends, q.sets = o.sets, q.presetsFile = o.presetsFile;
+    q.json = o.json, q.report = o.report, q.flip = o.flip;
+    q.runs = o.runsGiven ? o.runs : -1, q.warmup = o.warmupGiven ? o.warmup : -1;
+    q.command = "twintrace";
+    for (int i = 0; i < argc; ++i) q.command += " " + std::string(argv[i]);
+    return bench::runBudgetCommand(q);
   }
   if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : backendNames();
 

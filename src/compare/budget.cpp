@@ -1,0 +1,723 @@
+#include "compare/budget.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "core/error.h"
+#include "scene/loader.h"
+#include "scene/settings.h"
+#include "util/strings.h"
+
+namespace tt::bench {
+
+// ---- the search ------------------------------------------------------------------------------
+
+Timing timingOf(std::vector<double> ms, double buildMs) {
+  Timing t;
+  t.buildMs = buildMs;
+  if (!ms.empty()) {
+    t.medianMs = median(ms);
+    t.minMs = *std::min_element(ms.begin(), ms.end());
+    t.maxMs = *std::max_element(ms.begin(), ms.end());
+  }
+  t.ms = std::move(ms);
+  return t;
+}
+
+const char* fitName(Fit fit) {
+  switch (fit) {
+    case Fit::Lossless: return "lossless";
+    case Fit::Lossy: return "lossy";
+    case Fit::NoFit: return "does not fit";
+    case Fit::Skipped: return "skipped";
+    case Fit::NotMeasured: return "not measured";
+  }
+  return "?";
+}
+
+static bool fits(const Timing& t, double budgetMs) {
+  return t.skipped.empty() && std::isfinite(t.medianMs) && t.medianMs <= budgetMs;
+}
+
+static bool straddles(const Timing& t, double budgetMs) {
+  return std::isfinite(t.minMs) && t.ms.size() > 1 && t.minMs <= budgetMs && t.maxMs > budgetMs;
+}
+
+static Answer answer(double budgetMs, Fit fit, const Rung& rung, const Timing& timing, std::string note) {
+  Answer a;
+  a.budgetMs = budgetMs;
+  a.fit = fit;
+  a.rung = rung;
+  a.timing = timing;
+  a.straddles = straddles(timing, budgetMs);
+  a.note = std::move(note);
+  if (a.straddles) a.note += std::string(a.note.empty() ? "" : "; ") + "min..max spread straddles the budget";
+  return a;
+}
+
+static std::string msText(double ms) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f ms", ms);
+  return b;
+}
+
+// The lossless candidate with the lowest median (pruned ones count with their probe frame).
+static int fastest(const std::vector<Timing>& t) {
+  int best = -1;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (std::isfinite(t[i].medianMs) && (best < 0 || t[i].medianMs < t[size_t(best)].medianMs)) best = int(i);
+  return best;
+}
+
+Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, double budgetMs,
+                  const MeasureFn& measure) {
+  if (lossless.empty()) return answer(budgetMs, Fit::NotMeasured, Rung{}, Timing{}, "no lossless candidate");
+  const std::vector<Timing> t = measure(lossless);
+  const int best = fastest(t);
+  if (best < 0) {
+    std::string why = t.front().skipped.empty() ? "no candidate could be timed" : t.front().skipped;
+    return answer(budgetMs, Fit::Skipped, lossless.front(), t.front(), why);
+  }
+  const Rung& base = lossless[size_t(best)];
+  if (fits(t[size_t(best)], budgetMs)) return answer(budgetMs, Fit::Lossless, base, t[size_t(best)], "");
+  const std::vector<Rung> rungs = ladder(base);
+  if (rungs.empty()) return answer(budgetMs, Fit::NoFit, base, t[size_t(best)], "no lossy rung");
+  // The lossiest rung first: when even it does not fit, nothing on the ladder is worth timing.
+  const Timing lossiest = measure({rungs.back()}).front();
+  if (!fits(lossiest, budgetMs)) {
+    const bool timed = std::isfinite(lossiest.medianMs);
+    return answer(budgetMs, Fit::NoFit, timed ? rungs.back() : base, timed ? lossiest : t[size_t(best)],
+                  "does not fit even at the lossiest setting" +
+                      (lossiest.skipped.empty() ? "" : " (" + lossiest.skipped + ")"));
+  }
+  for (const Rung& r : rungs) {
+    const Timing rt = measure({r}).front();
+    if (fits(rt, budgetMs)) return answer(budgetMs, Fit::Lossy, r, rt, "");
+  }
+  return answer(budgetMs, Fit::Lossy, rungs.back(), lossiest, "");  // not reached: the last rung fits
+}
+
+Rung onTop(const Rung& base, const Rung& lossy) {
+  Rung r = lossy;
+  r.name = base.name + "+" + lossy.name;
+  r.sets = base.sets;
+  r.sets.insert(r.sets.end(), lossy.sets.begin(), lossy.sets.end());
+  return r;
+}
+
+void orderLadder(std::vector<Rung>& rungs) {
+  std::stable_sort(rungs.begin(), rungs.end(), [](const Rung& a, const Rung& b) {
+    if (a.tier != b.tier) return a.tier < b.tier;
+    if (a.flip != b.flip) return a.flip < b.flip;
+    return a.pixelsOver < b.pixelsOver;
+  });
+}
+
+static Rung lossyRung(std::string name, std::vector<std::pair<std::string, std::string>> sets, int tier) {
+  Rung r;
+  r.name = std::move(name);
+  r.sets = std::move(sets);
+  r.lossy = true;
+  r.tier = tier;
+  return r;
+}
+
+static std::vector<std::pair<std::string, std::string>> sampling(int size, const char* threshold) {
+  return {{"sampling.type", "1"}, {"sampling.size", std::to_string(size)}, {"sampling.threshold", threshold}};
+}
+
+static std::vector<Rung> extraRungs() {
+  using Sets = std::vector<std::pair<std::string, std::string>>;
+  auto plus = [](Sets a, const Sets& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
+  const Sets skip{{"shadow.skipnext", "1"}}, refl0{{"reflection.depth", "0"}}, noShadow{{"shadow.use", "0"}};
+  return {lossyRung("sub8", sampling(8, "0.1"), 0),
+          lossyRung("sub8-t0.3", sampling(8, "0.3"), 0),
+          lossyRung("sub16-t0.3", sampling(16, "0.3"), 0),
+          lossyRung("sub16-t0.5+skip", plus(sampling(16, "0.5"), skip), 0),
+          lossyRung("refl0", refl0, 1),
+          lossyRung("noshadow", noShadow, 1),
+          lossyRung("refl0+sub8-t0.3+skip", plus(plus(refl0, sampling(8, "0.3")), skip), 1),
+          lossyRung("noshadow+refl0+sub16-t0.5", plus(plus(noShadow, refl0), sampling(16, "0.5")), 1)};
+}
+
+std::vector<Rung> lossyRungs(const std::vector<Preset>& presets) {
+  std::vector<Rung> out;
+  for (const Preset& p : presets) {
+    if (!p.lossy || !p.error.empty()) continue;
+    Rung r = lossyRung(p.name, {}, 0);
+    for (const auto& kv : p.sets) {
+      const Setting* s = findSetting(kv.first);
+      if (s && s->kind == SettingKind::Lossy) r.sets.push_back(kv);
+    }
+    const bool dup = std::any_of(out.begin(), out.end(), [&](const Rung& o) { return o.sets == r.sets; });
+    if (!r.sets.empty() && !dup) out.push_back(std::move(r));
+  }
+  for (Rung& r : extraRungs()) out.push_back(std::move(r));
+  return out;
+}
+
+std::vector<Rung> losslessRungs(const std::vector<Preset>& presets) {
+  std::vector<Rung> out;
+  for (const Preset& p : presets) {
+    if (p.lossy || !p.error.empty()) continue;
+    Rung r;
+    r.name = p.name;
+    r.sets = p.sets;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+double predictMs(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  const size_t n = std::min(xs.size(), ys.size());
+  if (n == 0 || !(xs[n - 1] > 0) || !(ys[n - 1] > 0)) return kUnmeasured;
+  double k = 1.0;
+  if (n >= 2 && xs[n - 2] > 0 && ys[n - 2] > 0 && xs[n - 1] != xs[n - 2])
+    k = std::clamp(std::log(ys[n - 1] / ys[n - 2]) / std::log(xs[n - 1] / xs[n - 2]), 0.0, 2.0);
+  return ys[n - 1] * std::pow(x / xs[n - 1], k);
+}
+
+// ---- parsing ---------------------------------------------------------------------------------
+
+static double number(const std::string& s, const char* what) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end || !std::isfinite(v) || v <= 0)
+    throw InputError(std::string(what) + " needs positive numbers, got '" + s + "'");
+  return v;
+}
+
+std::vector<double> parseBudgets(const std::string& text) {
+  std::vector<double> out;
+  for (const std::string& s : util::splitList(text)) out.push_back(number(s, "--budget"));
+  if (out.empty()) throw InputError("--budget needs milliseconds, e.g. 16.7 or 16.7,33.3");
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<Resolution> parseResolutions(const std::string& text) {
+  std::vector<Resolution> out;
+  for (const std::string& s : util::splitList(text)) {
+    const size_t x = s.find('x');
+    Resolution r;
+    if (x != std::string::npos) {
+      r.width = int(number(s.substr(0, x), "--resolutions"));
+      r.height = int(number(s.substr(x + 1), "--resolutions"));
+    }
+    if (x == std::string::npos || r.width > 16384 || r.height > 16384 || r.label() != s)
+      throw InputError("--resolutions needs WxH items like 640x480, got '" + s + "'");
+    out.push_back(r);
+  }
+  if (out.empty()) throw InputError("--resolutions needs at least one WxH");
+  return out;
+}
+
+std::vector<int> parseSpheres(const std::string& text) {
+  std::vector<int> out;
+  for (const std::string& s : util::splitList(text)) {
+    const auto n = util::parseUnsigned(s);
+    if (!n || *n > 100000000u) throw InputError("--spheres needs sphere counts, got '" + s + "'");
+    out.push_back(int(*n));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// ---- the driver ------------------------------------------------------------------------------
+
+namespace {
+
+struct OutOfTime {};
+
+struct SceneCase {
+  std::string label;
+  int spheres = 0;
+  bool generated = false;
+  Scene scene;
+  Config config;
+};
+
+using Clock = std::chrono::steady_clock;
+using Series = std::vector<std::pair<double, double>>;  // (x, ms), x ascending
+
+struct Context {
+  Context(const BudgetOptions& options, const Preset& nonePreset, const Progress* p)
+      : o(options), none(nonePreset), progress(p) {}
+  const BudgetOptions& o;
+  const Preset& none;
+  const Progress* progress = nullptr;
+  Clock::time_point start = Clock::now();
+  double deadlineS = 0.0;  // 0: none
+  int frames = 0, cellsDone = 0, cellsTotal = 0;
+  std::string label;
+  std::map<std::string, Series> byN, byPixels;  // prediction history per (backend, res|N, rung)
+  std::map<std::string, Series> lossiestByN, buildByN;
+
+  double farMs() const { return o.farFactor * o.budgetsMs.back(); }
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
+  void checkTime() const {
+    if (deadlineS > 0 && elapsed() > deadlineS) throw OutOfTime{};
+  }
+  void tick() {
+    ++frames;
+    if (!progress || !progress->report) return;
+    const double perCell = cellsDone > 0 ? double(frames) / cellsDone : 2.0 * frames + 10;
+    const int total = std::max(frames + 1, int(frames + perCell * (cellsTotal - cellsDone)));
+    progress->report(label, frames, total, elapsed());
+  }
+};
+
+double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
+  ctx.checkTime();
+  RenderStats st;
+  Image img = p.render(&st);
+  if (keep && keep->width() == 0) *keep = std::move(img);
+  ctx.tick();
+  return st.seconds * 1e3;
+}
+
+struct Batch {
+  std::vector<Timing> timings;
+  std::vector<Image> images;  // the first frame of each
+};
+
+// Builds every config, renders one probe frame of each (a configuration far over budget stops
+// there), then the remaining warm-up frames and `runs` rounds interleaved (A B C A B C ...).
+Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>& configs) {
+  const size_t n = configs.size();
+  Batch b{std::vector<Timing>(n), std::vector<Image>(n)};
+  std::vector<std::unique_ptr<Pipeline>> live(n);
+  for (size_t i = 0; i < n; ++i) {
+    ctx.checkTime();
+    try {
+      live[i] = std::make_unique<Pipeline>(scene, configs[i]);
+      b.timings[i].buildMs = live[i]->buildMs();
+    } catch (const InputError& e) {
+      b.timings[i].skipped = e.what();
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!live[i]) continue;
+    const double probe = frameMs(ctx, *live[i], &b.images[i]);
+    if (probe <= ctx.farMs()) continue;
+    b.timings[i] = timingOf({probe}, b.timings[i].buildMs);
+    b.timings[i].skipped = "one frame took " + msText(probe) + ", far over budget: not timed further";
+    live[i].reset();
+  }
+  std::vector<std::vector<double>> ms(n);
+  const int warm = std::max(0, ctx.o.warmup - 1);  // the probe was the first warm-up frame
+  for (int round = 0; round < warm + ctx.o.runs; ++round)
+    for (size_t i = 0; i < n; ++i)
+      if (live[i]) {
+        const double t = frameMs(ctx, *live[i], nullptr);
+        if (round >= warm) ms[i].push_back(t);
+      }
+  for (size_t i = 0; i < n; ++i)
+    if (live[i]) b.timings[i] = timingOf(std::move(ms[i]), b.timings[i].buildMs);
+  return b;
+}
+
+Config configFor(const Config& cellBase, const Preset& none, const Rung& r) {
+  Config c = cellBase;
+  const std::string backend = c.str("backend.name");
+  applyPreset(c, none);
+  for (const auto& [k, v] : r.sets) c.set(k, v, "budget rung '" + r.name + "'");
+  c.set("backend.name", backend, "--backends");
+  return c;
+}
+
+// The lossless candidates that differ for this backend: switches the registry says do not apply
+// to it are reset to none's value, and configurations that then coincide are timed once.
+std::vector<Rung> distinctFor(const std::vector<Rung>& rungs, const Config& cellBase, const Preset& none) {
+  std::vector<Rung> out;
+  std::vector<std::map<std::string, std::string>> seen;
+  const Config plain = configFor(cellBase, none, Rung{});
+  for (const Rung& r : rungs) {
+    Config c = configFor(cellBase, none, r);
+    for (const auto& kv : r.sets) {
+      const Setting* s = findSetting(kv.first);
+      if (s && !(s->appliesTo & c.target())) c.set(kv.first, plain.str(kv.first), "budget");
+    }
+    if (std::find(seen.begin(), seen.end(), c.values()) != seen.end()) continue;
+    seen.push_back(c.values());
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string key3(const std::string& a, const std::string& b, const std::string& c) { return a + "|" + b + "|" + c; }
+
+// From the history's points below x; NaN with fewer than `minPoints` (one point says nothing
+// about how a structure grows with N: overhead dominates small scenes).
+double predictFrom(const std::map<std::string, Series>& h, const std::string& key, double x, size_t minPoints) {
+  const auto it = h.find(key);
+  if (it == h.end()) return kUnmeasured;
+  std::vector<double> xs, ys;
+  for (const auto& [px, py] : it->second)
+    if (px < x) xs.push_back(px), ys.push_back(py);
+  return xs.size() < minPoints ? kUnmeasured : predictMs(xs, ys, x);
+}
+
+struct ImageSet {  // per (scene, resolution): the reference and the lossy rungs' error
+  Image reference;
+  bool haveErrors = false;
+  ErrorSet errors;
+};
+
+class CellMeasurer {
+ public:
+  CellMeasurer(Context& ctx, const SceneCase& sc, const Resolution& res, const Config& base, ImageSet& images,
+               const std::vector<Rung>& lossy)
+      : ctx_(ctx), sc_(sc), res_(res), base_(base), images_(images), lossy_(lossy) {}
+
+  std::vector<Timing> measure(const std::vector<Rung>& rungs) {
+    std::vector<Timing> out(rungs.size());
+    std::vector<size_t> todo;
+    size_t leastPredicted = rungs.size();
+    bool anyTimed = false;
+    for (size_t i = 0; i < rungs.size(); ++i) {
+      const auto it = std::find_if(done_.begin(), done_.end(), [&](const Measured& m) { return m.rung.name == rungs[i].name; });
+      const double predicted = it == done_.end() ? predict(rungs[i]) : kUnmeasured;
+      if (it != done_.end()) out[i] = it->timing, anyTimed |= std::isfinite(it->timing.medianMs);
+      else if (!(predicted > ctx_.farMs())) todo.push_back(i);
+      else out[i].skipped = "predicted " + msText(predicted) + " from smaller scenes or resolutions: not measured";
+      if (predicted > ctx_.farMs() && (leastPredicted == rungs.size() || predicted < predict(rungs[leastPredicted])))
+        leastPredicted = i;
+    }
+    // Never skip a whole batch on predictions: its least predicted configuration is probed.
+    if (todo.empty() && !anyTimed && leastPredicted < rungs.size()) todo.push_back(leastPredicted);
+    std::vector<Config> configs;
+    for (size_t i : todo) configs.push_back(configFor(base_, ctx_.none, rungs[i]));
+    Batch b = measureConfigs(ctx_, sc_.scene, configs);
+    for (size_t k = 0; k < todo.size(); ++k) {
+      out[todo[k]] = b.timings[k];
+      remember(rungs[todo[k]], b.timings[k], b.images[k]);
+    }
+    for (size_t i = 0; i < rungs.size(); ++i)
+      if (std::none_of(done_.begin(), done_.end(), [&](const Measured& m) { return m.rung.name == rungs[i].name; }))
+        done_.push_back({rungs[i], out[i]});
+    return out;
+  }
+
+  std::vector<Rung> ladder(const Rung& base) {
+    ensureErrors();
+    std::vector<Rung> rungs;
+    for (Rung r : lossy_) {
+      for (const auto& [name, e] : images_.errors.errors)
+        if (name == r.name) r.flip = std::isfinite(e.flip) ? e.flip : e.meanAbs, r.pixelsOver = e.pixelsOver;
+      rungs.push_back(onTop(base, r));
+    }
+    orderLadder(rungs);
+    return rungs;
+  }
+
+  const std::vector<Measured>& measured() const { return done_; }
+  const Image& bestLosslessImage() const { return bestImage_; }
+
+ private:
+  // The lower of the extrapolations from smaller resolutions (same scene) and smaller N (same
+  // resolution): NaN when neither has enough points.
+  double predict(const Rung& r) const {
+    const std::string& b = base_.str("backend.name");
+    double p = predictFrom(ctx_.byPixels, key3(b, sc_.label, r.name), double(res_.width) * res_.height, 1);
+    if (sc_.generated) {
+      const double q = predictFrom(ctx_.byN, key3(b, res_.label(), r.name), sc_.spheres, 2);
+      p = std::isfinite(p) ? (std::isfinite(q) ? std::min(p, q) : p) : q;
+    }
+    return p;
+  }
+
+  void remember(const Rung& r, const Timing& t, Image& img) {
+    if (!std::isfinite(t.medianMs)) return;
+    const std::string& b = base_.str("backend.name");
+    ctx_.byPixels[key3(b, sc_.label, r.name)].push_back({double(res_.width) * res_.height, t.medianMs});
+    if (sc_.generated) ctx_.byN[key3(b, res_.label(), r.name)].push_back({double(sc_.spheres), t.medianMs});
+    if (!r.lossy && (bestImage_.width() == 0 || t.medianMs < bestMs_)) bestImage_ = std::move(img), bestMs_ = t.medianMs;
+  }
+
+  void ensureErrors() {
+    if (images_.haveErrors) return;
+    images_.haveErrors = true;
+    images_.errors.scene = sc_.label;
+    images_.errors.resolution = res_.label();
+    for (const Rung& r : lossy_) {
+      ctx_.checkTime();
+      Config c = configFor(referenceBase(), ctx_.none, r);
+      if (sc_.spheres > 200) c.set("hierarchy.type", "bvh", "budget reference");
+      const Image img = Pipeline(sc_.scene, c).render();
+      images_.errors.errors.push_back({r.name, errorMetrics(images_.reference, img, ctx_.o.flip)});
+    }
+  }
+
+  Config referenceBase() const {
+    Config c = base_;
+    c.set("backend.name", "thesis", "budget reference");
+    return c;
+  }
+
+  Context& ctx_;
+  const SceneCase& sc_;
+  Resolution res_;
+  Config base_;
+  ImageSet& images_;
+  const std::vector<Rung>& lossy_;
+  std::vector<Measured> done_;
+  Image bestImage_;
+  double bestMs_ = 0.0;
+};
+
+std::vector<SceneCase> sceneCases(const BudgetOptions& o) {
+  std::vector<SceneCase> out;
+  for (const std::string& path : o.thesisScenes) {
+    SceneInput in = loadSceneOrConfig(path);
+    SceneCase sc;
+    sc.label = util::split(std::filesystem::path(path).stem().string(), '_').front();
+    sc.spheres = int(in.scene.spheres.size());
+    sc.scene = std::move(in.scene);
+    sc.config = in.config;
+    out.push_back(std::move(sc));
+  }
+  for (int n : o.spheres) {
+    SceneCase sc;
+    sc.label = "N=" + std::to_string(n);
+    sc.spheres = n;
+    sc.generated = true;
+    sc.scene = makeRandomScene(n, o.lights, o.seed);
+    out.push_back(std::move(sc));
+  }
+  return out;
+}
+
+Config cellBase(const BudgetOptions& o, const SceneCase& sc, const Resolution& r, const std::string& backend) {
+  Config c = sc.config;
+  for (const std::string& s : o.sets) {
+    const auto kv = util::splitKeyValue(s);
+    if (kv) c.set(kv->key, kv->value, "--set");
+  }
+  c.set("resolution.width", std::to_string(r.width), "--resolutions");
+  c.set("resolution.height", std::to_string(r.height), "--resolutions");
+  c.set("backend.name", backend, "--backends");
+  return c;
+}
+
+// A generated scene whose lossiest rung (or build) at smaller N extrapolates far over budget.
+std::string predictedCellSkip(const Context& ctx, const SceneCase& sc, const Resolution& r, const std::string& b) {
+  if (!sc.generated) return "";
+  const double frame = predictFrom(ctx.lossiestByN, key3(b, r.label(), ""), sc.spheres, 2);
+  if (std::isfinite(frame) && frame > ctx.farMs())
+    return "predicted " + msText(frame) + " at the lossiest setting (extrapolated from smaller N): not measured";
+  const double build = predictFrom(ctx.buildByN, b, sc.spheres, 2);
+  if (std::isfinite(build) && build > ctx.o.maxBuildMs)
+    return "backend build predicted " + msText(build) + " (extrapolated from smaller N): not measured";
+  return "";
+}
+
+CellResult emptyCell(const SceneCase& sc, const Resolution& r, const std::string& b) {
+  CellResult c;
+  c.scene = sc.label;
+  c.spheres = sc.spheres;
+  c.resolution = r;
+  c.backend = b;
+  return c;
+}
+
+void allAnswers(CellResult& cell, const BudgetOptions& o, Fit fit, const std::string& note) {
+  cell.answers.clear();
+  for (double budget : o.budgetsMs) {
+    Answer a;
+    a.budgetMs = budget;
+    a.fit = fit;
+    a.note = note;
+    cell.answers.push_back(a);
+  }
+}
+
+void learnFromCell(Context& ctx, const SceneCase& sc, const CellResult& cell) {
+  if (!sc.generated) return;
+  double build = kUnmeasured;
+  for (const Measured& m : cell.measured)
+    if (!m.rung.lossy && m.timing.buildMs > 0) build = std::isfinite(build) ? std::min(build, m.timing.buildMs) : m.timing.buildMs;
+  if (std::isfinite(build)) ctx.buildByN[cell.backend].push_back({double(sc.spheres), std::max(build, 1e-3)});
+  for (const Answer& a : cell.answers)
+    if (a.fit == Fit::NoFit && std::isfinite(a.timing.medianMs) && a.rung.lossy) {
+      ctx.lossiestByN[key3(cell.backend, cell.resolution.label(), "")].push_back({double(sc.spheres), a.timing.medianMs});
+      break;
+    }
+}
+
+CellResult measureCell(Context& ctx, const SceneCase& sc, const Resolution& r, const std::string& backend,
+                       ImageSet& images, const std::vector<Rung>& lossless, const std::vector<Rung>& lossy) {
+  CellResult cell = emptyCell(sc, r, backend);
+  const std::string skip = predictedCellSkip(ctx, sc, r, backend);
+  if (!skip.empty()) {
+    allAnswers(cell, ctx.o, Fit::Skipped, skip);
+    return cell;
+  }
+  const Config base = cellBase(ctx.o, sc, r, backend);
+  if (images.reference.width() == 0) images.reference = referenceImage(sc.scene, base, ctx.none);
+  CellMeasurer m(ctx, sc, r, base, images, lossy);
+  const std::vector<Rung> candidates = distinctFor(lossless, base, ctx.none);
+  const MeasureFn measure = [&](const std::vector<Rung>& rs) { return m.measure(rs); };
+  const LadderFn ladder = [&](const Rung& b) { return m.ladder(b); };
+  for (double budget : ctx.o.budgetsMs) cell.answers.push_back(searchCell(candidates, ladder, budget, measure));
+  cell.measured = m.measured();
+  if (m.bestLosslessImage().width() > 0)
+    cell.losslessPixelsOver = int64_t(errorMetrics(images.reference, m.bestLosslessImage(), false).pixelsOver);
+  return cell;
+}
+
+// Tab C.1 today: the thesis scenes at 320x240, the four rows interleaved, per backend.
+void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases, const std::vector<Preset>& presets) {
+  static const char* names[] = {"none", "thesis-c1-lossless", "thesis-c1-lossy", "thesis-c1-both"};
+  static const std::vector<std::vector<double>> published = {{0.70, 0.40, 0.34, 0.30}, {0.64, 0.41, 0.20, 0.19},
+                                                             {5.42, 1.93, 1.77, 1.51}};
+  for (size_t s = 0; s < cases.size() && !cases[s].generated; ++s)
+    for (const std::string& b : ctx.o.backends) {
+      ThesisRow row{cases[s].label, b, s < published.size() ? published[s] : std::vector<double>{}, {}};
+      std::vector<Config> configs;
+      for (const char* n : names) {
+        const Preset* p = findPreset(presets, n);
+        Rung r;
+        r.name = n;
+        if (p) r.sets = p->sets;
+        configs.push_back(configFor(cellBase(ctx.o, cases[s], {320, 240}, b), ctx.none, r));
+      }
+      ctx.label = cases[s].label + " " + b + " Tab C.1";
+      for (const Timing& t : measureConfigs(ctx, cases[s].scene, configs).timings) row.todayMs.push_back(t.medianMs);
+      run.thesis.push_back(row);
+    }
+}
+
+std::string firstLine(const std::string& path, const std::string& prefix) {
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind(prefix, 0) == 0) return util::trim(line.substr(line.find(':') + 1));
+  return "";
+}
+
+Machine machine(const BudgetOptions& o) {
+  Machine m;
+  m.cpu = firstLine("/proc/cpuinfo", "model name");
+  m.cores = int(std::thread::hardware_concurrency());
+  Config c;
+  for (const std::string& s : o.sets)
+    if (const auto kv = util::splitKeyValue(s)) c.set(kv->key, kv->value, "--set");
+  m.threads = c.integer("threads.value") > 0 ? c.integer("threads.value") : m.cores;
+  std::ifstream f("/proc/loadavg");
+  std::getline(f, m.loadBefore);
+  return m;
+}
+
+void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases, const std::vector<Preset>& presets) {
+  const std::vector<Rung> lossless = losslessRungs(presets), lossy = lossyRungs(presets);
+  bool stopped = false;
+  try {
+    thesisRows(ctx, run, cases, presets);
+  } catch (const OutOfTime&) {
+    stopped = true;
+  }
+  for (const SceneCase& sc : cases)
+    for (const Resolution& r : ctx.o.resolutions) {
+      ImageSet images;
+      for (const std::string& b : ctx.o.backends) {
+        ctx.label = sc.label + " " + r.label() + " " + b;
+        CellResult cell = emptyCell(sc, r, b);
+        if (!stopped) {
+          try {
+            cell = measureCell(ctx, sc, r, b, images, lossless, lossy);
+            learnFromCell(ctx, sc, cell);
+          } catch (const OutOfTime&) {
+            stopped = true;
+          }
+        }
+        if (stopped) allAnswers(cell, ctx.o, Fit::NotMeasured, "stopped by --max-minutes");
+        run.cells.push_back(std::move(cell));
+        ++ctx.cellsDone;
+      }
+      if (images.haveErrors) run.errors.push_back(images.errors);
+    }
+  if (stopped) run.complete = false, run.stopReason = "--max-minutes reached";
+}
+
+}  // namespace
+
+Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none) {
+  Config c = cellConfig;
+  applyPreset(c, none);
+  c.set("backend.name", "thesis", "budget reference");
+  if (scene.spheres.size() > 200) c.set("hierarchy.type", "bvh", "budget reference");
+  return Pipeline(scene, c).render();
+}
+
+std::string referenceDescription() {
+  return "backend thesis, preset none (above 200 spheres through hierarchy.type=bvh, which the lossless tests "
+         "show gives the same image bit for bit); the double-precision reference backend is not in yet";
+}
+
+BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets, const Progress* progress) {
+  const Preset* none = findPreset(presets, "none");
+  if (!none) throw InputError("the presets have no 'none' (the baseline)");
+  BudgetRun run;
+  run.options = options;
+  run.machine = machine(options);
+  run.reference = referenceDescription();
+  run.ladder = lossyRungs(presets);
+  const std::vector<SceneCase> cases = sceneCases(options);
+  Context ctx(options, *none, progress);
+  ctx.deadlineS = options.maxMinutes * 60.0;
+  ctx.cellsTotal = int(cases.size() * options.resolutions.size() * options.backends.size());
+  measureAll(ctx, run, cases, presets);
+  std::ifstream f("/proc/loadavg");
+  std::getline(f, run.machine.loadAfter);
+  run.seconds = ctx.elapsed();
+  return run;
+}
+
+// ---- the verb --------------------------------------------------------------------------------
+
+const char* budgetHelp() {
+  return "  --budget MS[,MS]   frame budget(s) in ms (16.7 = 60 fps, 33.3 = 30 fps): per scene, resolution\n"
+         "                     and backend the fastest lossless preset that fits, else the first lossy\n"
+         "                     setting (ordered by FLIP against the thesis/none image) that fits\n"
+         "  --resolutions L    with --budget: WxH list (default 320x240,640x480,1280x720,1920x1080)\n"
+         "  --spheres L        with --budget: generated scenes (default 10,...,1000000); the thesis\n"
+         "                     scenes 1-3 (or the SCENES given) are measured too\n"
+         "  --max-minutes M    with --budget: stop after M minutes and write what was measured\n";
+}
+
+int runBudgetCommand(const BudgetRequest& q) {
+  BudgetOptions o;
+  o.budgetsMs = parseBudgets(q.budgets);
+  if (!q.resolutions.empty()) o.resolutions = parseResolutions(q.resolutions);
+  if (!q.spheres.empty()) o.spheres = parseSpheres(q.spheres);
+  if (!q.maxMinutes.empty()) o.maxMinutes = number(q.maxMinutes, "--max-minutes");
+  if (!q.backends.empty()) o.backends = q.backends;
+  o.sets = q.sets;
+  if (q.runs > 0) o.runs = q.runs;
+  if (q.warmup >= 0) o.warmup = q.warmup;
+  o.flip = q.flip;
+  o.command = q.command;
+  o.thesisScenes = q.scenes;
+  if (o.thesisScenes.empty())
+    for (const char* s : {"scenes/scene1_config.xml", "scenes/scene2_config.xml", "scenes/scene3_config.xml"})
+      o.thesisScenes.push_back(findDataFile(s));
+  const std::vector<Preset> presets = loadPresets(findDataFile(q.presetsFile));
+  const Progress progress = stderrProgress("budget");
+  const BudgetRun run = runBudget(o, presets, &progress);
+  printBudgetTables(run, stdout);
+  if (!q.json.empty()) writeBudgetJson(run, q.json);
+  if (!q.report.empty()) {
+    writeBudgetReport(run, q.report);
+    std::printf("\nreport: %s/index.html\n", q.report.c_str());
+  }
+  return 0;
+}
+
+}  // namespace tt::bench

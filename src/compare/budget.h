@@ -1,0 +1,182 @@
+// `twintrace bench --budget MS` (issue 15): the thesis's question -- what has to be given up in
+// image quality and scene complexity to ray trace in real time on one computer -- answered for
+// this machine. For every scene (N generated spheres, the thesis scenes 1-3), resolution and
+// backend: the fastest lossless preset if it fits the frame budget, else the first rung of a
+// lossy ladder ordered by measured error that fits, else "does not fit".
+//
+// The search (searchCell) is a pure function over a measure callback, so tests drive it with
+// injected timings; runBudget is the driver that renders, and the writers turn its BudgetRun
+// into tables, JSON and an HTML page.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "compare/bench.h"
+#include "compare/bench_metrics.h"
+
+namespace tt::bench {
+
+constexpr double kUnmeasured = std::numeric_limits<double>::quiet_NaN();
+
+// ---- the search (pure) -----------------------------------------------------------------------
+// One configuration: a lossless preset, or a lossless base with lossy switches on top.
+struct Rung {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> sets;  // applied over the cell's config + none
+  bool lossy = false;
+  int tier = 0;  // lossy: 0 = the thesis's lossy switches, 1 = last resorts (less reflection, no shadows)
+  double flip = 0.0;        // mean FLIP against the reference image (0 for lossless)
+  uint64_t pixelsOver = 0;  // pixels with a channel over 1/255 against the reference
+};
+
+struct Timing {
+  std::vector<double> ms;  // timed frames (a pruned configuration: its one probe frame)
+  double medianMs = kUnmeasured, minMs = kUnmeasured, maxMs = kUnmeasured, buildMs = 0.0;
+  std::string skipped;  // non-empty: not timed in full, and why (predicted or probed far over budget)
+};
+Timing timingOf(std::vector<double> ms, double buildMs);  // median/min/max of the frames
+
+enum class Fit { Lossless, Lossy, NoFit, Skipped, NotMeasured };
+const char* fitName(Fit fit);
+
+struct Answer {
+  double budgetMs = 0.0;
+  Fit fit = Fit::NotMeasured;
+  Rung rung;                  // the configuration that fits (NoFit: the lossiest one measured)
+  Timing timing;              // its timing
+  bool straddles = false;     // its min..max spread contains the budget
+  std::string note;
+};
+
+// Times a batch of configurations, interleaved; one Timing per rung, in order.
+using MeasureFn = std::function<std::vector<Timing>(const std::vector<Rung>&)>;
+// The lossy ladder for a lossless base, ordered by error (called only when no lossless one fits).
+using LadderFn = std::function<std::vector<Rung>(const Rung& base)>;
+
+// Every lossless candidate measured in one interleaved batch; the one with the lowest median is
+// the lossless choice and fits when its median <= budget. Otherwise the ladder's rungs are
+// measured one by one, stopping at the first whose median fits. Rungs whose timing is `skipped`
+// never fit. Nothing lossier than the answer is measured.
+Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, double budgetMs,
+                  const MeasureFn& measure);
+
+// The lossy ladder on top of `base`: base's switches, then the rung's (name "base+rung").
+Rung onTop(const Rung& base, const Rung& lossy);
+// Orders lossy rungs: tier, then FLIP, then pixels over 1/255, then name (stable).
+void orderLadder(std::vector<Rung>& rungs);
+// The lossy rungs: the lossy presets of `presets` with their lossless switches removed
+// (duplicates dropped), then larger sub-sampling grids and thresholds, then the last resorts.
+std::vector<Rung> lossyRungs(const std::vector<Preset>& presets);
+// The lossless presets that load (their switches exist), as rungs.
+std::vector<Rung> losslessRungs(const std::vector<Preset>& presets);
+
+// y at x extrapolated from measured (xs, ys) (x ascending, ys > 0): a power law through the last
+// two points (exponent clamped to [0, 2]), linear in x from one point; NaN without points.
+double predictMs(const std::vector<double>& xs, const std::vector<double>& ys, double x);
+
+// ---- the run ---------------------------------------------------------------------------------
+struct Resolution {
+  int width = 0, height = 0;
+  std::string label() const { return std::to_string(width) + "x" + std::to_string(height); }
+};
+
+struct BudgetOptions {
+  std::vector<double> budgetsMs{16.7};
+  std::vector<Resolution> resolutions{{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
+  std::vector<int> spheres{10, 100, 1000, 10000, 100000, 1000000};
+  std::vector<std::string> thesisScenes;  // config files of the thesis scenes (may be empty)
+  std::vector<std::string> backends{"thesis", "embree"};
+  std::vector<std::string> sets;          // --set/--threads ... applied to every cell
+  int runs = 5, warmup = 1, lights = 3;
+  uint64_t seed = 1;
+  double maxMinutes = 0.0;  // 0: no limit
+  double farFactor = 3.0;   // "far over budget": predicted or probed above farFactor x the largest budget
+  double maxBuildMs = 60000.0;  // skip a cell whose backend build is predicted longer
+  bool flip = true;
+  std::string command;      // the command line, for the report
+};
+
+// The lossy rungs' error, measured once per (scene, resolution) on the reference backend.
+struct ErrorSet {
+  std::string scene, resolution;
+  std::vector<std::pair<std::string, ErrorMetrics>> errors;  // lossy rung name -> error
+};
+
+struct Measured {
+  Rung rung;
+  Timing timing;
+};
+
+struct CellResult {
+  std::string scene;  // "N=1000", "scene1"
+  int spheres = 0;
+  Resolution resolution;
+  std::string backend;
+  std::vector<Measured> measured;  // every configuration timed (or pruned) in the cell
+  std::vector<Answer> answers;     // one per budget
+  int64_t losslessPixelsOver = -1; // the lossless choice's first frame against the reference, -1: not checked
+};
+
+// The thesis's Tab C.1 rows rerun today at 320x240.
+struct ThesisRow {
+  std::string scene, backend;
+  std::vector<double> published;  // s: none, lossless, lossy, both
+  std::vector<double> todayMs;    // median ms, same order
+};
+
+struct Machine {
+  std::string cpu;
+  int cores = 0, threads = 0;
+  std::string loadBefore, loadAfter;
+};
+
+struct BudgetRun {
+  BudgetOptions options;
+  Machine machine;
+  std::string reference;  // how the reference image was made
+  std::vector<Rung> ladder;  // the lossy rungs, unordered
+  std::vector<ErrorSet> errors;
+  std::vector<CellResult> cells;
+  std::vector<ThesisRow> thesis;
+  bool complete = true;
+  std::string stopReason;
+  double seconds = 0.0;
+};
+
+// The reference image every error is measured against: the thesis backend with preset `none`
+// (above 1000 spheres through its BVH, which gives the same image bit for bit). One function, so
+// the reference backend of the accuracy issue can take its place.
+Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none);
+std::string referenceDescription();
+
+// Measures everything `options` asks; stops at --max-minutes with what it has (complete=false).
+BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets, const Progress* progress);
+
+// ---- output ----------------------------------------------------------------------------------
+void printBudgetTables(const BudgetRun& run, std::FILE* out);
+std::string budgetJson(const BudgetRun& run);
+void writeBudgetJson(const BudgetRun& run, const std::string& path);  // atomically
+void writeBudgetReport(const BudgetRun& run, const std::string& dir);  // DIR/index.html, atomically
+
+// ---- the verb --------------------------------------------------------------------------------
+// The text of bench's budget flags; `twintrace bench` fills it and calls runBudgetCommand.
+struct BudgetRequest {
+  std::string budgets, resolutions, spheres, maxMinutes;
+  std::vector<std::string> scenes, backends, sets;
+  std::string presetsFile, json, report, command;
+  int runs = -1, warmup = -1;  // -1: the budget defaults (5 runs, 1 warm-up)
+  bool flip = true;
+};
+std::vector<double> parseBudgets(const std::string& text);
+std::vector<Resolution> parseResolutions(const std::string& text);
+std::vector<int> parseSpheres(const std::string& text);
+int runBudgetCommand(const BudgetRequest& request);
+const char* budgetHelp();
+
+}  // namespace tt::bench

@@ -1,0 +1,285 @@
+// bench --budget (issue 15): the search over injected timings (fits lossless, needs lossy rung k,
+// does not fit, pruning, straddling), the ladder's order, prediction, the table/JSON/HTML shape,
+// and a --max-minutes run that still writes its partial output. No timing assertions anywhere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "compare/budget.h"
+#include "core/error.h"
+
+namespace fs = std::filesystem;
+using namespace tt;
+using namespace tt::bench;
+
+namespace {
+
+Rung rung(const std::string& name, bool lossy = false, double flip = 0.0, int tier = 0) {
+  Rung r;
+  r.name = name;
+  r.lossy = lossy;
+  r.flip = flip;
+  r.tier = tier;
+  return r;
+}
+
+// A fake backend: each configuration's frames by name; every request is logged.
+struct Fake {
+  std::map<std::string, std::vector<double>> frames;
+  std::vector<std::string> log;
+  int ladderCalls = 0;
+
+  MeasureFn measure() {
+    return [this](const std::vector<Rung>& rs) {
+      std::vector<Timing> out;
+      for (const Rung& r : rs) {
+        log.push_back(r.name);
+        out.push_back(timingOf(frames.at(r.name), 1.0));
+      }
+      return out;
+    };
+  }
+  // The lossy rungs a, b, c (ordered by error) on top of the base.
+  LadderFn ladder() {
+    return [this](const Rung& base) {
+      ++ladderCalls;
+      return std::vector<Rung>{onTop(base, rung("a", true, 0.01)), onTop(base, rung("b", true, 0.02)),
+                               onTop(base, rung("c", true, 0.05))};
+    };
+  }
+};
+
+const std::vector<Rung> kLossless = {rung("none"), rung("bvh")};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(BudgetSearch, FastLosslessFitsAndNothingLossyIsMeasured) {
+  Fake f;
+  f.frames = {{"none", {30, 31, 32}}, {"bvh", {8, 9, 10}}};
+  const Answer a = searchCell(kLossless, f.ladder(), 16.7, f.measure());
+  EXPECT_EQ(a.fit, Fit::Lossless);
+  EXPECT_EQ(a.rung.name, "bvh");  // the lossless one with the lowest median
+  EXPECT_EQ(a.timing.medianMs, 9);
+  EXPECT_FALSE(a.straddles);
+  EXPECT_EQ(f.ladderCalls, 0);
+  EXPECT_EQ(f.log, (std::vector<std::string>{"none", "bvh"}));
+}
+
+TEST(BudgetSearch, NeedsLossyRungKOnTopOfTheFastestLossless) {
+  Fake f;
+  f.frames = {{"none", {60}}, {"bvh", {30}}, {"bvh+a", {25}}, {"bvh+b", {15}}, {"bvh+c", {5}}};
+  const Answer a = searchCell(kLossless, f.ladder(), 16.7, f.measure());
+  EXPECT_EQ(a.fit, Fit::Lossy);
+  EXPECT_EQ(a.rung.name, "bvh+b");
+  EXPECT_DOUBLE_EQ(a.rung.flip, 0.02);
+  // The lossiest first (could anything fit?), then up the ladder until the first fit.
+  EXPECT_EQ(f.log, (std::vector<std::string>{"none", "bvh", "bvh+c", "bvh+a", "bvh+b"}));
+}
+
+TEST(BudgetSearch, DoesNotFitEvenAtTheLossiestSettingWithoutClimbingTheLadder) {
+  Fake f;
+  f.frames = {{"none", {900}}, {"bvh", {300}}, {"bvh+a", {250}}, {"bvh+b", {150}}, {"bvh+c", {50}}};
+  const Answer a = searchCell(kLossless, f.ladder(), 16.7, f.measure());
+  EXPECT_EQ(a.fit, Fit::NoFit);
+  EXPECT_EQ(a.rung.name, "bvh+c");
+  EXPECT_EQ(a.timing.medianMs, 50);  // the time it needs
+  EXPECT_NE(a.note.find("lossiest"), std::string::npos);
+  EXPECT_EQ(f.log, (std::vector<std::string>{"none", "bvh", "bvh+c"}));
+}
+
+TEST(BudgetSearch, TinyBudgetFitsNothingHugeBudgetFitsTheBaseline) {
+  Fake f;
+  f.frames = {{"none", {3}}, {"bvh", {2}}, {"bvh+a", {1.5}}, {"bvh+b", {1.2}}, {"bvh+c", {1}}};
+  EXPECT_EQ(searchCell(kLossless, f.ladder(), 0.001, f.measure()).fit, Fit::NoFit);
+  const Answer big = searchCell({rung("none")}, f.ladder(), 1e6, f.measure());
+  EXPECT_EQ(big.fit, Fit::Lossless);
+  EXPECT_EQ(big.rung.name, "none");
+}
+
+TEST(BudgetSearch, SpreadThatStraddlesTheBudgetIsSaid) {
+  Fake f;
+  f.frames = {{"none", {14, 16, 19}}, {"bvh", {40}}};
+  const Answer a = searchCell(kLossless, f.ladder(), 16.7, f.measure());
+  EXPECT_EQ(a.fit, Fit::Lossless);  // the median decides
+  EXPECT_TRUE(a.straddles);
+  EXPECT_NE(a.note.find("straddles"), std::string::npos);
+}
+
+TEST(BudgetSearch, PrunedConfigurationsNeverFit) {
+  Fake f;
+  f.frames = {{"none", {900}}, {"bvh", {800}}, {"bvh+a", {1}}, {"bvh+b", {1}}, {"bvh+c", {1}}};
+  MeasureFn inner = f.measure();
+  MeasureFn measure = [&](const std::vector<Rung>& rs) {
+    std::vector<Timing> t = inner(rs);
+    for (size_t i = 0; i < rs.size(); ++i)
+      if (rs[i].name == "bvh+a") t[i].skipped = "predicted far over budget";
+    return t;
+  };
+  const Answer a = searchCell(kLossless, f.ladder(), 16.7, measure);
+  EXPECT_EQ(a.fit, Fit::Lossy);
+  EXPECT_EQ(a.rung.name, "bvh+b");  // a was skipped: it does not count as fitting
+}
+
+TEST(BudgetLadder, OrderedByTierThenFlipThenPixels) {
+  std::vector<Rung> r = {rung("noshadow", true, 0.01, 1), rung("big", true, 0.09), rung("small", true, 0.001),
+                         rung("tie-more", true, 0.02), rung("tie-less", true, 0.02)};
+  r[3].pixelsOver = 50;
+  r[4].pixelsOver = 10;
+  orderLadder(r);
+  std::vector<std::string> names;
+  for (const Rung& x : r) names.push_back(x.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"small", "tie-less", "tie-more", "big", "noshadow"}));
+}
+
+TEST(BudgetLadder, LossyPresetsWithoutTheirLosslessSwitchesThenTheLastResorts) {
+  const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+  const std::vector<Rung> rs = lossyRungs(presets);
+  ASSERT_FALSE(rs.empty());
+  std::map<std::string, int> seen;
+  for (const Rung& r : rs) {
+    EXPECT_TRUE(r.lossy);
+    ++seen[r.name];
+    for (const auto& kv : r.sets) EXPECT_NE(kv.first, "hierarchy.type") << r.name;  // lossless parts removed
+  }
+  EXPECT_TRUE(seen.count("skipnext") && seen.count("subsample") && seen.count("lossy"));
+  EXPECT_FALSE(seen.count("all")) << "'all' is 'lossy' once its lossless switches are gone";
+  EXPECT_EQ(rs.back().tier, 1);
+  for (const Rung& r : losslessRungs(presets)) EXPECT_FALSE(r.lossy);
+}
+
+TEST(BudgetPredict, LinearFromOnePointPowerLawFromTwo) {
+  EXPECT_TRUE(std::isnan(predictMs({}, {}, 10)));
+  EXPECT_DOUBLE_EQ(predictMs({100}, {2}, 1000), 20);
+  EXPECT_NEAR(predictMs({10, 100}, {1, 100}, 1000), 10000, 1e-6);  // exponent 2
+  EXPECT_NEAR(predictMs({10, 100}, {5, 5}, 1000), 5, 1e-9);         // flat: exponent 0
+  EXPECT_NEAR(predictMs({10, 100}, {1, 1e6}, 1000), 1e8, 1e-3);     // clamped to 2
+}
+
+TEST(BudgetParse, ListsAndTheirErrors) {
+  EXPECT_EQ(parseBudgets("33.3,16.7"), (std::vector<double>{16.7, 33.3}));
+  const auto r = parseResolutions("320x240,1920x1080");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[1].label(), "1920x1080");
+  EXPECT_EQ(parseSpheres("100,10"), (std::vector<int>{10, 100}));
+  EXPECT_THROW(parseBudgets("fast"), InputError);
+  EXPECT_THROW(parseBudgets("-1"), InputError);
+  EXPECT_THROW(parseResolutions("640*480"), InputError);
+  EXPECT_THROW(parseSpheres("ten"), InputError);
+}
+
+namespace {
+
+BudgetRun handMadeRun() {
+  BudgetRun run;
+  run.options.budgetsMs = {16.7};
+  run.options.resolutions = {{320, 240}};
+  run.options.backends = {"thesis", "embree"};
+  run.machine.cpu = "test cpu";
+  run.machine.threads = 2;
+  CellResult fit;
+  fit.scene = "N=10";
+  fit.spheres = 10;
+  fit.resolution = {320, 240};
+  fit.backend = "thesis";
+  fit.measured = {{rung("bvh"), timingOf({5, 6, 7}, 1)}};
+  fit.answers = {searchCell({rung("bvh")}, nullptr, 16.7, [](const std::vector<Rung>&) {
+    return std::vector<Timing>{timingOf({5, 6, 7}, 1)};
+  })};
+  CellResult nofit = fit;
+  nofit.backend = "embree";
+  nofit.answers[0].fit = Fit::NoFit;
+  nofit.answers[0].timing = timingOf({90}, 1);
+  run.cells = {fit, nofit};
+  return run;
+}
+
+}  // namespace
+
+TEST(BudgetOutput, TableJsonAndReportShape) {
+  const BudgetRun run = handMadeRun();
+  const nlohmann::json j = nlohmann::json::parse(budgetJson(run));
+  EXPECT_TRUE(j.at("complete").get<bool>());
+  ASSERT_EQ(j.at("cells").size(), 2u);
+  const auto& c0 = j.at("cells")[0];
+  EXPECT_EQ(c0.at("resolution"), "320x240");
+  EXPECT_EQ(c0.at("answers")[0].at("fit"), "lossless");
+  EXPECT_EQ(c0.at("answers")[0].at("config").at("name"), "bvh");
+  EXPECT_EQ(c0.at("measured")[0].at("timing").at("runs_ms").size(), 3u);
+  EXPECT_EQ(j.at("cells")[1].at("answers")[0].at("fit"), "does not fit");
+  EXPECT_EQ(j.at("machine").at("threads"), 2);
+
+  char* buf = nullptr;
+  size_t len = 0;
+  std::FILE* mem = open_memstream(&buf, &len);
+  printBudgetTables(run, mem);
+  std::fclose(mem);
+  const std::string text(buf, len);
+  std::free(buf);
+  EXPECT_NE(text.find("backend thesis"), std::string::npos);
+  EXPECT_NE(text.find("backend embree"), std::string::npos);
+  EXPECT_NE(text.find("bvh 6.0"), std::string::npos);
+  EXPECT_NE(text.find("NO FIT: 90.0 ms needed"), std::string::npos);
+
+  const fs::path dir = fs::temp_directory_path() / ("tt_budget_report_" + std::to_string(::getpid()));
+  writeBudgetReport(run, dir.string());
+  const std::string html = slurp((dir / "index.html").string());
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("class='heat'"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
+  BudgetOptions o;
+  o.budgetsMs = {1e-6, 1e6};  // nothing fits / everything fits
+  o.resolutions = {{16, 12}};
+  o.spheres = {5, 20};
+  o.backends = {"thesis"};
+  o.runs = 1;
+  o.warmup = 0;
+  o.flip = false;
+  const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+  const BudgetRun run = runBudget(o, presets, nullptr);
+  EXPECT_TRUE(run.complete);
+  ASSERT_EQ(run.cells.size(), 2u);
+  for (const CellResult& c : run.cells) {
+    ASSERT_EQ(c.answers.size(), 2u);
+    EXPECT_EQ(c.answers[0].fit, Fit::NoFit) << c.scene;
+    EXPECT_EQ(c.answers[1].fit, Fit::Lossless) << c.scene;
+    EXPECT_EQ(c.losslessPixelsOver, 0) << c.scene << ": a lossless image differs from the reference";
+  }
+  ASSERT_EQ(run.errors.size(), 2u);  // the ladder's error, once per (scene, resolution)
+}
+
+TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
+  const fs::path dir = fs::temp_directory_path() / ("tt_budget_partial_" + std::to_string(::getpid()));
+  const std::string json = (dir / "b.json").string();
+  const std::string cmd = std::string(TT_BINARY) + " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 " +
+                          "--backends thesis --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json +
+                          " --report " + (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
+  fs::create_directories(dir);
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp((dir / "out.txt").string());
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  EXPECT_FALSE(j.at("complete").get<bool>());
+  ASSERT_EQ(j.at("cells").size(), 5u);  // thesis scenes 1-3 and N=10, 20: every cell listed
+  for (const auto& c : j.at("cells")) EXPECT_EQ(c.at("answers")[0].at("fit"), "not measured");
+  EXPECT_TRUE(fs::exists(dir / "r" / "index.html"));
+  EXPECT_NE(slurp((dir / "out.txt").string()).find("PARTIAL RUN"), std::string::npos);
+  fs::remove_all(dir);
+}
