@@ -270,9 +270,10 @@ TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
 TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
   const fs::path dir = fs::temp_directory_path() / ("tt_budget_partial_" + std::to_string(::getpid()));
   const std::string json = (dir / "b.json").string();
-  const std::string cmd = std::string(TT_BINARY) + " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 " +
-                          "--backends thesis --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json +
-                          " --report " + (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
+  const std::string cmd = std::string(TT_BINARY) +
+                          " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 --backends thesis" +
+                          " --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json + " --report " +
+                          (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
   fs::create_directories(dir);
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp((dir / "out.txt").string());
   const nlohmann::json j = nlohmann::json::parse(slurp(json));

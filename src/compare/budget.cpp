@@ -351,16 +351,22 @@ std::vector<Rung> distinctFor(const std::vector<Rung>& rungs, const Config& cell
   return out;
 }
 
-std::string key3(const std::string& a, const std::string& b, const std::string& c) { return a + "|" + b + "|" + c; }
+std::string key3(const std::string& a, const std::string& b, const std::string& c) {
+  return a + "|" + b + "|" + c;
+}
 
 // From the history's points below x; NaN with fewer than `minPoints` (one point says nothing
 // about how a structure grows with N: overhead dominates small scenes).
-double predictFrom(const std::map<std::string, Series>& h, const std::string& key, double x, size_t minPoints) {
+double predictFrom(const std::map<std::string, Series>& h, const std::string& key, double x,
+                   size_t minPoints) {
   const auto it = h.find(key);
   if (it == h.end()) return kUnmeasured;
+  Series below;
+  for (const auto& point : it->second)
+    if (point.first < x) below.push_back(point);
+  std::sort(below.begin(), below.end());
   std::vector<double> xs, ys;
-  for (const auto& [px, py] : it->second)
-    if (px < x) xs.push_back(px), ys.push_back(py);
+  for (const auto& [px, py] : below) xs.push_back(px), ys.push_back(py);
   return xs.size() < minPoints ? kUnmeasured : predictMs(xs, ys, x);
 }
 
@@ -376,32 +382,41 @@ class CellMeasurer {
                const std::vector<Rung>& lossy)
       : ctx_(ctx), sc_(sc), res_(res), base_(base), images_(images), lossy_(lossy) {}
 
+  // Cached timings are reused; a configuration predicted far over budget is not measured (its
+  // prediction joins the history, so the next resolution or N predicts from it), except that in
+  // a batch of lossless candidates the least predicted one is probed when it may be the fastest.
   std::vector<Timing> measure(const std::vector<Rung>& rungs) {
     std::vector<Timing> out(rungs.size());
     std::vector<size_t> todo;
-    size_t leastPredicted = rungs.size();
+    std::vector<double> predicted(rungs.size(), kUnmeasured);  // of the ones skipped on predictions
+    size_t least = rungs.size();
     bool anyTimed = false;
     for (size_t i = 0; i < rungs.size(); ++i) {
-      const auto it = std::find_if(done_.begin(), done_.end(), [&](const Measured& m) { return m.rung.name == rungs[i].name; });
-      const double predicted = it == done_.end() ? predict(rungs[i]) : kUnmeasured;
-      if (it != done_.end()) out[i] = it->timing, anyTimed |= std::isfinite(it->timing.medianMs);
-      else if (!(predicted > ctx_.farMs())) todo.push_back(i);
-      else out[i].skipped = "predicted " + msText(predicted) + " from smaller scenes or resolutions: not measured";
-      if (predicted > ctx_.farMs() && (leastPredicted == rungs.size() || predicted < predict(rungs[leastPredicted])))
-        leastPredicted = i;
+      if (const Measured* m = cached(rungs[i].name)) {
+        out[i] = m->timing;
+        anyTimed |= std::isfinite(m->timing.medianMs);
+        continue;
+      }
+      const double p = predict(rungs[i]);
+      if (!(p > ctx_.farMs())) {
+        todo.push_back(i);
+        continue;
+      }
+      predicted[i] = p;
+      out[i].skipped = "predicted " + msText(p) + " from smaller scenes or resolutions: not measured";
+      if (least == rungs.size() || p < predicted[least]) least = i;
     }
-    // Never skip a whole batch on predictions: its least predicted configuration is probed.
-    if (todo.empty() && !anyTimed && leastPredicted < rungs.size()) todo.push_back(leastPredicted);
-    std::vector<Config> configs;
-    for (size_t i : todo) configs.push_back(configFor(base_, ctx_.none, rungs[i]));
-    Batch b = measureConfigs(ctx_, sc_.scene, configs);
-    for (size_t k = 0; k < todo.size(); ++k) {
-      out[todo[k]] = b.timings[k];
-      remember(rungs[todo[k]], b.timings[k], b.images[k]);
-    }
+    const bool probeLeast = least < rungs.size() && rungs.size() > 1 && !anyTimed &&
+                            (todo.empty() || predicted[least] < 2 * ctx_.farMs());
     for (size_t i = 0; i < rungs.size(); ++i)
-      if (std::none_of(done_.begin(), done_.end(), [&](const Measured& m) { return m.rung.name == rungs[i].name; }))
-        done_.push_back({rungs[i], out[i]});
+      if (std::isfinite(predicted[i]) && !(probeLeast && i == least)) addToHistory(rungs[i], predicted[i]);
+    if (probeLeast) {
+      out[least].skipped.clear();
+      todo.push_back(least);
+    }
+    measureNew(rungs, todo, out);
+    for (size_t i = 0; i < rungs.size(); ++i)
+      if (!cached(rungs[i].name)) done_.push_back({rungs[i], out[i]});
     return out;
   }
 
@@ -421,6 +436,22 @@ class CellMeasurer {
   const Image& bestLosslessImage() const { return bestImage_; }
 
  private:
+  const Measured* cached(const std::string& name) const {
+    for (const Measured& m : done_)
+      if (m.rung.name == name) return &m;
+    return nullptr;
+  }
+
+  void measureNew(const std::vector<Rung>& rungs, const std::vector<size_t>& todo, std::vector<Timing>& out) {
+    std::vector<Config> configs;
+    for (size_t i : todo) configs.push_back(configFor(base_, ctx_.none, rungs[i]));
+    Batch b = measureConfigs(ctx_, sc_.scene, configs);
+    for (size_t k = 0; k < todo.size(); ++k) {
+      out[todo[k]] = b.timings[k];
+      remember(rungs[todo[k]], b.timings[k], b.images[k]);
+    }
+  }
+
   // The lower of the extrapolations from smaller resolutions (same scene) and smaller N (same
   // resolution): NaN when neither has enough points.
   double predict(const Rung& r) const {
@@ -433,12 +464,18 @@ class CellMeasurer {
     return p;
   }
 
+  void addToHistory(const Rung& r, double ms) {
+    const std::string& b = base_.str("backend.name");
+    ctx_.byPixels[key3(b, sc_.label, r.name)].push_back({double(res_.width) * res_.height, ms});
+    if (sc_.generated) ctx_.byN[key3(b, res_.label(), r.name)].push_back({double(sc_.spheres), ms});
+  }
+
   void remember(const Rung& r, const Timing& t, Image& img) {
     if (!std::isfinite(t.medianMs)) return;
-    const std::string& b = base_.str("backend.name");
-    ctx_.byPixels[key3(b, sc_.label, r.name)].push_back({double(res_.width) * res_.height, t.medianMs});
-    if (sc_.generated) ctx_.byN[key3(b, res_.label(), r.name)].push_back({double(sc_.spheres), t.medianMs});
-    if (!r.lossy && (bestImage_.width() == 0 || t.medianMs < bestMs_)) bestImage_ = std::move(img), bestMs_ = t.medianMs;
+    addToHistory(r, t.medianMs);
+    if (r.lossy || (bestImage_.width() > 0 && t.medianMs >= bestMs_)) return;
+    bestImage_ = std::move(img);
+    bestMs_ = t.medianMs;
   }
 
   void ensureErrors() {
@@ -452,6 +489,7 @@ class CellMeasurer {
       if (sc_.spheres > 200) c.set("hierarchy.type", "bvh", "budget reference");
       const Image img = Pipeline(sc_.scene, c).render();
       images_.errors.errors.push_back({r.name, errorMetrics(images_.reference, img, ctx_.o.flip)});
+      ctx_.tick();  // a frame and its FLIP: counted as one frame of progress
     }
   }
 
@@ -494,7 +532,8 @@ std::vector<SceneCase> sceneCases(const BudgetOptions& o) {
   return out;
 }
 
-Config cellBase(const BudgetOptions& o, const SceneCase& sc, const Resolution& r, const std::string& backend) {
+Config cellBase(const BudgetOptions& o, const SceneCase& sc, const Resolution& r,
+                const std::string& backend) {
   Config c = sc.config;
   for (const std::string& s : o.sets) {
     const auto kv = util::splitKeyValue(s);
@@ -507,11 +546,13 @@ Config cellBase(const BudgetOptions& o, const SceneCase& sc, const Resolution& r
 }
 
 // A generated scene whose lossiest rung (or build) at smaller N extrapolates far over budget.
-std::string predictedCellSkip(const Context& ctx, const SceneCase& sc, const Resolution& r, const std::string& b) {
+std::string predictedCellSkip(const Context& ctx, const SceneCase& sc, const Resolution& r,
+                              const std::string& b) {
   if (!sc.generated) return "";
   const double frame = predictFrom(ctx.lossiestByN, key3(b, r.label(), ""), sc.spheres, 2);
   if (std::isfinite(frame) && frame > ctx.farMs())
-    return "predicted " + msText(frame) + " at the lossiest setting (extrapolated from smaller N): not measured";
+    return "predicted " + msText(frame) +
+           " at the lossiest setting (extrapolated from smaller N): not measured";
   const double build = predictFrom(ctx.buildByN, b, sc.spheres, 2);
   if (std::isfinite(build) && build > ctx.o.maxBuildMs)
     return "backend build predicted " + msText(build) + " (extrapolated from smaller N): not measured";
@@ -542,11 +583,12 @@ void learnFromCell(Context& ctx, const SceneCase& sc, const CellResult& cell) {
   if (!sc.generated) return;
   double build = kUnmeasured;
   for (const Measured& m : cell.measured)
-    if (!m.rung.lossy && m.timing.buildMs > 0) build = std::isfinite(build) ? std::min(build, m.timing.buildMs) : m.timing.buildMs;
+    if (!m.rung.lossy && m.timing.buildMs > 0 && !(m.timing.buildMs >= build)) build = m.timing.buildMs;
   if (std::isfinite(build)) ctx.buildByN[cell.backend].push_back({double(sc.spheres), std::max(build, 1e-3)});
   for (const Answer& a : cell.answers)
     if (a.fit == Fit::NoFit && std::isfinite(a.timing.medianMs) && a.rung.lossy) {
-      ctx.lossiestByN[key3(cell.backend, cell.resolution.label(), "")].push_back({double(sc.spheres), a.timing.medianMs});
+      const std::string key = key3(cell.backend, cell.resolution.label(), "");
+      ctx.lossiestByN[key].push_back({double(sc.spheres), a.timing.medianMs});
       break;
     }
 }
@@ -565,18 +607,21 @@ CellResult measureCell(Context& ctx, const SceneCase& sc, const Resolution& r, c
   const std::vector<Rung> candidates = distinctFor(lossless, base, ctx.none);
   const MeasureFn measure = [&](const std::vector<Rung>& rs) { return m.measure(rs); };
   const LadderFn ladder = [&](const Rung& b) { return m.ladder(b); };
-  for (double budget : ctx.o.budgetsMs) cell.answers.push_back(searchCell(candidates, ladder, budget, measure));
+  for (double budget : ctx.o.budgetsMs)
+    cell.answers.push_back(searchCell(candidates, ladder, budget, measure));
   cell.measured = m.measured();
   if (m.bestLosslessImage().width() > 0)
-    cell.losslessPixelsOver = int64_t(errorMetrics(images.reference, m.bestLosslessImage(), false).pixelsOver);
+    cell.losslessPixelsOver =
+        int64_t(errorMetrics(images.reference, m.bestLosslessImage(), false).pixelsOver);
   return cell;
 }
 
 // Tab C.1 today: the thesis scenes at 320x240, the four rows interleaved, per backend.
-void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases, const std::vector<Preset>& presets) {
+void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases,
+                const std::vector<Preset>& presets) {
   static const char* names[] = {"none", "thesis-c1-lossless", "thesis-c1-lossy", "thesis-c1-both"};
-  static const std::vector<std::vector<double>> published = {{0.70, 0.40, 0.34, 0.30}, {0.64, 0.41, 0.20, 0.19},
-                                                             {5.42, 1.93, 1.77, 1.51}};
+  static const std::vector<std::vector<double>> published = {
+      {0.70, 0.40, 0.34, 0.30}, {0.64, 0.41, 0.20, 0.19}, {5.42, 1.93, 1.77, 1.51}};
   for (size_t s = 0; s < cases.size() && !cases[s].generated; ++s)
     for (const std::string& b : ctx.o.backends) {
       ThesisRow row{cases[s].label, b, s < published.size() ? published[s] : std::vector<double>{}, {}};
@@ -589,7 +634,8 @@ void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
         configs.push_back(configFor(cellBase(ctx.o, cases[s], {320, 240}, b), ctx.none, r));
       }
       ctx.label = cases[s].label + " " + b + " Tab C.1";
-      for (const Timing& t : measureConfigs(ctx, cases[s].scene, configs).timings) row.todayMs.push_back(t.medianMs);
+      for (const Timing& t : measureConfigs(ctx, cases[s].scene, configs).timings)
+        row.todayMs.push_back(t.medianMs);
       run.thesis.push_back(row);
     }
 }
@@ -615,7 +661,8 @@ Machine machine(const BudgetOptions& o) {
   return m;
 }
 
-void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases, const std::vector<Preset>& presets) {
+void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases,
+                const std::vector<Preset>& presets) {
   const std::vector<Rung> lossless = losslessRungs(presets), lossy = lossyRungs(presets);
   bool stopped = false;
   try {
@@ -657,11 +704,12 @@ Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset&
 }
 
 std::string referenceDescription() {
-  return "backend thesis, preset none (above 200 spheres through hierarchy.type=bvh, which the lossless tests "
-         "show gives the same image bit for bit); the double-precision reference backend is not in yet";
+  return "backend thesis, preset none (above 200 spheres through hierarchy.type=bvh, which the lossless "
+         "tests show gives the same image bit for bit); the double-precision reference backend is not in yet";
 }
 
-BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets, const Progress* progress) {
+BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets,
+                    const Progress* progress) {
   const Preset* none = findPreset(presets, "none");
   if (!none) throw InputError("the presets have no 'none' (the baseline)");
   BudgetRun run;

@@ -156,7 +156,8 @@ Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset&
 std::string referenceDescription();
 
 // Measures everything `options` asks; stops at --max-minutes with what it has (complete=false).
-BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets, const Progress* progress);
+BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets,
+                    const Progress* progress);
 
 // ---- output ----------------------------------------------------------------------------------
 void printBudgetTables(const BudgetRun& run, std::FILE* out);

@@ -31,7 +31,8 @@ std::vector<std::string> rowsOf(const BudgetRun& run) {
   return rows;
 }
 
-const CellResult* findCell(const BudgetRun& run, const std::string& scene, const Resolution& r, const std::string& b) {
+const CellResult* findCell(const BudgetRun& run, const std::string& scene, const Resolution& r,
+                           const std::string& b) {
   for (const CellResult& c : run.cells)
     if (c.scene == scene && c.resolution.label() == r.label() && c.backend == b) return &c;
   return nullptr;
@@ -39,7 +40,8 @@ const CellResult* findCell(const BudgetRun& run, const std::string& scene, const
 
 std::string rowLabel(const BudgetRun& run, const std::string& scene) {
   for (const CellResult& c : run.cells)
-    if (c.scene == scene) return c.scene.rfind("N=", 0) == 0 ? c.scene : c.scene + " (" + std::to_string(c.spheres) + ")";
+    if (c.scene == scene)
+      return c.scene.rfind("N=", 0) == 0 ? c.scene : c.scene + " (" + std::to_string(c.spheres) + ")";
   return scene;
 }
 
@@ -54,7 +56,8 @@ std::string cellText(const Answer& a) {
   const std::string spread = a.straddles ? "~" : "";
   switch (a.fit) {
     case Fit::Lossless: return a.rung.name + " " + fmt("%.1f", a.timing.medianMs) + spread;
-    case Fit::Lossy: return a.rung.name + " " + fmt("%.1f", a.timing.medianMs) + spread + " " + errorText(a.rung);
+    case Fit::Lossy:
+      return a.rung.name + " " + fmt("%.1f", a.timing.medianMs) + spread + " " + errorText(a.rung);
     case Fit::NoFit: return "NO FIT: " + fmt("%.1f", a.timing.medianMs) + " ms needed" + spread;
     case Fit::Skipped: return "skipped (predicted far over)";
     case Fit::NotMeasured: return "not measured";
@@ -68,7 +71,9 @@ const Answer* answerFor(const CellResult* c, size_t budget) {
 
 void printFitTable(const BudgetRun& run, size_t k, const std::string& backend, std::FILE* out) {
   const double budget = run.options.budgetsMs[k];
-  std::fprintf(out, "\nbudget %.1f ms (%.0f fps), backend %s: what fits (median ms; ~ = min..max straddles the budget)\n",
+  std::fprintf(out,
+               "\nbudget %.1f ms (%.0f fps), backend %s: what fits (median ms; ~ = min..max straddles the "
+               "budget)\n",
                budget, 1000.0 / budget, backend.c_str());
   std::fprintf(out, "%-14s", "scene");
   for (const Resolution& r : run.options.resolutions) std::fprintf(out, " %-40s", r.label().c_str());
@@ -88,7 +93,8 @@ double bestLossless(const CellResult* c) {
   double best = kUnmeasured;
   if (!c) return best;
   for (const Measured& m : c->measured)
-    if (!m.rung.lossy && std::isfinite(m.timing.medianMs) && !(m.timing.medianMs >= best)) best = m.timing.medianMs;
+    if (!m.rung.lossy && std::isfinite(m.timing.medianMs) && !(m.timing.medianMs >= best))
+      best = m.timing.medianMs;
   return best;
 }
 
@@ -113,8 +119,9 @@ void printComparison(const BudgetRun& run, std::FILE* out) {
 
 void printThesis(const BudgetRun& run, std::FILE* out) {
   if (run.thesis.empty()) return;
-  std::fprintf(out, "\nthe thesis's answer (Tab C.1, 320x240, Pentium III 863 MHz, s/frame) beside today (ms/frame, %d "
-                    "threads)\n%-8s %-8s %-22s %-22s %-22s %-22s\n",
+  std::fprintf(out,
+               "\nthe thesis's answer (Tab C.1, 320x240, Pentium III 863 MHz, s/frame) beside today "
+               "(ms/frame, %d threads)\n%-8s %-8s %-22s %-22s %-22s %-22s\n",
                run.machine.threads, "scene", "backend", "none", "no quality loss", "quality loss", "both");
   for (const ThesisRow& t : run.thesis) {
     std::fprintf(out, "%-8s %-8s", t.scene.c_str(), t.backend.c_str());
@@ -125,8 +132,9 @@ void printThesis(const BudgetRun& run, std::FILE* out) {
     }
     std::fprintf(out, "\n");
   }
-  std::fprintf(out, "2004: the fastest (everything on, scene 2) was 0.19 s = 5 fps: no scene reached 30 or 60 fps "
-                    "even with quality given up.\n");
+  std::fprintf(out,
+               "2004: the fastest (everything on, scene 2) was 0.19 s = 5 fps: no scene reached 30 or 60 "
+               "fps even with quality given up.\n");
 }
 
 Json timingJson(const Timing& t) {
@@ -143,7 +151,8 @@ Json rungJson(const Rung& r) {
 
 Json cellJson(const CellResult& c) {
   Json measured = Json::array(), answers = Json::array();
-  for (const Measured& m : c.measured) measured.push_back(Json{{"config", rungJson(m.rung)}, {"timing", timingJson(m.timing)}});
+  for (const Measured& m : c.measured)
+    measured.push_back(Json{{"config", rungJson(m.rung)}, {"timing", timingJson(m.timing)}});
   for (const Answer& a : c.answers)
     answers.push_back(Json{{"budget_ms", a.budgetMs}, {"fit", fitName(a.fit)}, {"config", rungJson(a.rung)},
                            {"timing", timingJson(a.timing)}, {"straddles", a.straddles}, {"note", a.note}});
@@ -157,7 +166,8 @@ Json errorsJson(const BudgetRun& run) {
   for (const ErrorSet& e : run.errors) {
     Json rungs = Json::object();
     for (const auto& [name, m] : e.errors)
-      rungs[name] = Json{{"flip", m.flip}, {"pixels_over_1_255", m.pixelsOver}, {"mae", m.meanAbs}, {"psnr", m.psnr}};
+      rungs[name] =
+          Json{{"flip", m.flip}, {"pixels_over_1_255", m.pixelsOver}, {"mae", m.meanAbs}, {"psnr", m.psnr}};
     out.push_back(Json{{"scene", e.scene}, {"resolution", e.resolution}, {"rungs", rungs}});
   }
   return out;
@@ -170,13 +180,21 @@ Json runJson(const BudgetRun& run) {
   for (const Rung& r : run.ladder) ladder.push_back(rungJson(r));
   for (const CellResult& c : run.cells) cells.push_back(cellJson(c));
   for (const ThesisRow& t : run.thesis)
-    thesis.push_back(Json{{"scene", t.scene}, {"backend", t.backend}, {"rows", {"none", "lossless", "lossy", "both"}},
-                          {"published_s", t.published}, {"today_ms", t.todayMs}});
+    thesis.push_back(Json{{"scene", t.scene},
+                          {"backend", t.backend},
+                          {"rows", {"none", "lossless", "lossy", "both"}},
+                          {"published_s", t.published},
+                          {"today_ms", t.todayMs}});
   return Json{{"tool", "twintrace bench --budget"}, {"command", o.command}, {"complete", run.complete},
               {"stop_reason", run.stopReason}, {"seconds", run.seconds},
-              {"machine", {{"cpu", run.machine.cpu}, {"cores", run.machine.cores}, {"threads", run.machine.threads},
-                           {"loadavg_before", run.machine.loadBefore}, {"loadavg_after", run.machine.loadAfter}}},
-              {"budgets_ms", o.budgetsMs}, {"resolutions", res}, {"spheres", o.spheres}, {"backends", o.backends},
+              {"machine",
+               {{"cpu", run.machine.cpu},
+                {"cores", run.machine.cores},
+                {"threads", run.machine.threads},
+                {"loadavg_before", run.machine.loadBefore},
+                {"loadavg_after", run.machine.loadAfter}}},
+              {"budgets_ms", o.budgetsMs}, {"resolutions", res}, {"spheres", o.spheres},
+              {"backends", o.backends},
               {"runs", o.runs}, {"warmup", o.warmup}, {"far_factor", o.farFactor},
               {"error_reference", run.reference}, {"ladder", ladder}, {"errors", errorsJson(run)},
               {"cells", cells}, {"thesis_c1", thesis}};
@@ -186,15 +204,17 @@ Json runJson(const BudgetRun& run) {
 
 void printBudgetTables(const BudgetRun& run, std::FILE* out) {
   const Machine& m = run.machine;
-  std::fprintf(out, "bench --budget: %s, %d cores, %d render threads; load average %s before, %s after; %d timed runs "
-                    "after %d warm-up, interleaved, medians; error vs %s\n",
+  std::fprintf(out,
+               "bench --budget: %s, %d cores, %d render threads; load average %s before, %s after; %d "
+               "timed runs after %d warm-up, interleaved, medians; error vs %s\n",
                m.cpu.c_str(), m.cores, m.threads, m.loadBefore.c_str(), m.loadAfter.c_str(), run.options.runs,
                run.options.warmup, run.reference.c_str());
   if (!run.complete) std::fprintf(out, "PARTIAL RUN: %s; unmeasured cells say so\n", run.stopReason.c_str());
   for (size_t k = 0; k < run.options.budgetsMs.size(); ++k)
     for (const std::string& b : run.options.backends) printFitTable(run, k, b, out);
-  std::fprintf(out, "\nerror: F = mean FLIP, px = pixels over 1/255; NO FIT = does not fit even at the lossiest "
-                    "setting, with the time that setting needs\n");
+  std::fprintf(out,
+               "\nerror: F = mean FLIP, px = pixels over 1/255; NO FIT = does not fit even at the "
+               "lossiest setting, with the time that setting needs\n");
   printComparison(run, out);
   printThesis(run, out);
 }
@@ -272,25 +292,33 @@ std::string paretoSvg(const BudgetRun& run, const std::string& scene, const Reso
   double lo = 1e9, hi = 0, ymax = 0.01;
   for (const std::string& b : run.options.backends) series.push_back(pointsOf(findCell(run, scene, r, b)));
   for (const auto& s : series)
-    for (const Point& p : s) lo = std::min(lo, p.ms), hi = std::max(hi, p.ms), ymax = std::max(ymax, p.err * 1.15);
+    for (const Point& p : s) {
+      lo = std::min(lo, p.ms);
+      hi = std::max(hi, p.ms);
+      ymax = std::max(ymax, p.err * 1.15);
+    }
   for (double b : run.options.budgetsMs) lo = std::min(lo, b), hi = std::max(hi, b);
   lo /= 1.5, hi *= 1.5;
   auto X = [&](double v) { return L + std::log(v / lo) / std::log(hi / lo) * (W - L - R); };
   auto Y = [&](double v) { return H - B - v / ymax * (H - T - B); };
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='10'><rect width='100%' height='100%' fill='white' stroke='#ccc'/>"
-    << "<text x='" << L << "' y='14' font-weight='bold'>" << htmlEscape(rowLabel(run, scene) + ", " + r.label())
-    << "</text><line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B
-    << "' stroke='black'/><line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>";
+    << "' font-family='sans-serif' font-size='10'>"
+    << "<rect width='100%' height='100%' fill='white' stroke='#ccc'/><text x='" << L
+    << "' y='14' font-weight='bold'>" << htmlEscape(rowLabel(run, scene) + ", " + r.label()) << "</text>"
+    << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>"
+    << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>";
   for (double v = std::pow(10.0, std::floor(std::log10(lo))); v <= hi; v *= 10)
-    if (v >= lo) o << "<text x='" << X(v) << "' y='" << H - B + 12 << "' text-anchor='middle'>" << fmt("%g", v) << "</text>";
+    if (v >= lo)
+      o << "<text x='" << X(v) << "' y='" << H - B + 12 << "' text-anchor='middle'>" << fmt("%g", v)
+        << "</text>";
   o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 6 << "' text-anchor='middle'>median ms (log)</text>"
     << "<text x='4' y='" << T + 8 << "'>FLIP</text><text x='" << L - 4 << "' y='" << Y(ymax / 1.15) + 3
     << "' text-anchor='end'>" << fmt("%.3f", ymax / 1.15) << "</text>";
   for (double b : run.options.budgetsMs)
     o << "<line x1='" << X(b) << "' y1='" << T << "' x2='" << X(b) << "' y2='" << H - B
-      << "' stroke='#ff9800' stroke-dasharray='5 3'/><text x='" << X(b) + 2 << "' y='" << H - B - 4 << "' fill='#e65100'>"
+      << "' stroke='#ff9800' stroke-dasharray='5 3'/><text x='" << X(b) + 2 << "' y='" << H - B - 4
+      << "' fill='#e65100'>"
       << fmt("%.1f", b) << " ms</text>";
   for (size_t s = 0; s < series.size(); ++s) {
     const char* col = colours[s % 4];
@@ -331,17 +359,19 @@ std::string headerHtml(const BudgetRun& run) {
   const Machine& m = run.machine;
   std::ostringstream h;
   h << "<!doctype html>\n<html><head><meta charset='utf-8'><title>twintrace bench --budget</title><style>"
-       "body{font-family:sans-serif;margin:20px;max-width:1500px} table{border-collapse:collapse;font-size:11px;"
-       "margin:6px} td,th{border:1px solid #bbb;padding:3px 5px} caption{font-weight:bold;text-align:left}"
+       "body{font-family:sans-serif;margin:20px;max-width:1500px} "
+       "table{border-collapse:collapse;font-size:11px;margin:6px} td,th{border:1px solid #bbb;padding:3px 5px}"
+       " caption{font-weight:bold;text-align:left}"
        " .row{display:flex;flex-wrap:wrap;gap:8px;align-items:flex-start}</style></head><body>\n"
        "<h1>What has to be given up to ray trace in real time on this computer</h1>\n<p>"
     << htmlEscape(m.cpu) << ", " << m.cores << " cores, " << m.threads << " render threads; load average "
     << htmlEscape(m.loadBefore) << " before, " << htmlEscape(m.loadAfter) << " after (a shared machine). "
     << run.options.runs << " timed frames after " << run.options.warmup
-    << " warm-up per configuration, interleaved; budgets compared with medians. Error: mean FLIP and pixels over "
-       "1/255 against "
+    << " warm-up per configuration, interleaved; budgets compared with medians. Error: mean FLIP and "
+       "pixels over 1/255 against "
     << htmlEscape(run.reference) << ".</p>\n<p><code>" << htmlEscape(run.options.command) << "</code></p>\n";
-  if (!run.complete) h << "<p style='color:#b71c1c'><b>Partial run</b>: " << htmlEscape(run.stopReason) << ".</p>\n";
+  if (!run.complete)
+    h << "<p style='color:#b71c1c'><b>Partial run</b>: " << htmlEscape(run.stopReason) << ".</p>\n";
   return h.str();
 }
 
@@ -349,16 +379,18 @@ std::string headerHtml(const BudgetRun& run) {
 
 void writeBudgetReport(const BudgetRun& run, const std::string& dir) {
   std::ostringstream h;
-  h << headerHtml(run) << "<h2>Heatmaps: the error paid to fit</h2><p>green: lossless fits; yellow to red: the "
-       "lossy setting that fits (mean FLIP, redder = more); dark: does not fit even at the lossiest setting; grey: "
-       "skipped (predicted far over budget). ~ marks a spread that straddles the budget.</p>\n";
+  h << headerHtml(run)
+    << "<h2>Heatmaps: the error paid to fit</h2><p>green: lossless fits; yellow to red: the lossy setting "
+       "that fits (mean FLIP, redder = more); dark: does not fit even at the lossiest setting; grey: skipped "
+       "(predicted far over budget). ~ marks a spread that straddles the budget.</p>\n";
   for (size_t k = 0; k < run.options.budgetsMs.size(); ++k) {
     h << "<div class='row'>";
     for (const std::string& b : run.options.backends) h << heatmap(run, k, b);
     h << "</div>\n";
   }
   h << thesisHtml(run) << "<h2>Time against error per scene (Pareto fronts, budget lines dashed)</h2>"
-    << "<p>filled: lossless, hollow: lossy; only what the search measured is shown (it stops at the first fit).</p>\n";
+    << "<p>filled: lossless, hollow: lossy; only what the search measured is shown (it stops at the "
+       "first fit).</p>\n";
   for (const std::string& s : rowsOf(run)) {
     h << "<div class='row'>";
     for (const Resolution& r : run.options.resolutions) h << paretoSvg(run, s, r);
