@@ -104,6 +104,22 @@ TEST(BudgetSearch, DoesNotFitEvenAtTheLossiestSettingWithoutClimbingTheLadder) {
   EXPECT_EQ(f.log, (std::vector<std::string>{"none", "bvh", "bvh+c"}));
 }
 
+TEST(BudgetSearch, TheRungMarkedCheapestIsProbedFirstWhereverTheErrorPutsIt) {
+  Fake f;
+  f.frames = {{"none", {60}}, {"bvh", {30}}, {"bvh+a", {25}}, {"bvh+b", {5}}, {"bvh+c", {40}}};
+  const LadderFn ladder = [](const Rung& base) {
+    std::vector<Rung> r{onTop(base, rung("a", true, 0.01)), onTop(base, rung("b", true, 0.02)),
+                        onTop(base, rung("c", true, 0.05))};
+    r[1].probeFirst = true;
+    return r;
+  };
+  const Answer a = searchCell(kLossless, ladder, 16.7, f.measure());
+  EXPECT_EQ(a.fit, Fit::Lossy);
+  EXPECT_EQ(a.rung.name, "bvh+b");
+  // b first, then up the ladder (this fake does not cache, the real measurer does).
+  EXPECT_EQ(f.log, (std::vector<std::string>{"none", "bvh", "bvh+b", "bvh+a", "bvh+b"}));
+}
+
 TEST(BudgetSearch, TinyBudgetFitsNothingHugeBudgetFitsTheBaseline) {
   Fake f;
   f.frames = {{"none", {3}}, {"bvh", {2}}, {"bvh+a", {1.5}}, {"bvh+b", {1.2}}, {"bvh+c", {1}}};
@@ -161,6 +177,7 @@ TEST(BudgetLadder, LossyPresetsWithoutTheirLosslessSwitchesThenTheLastResorts) {
   EXPECT_TRUE(seen.count("skipnext") && seen.count("subsample") && seen.count("lossy"));
   EXPECT_FALSE(seen.count("all")) << "'all' is 'lossy' once its lossless switches are gone";
   EXPECT_EQ(rs.back().tier, 1);
+  EXPECT_TRUE(rs.back().probeFirst);
   for (const Rung& r : losslessRungs(presets)) EXPECT_FALSE(r.lossy);
 }
 
@@ -272,8 +289,8 @@ TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
   const std::string json = (dir / "b.json").string();
   const std::string cmd = std::string(TT_BINARY) +
                           " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 --backends thesis" +
-                          " --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json + " --report " +
-                          (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
+                          " --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json +
+                          " --report " + (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
   fs::create_directories(dir);
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp((dir / "out.txt").string());
   const nlohmann::json j = nlohmann::json::parse(slurp(json));

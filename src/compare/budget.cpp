@@ -88,19 +88,19 @@ Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, dou
   if (fits(t[size_t(best)], budgetMs)) return answer(budgetMs, Fit::Lossless, base, t[size_t(best)], "");
   const std::vector<Rung> rungs = ladder(base);
   if (rungs.empty()) return answer(budgetMs, Fit::NoFit, base, t[size_t(best)], "no lossy rung");
-  // The lossiest rung first: when even it does not fit, nothing on the ladder is worth timing.
-  const Timing lossiest = measure({rungs.back()}).front();
-  if (!fits(lossiest, budgetMs)) {
-    const bool timed = std::isfinite(lossiest.medianMs);
-    return answer(budgetMs, Fit::NoFit, timed ? rungs.back() : base, timed ? lossiest : t[size_t(best)],
+  // The cheapest rung first: when even it does not fit, nothing on the ladder is worth timing.
+  const auto flagged = std::find_if(rungs.begin(), rungs.end(), [](const Rung& r) { return r.probeFirst; });
+  const Rung& cheapest = flagged != rungs.end() ? *flagged : rungs.back();
+  const Timing lossiest = measure({cheapest}).front();
+  if (!fits(lossiest, budgetMs))
+    return answer(budgetMs, Fit::NoFit, cheapest, lossiest,
                   "does not fit even at the lossiest setting" +
                       (lossiest.skipped.empty() ? "" : " (" + lossiest.skipped + ")"));
-  }
   for (const Rung& r : rungs) {
     const Timing rt = measure({r}).front();
     if (fits(rt, budgetMs)) return answer(budgetMs, Fit::Lossy, r, rt, "");
   }
-  return answer(budgetMs, Fit::Lossy, rungs.back(), lossiest, "");  // not reached: the last rung fits
+  return answer(budgetMs, Fit::Lossy, cheapest, lossiest, "");  // not reached: the cheapest one fits
 }
 
 Rung onTop(const Rung& base, const Rung& lossy) {
@@ -132,6 +132,14 @@ static std::vector<std::pair<std::string, std::string>> sampling(int size, const
   return {{"sampling.type", "1"}, {"sampling.size", std::to_string(size)}, {"sampling.threshold", threshold}};
 }
 
+// No shadows, no reflections, one primary ray in 16x16 where colours agree within 0.5.
+static Rung cheapestRung() {
+  Rung r = lossyRung("noshadow+refl0+sub16-t0.5", sampling(16, "0.5"), 1);
+  r.sets.insert(r.sets.begin(), {{"shadow.use", "0"}, {"reflection.depth", "0"}});
+  r.probeFirst = true;
+  return r;
+}
+
 static std::vector<Rung> extraRungs() {
   using Sets = std::vector<std::pair<std::string, std::string>>;
   auto plus = [](Sets a, const Sets& b) { return a.insert(a.end(), b.begin(), b.end()), a; };
@@ -143,7 +151,7 @@ static std::vector<Rung> extraRungs() {
           lossyRung("refl0", refl0, 1),
           lossyRung("noshadow", noShadow, 1),
           lossyRung("refl0+sub8-t0.3+skip", plus(plus(refl0, sampling(8, "0.3")), skip), 1),
-          lossyRung("noshadow+refl0+sub16-t0.5", plus(plus(noShadow, refl0), sampling(16, "0.5")), 1)};
+          cheapestRung()};
 }
 
 std::vector<Rung> lossyRungs(const std::vector<Preset>& presets) {
@@ -404,6 +412,7 @@ class CellMeasurer {
       }
       predicted[i] = p;
       out[i].skipped = "predicted " + msText(p) + " from smaller scenes or resolutions: not measured";
+      out[i].predictedMs = p;
       if (least == rungs.size() || p < predicted[least]) least = i;
     }
     const bool probeLeast = least < rungs.size() && rungs.size() > 1 && !anyTimed &&

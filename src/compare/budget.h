@@ -31,6 +31,7 @@ struct Rung {
   std::vector<std::pair<std::string, std::string>> sets;  // applied over the cell's config + none
   bool lossy = false;
   int tier = 0;  // lossy: 0 = the thesis's lossy switches, 1 = last resorts (less reflection, no shadows)
+  bool probeFirst = false;  // lossy: the cheapest rung by construction, timed first (see searchCell)
   double flip = 0.0;        // mean FLIP against the reference image (0 for lossless)
   uint64_t pixelsOver = 0;  // pixels with a channel over 1/255 against the reference
 };
@@ -38,6 +39,7 @@ struct Rung {
 struct Timing {
   std::vector<double> ms;  // timed frames (a pruned configuration: its one probe frame)
   double medianMs = kUnmeasured, minMs = kUnmeasured, maxMs = kUnmeasured, buildMs = 0.0;
+  double predictedMs = kUnmeasured;  // set when skipped on a prediction
   std::string skipped;  // non-empty: not timed in full, and why (predicted or probed far over budget)
 };
 Timing timingOf(std::vector<double> ms, double buildMs);  // median/min/max of the frames
@@ -60,9 +62,11 @@ using MeasureFn = std::function<std::vector<Timing>(const std::vector<Rung>&)>;
 using LadderFn = std::function<std::vector<Rung>(const Rung& base)>;
 
 // Every lossless candidate measured in one interleaved batch; the one with the lowest median is
-// the lossless choice and fits when its median <= budget. Otherwise the ladder's rungs are
-// measured one by one, stopping at the first whose median fits. Rungs whose timing is `skipped`
-// never fit. Nothing lossier than the answer is measured.
+// the lossless choice and fits when its median <= budget. Otherwise the ladder's cheapest rung
+// (probeFirst, else the last) is timed first: when even it does not fit, the cell does not fit
+// and nothing else is timed. Else the rungs are measured one by one, stopping at the first whose
+// median fits. Rungs whose timing is `skipped` never fit. Nothing else lossier than the answer
+// is measured.
 Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, double budgetMs,
                   const MeasureFn& measure);
 

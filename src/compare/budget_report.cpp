@@ -58,7 +58,10 @@ std::string cellText(const Answer& a) {
     case Fit::Lossless: return a.rung.name + " " + fmt("%.1f", a.timing.medianMs) + spread;
     case Fit::Lossy:
       return a.rung.name + " " + fmt("%.1f", a.timing.medianMs) + spread + " " + errorText(a.rung);
-    case Fit::NoFit: return "NO FIT: " + fmt("%.1f", a.timing.medianMs) + " ms needed" + spread;
+    case Fit::NoFit:
+      if (!std::isfinite(a.timing.medianMs))
+        return "NO FIT: ~" + fmt("%.0f", a.timing.predictedMs) + " ms predicted";
+      return "NO FIT: " + fmt("%.1f", a.timing.medianMs) + " ms needed" + spread;
     case Fit::Skipped: return "skipped (predicted far over)";
     case Fit::NotMeasured: return "not measured";
   }
@@ -76,13 +79,13 @@ void printFitTable(const BudgetRun& run, size_t k, const std::string& backend, s
                "budget)\n",
                budget, 1000.0 / budget, backend.c_str());
   std::fprintf(out, "%-14s", "scene");
-  for (const Resolution& r : run.options.resolutions) std::fprintf(out, " %-40s", r.label().c_str());
+  for (const Resolution& r : run.options.resolutions) std::fprintf(out, " %-46s", r.label().c_str());
   std::fprintf(out, "\n");
   for (const std::string& s : rowsOf(run)) {
     std::fprintf(out, "%-14s", rowLabel(run, s).c_str());
     for (const Resolution& r : run.options.resolutions) {
       const Answer* a = answerFor(findCell(run, s, r, backend), k);
-      std::fprintf(out, " %-40s", a ? cellText(*a).c_str() : "-");
+      std::fprintf(out, " %-46s", a ? cellText(*a).c_str() : "-");
     }
     std::fprintf(out, "\n");
   }
@@ -138,8 +141,8 @@ void printThesis(const BudgetRun& run, std::FILE* out) {
 }
 
 Json timingJson(const Timing& t) {
-  return Json{{"runs_ms", t.ms},     {"median_ms", t.medianMs}, {"min_ms", t.minMs},
-              {"max_ms", t.maxMs},   {"build_ms", t.buildMs},   {"skipped", t.skipped}};
+  return Json{{"runs_ms", t.ms},   {"median_ms", t.medianMs}, {"min_ms", t.minMs},         {"max_ms", t.maxMs},
+              {"build_ms", t.buildMs}, {"predicted_ms", t.predictedMs}, {"skipped", t.skipped}};
 }
 
 Json rungJson(const Rung& r) {
