@@ -200,6 +200,9 @@ int runBench(int argc, char** argv) {
     Config probe;
     for (const std::string& s : o.sets) applySet(probe, s);
   }
+  const bench::BudgetRequest& fb = o.frameBudget;
+  if (fb.budgets.empty() && !(fb.resolutions + fb.spheres + fb.maxMinutes).empty())
+    throw UsageError("--resolutions, --spheres and --max-minutes need --budget");
   if (!o.frameBudget.budgets.empty()) {
     bench::BudgetRequest& q = o.frameBudget;
     q.scenes = o.scenes, q.backends = o.backends, q.sets = o.sets, q.presetsFile = o.presetsFile;
