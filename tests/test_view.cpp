@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <regex>
 #include <string>
 
 #include "core/image.h"
@@ -65,6 +65,12 @@ view::ModelSpec specFor(const std::string& input, std::vector<std::string> sets 
   spec.input = input;
   spec.sets = std::move(sets);
   return spec;
+}
+
+// The first line of `text` that contains `key`, from `key` on ("" if none).
+std::string lineWith(const std::string& text, const std::string& key) {
+  const size_t at = text.find(key);
+  return at == std::string::npos ? "" : text.substr(at, text.find('\n', at) - at);
 }
 
 void writeFile(const std::string& path, const std::string& text) {
@@ -329,19 +335,25 @@ TEST(ViewCommand, BenchmarkPrintsTheSummary) {
   const std::string base = "view " + kScene1 + " --headless --width 40 --height 30 --benchmark 1 3";
   const auto text = runTwintrace(base + " --path orbit");
   ASSERT_EQ(text.code, 0) << text.out;
-  EXPECT_TRUE(std::regex_search(text.out, std::regex("path orbit, 1 warm-up \\+ 3 frames"))) << text.out;
-  EXPECT_TRUE(std::regex_search(text.out, std::regex("min [0-9.]+ ms, median [0-9.]+ ms, max [0-9.]+ ms; "
-                                                     "[0-9.]+ fps; [0-9.]+ Mrays/s")))
+  EXPECT_NE(text.out.find("path orbit, 1 warm-up + 3 frames"), std::string::npos) << text.out;
+  double v[5];
+  EXPECT_EQ(std::sscanf(lineWith(text.out, "frame: ").c_str(),
+                        "frame: min %lf ms, median %lf ms, max %lf ms; %lf fps; %lf Mrays/s", &v[0], &v[1], &v[2],
+                        &v[3], &v[4]),
+            5)
       << text.out;
-  EXPECT_TRUE(std::regex_search(text.out, std::regex("CPU time: primary [0-9.]+%, shadow [0-9.]+%, "
-                                                     "reflection [0-9.]+%, shading\\+rest [0-9.]+%")))
+  EXPECT_EQ(std::sscanf(lineWith(text.out, "CPU time: ").c_str(),
+                        "CPU time: primary %lf%%, shadow %lf%%, reflection %lf%%, shading+rest %lf%%", &v[0], &v[1],
+                        &v[2], &v[3]),
+            4)
       << text.out;
   const auto json = runTwintrace(base + " --json");
   ASSERT_EQ(json.code, 0) << json.out;
   for (const char* key : {"\"median_ms\": ", "\"fps\": ", "\"mrays_per_s\": ", "\"path\": \"static\""})
     EXPECT_NE(json.out.find(key), std::string::npos) << key << "\n" << json.out;
-  EXPECT_TRUE(std::regex_search(json.out, std::regex("\"ms\": \\[[0-9.e+-]+, [0-9.e+-]+, [0-9.e+-]+\\]\\}")))
-      << json.out;
+  const std::string ms = json.out.substr(json.out.find("\"ms\": ["));
+  EXPECT_EQ(std::count(ms.begin(), ms.end(), ','), 2) << json.out;  // three frame times
+  EXPECT_NE(ms.find("]}"), std::string::npos) << json.out;
 }
 
 // bench's moving-camera case beside the static one: the same image kept (the scene's camera), the
@@ -435,10 +447,9 @@ TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
                              "xdotool key Escape; wait $pid";
   const auto r = underXvfb(script, 1);
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::regex eye("<eye x=\"([^\"]+)\" y=\"([^\"]+)\" z=\"([^\"]+)\"/>");
-  std::vector<std::string> eyes;
-  for (auto it = std::sregex_iterator(r.out.begin(), r.out.end(), eye); it != std::sregex_iterator(); ++it)
-    eyes.push_back((*it)[0]);
+  std::vector<std::string> eyes;  // each printed <eye .../>
+  for (size_t at = r.out.find("<eye "); at != std::string::npos; at = r.out.find("<eye ", at + 1))
+    eyes.push_back(r.out.substr(at, r.out.find("/>", at) + 2 - at));
   ASSERT_EQ(eyes.size(), 3u) << r.out;
   EXPECT_EQ(eyes[0], "<eye x=\"150\" y=\"120\" z=\"-280\"/>");
   EXPECT_NE(eyes[0], eyes[1]);  // the key
