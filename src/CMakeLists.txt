@@ -1,6 +1,6 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
-#   util <- core <- scene <- backends/common <- backends/{thesis,embree} <- backends <- render <- compare <- app
+#   util <- core <- scene <- backends/common <- backends/{thesis,embree,reference} <- backends <- render <- compare <- app
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
@@ -32,8 +32,11 @@ target_link_libraries(tt_thesis PUBLIC tt_backend_common PRIVATE TBB::tbb)
 tt_library(tt_embree backends/embree)
 target_link_libraries(tt_embree PUBLIC tt_backend_common PRIVATE embree)
 
+tt_library(tt_reference backends/reference)
+target_link_libraries(tt_reference PUBLIC tt_backend_common)
+
 tt_library(tt_backends backends)
-target_link_libraries(tt_backends PUBLIC tt_backend_common PRIVATE tt_thesis tt_embree)
+target_link_libraries(tt_backends PUBLIC tt_backend_common PRIVATE tt_thesis tt_embree tt_reference)
 
 tt_library(tt_render render)
 target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)

@@ -31,7 +31,8 @@ struct Variant {
 };
 
 // Every backend and structure: the hand-written tracer under each hierarchy.type, Embree's user
-// geometry (which calls intersectSphere) with each packet / stream path, Embree's SPHERE_POINT.
+// geometry (which calls intersectSphere) with each packet / stream path, Embree's SPHERE_POINT,
+// the double-precision reference.
 inline const std::vector<Variant>& allVariants() {
   static const std::vector<Variant> v = {
       {"thesis_none", "thesis", {{"hierarchy.type", "none"}}},
@@ -48,6 +49,7 @@ inline const std::vector<Variant>& allVariants() {
       {"embree_high_robust", "embree", {{"embree.quality", "high"}, {"embree.flags", "compact,robust"}}},
       {"embree_native", "embree-native", {}, true},
       {"embree_native_single", "embree-native", {{"embree.packet", "1"}, {"embree.shadowpacket", "1"}}, true},
+      {"reference", "reference", {}, true},  // double precision: t agrees with float closely
   };
   return v;
 }

@@ -215,7 +215,7 @@ TEST(Hierarchy, NestedMixedAuthoredGroupsAreLossless) {
   for (uint32_t i = 25; i < 40; ++i) s.groups[2].spheres.push_back(i);
   for (uint32_t i = 40; i < 52; ++i) s.groups[3].spheres.push_back(i);  // 52..59 loose
   s.rootGroups = {0, 3, 4};
-  s.planes.push_back(Plane{vec3(0, -40, 0), vec3(0, 1, 0), 0, true, true, 0});
+  s.planes.push_back(Plane{vec3(0, -40, 0), vec3(0, 1, 0), 0, true, true, 0, dvec3(0, -40, 0)});
   s.camera.eye = vec3(0, 50, -200);
   const Agreement a = agree(s, configWith("scene"), 50000);
   EXPECT_GT(a.hits, 10000);
@@ -248,7 +248,7 @@ Scene twoGroups() {
   s.groups[1].bound = BoundKind::Sphere;
   s.groups[1].spheres = {2, 3};
   s.rootGroups = {0, 1};
-  s.planes.push_back(Plane{vec3(0, -100, 0), vec3(0, 1, 0), 0, true, true, 0});
+  s.planes.push_back(Plane{vec3(0, -100, 0), vec3(0, 1, 0), 0, true, true, 0, dvec3(0, -100, 0)});
   return s;
 }
 

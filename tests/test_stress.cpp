@@ -146,7 +146,7 @@ TEST_P(StressScene, FiniteNoAcneBackendsAgree) {
   config.set("reflection.depth", "3");
   Image first;
   std::string firstName;
-  for (const std::string& name : backendNames()) {
+  for (const std::string& name : floatBackendNames()) {  // the reference: test_reference.cpp
     config.set("backend.name", name);
     const Pipeline pipeline(scene, config);
     RenderStats st;

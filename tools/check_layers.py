@@ -2,7 +2,7 @@
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
 Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
-backends/thesis and backends/embree (internals: only the factory sees them), render, compare,
+backends/thesis, backends/embree and backends/reference (internals: only the factory sees them), render, compare,
 view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
@@ -19,7 +19,8 @@ ALLOWED = {
     "backends/common": SEAM,
     "backends/thesis": SEAM | {"backends/thesis"},
     "backends/embree": SEAM | {"backends/embree"},
-    "backends": SEAM | {"backends/thesis", "backends/embree"},
+    "backends/reference": SEAM | {"backends/reference"},
+    "backends": SEAM | {"backends/thesis", "backends/embree", "backends/reference"},
     "render": SEAM | {"render"},
     "compare": SEAM | {"render", "compare"},
     "view": SEAM | {"render", "compare", "view"},

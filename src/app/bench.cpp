@@ -194,7 +194,7 @@ int runBench(int argc, char** argv) {
     Config probe;
     for (const std::string& s : o.sets) applySet(probe, s);
   }
-  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : backendNames();
+  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : floatBackendNames();
 
   if (o.scalePoint >= 0) {  // child side of --scale
     Config c;

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "render/reference.h"
+
 namespace tt {
 
 Pipeline::Pipeline(const Scene& scene, Config config)
@@ -15,6 +17,7 @@ Pipeline::Pipeline(const Scene& scene, Config config)
 Image Pipeline::render(RenderStats* stats) const { return render(scene_.camera, stats); }
 
 Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
+  if (backend_->name() == "reference") return renderReference(scene_, camera, settings_, stats);
   return tt::render(scene_, camera, *backend_, settings_, stats);
 }
 

@@ -171,6 +171,14 @@ vec3 readXyz(const Source& src, const XMLElement* el) {
   return {number(src, el, "x"), number(src, el, "y"), number(src, el, "z")};
 }
 
+// A position: the float, and the file's digits in double (Scene's exactPosition).
+vec3 readPosition(const Source& src, const XMLElement* el, dvec3& exact) {
+  const vec3 v = readXyz(src, el);
+  const char* n[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) exact[i] = std::strtod(el->Attribute(n[i]), nullptr);
+  return v;
+}
+
 Color readRgb(const Source& src, const XMLElement* el) {
   leaf(src, el, {"r", "g", "b"});
   const char* names[3] = {"r", "g", "b"};
@@ -356,8 +364,12 @@ void loadCamera(SceneCtx& ctx, const XMLElement* el, Scene& scene) {
   allowOnly(ctx, el, {});
   Camera cam;
   const auto seen = loadChildren<Camera>(ctx, el, cam, {
-      {"eye", [](SceneCtx& c, const XMLElement* e, Camera& k) { k.eye = readXyz(c, e); }},
-      {"target", [](SceneCtx& c, const XMLElement* e, Camera& k) { k.target = readXyz(c, e); }},
+      {"eye", [](SceneCtx& c, const XMLElement* e, Camera& k) {
+         k.eye = readPosition(c, e, k.eyeExact);
+       }},
+      {"target", [](SceneCtx& c, const XMLElement* e, Camera& k) {
+         k.target = readPosition(c, e, k.targetExact);
+       }},
       {"up", [](SceneCtx& c, const XMLElement* e, Camera& k) { k.up = readXyz(c, e); }},
       {"plane", loadClip},
       {"fov", loadFov},
@@ -392,7 +404,9 @@ void loadLight(SceneCtx& ctx, const XMLElement* el, Scene& scene) {
   allowOnly(ctx, el, {});
   Light light;
   const auto seen = loadChildren<Light>(ctx, el, light, {
-      {"position", [](SceneCtx& c, const XMLElement* e, Light& k) { k.position = readXyz(c, e); }},
+      {"position", [](SceneCtx& c, const XMLElement* e, Light& k) {
+         k.position = readPosition(c, e, k.positionExact);
+       }},
       {"ambient", [](SceneCtx& c, const XMLElement* e, Light& k) { k.ambient = readRgb(c, e); }},
       {"diffuse", [](SceneCtx& c, const XMLElement* e, Light& k) { k.diffuse = readRgb(c, e); }},
       {"specular", [](SceneCtx& c, const XMLElement* e, Light& k) { k.specular = readRgb(c, e); }},
@@ -428,7 +442,9 @@ uint32_t addSphere(SceneCtx& ctx, const XMLElement* el) {
   Sphere s;
   s.line = el->GetLineNum();
   const auto seen = loadChildren<Sphere>(ctx, el, s, {
-      {"position", [](SceneCtx& c, const XMLElement* e, Sphere& k) { k.center = readXyz(c, e); }},
+      {"position", [](SceneCtx& c, const XMLElement* e, Sphere& k) {
+         k.center = readPosition(c, e, k.centerExact);
+       }},
       {"radius", loadRadius},
       {"material", loadMaterialRef<Sphere>},
       {"shadow", loadShadow<Sphere>},
@@ -447,7 +463,9 @@ void loadPlane(SceneCtx& ctx, const XMLElement* el, Scene& scene) {
   Plane p;
   p.line = el->GetLineNum();
   const auto seen = loadChildren<Plane>(ctx, el, p, {
-      {"position", [](SceneCtx& c, const XMLElement* e, Plane& k) { k.point = readXyz(c, e); }},
+      {"position", [](SceneCtx& c, const XMLElement* e, Plane& k) {
+         k.point = readPosition(c, e, k.pointExact);
+       }},
       {"normal", [](SceneCtx& c, const XMLElement* e, Plane& k) { k.normal = readNormal(c, e); }},
       {"material", loadMaterialRef<Plane>},
       {"shadow", loadShadow<Plane>},

@@ -10,6 +10,12 @@
 
 namespace tt {
 
+// A position as exactly as the scene knows it: `exact` (what the file wrote, in double) when it
+// still rounds to the float `value`, else the float (code changed the float after loading).
+inline dvec3 exactPosition(const vec3& value, const dvec3& exact) {
+  return vec3(exact) == value ? exact : dvec3(value);
+}
+
 struct Camera {
   vec3 eye{0.0f, 0.0f, -10.0f};
   vec3 target{0.0f};
@@ -17,6 +23,7 @@ struct Camera {
   float nearPlane = 1.0f;   // rays live in [near, far] along the view
   float farPlane = 1.0e30f;
   float fovDegrees = 60.0f;  // horizontal field of view
+  dvec3 eyeExact{0.0, 0.0, -10.0}, targetExact{0.0};  // in double, see exactPosition
 };
 
 struct Material {
@@ -35,6 +42,7 @@ struct Light {
   Color specular{0.0f};
   float attConstant = 1.0f, attLinear = 0.0f, attQuadric = 0.0f;
   float range = 1.0e30f;  // the light reaches no farther
+  dvec3 positionExact{0.0};
 };
 
 struct Sphere {
@@ -44,6 +52,7 @@ struct Sphere {
   bool castShadow = true;
   bool receiveShadow = true;
   int line = 0;  // source line, for messages
+  dvec3 centerExact{0.0};
 };
 
 struct Plane {
@@ -53,6 +62,7 @@ struct Plane {
   bool castShadow = true;
   bool receiveShadow = true;
   int line = 0;
+  dvec3 pointExact{0.0};
 };
 
 enum class BoundKind { Sphere, Aabb };

@@ -56,7 +56,8 @@ std::vector<Setting> makeRegistry() {
       thesis("misc.waitforescape", T::Bool, "0", "thesis display setting"),
       thesis("misc.doloop", T::Bool, "0", "thesis display setting"),
       thesis("misc.blackandwhite", T::Bool, "0", "thesis display setting"),
-      choice("backend.name", "thesis", {"thesis", "embree", "embree-native"}, "traversal backend", K::Run),
+      choice("backend.name", "thesis", {"thesis", "embree", "embree-native", "reference"}, "traversal backend",
+             K::Run),
       choice("sampling.type", "0", {"0", "1"}, "0: every pixel, 1: adaptive sub-sampling (§6.2)", K::Lossy),
       integer("sampling.size", "4", 1, 256, "sub-sampling grid size N", K::Lossy),
       number("sampling.threshold", "0.1", 0, kBig, "sub-sampling colour threshold", K::Lossy),
@@ -194,6 +195,7 @@ const Setting& checkSetting(const std::string& key, const std::string& value, co
 uint32_t targetOf(const std::string& backend, const std::string& hierarchy) {
   if (backend == "embree") return kEmbree;
   if (backend == "embree-native") return kEmbreeNative;
+  if (backend == "reference") return kReference;
   if (backend != "thesis") return 0;
   static const char* names[] = {"none", "scene", "spheres", "aabb", "octree", "bvh"};
   for (uint32_t i = 0; i < 6; ++i)
@@ -204,8 +206,8 @@ uint32_t targetOf(const std::string& backend, const std::string& hierarchy) {
 std::string targetName(uint32_t target) {
   static const char* names[] = {"thesis (flat)",  "thesis (scene groups)", "thesis (spheres)",
                                 "thesis (aabb)",  "thesis (octree)",       "thesis (bvh)",
-                                "embree",         "embree-native"};
-  for (uint32_t i = 0; i < 8; ++i)
+                                "embree",         "embree-native",         "reference"};
+  for (uint32_t i = 0; i < 9; ++i)
     if (target == 1u << i) return names[i];
   return "unknown";
 }
@@ -215,7 +217,7 @@ std::string describeTargets(uint32_t t) {
   if (t == kThesis) return "thesis (any structure)";
   if (t == (kEmbree | kEmbreeNative)) return "embree, embree-native";
   std::string s;
-  for (uint32_t i = 0; i < 8; ++i)
+  for (uint32_t i = 0; i < 9; ++i)
     if (t & (1u << i)) s += (s.empty() ? "" : ", ") + targetName(1u << i);
   return s;
 }

@@ -38,8 +38,9 @@ enum Target : uint32_t {
   kBvh = 1u << 5,       // thesis, SAH BVH
   kEmbree = 1u << 6,    // Embree user-geometry spheres
   kEmbreeNative = 1u << 7,
+  kReference = 1u << 8,  // double precision, brute force (reads only the image's settings)
   kThesis = kFlat | kScene | kSpheres | kAabb | kOctree | kBvh,
-  kAllTargets = kThesis | kEmbree | kEmbreeNative,
+  kAllTargets = kThesis | kEmbree | kEmbreeNative | kReference,
 };
 
 struct Setting {
