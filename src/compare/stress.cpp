@@ -611,7 +611,8 @@ SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const Ren
       }
       const vec3 org =
           scene.isPlane(hit.object)
-              ? offsetHitOrigin(settings.offset, p, n, settings.offsetEpsilon, scene.plane(hit.object).point, 0.0f)
+              ? offsetPlaneOrigin(settings.offset, p, n, settings.offsetEpsilon, scene.plane(hit.object).point,
+                                  ray, hit.t)
               : offsetHitOrigin(settings.offset, p, n, settings.offsetEpsilon,
                                 scene.spheres[hit.object].center, scene.spheres[hit.object].radius);
       for (const Light& light : scene.lights) {

@@ -116,4 +116,27 @@ inline vec3 offsetHitOrigin(OffsetMethod m, const vec3& p, const vec3& n, float 
   return offsetRayOriginErrorBound(p, err, n);
 }
 
+// pbrt's bound for a hit p = o + t d on the plane through c with unit normal n, derived per hit
+// (issue 12): how far p may lie off the plane along n, from the rounding of t = (c - o).n / d.n
+// (its numerator grows with |c| and |o|, its quotient with |t|) and of o + t d (with |o| and
+// |t d|), plus the rounding of the next ray's own plane test from near p (|c| + |p|), which must
+// not see the plane ahead either. gamma(7) of their sum along |n|.
+inline float planeHitErrorBound(const vec3& p, const vec3& n, const vec3& c, const Ray& ray, float t) {
+  const vec3 an = glm::abs(n);
+  const float points = glm::dot(an, glm::abs(c) + 2.0f * glm::abs(ray.org) + glm::abs(p));
+  const float along = 2.0f * std::fabs(t) * glm::dot(an, glm::abs(ray.dir));
+  return errorGamma(7) * (points + along) + 1e-9f;
+}
+
+// The origin of a secondary ray from the hit p = ray.org + t ray.dir on the plane through c (n
+// faces the side the ray leaves to). ErrorBound moves p by planeHitErrorBound along n, then one
+// float further per moved component; the other methods as offsetRayOrigin.
+inline vec3 offsetPlaneOrigin(OffsetMethod m, const vec3& p, const vec3& n, float epsilon, const vec3& c,
+                              const Ray& ray, float t) {
+  if (m != OffsetMethod::ErrorBound) return offsetRayOrigin(m, p, n, epsilon);
+  const float sum = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+  const vec3 err(planeHitErrorBound(p, n, c, ray, t) / sum);  // dot(|n|, err) = the bound
+  return offsetRayOriginErrorBound(p, err, n);
+}
+
 }  // namespace tt

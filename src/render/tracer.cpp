@@ -8,11 +8,14 @@
 
 namespace tt {
 
-// The origin of a shadow or reflection ray leaving sp: offset.h's offsetHitOrigin, told the
-// surface so pbrt's error bound can reproject sphere points (issue 5 stress study).
-static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp) {
+// The origin of a shadow or reflection ray leaving sp, the hit of `ray` at t: offset.h's
+// offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
+// stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
+// error (issue 12).
+static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp, const Ray& ray,
+                            float t) {
   if (scene.isPlane(sp.object))
-    return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, scene.plane(sp.object).point, 0.0f);
+    return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, scene.plane(sp.object).point, ray, t);
   const Sphere& sphere = scene.spheres[sp.object];
   return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
 }
@@ -61,7 +64,7 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 // built on the stack and copied costs a store-forwarding stall per point.
 void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
   surfaceAtInto(f_.scene, ray, hit, sp);
-  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp);
+  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp, ray, hit.t);
 }
 
 static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
