@@ -59,7 +59,7 @@ TEST_P(ThesisSceneAcne, NoSelfShadowWithDefaultOffset) {
   const int h = w == 640 ? 480 : 720;
   const Scene scene = loadScene(scenePath(name));
   const Pipeline pipeline(scene, sized(w, h));
-  const SelfHitStats st = countSelfHits(scene, pipeline.backend(), pipeline.settings());
+  const SelfHitStats st = countSelfHits(pipeline.scene(), pipeline.backend(), pipeline.settings());
   EXPECT_GT(st.shadowRays, uint64_t(w) * uint64_t(h) / 10);
   EXPECT_EQ(st.selfHits, 0u);
 }

@@ -154,7 +154,7 @@ TEST_P(StressScene, FiniteNoAcneBackendsAgree) {
     EXPECT_EQ(st.nonFinite, 0u) << name;
     for (const Color& c : img.pixels())
       ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) << name;
-    const SelfHitStats sh = countSelfHits(scene, pipeline.backend(), pipeline.settings());
+    const SelfHitStats sh = countSelfHits(pipeline.scene(), pipeline.backend(), pipeline.settings());
     EXPECT_GT(sh.primaryHits, 1000u) << name;
     EXPECT_GT(sh.shadowRays + sh.reflectionRays, 1000u) << name;
     EXPECT_EQ(sh.selfHits, 0u) << name << ": default offset " << config.str("offset.method");

@@ -7,16 +7,33 @@
 namespace tt {
 
 Pipeline::Pipeline(const Scene& scene, Config config)
-    : scene_(scene), config_(std::move(config)), settings_(renderSettings(config_)) {
+    : origin_(exactPosition(scene.camera.eye, scene.camera.eyeExact)),
+      scene_(relativeTo(scene, origin_)),
+      config_(std::move(config)),
+      settings_(renderSettings(config_)) {
   analysis_ = analyseScene(scene_, config_, settings_);
+  build();
+}
+
+void Pipeline::build() {
   const auto t0 = std::chrono::steady_clock::now();
   backend_ = makeBackend(config_.str("backend.name"), scene_, config_);
   buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Image Pipeline::render(RenderStats* stats) const { return render(scene_.camera, stats); }
+void Pipeline::rebase(const dvec3& origin) {
+  scene_ = relativeTo(scene_, origin - origin_);
+  origin_ = origin;
+  build();
+}
+
+Image Pipeline::render(RenderStats* stats) const { return renderLocal(scene_.camera, stats); }
 
 Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
+  return renderLocal(relativeTo(camera, origin_), stats);
+}
+
+Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats) const {
   if (backend_->name() == "reference") return renderReference(scene_, camera, settings_, stats);
   return tt::render(scene_, camera, *backend_, settings_, stats);
 }

@@ -17,14 +17,22 @@ namespace tt {
 class Pipeline {
  public:
   // Reads the settings, runs the analysis (config analysis.use=0 turns its skips off) and builds
-  // the backend. `scene` must outlive the pipeline. Throws InputError on a bad setting.
+  // the backend on the eye-centred scene (relativeTo the camera's eye, in double: issue 12).
+  // Throws InputError on a bad setting.
   Pipeline(const Scene& scene, Config config);
 
-  // One frame from the scene's camera, or from another (the viewer's); the backend prepares the
-  // per-frame work (§3.1, §5.3, §6.1) for each.
+  // One frame from the scene's camera, or from another (the viewer's, in the scene file's
+  // coordinates: moved by the same origin in double); the backend prepares the per-frame work
+  // (§3.1, §5.3, §6.1) for each.
   Image render(RenderStats* stats = nullptr) const;
   Image render(const Camera& camera, RenderStats* stats = nullptr) const;
 
+  // Re-centres the scene on `origin` (a camera that moved far from the one the pipeline was
+  // built for) and rebuilds the backend.
+  void rebase(const dvec3& origin);
+  const dvec3& origin() const { return origin_; }
+
+  // The eye-centred scene the backend was built on (what its hits refer to).
   const Scene& scene() const { return scene_; }
   const Config& config() const { return config_; }  // with the analysis's changes
   const RenderSettings& settings() const { return settings_; }
@@ -33,7 +41,10 @@ class Pipeline {
   double buildMs() const { return buildMs_; }  // backend construction
 
  private:
-  const Scene& scene_;
+  void build();
+  Image renderLocal(const Camera& camera, RenderStats* stats) const;  // eye-centred camera
+  dvec3 origin_;
+  Scene scene_;
   Config config_;
   RenderSettings settings_;
   Analysis analysis_;

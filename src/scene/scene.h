@@ -95,4 +95,12 @@ struct Scene {
   }
 };
 
+// The scene with every position moved by -origin, computed in double from the exact positions
+// and rounded to float once: an eye-centred scene when origin is the eye (issue 12), so float
+// spends its digits near the viewer, not on where the file put the origin. Directions, radii
+// and everything else are unchanged.
+Scene relativeTo(const Scene& scene, const dvec3& origin);
+// The camera moved the same way (a viewer's camera handed to an eye-centred pipeline).
+Camera relativeTo(const Camera& camera, const dvec3& origin);
+
 }  // namespace tt

@@ -1,0 +1,95 @@
+// Issue 12: eye-relative coordinates. The thesis scenes moved by (1e5, 5e4, -1e5) and by 1e7 on
+// every axis (every position shifted in the file, nothing else) render like the unmoved scenes
+// on every backend: at most 0.01% of pixels with a channel more than 2/255 apart.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "compare/regression.h"
+#include "render/pipeline.h"
+#include "scene/loader.h"
+
+namespace tt {
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every <eye>, <target> and <position x= y= z=/> moved by `by`, printed with 17 digits.
+std::string moved(const std::string& xml, const dvec3& by) {
+  static const std::regex pos(R"re(<(eye|target|position) x="([^"]*)" y="([^"]*)" z="([^"]*)")re");
+  std::string out;
+  auto last = xml.cbegin();
+  for (std::sregex_iterator it(xml.begin(), xml.end(), pos), end; it != end; ++it) {
+    const std::smatch& m = *it;
+    out.append(last, m[0].first);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, R"re(<%s x="%.17g" y="%.17g" z="%.17g")re", m[1].str().c_str(),
+                  std::stod(m[2]) + by.x, std::stod(m[3]) + by.y, std::stod(m[4]) + by.z);
+    out += buf;
+    last = m[0].second;
+  }
+  out.append(last, xml.cend());
+  return out;
+}
+
+Image render8(const Scene& scene, const std::string& backend) {
+  Config c;
+  c.set("resolution.width", "640");
+  c.set("resolution.height", "480");
+  c.set("backend.name", backend);
+  return regress::quantize8(Pipeline(scene, c).render());
+}
+
+uint64_t over2(const Image& a, const Image& b) {
+  uint64_t n = 0;
+  for (size_t i = 0; i < a.pixels().size(); ++i) {
+    const Color d = glm::abs(a.pixels()[i] - b.pixels()[i]);
+    n += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
+  }
+  return n;
+}
+
+class Moved : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Moved, MatchesUnmovedOnEveryBackend) {
+  const std::string path = std::string(TT_SOURCE_DIR) + "/scenes/" + GetParam();
+  const std::string xml = readText(path);
+  const Scene here = parseScene(xml, path);
+  for (const dvec3 by : {dvec3(1e5, 5e4, -1e5), dvec3(1e7)}) {
+    const Scene there = parseScene(moved(xml, by), path);
+    ASSERT_NE(there.spheres[0].center, here.spheres[0].center);
+    for (const char* b : {"thesis", "embree", "embree-native"}) {
+      const Image a = render8(here, b), m = render8(there, b);
+      const uint64_t allowed = a.pixels().size() / 10000;
+      EXPECT_LE(over2(a, m), allowed) << GetParam() << " " << b << " moved by " << by.x;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Thesis, Moved, ::testing::Values("scene1.xml", "scene2.xml", "scene3.xml"));
+
+TEST(EyeRelative, PipelineSceneIsEyeCentred) {
+  const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene2.xml");
+  Pipeline p(s, Config());
+  EXPECT_EQ(p.scene().camera.eye, vec3(0.0f));
+  EXPECT_EQ(p.origin(), dvec3(s.camera.eye));
+  EXPECT_EQ(dvec3(p.scene().spheres[0].center), dvec3(s.spheres[0].center) - p.origin());
+  // Re-basing on another point changes the coordinates, not the image (within float rounding).
+  const Image a = regress::quantize8(p.render());
+  p.rebase(dvec3(0.0));
+  EXPECT_EQ(p.scene().spheres[0].center, s.spheres[0].center);
+  EXPECT_LE(over2(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
+}
+
+}  // namespace
+}  // namespace tt
