@@ -207,8 +207,9 @@ TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {
             regress::compareToReference(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
         EXPECT_TRUE(r.pass) << c.name << " " << backend << " threads " << threads;
         // Exact on the backends that share the ray/sphere function; Embree's own sphere
-        // (embree-native) has its own, looser case thresholds.
-        if (backend != "embree-native") {
+        // (embree-native) has its own, looser case thresholds, and the truth-* cases compare
+        // float backends with the double-precision reference (within their stated bound).
+        if (backend != "embree-native" && c.referenceBackend != "reference") {
           EXPECT_EQ(r.maxError, 0.0) << c.name << " " << backend << " threads " << threads;
         }
       }

@@ -11,7 +11,7 @@ shift $(( $# < 4 ? $# : 4 ))
 out=${OUT:-out/accuracy}
 mkdir -p "$out"
 scenes=${SCENES:-"scenes/scene1_config.xml scenes/scene2_config.xml scenes/scene3_config.xml
-  scenes/thesis_example_config.xml scenes/stress_far.xml scenes/stress_floor.xml scenes/stress_inside.xml
+  scenes/thesis_example.xml scenes/stress_far.xml scenes/stress_floor.xml scenes/stress_inside.xml
   scenes/stress_grazing.xml scenes/stress_touching.xml"}
 printf "%-26s %-14s %10s %9s\n" scene backend "over 2/255" "%"
 for s in $scenes; do
