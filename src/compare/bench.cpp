@@ -240,6 +240,9 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
         if (p->name == "none") applyPreset(rc, *p);
       reference = Pipeline(bs.scene, rc).render();
     }
+    Config tc = bs.config;  // the truth: the reference backend ignores the presets' switches
+    tc.set("backend.name", "reference");
+    const Image truth = Pipeline(bs.scene, tc).render();
     for (size_t i = 0; i < cells.size(); ++i) {
       const Cell& c = cells[i];
       Result r;
@@ -260,6 +263,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
       r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
       r.error = errorMetrics(reference, c.image, plan.flip);
+      r.truth = errorMetrics(truth, c.image, false);
       r.notApplicable = notApplicableKeys(*keys[i].second, c.config.target());
       r.image = c.image;
       results.push_back(std::move(r));
@@ -295,21 +299,21 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
       scene = r.scene;
       const Config& c = plan.scenes.front().config;
       std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s; speed-up = 1 - t/t_base, "
-                        "median of paired runs; error vs thesis/none)\n",
+                        "median of paired runs; error vs thesis/none, ref: pixels over 1/255 vs the reference)\n",
                    r.scene.c_str(), c.integer("resolution.width"), c.integer("resolution.height"),
                    plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str());
-      std::fprintf(out, "%-13s %-18s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %8s\n", "backend",
+      std::fprintf(out, "%-13s %-18s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %8s %7s\n", "backend",
                    "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
-                   "vs none", "vs thes", "PSNR", ">1/255", "FLIP");
+                   "vs none", "vs thes", "PSNR", ">1/255", "FLIP", "ref");
     }
-    std::fprintf(out, "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %8s%s\n",
+    std::fprintf(out, "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %8s %7llu%s\n",
                  r.backend.c_str(), r.preset.c_str(), r.lossy ? "lossy" : "exact", r.medianMs, r.minMs,
                  r.maxMs, mrays(r.stats, r.medianMs), (unsigned long long)r.stats.primaryRays,
                  (unsigned long long)r.stats.shadowRays, (unsigned long long)r.stats.reflectionRays,
                  pct(r.speedupVsNone).c_str(), pct(r.speedupVsThesis).c_str(),
                  num(r.error.psnr, "%.1f").c_str(), (unsigned long long)r.error.pixelsOver,
                  num(r.error.flip, "%.5f").c_str(),  // "-" when not measured (--no-flip)
-                 r.noEffect ? "  (=none: same counts+image)" : "");
+                 (unsigned long long)r.truth.pixelsOver, r.noEffect ? "  (=none: same counts+image)" : "");
     if (!r.notApplicable.empty()) std::fprintf(out, "%33s(does not apply to %s: %s)\n", "", r.backend.c_str(),
                                                 util::join(r.notApplicable, ", ").c_str());
   }

@@ -87,6 +87,7 @@ struct Result {
   double speedupVsNone = 0;    // same backend, preset none, same run (NaN if none absent)
   double speedupVsThesis = 0;  // backend thesis, same preset, same run (NaN if absent)
   ErrorMetrics error;          // against the thesis backend's `none` image of the scene
+  ErrorMetrics truth;          // against the reference backend's image (double precision)
   bool noEffect = false;       // same counters and image as this backend's `none`
   std::vector<std::string> notApplicable;  // the preset's switches the registry says do not apply here
   std::string imageFile;       // file name inside the report folder, "" if none written
