@@ -59,13 +59,18 @@ StressReport* StressStudy::report_ = nullptr;
 TEST_F(StressStudy, CoversEveryRegimeAndFormula) {
   EXPECT_EQ(report_->regimes.size(), stressRegimes().size());
   for (const RegimeResult& r : report_->regimes) {
-    EXPECT_GE(r.formulas.size(), 2u) << r.name;
+    const bool plane = r.name.rfind("plane-", 0) == 0;  // issue 12: offsets only, no sphere formula
+    EXPECT_GE(r.formulas.size(), plane ? 0u : 2u) << r.name;
     EXPECT_EQ(r.offsets.size(), 4u) << r.name;
+    if (plane) {
+      EXPECT_GT(r.offsets[0].rays, 12000u) << r.name;
+    }
     for (const FormulaResult& f : r.formulas) EXPECT_GE(f.rays, 12000u) << r.name;
   }
   EXPECT_GT(report_->primaryRays, 100000u);
   const std::string table = formatStressReport(*report_);
   EXPECT_NE(table.find("huge-floor"), std::string::npos);
+  EXPECT_NE(table.find("plane-contact"), std::string::npos);
   EXPECT_NE(table.find("t err p99"), std::string::npos);
 }
 
@@ -79,6 +84,17 @@ TEST_F(StressStudy, RobustFormulaHasNoMisclassificationAndNaiveDoes) {
       if (f.formula == "robust" && r.name != "huge-floor" && r.name != "inside") {
         EXPECT_LT(f.tErrP99, 1e-6) << r.name;  // a few float ulps
       }
+}
+
+TEST_F(StressStudy, PbrtOffsetHasNoPlaneAcne) {
+  for (const RegimeResult& r : report_->regimes) {
+    if (r.name.rfind("plane-", 0) != 0) continue;
+    for (const OffsetResult& o : r.offsets) {
+      if (o.method == "pbrt") {
+        EXPECT_EQ(o.selfHits + o.lost, 0u) << r.name;
+      }
+    }
+  }
 }
 
 TEST_F(StressStudy, DefaultsAreTheWinners) {

@@ -20,7 +20,7 @@ static void printStressHelp() {
       "offset (none, epsilon, ulp: Ray Tracing Gems ch. 6, pbrt: error bound). Prints the\n"
       "tables and the winners; exits 1 when the winners are not the config defaults.\n\n"
       "options:\n"
-      "  --rays N           primary rays per regime (default 300000; 11 regimes)\n"
+      "  --rays N           primary rays per regime (default 300000; 15 regimes)\n"
       "  --seed S           random seed (default 1)\n"
       "  --regime NAME      only this regime (repeatable); names:\n");
   for (const auto& [name, what] : stressRegimes()) std::printf("                       %-12s %s\n", name.c_str(), what.c_str());

@@ -42,9 +42,17 @@ struct SphereF {
 
 constexpr int kRaysPerBatch = 64;
 
+// A plane regime's floor (issue 12), and a sphere resting on it (rest.r > 0) whose contact the
+// offset must not push shadow rays into.
+struct PlaneF {
+  vec3 p, n;
+  SphereF rest{vec3(0.0f), 0.0f};
+};
+
 struct Batch {
   SphereF s[2];
-  int n = 1;  // spheres
+  int n = 1;  // spheres; 0 in a plane regime
+  PlaneF plane;
   vec3 o[kRaysPerBatch];
   vec3 d[kRaysPerBatch];
 };
@@ -92,6 +100,16 @@ struct Regime {
   void (*make)(Rng&, Batch&);
 };
 
+// The floor y = 0 seen from `height` above (x, z up to 1e3 off 0), rays down at d.y in -[lo, hi].
+void floorBatch(Rng& g, Batch& b, double height, double lo, double hi) {
+  b.n = 0;
+  b.plane = {vec3(0.0f), vec3(0.0f, 1.0f, 0.0f), {vec3(0.0f), 0.0f}};
+  for (int i = 0; i < kRaysPerBatch; ++i) {
+    b.o[i] = vec3(float(uni(g, -1e3, 1e3)), float(height), float(uni(g, -1e3, 1e3)));
+    b.d[i] = fdir({uni(g, -1.0, 1.0), -logUni(g, lo, hi), uni(g, -1.0, 1.0)});
+  }
+}
+
 const Regime kRegimes[] = {
     {"unit", "r=1 at 10, ray origin at 0",
      [](Rng& g, Batch& b) { aimedBatch(g, b, vec3(0.0f), 1.0f, 10.0, 0.0, 1.2); }},
@@ -137,6 +155,33 @@ const Regime kRegimes[] = {
        aimedBatch(g, b, vec3(0.0f), 1.0f, 10.0, 0.0, 1.1);
        b.n = 2;
        b.s[1] = {vec3(dvec3(b.s[0].c) + 1e-5 * unitVec(g)), float(1.0 + uni(g, -1e-5, 1e-5))};
+     }},
+    {"plane-far", "floor 1..1e6 below the eye, rays down at any angle",
+     [](Rng& g, Batch& b) { floorBatch(g, b, logUni(g, 1.0, 1e6), 1e-2, 1.0); }},
+    {"plane-grazing", "floor 0.1..100 below the eye, rays 1e-5..1e-2 below the horizon",
+     [](Rng& g, Batch& b) { floorBatch(g, b, logUni(g, 0.1, 100.0), 1e-5, 1e-2); }},
+    {"plane-tilted", "plane with a random normal through a point 1e3..1e5 from 0, eye 1..1e4 off it",
+     [](Rng& g, Batch& b) {
+       const dvec3 n = unitVec(g), c = logUni(g, 1e3, 1e5) * unitVec(g);
+       b.n = 0;
+       b.plane = {vec3(c), glm::normalize(vec3(n)), {vec3(0.0f), 0.0f}};
+       const dvec3 o = c + logUni(g, 1.0, 1e4) * n + uni(g, -1e2, 1e2) * perpendicular(g, n);
+       for (int i = 0; i < kRaysPerBatch; ++i) {
+         b.o[i] = vec3(o);
+         b.d[i] = fdir(c + uni(g, 0.0, 1e3) * perpendicular(g, n) - o);
+       }
+     }},
+    {"plane-contact", "r=1 sphere resting on a floor up to 1e3 from 0, floor hits within 0.3 of the contact",
+     [](Rng& g, Batch& b) {
+       const dvec3 shift(uni(g, -1e3, 1e3), uni(g, -1e3, 1e3), uni(g, -1e3, 1e3));
+       b.n = 0;
+       b.plane = {vec3(shift), vec3(0.0f, 1.0f, 0.0f), {vec3(shift + dvec3(0.0, 1.0, 0.0)), 1.0f}};
+       const dvec3 o = shift + dvec3(uni(g, -10.0, 10.0), uni(g, 2.0, 10.0), -10.0);
+       for (int i = 0; i < kRaysPerBatch; ++i) {
+         b.o[i] = vec3(o);
+         const dvec3 at = shift + uni(g, 0.0, 0.3) * perpendicular(g, dvec3(0.0, 1.0, 0.0));
+         b.d[i] = fdir(at - o);
+       }
      }},
     {"touching", "two r=1 spheres touching at (0,0,10), rays at the contact +-1e-2",
      [](Rng& g, Batch& b) {
@@ -309,7 +354,42 @@ struct EmbreeProbes {
   EmbreeSphereProbe p[2];
 };
 
+// One secondary ray from the float hit of `ray` at t on the batch's plane (n facing the ray),
+// with each offset method: a self-hit is the plane seen again; lost, a ray that the sphere
+// resting on the floor blocks from p (long double) but not from the offset origin (light leaking
+// under the sphere at its contact).
+void planeSecondary(Acc& acc, const Batch& b, const Ray& ray, float t, const vec3& n, const vec3& dir) {
+  const vec3 p = ray.org + t * ray.dir;
+  const double scale = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1e-30f});
+  const OffsetMethod methods[kNumOffsets] = {OffsetMethod::None, OffsetMethod::Epsilon, OffsetMethod::IntegerUlp,
+                                             OffsetMethod::ErrorBound};
+  const SphereF& rest = b.plane.rest;
+  const bool blocked = rest.r > 0.0f && refSphere(p, dir, rest, 0) < kInfL;
+  for (int m = 0; m < kNumOffsets; ++m) {
+    const vec3 org = offsetPlaneOrigin(methods[m], p, n, kEpsilon, b.plane.p, ray, t);
+    OffsetAcc& a = acc.off[m];
+    ++a.rays;
+    a.offsets.push_back(float(double(glm::length(dvec3(org) - dvec3(p))) / scale));
+    if (intersectPlane(org, dir, b.plane.p, b.plane.n, 0.0f, kInf) < kInf) ++a.selfHits;
+    else if (blocked && intersectSphere(org, dir, rest.c, rest.r, 0.0f, kInf) == kInf) ++a.lost;
+  }
+}
+
+void runPlaneBatch(Acc& acc, const Batch& b, Rng& g) {
+  for (int i = 0; i < kRaysPerBatch; ++i) {
+    Ray ray;
+    ray.org = b.o[i];
+    ray.dir = b.d[i];
+    const float t = intersectPlane(ray.org, ray.dir, b.plane.p, b.plane.n, 0.0f, kInf);
+    if (t == kInf) continue;
+    const vec3 n = glm::dot(b.plane.n, ray.dir) > 0.0f ? -b.plane.n : b.plane.n;
+    planeSecondary(acc, b, ray, t, n, hemisphere(g, n));  // shadow
+    planeSecondary(acc, b, ray, t, n, glm::normalize(glm::reflect(ray.dir, n)));
+  }
+}
+
 void runBatch(Acc& acc, const Batch& b, Rng& g, EmbreeProbes* embree) {
+  if (b.n == 0) return runPlaneBatch(acc, b, g);
   if (embree)
     for (int k = 0; k < b.n; ++k) embree->p[k].setSphere(b.s[k].c, b.s[k].r);
   for (int i = 0; i < kRaysPerBatch; ++i) {
@@ -407,7 +487,7 @@ StressReport runStressStudy(const StressOptions& options) {
     rr.name = regime.name;
     rr.description = regime.description;
     for (int f = 0; f < kNumFormulas; ++f) {
-      if (f == 2 && !embree) continue;
+      if ((f == 2 && !embree) || total.f[f].rays == 0) continue;  // plane regimes: no sphere rays
       FormulaAcc& a = total.f[f];
       FormulaResult r;
       r.formula = kFormulas[f];
