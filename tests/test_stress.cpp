@@ -141,6 +141,7 @@ TEST(Stress, VerbPrintsTablesAndExitsZeroOnDefaults) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("the defaults win"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Shadow acne"), std::string::npos);
+  EXPECT_NE(r.out.find("stress_floor     thesis"), std::string::npos) << r.out;  // vs the reference
   EXPECT_EQ(run("stress --regime nope").code, 64);
   EXPECT_EQ(run("stress --rays 0").code, 64);
   EXPECT_EQ(run("stress --help").code, 0);

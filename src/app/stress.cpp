@@ -6,6 +6,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "compare/bench.h"
 #include "compare/stress.h"
 #include "scene/config.h"
 
@@ -26,6 +27,7 @@ static void printStressHelp() {
   for (const auto& [name, what] : stressRegimes()) std::printf("                       %-12s %s\n", name.c_str(), what.c_str());
   std::printf(
       "  --no-embree        leave Embree's formula out\n"
+      "  --no-scenes        skip the stress scenes' pixels wrong vs the reference (160x120)\n"
       "  --threads N        worker threads, 0 = all cores\n");
 }
 
@@ -33,6 +35,7 @@ int runStress(int argc, char** argv) {
   Args args(argc, argv, 1);
   StressOptions opt;
   opt.raysPerRegime = 300000;
+  bool scenes = true;
   while (!args.done()) {
     const std::string a = args.next();
     if (a == "--help" || a == "-h") return printStressHelp(), 0;
@@ -44,6 +47,8 @@ int runStress(int argc, char** argv) {
       opt.seed = uint64_t(args.intValue(a));
     } else if (a == "--regime") {
       opt.regimes.push_back(args.value(a));
+    } else if (a == "--no-scenes") {
+      scenes = false;
     } else if (a == "--no-embree") {
       opt.embree = false;
     } else if (a == "--threads") {
@@ -60,6 +65,12 @@ int runStress(int argc, char** argv) {
   }
   const StressReport report = runStressStudy(opt);
   std::fputs(formatStressReport(report).c_str(), stdout);
+  if (scenes) {  // issue 12: the stress scenes against the reference and the thesis image
+    std::vector<std::string> paths;
+    for (const char* s : {"stress_far", "stress_floor", "stress_inside", "stress_grazing", "stress_touching"})
+      paths.push_back(bench::findDataFile(std::string("scenes/") + s + ".xml"));
+    std::fputs(formatSceneErrors(stressSceneErrors(paths, 160, 120)).c_str(), stdout);
+  }
   const Config defaults;
   const std::string wf = winningFormula(report), wo = winningOffset(report);
   const std::string df = defaults.str("intersect.method"), dofs = defaults.str("offset.method");

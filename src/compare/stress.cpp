@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -20,9 +21,12 @@
 #include <tbb/task_arena.h>
 
 #include "backends/sphere_probe.h"
+#include "compare/regression.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/camera.h"
+#include "render/pipeline.h"
+#include "scene/loader.h"
 
 namespace tt {
 
@@ -659,6 +663,51 @@ std::string formatStressReport(const StressReport& report) {
 
 // ---------------------------------------------------------------------------------------------
 // Acne in a rendered scene
+
+namespace {
+
+Image renderDefault(const Scene& scene, const std::string& backend, int width, int height) {
+  Config c;
+  c.set("resolution.width", std::to_string(width));
+  c.set("resolution.height", std::to_string(height));
+  c.set("backend.name", backend);
+  return regress::quantize8(Pipeline(scene, c).render());
+}
+
+uint64_t pixelsOver2(const Image& a, const Image& b) {
+  uint64_t n = 0;
+  for (size_t i = 0; i < a.pixels().size(); ++i) {
+    const Color d = glm::abs(a.pixels()[i] - b.pixels()[i]);
+    n += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
+  }
+  return n;
+}
+
+}  // namespace
+
+std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height) {
+  std::vector<SceneError> rows;
+  for (const std::string& path : scenePaths) {
+    const Scene scene = loadScene(path);
+    const Image truth = renderDefault(scene, "reference", width, height);
+    const Image thesis = renderDefault(scene, "thesis", width, height);
+    for (const std::string& b : floatBackendNames()) {
+      const Image img = b == "thesis" ? thesis : renderDefault(scene, b, width, height);
+      rows.push_back({std::filesystem::path(path).stem().string(), b, img.pixels().size(), pixelsOver2(img, truth),
+                      pixelsOver2(img, thesis)});
+    }
+  }
+  return rows;
+}
+
+std::string formatSceneErrors(const std::vector<SceneError>& rows) {
+  std::string out = "\nPixels wrong in the stress scenes (defaults; a channel over 2/255):\n";
+  out += fmt("%-16s %-14s %12s %12s\n", "scene", "backend", "vs reference", "vs thesis");
+  for (const SceneError& r : rows)
+    out += fmt("%-16s %-14s %12s %12s\n", r.scene.c_str(), r.backend.c_str(), percent(r.vsReference, r.pixels).c_str(),
+               percent(r.vsThesis, r.pixels).c_str());
+  return out;
+}
 
 SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const RenderSettings& settings) {
   SelfHitStats st;

@@ -87,4 +87,14 @@ struct SelfHitStats {
 SelfHitStats countSelfHits(const Scene& scene, const Backend& backend,
                            const RenderSettings& settings);
 
+// Pixels wrong in the stress scenes (issue 12): each scene rendered with the defaults by every
+// float backend, counted against the reference backend's image (the truth) and against the
+// thesis backend's (the weaker baseline): pixels with a channel over 2/255.
+struct SceneError {
+  std::string scene, backend;
+  uint64_t pixels = 0, vsReference = 0, vsThesis = 0;
+};
+std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height);
+std::string formatSceneErrors(const std::vector<SceneError>& rows);
+
 }  // namespace tt
