@@ -1,6 +1,7 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
-#   util <- core <- scene <- backends/common <- backends/{thesis,embree,reference} <- backends <- render <- compare <- app
+#   util <- core <- scene <- backends/common <- backends/{thesis,embree,reference} <- backends <- render
+#   <- compare <- app
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")

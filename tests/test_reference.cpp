@@ -122,7 +122,8 @@ TEST_P(Truth, EveryBackendWithinTwoStepsOfTheReference) {
       const Color d = glm::abs(img.pixels()[i] - truth.pixels()[i]);
       over += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
     }
-    EXPECT_LE(100.0 * double(over) / double(img.pixels().size()), allowedPercent) << name << " " << b << ": " << over;
+    const double percent = 100.0 * double(over) / double(img.pixels().size());
+    EXPECT_LE(percent, allowedPercent) << name << " " << b << ": " << over;
   }
 }
 

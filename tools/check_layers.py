@@ -2,8 +2,8 @@
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
 Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
-backends/thesis, backends/embree and backends/reference (internals: only the factory sees them), render, compare,
-view, app. A layer may include its own headers and those of the layers beneath it; only
+backends/thesis, backends/embree and backends/reference (internals: only the factory sees
+them), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """

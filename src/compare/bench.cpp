@@ -299,14 +299,16 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
       scene = r.scene;
       const Config& c = plan.scenes.front().config;
       std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s; speed-up = 1 - t/t_base, "
-                        "median of paired runs; error vs thesis/none, ref: pixels over 1/255 vs the reference)\n",
+                        "median of paired runs; error vs thesis/none, ref: pixels over 1/255 vs the "
+                        "reference)\n",
                    r.scene.c_str(), c.integer("resolution.width"), c.integer("resolution.height"),
                    plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str());
       std::fprintf(out, "%-13s %-18s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %7s %8s\n", "backend",
                    "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
                    "vs none", "vs thes", "PSNR", ">1/255", "ref", "FLIP");
     }
-    std::fprintf(out, "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %7llu %8s%s\n",
+    std::fprintf(out,
+                 "%-13s %-18s %-5s %9.2f %8.2f %8.2f %7.1f %9llu %9llu %8llu %8s %8s %7s %7llu %7llu %8s%s\n",
                  r.backend.c_str(), r.preset.c_str(), r.lossy ? "lossy" : "exact", r.medianMs, r.minMs,
                  r.maxMs, mrays(r.stats, r.medianMs), (unsigned long long)r.stats.primaryRays,
                  (unsigned long long)r.stats.shadowRays, (unsigned long long)r.stats.reflectionRays,

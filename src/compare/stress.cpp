@@ -365,8 +365,8 @@ struct EmbreeProbes {
 void planeSecondary(Acc& acc, const Batch& b, const Ray& ray, float t, const vec3& n, const vec3& dir) {
   const vec3 p = ray.org + t * ray.dir;
   const double scale = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1e-30f});
-  const OffsetMethod methods[kNumOffsets] = {OffsetMethod::None, OffsetMethod::Epsilon, OffsetMethod::IntegerUlp,
-                                             OffsetMethod::ErrorBound};
+  const OffsetMethod methods[kNumOffsets] = {OffsetMethod::None, OffsetMethod::Epsilon,
+                                             OffsetMethod::IntegerUlp, OffsetMethod::ErrorBound};
   const SphereF& rest = b.plane.rest;
   const bool blocked = rest.r > 0.0f && refSphere(p, dir, rest, 0) < kInfL;
   for (int m = 0; m < kNumOffsets; ++m) {
@@ -693,8 +693,8 @@ std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& sceneP
     const Image thesis = renderDefault(scene, "thesis", width, height);
     for (const std::string& b : floatBackendNames()) {
       const Image img = b == "thesis" ? thesis : renderDefault(scene, b, width, height);
-      rows.push_back({std::filesystem::path(path).stem().string(), b, img.pixels().size(), pixelsOver2(img, truth),
-                      pixelsOver2(img, thesis)});
+      const std::string name = std::filesystem::path(path).stem().string();
+      rows.push_back({name, b, img.pixels().size(), pixelsOver2(img, truth), pixelsOver2(img, thesis)});
     }
   }
   return rows;
@@ -704,8 +704,8 @@ std::string formatSceneErrors(const std::vector<SceneError>& rows) {
   std::string out = "\nPixels wrong in the stress scenes (defaults; a channel over 2/255):\n";
   out += fmt("%-16s %-14s %12s %12s\n", "scene", "backend", "vs reference", "vs thesis");
   for (const SceneError& r : rows)
-    out += fmt("%-16s %-14s %12s %12s\n", r.scene.c_str(), r.backend.c_str(), percent(r.vsReference, r.pixels).c_str(),
-               percent(r.vsThesis, r.pixels).c_str());
+    out += fmt("%-16s %-14s %12s %12s\n", r.scene.c_str(), r.backend.c_str(),
+               percent(r.vsReference, r.pixels).c_str(), percent(r.vsThesis, r.pixels).c_str());
   return out;
 }
 
@@ -740,8 +740,8 @@ SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const Ren
       }
       const vec3 org =
           scene.isPlane(hit.object)
-              ? offsetPlaneOrigin(settings.offset, p, n, settings.offsetEpsilon, scene.plane(hit.object).point,
-                                  ray, hit.t)
+              ? offsetPlaneOrigin(settings.offset, p, n, settings.offsetEpsilon,
+                                  scene.plane(hit.object).point, ray, hit.t)
               : offsetHitOrigin(settings.offset, p, n, settings.offsetEpsilon,
                                 scene.spheres[hit.object].center, scene.spheres[hit.object].radius);
       for (const Light& light : scene.lights) {

@@ -62,7 +62,8 @@ class ExactTracer {
       lights_.push_back({exactPosition(l.position, l.positionExact), dcolor(l.ambient), dcolor(l.diffuse),
                          dcolor(l.specular), l.attConstant, l.attLinear, l.attQuadric, l.range});
     for (const Material& m : scene.materials)
-      materials_.push_back({dcolor(m.ambient), dcolor(m.diffuse), dcolor(m.specular), m.shininess, m.reflection});
+      materials_.push_back(
+          {dcolor(m.ambient), dcolor(m.diffuse), dcolor(m.specular), m.shininess, m.reflection});
   }
 
   dcolor trace(const dvec3& o, const dvec3& d, double tMin, double tMax, uint32_t self, int depth,

@@ -12,10 +12,12 @@ namespace tt {
 // offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
 // stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
 // error (issue 12).
-static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp, const Ray& ray,
-                            float t) {
-  if (scene.isPlane(sp.object))
-    return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, scene.plane(sp.object).point, ray, t);
+static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp,
+                            const Ray& ray, float t) {
+  if (scene.isPlane(sp.object)) {
+    const vec3& c = scene.plane(sp.object).point;
+    return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, c, ray, t);
+  }
   const Sphere& sphere = scene.spheres[sp.object];
   return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
 }

@@ -40,7 +40,8 @@ class ExactScene {
   bool isPlane(uint32_t object) const { return object >= spheres.size(); }
 
  private:
-  double hitOf(uint32_t object, const dvec3& o, const dvec3& d, double tMin, double tMax, uint32_t self) const;
+  double hitOf(uint32_t object, const dvec3& o, const dvec3& d, double tMin, double tMax,
+               uint32_t self) const;
 };
 
 }  // namespace tt

@@ -19,8 +19,8 @@ class ReferenceBackend final : public Backend {
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
     if (counters) counters->objectTests += exact_.casts.size();
     ExactHit h;
-    if (!exact_.closest(dvec3(ray.org), glm::normalize(dvec3(ray.dir)), ray.tMin, limit(ray.tMax), UINT32_MAX, h))
-      return false;
+    const dvec3 d = glm::normalize(dvec3(ray.dir));
+    if (!exact_.closest(dvec3(ray.org), d, ray.tMin, limit(ray.tMax), UINT32_MAX, h)) return false;
     const float t = float(h.t);
     if (!(t > ray.tMin && t < ray.tMax)) return false;  // rounded out of the float interval
     hit = Hit{t, h.object};
@@ -29,7 +29,8 @@ class ReferenceBackend final : public Backend {
 
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
     if (counters) counters->objectTests += exact_.casts.size();
-    return exact_.occluded(dvec3(ray.org), glm::normalize(dvec3(ray.dir)), ray.tMin, limit(ray.tMax), UINT32_MAX);
+    const dvec3 d = glm::normalize(dvec3(ray.dir));
+    return exact_.occluded(dvec3(ray.org), d, ray.tMin, limit(ray.tMax), UINT32_MAX);
   }
 
  private:
