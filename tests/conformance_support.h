@@ -31,7 +31,8 @@ struct Variant {
 };
 
 // Every backend and structure: the hand-written tracer under each hierarchy.type, Embree's user
-// geometry (which calls intersectSphere) with each packet / stream path, Embree's SPHERE_POINT.
+// geometry (which calls intersectSphere) with each packet / stream path, Embree's SPHERE_POINT,
+// the double-precision reference.
 inline const std::vector<Variant>& allVariants() {
   static const std::vector<Variant> v = {
       {"thesis_none", "thesis", {{"hierarchy.type", "none"}}},
@@ -48,6 +49,7 @@ inline const std::vector<Variant>& allVariants() {
       {"embree_high_robust", "embree", {{"embree.quality", "high"}, {"embree.flags", "compact,robust"}}},
       {"embree_native", "embree-native", {}, true},
       {"embree_native_single", "embree-native", {{"embree.packet", "1"}, {"embree.shadowpacket", "1"}}, true},
+      {"reference", "reference", {}, true},  // double precision: t agrees with float closely
   };
   return v;
 }
@@ -78,10 +80,12 @@ inline std::vector<std::string> setStrings(const Variant& v) {
   return out;
 }
 
-// Every variant as --set strings.
+// Every float variant (not the double-precision reference, which has its own integrator and
+// counters) as --set strings.
 inline std::vector<std::vector<std::string>> allSetStrings() {
   std::vector<std::vector<std::string>> out;
-  for (const Variant& v : allVariants()) out.push_back(setStrings(v));
+  for (const Variant& v : allVariants())
+    if (v.backend != "reference") out.push_back(setStrings(v));  // the float backends
   return out;
 }
 

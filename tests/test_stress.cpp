@@ -59,13 +59,18 @@ StressReport* StressStudy::report_ = nullptr;
 TEST_F(StressStudy, CoversEveryRegimeAndFormula) {
   EXPECT_EQ(report_->regimes.size(), stressRegimes().size());
   for (const RegimeResult& r : report_->regimes) {
-    EXPECT_GE(r.formulas.size(), 2u) << r.name;
+    const bool plane = r.name.rfind("plane-", 0) == 0;  // issue 12: offsets only, no sphere formula
+    EXPECT_GE(r.formulas.size(), plane ? 0u : 2u) << r.name;
     EXPECT_EQ(r.offsets.size(), 4u) << r.name;
+    if (plane) {
+      EXPECT_GT(r.offsets[0].rays, 12000u) << r.name;
+    }
     for (const FormulaResult& f : r.formulas) EXPECT_GE(f.rays, 12000u) << r.name;
   }
   EXPECT_GT(report_->primaryRays, 100000u);
   const std::string table = formatStressReport(*report_);
   EXPECT_NE(table.find("huge-floor"), std::string::npos);
+  EXPECT_NE(table.find("plane-contact"), std::string::npos);
   EXPECT_NE(table.find("t err p99"), std::string::npos);
 }
 
@@ -79,6 +84,17 @@ TEST_F(StressStudy, RobustFormulaHasNoMisclassificationAndNaiveDoes) {
       if (f.formula == "robust" && r.name != "huge-floor" && r.name != "inside") {
         EXPECT_LT(f.tErrP99, 1e-6) << r.name;  // a few float ulps
       }
+}
+
+TEST_F(StressStudy, PbrtOffsetHasNoPlaneAcne) {
+  for (const RegimeResult& r : report_->regimes) {
+    if (r.name.rfind("plane-", 0) != 0) continue;
+    for (const OffsetResult& o : r.offsets) {
+      if (o.method == "pbrt") {
+        EXPECT_EQ(o.selfHits + o.lost, 0u) << r.name;
+      }
+    }
+  }
 }
 
 TEST_F(StressStudy, DefaultsAreTheWinners) {
@@ -125,6 +141,7 @@ TEST(Stress, VerbPrintsTablesAndExitsZeroOnDefaults) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("the defaults win"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Shadow acne"), std::string::npos);
+  EXPECT_NE(r.out.find("stress_floor     thesis"), std::string::npos) << r.out;  // vs the reference
   EXPECT_EQ(run("stress --regime nope").code, 64);
   EXPECT_EQ(run("stress --rays 0").code, 64);
   EXPECT_EQ(run("stress --help").code, 0);
@@ -146,7 +163,7 @@ TEST_P(StressScene, FiniteNoAcneBackendsAgree) {
   config.set("reflection.depth", "3");
   Image first;
   std::string firstName;
-  for (const std::string& name : backendNames()) {
+  for (const std::string& name : floatBackendNames()) {  // the reference: test_reference.cpp
     config.set("backend.name", name);
     const Pipeline pipeline(scene, config);
     RenderStats st;
@@ -154,7 +171,7 @@ TEST_P(StressScene, FiniteNoAcneBackendsAgree) {
     EXPECT_EQ(st.nonFinite, 0u) << name;
     for (const Color& c : img.pixels())
       ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) << name;
-    const SelfHitStats sh = countSelfHits(scene, pipeline.backend(), pipeline.settings());
+    const SelfHitStats sh = countSelfHits(pipeline.scene(), pipeline.backend(), pipeline.settings());
     EXPECT_GT(sh.primaryHits, 1000u) << name;
     EXPECT_GT(sh.shadowRays + sh.reflectionRays, 1000u) << name;
     EXPECT_EQ(sh.selfHits, 0u) << name << ": default offset " << config.str("offset.method");

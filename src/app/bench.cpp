@@ -219,7 +219,7 @@ int runBench(int argc, char** argv) {
     for (int i = 0; i < argc; ++i) q.command += " " + std::string(argv[i]);
     return bench::runBudgetCommand(q);
   }
-  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : backendNames();
+  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : floatBackendNames();
 
   if (o.scalePoint >= 0) {  // child side of --scale
     Config c;
