@@ -12,12 +12,15 @@ endif()
 option(TWINTRACE_WERROR "Treat compiler warnings as errors" OFF)
 option(TWINTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TWINTRACE_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(TWINTRACE_TSAN "Build with ThreadSanitizer" OFF)
 
 find_package(embree 3.0 REQUIRED)
 find_package(glm REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(GTest REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -38,7 +41,23 @@ if(TWINTRACE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(TWINTRACE_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+include(cmake/build_info.cmake)
+include(GNUInstallDirs)
+set(TT_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/twintrace")
+
 add_subdirectory(src)
+
+# The installed tree: bin/twintrace and its data under share/twintrace in the source tree's
+# layout (scenes/, reference/, tools/presets.txt, tools/thesis_tables.txt), so one lookup rule
+# (bench::findDataFile) serves both.
+install(TARGETS twintrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})
+install(FILES tools/presets.txt tools/thesis_tables.txt DESTINATION ${TT_DATA_SUBDIR}/tools)
 
 enable_testing()
 add_subdirectory(tests)

@@ -39,7 +39,9 @@ tt_library(tt_render render)
 target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)
 
 tt_library(tt_compare compare)
-target_link_libraries(tt_compare PUBLIC tt_render PRIVATE tt_scene)
+target_link_libraries(tt_compare PUBLIC tt_render nlohmann_json::nlohmann_json PRIVATE tt_scene)
+# build_info.h (cmake/build_info.cmake): version, commit, build type and flags for the JSON context.
+target_include_directories(tt_compare PUBLIC ${PROJECT_BINARY_DIR}/generated)
 
 # Everything a verb or a test links: the top library.
 add_library(twintrace_lib INTERFACE)
@@ -47,7 +49,7 @@ target_link_libraries(twintrace_lib INTERFACE tt_compare)
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(twintrace ${TT_APP_SOURCES})
-target_link_libraries(twintrace PRIVATE twintrace_lib twintrace_warnings)
+target_link_libraries(twintrace PRIVATE twintrace_lib CLI11::CLI11 twintrace_warnings)
 
 
 # Google Benchmark micro-benchmarks (issue 6): built when libbenchmark-dev is installed, never

@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,39 +15,14 @@
 #include "app/verbs.h"
 #include "core/error.h"
 #include "compare/bench.h"
+#include "compare/bench_json.h"
 #include "compare/bench_thesis.h"
+#include "backends/backend.h"
 #include "util/strings.h"
 
 namespace tt {
 
 namespace {
-
-void printBenchHelp() {
-  std::printf(
-      "usage: twintrace bench [SCENES...] [options]\n"
-      "       twintrace bench --thesis [--tables 3.4.1,C.1] [options]\n"
-      "       twintrace bench --scale 100,1000,10000 [--lights L] [--seed S] [options]\n\n"
-      "For every scene x backend x preset: warm-up frames, then N timed frames interleaved\n"
-      "(A B A B ...); median/min/max frame time, Mrays/s, speed-up 1 - t/t_base paired run by run,\n"
-      "and the error against the scene's lossless reference (preset none, backend thesis):\n"
-      "mean abs, RMSE, PSNR, max, pixels over 1/255, mean FLIP. Default scenes: thesis scenes 1-3.\n\n"
-      "options:\n"
-      "  --backends A,B     backends (default: all: thesis,embree,...)\n"
-      "  --presets A,B|all  presets from the presets file (default: all whose switches exist)\n"
-      "  --presets-file F   default tools/presets.txt\n"
-      "  --list-presets     print the presets and exit\n"
-      "  --runs N           timed frames per variant (default 15, as the thesis)\n"
-      "  --warmup K         warm-up frames per variant (default 2)\n"
-      "  --json F, --csv F  every raw run; --report DIR: index.html with the time/error plot\n"
-      "                     (not with --thesis or --scale)\n"
-      "  --no-flip          skip the FLIP metric (faster)\n"
-      "  --thesis           rerun the thesis's tables (tools/thesis_tables.txt), 2004 figures beside\n"
-      "  --tables IDS       with --thesis: only these tables\n"
-      "  --scale N1,N2,...  random scenes of N spheres (one child process per point: peak RSS)\n"
-      "  --lights L, --seed S, --scale-budget SEC (skip points predicted slower, default 60)\n"
-      "%s",
-      commonFlagsHelp());
-}
 
 std::vector<std::string> splitComma(const std::string& s) { return util::splitList(s); }
 
@@ -63,17 +40,10 @@ std::string powerOfN(double k) {
   return b;
 }
 
-uint64_t seedValue(Args& args, const std::string& flag) {
-  const std::string v = args.value(flag);
-  const auto seed = util::parseUnsigned(v);
-  if (!seed) throw UsageError(flag + " needs an unsigned 64-bit integer, got '" + v + "'");
-  return *seed;
-}
-
 struct Opts {
   std::vector<std::string> scenes, backends, presetNames, sets, tables;
   std::string presetsFile = "tools/presets.txt", tablesFile = "tools/thesis_tables.txt";
-  std::string json, csv, report;
+  std::string json, csv, report, baseline, maxSlowdown = "10%", seedText, scaleText;
   int runs = 15, warmup = 2, lights = 3, scalePoint = -1;
   bool runsGiven = false, warmupGiven = false;
   uint64_t seed = 1;
@@ -140,55 +110,119 @@ int runScale(const Opts& o, char** argv0) {
   return 0;
 }
 
+
+void addPlanOptions(CLI::App& app, Opts& o, std::vector<std::string>& backends) {
+  app.add_option("scenes", o.scenes, "scenes or configs (default: thesis scenes 1-3)")->type_name("SCENES...");
+  app.add_option("--backends", backends, "backends, comma-separated (default all: " + backendList() + ")")
+      ->allow_extra_args(false);
+  app.add_option("--backend", backends, "one backend (same as --backends B)")->allow_extra_args(false);
+  app.add_option("--presets", o.presetNames, "presets from the presets file, A,B or all (default: all whose "
+                                             "switches exist)")
+      ->allow_extra_args(false);
+  app.add_option("--presets-file", o.presetsFile, "default tools/presets.txt");
+  app.add_flag("--list-presets", o.listPresets, "print the presets and exit");
+  app.add_option("--runs", o.runs, "timed frames per variant (default 15, as the thesis)")->check(CLI::Range(1, 10000));
+  app.add_option("--warmup", o.warmup, "warm-up frames per variant (default 2)")->check(CLI::Range(0, 1000));
+  app.add_flag("!--no-flip", o.flip, "skip the FLIP metric (faster)");
+}
+
+void addOutputOptions(CLI::App& app, Opts& o) {
+  app.add_option("--json", o.json, "every raw run and the run's context (CPU, cores, date, commit, build) as JSON");
+  app.add_option("--csv", o.csv, "every raw run as CSV");
+  app.add_option("--report", o.report, "DIR/index.html with the time/error plot (not with --thesis or --scale)");
+  app.add_option("--baseline", o.baseline, "compare with an earlier --json run case by case; exit 5 when a case "
+                                           "is slower by more than --max-slowdown (Mann-Whitney U, p < 0.05)");
+  app.add_option("--max-slowdown", o.maxSlowdown, "the gate's threshold, in percent (default 10%)");
+  app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
+}
+
+void addModeOptions(CLI::App& app, Opts& o) {
+  app.add_flag("--thesis", o.thesis, "rerun the thesis's tables (tools/thesis_tables.txt), 2004 figures beside");
+  app.add_option("--tables", o.tables, "with --thesis: only these tables, e.g. 3.4.1,C.1")->allow_extra_args(false);
+  app.add_option("--tables-file", o.tablesFile, "default tools/thesis_tables.txt");
+  app.add_option("--scale", o.scaleText, "random scenes of N1,N2,... spheres (one child process per point: peak RSS)");
+  app.add_option("--lights", o.lights, "lights of the --scale scenes (default 3)")->check(CLI::Range(0, 64));
+  app.add_option("--seed", o.seedText, "random seed of the --scale scenes (unsigned 64-bit, default 1)");
+  app.add_option("--scale-budget", o.budget, "skip --scale points predicted slower than SEC (default 60)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--scale-point", o.scalePoint, "")->group("");  // the child side of --scale
+}
+
+void parseModeValues(Opts& o) {
+  if (!o.seedText.empty()) {
+    const auto seed = util::parseUnsigned(o.seedText);
+    if (!seed) throw UsageError("--seed needs an unsigned 64-bit integer, got '" + o.seedText + "'");
+    o.seed = *seed;
+  }
+  for (const std::string& s : splitComma(o.scaleText)) {
+    char* end = nullptr;
+    const long n = std::strtol(s.c_str(), &end, 10);
+    if (*end || n < 0 || n > 100000000) throw UsageError("--scale needs sphere counts, got '" + s + "'");
+    o.scale.push_back(int(n));
+  }
+}
+
+// --max-slowdown "10%" or "10": percent, as a fraction.
+double slowdownFraction(const std::string& text) {
+  std::string t = text;
+  if (!t.empty() && t.back() == '%') t.pop_back();
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || *end || !std::isfinite(v) || v < 0)
+    throw UsageError("--max-slowdown needs a non-negative percentage, got '" + text + "'");
+  return v / 100.0;
+}
+
+int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::string& presetsPath);
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the baseline");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON: " + e.what());
+  }
+}
+
 }  // namespace
 
 int runBench(int argc, char** argv) {
-  Args args(argc, argv, 1);
+  CLI::App app("For every scene x backend x preset: warm-up frames, then N timed frames interleaved\n"
+               "(A B A B ...); median/min/max frame time, Mrays/s, speed-up 1 - t/t_base paired run by\n"
+               "run, and the error against the scene's lossless reference (preset none, backend thesis):\n"
+               "mean abs, RMSE, PSNR, max, pixels over 1/255, mean FLIP.\n"
+               "  twintrace bench [SCENES...] [options]\n"
+               "  twintrace bench --thesis [--tables 3.4.1,C.1] [options]\n"
+               "  twintrace bench --scale 100,1000,10000 [--lights L] [--seed S] [options]",
+               "twintrace bench");
+  describeExits(app, "0 ok, 4 unreadable scene, presets or baseline, 5 slower than --baseline");
   Opts o;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--help" || a == "-h") return printBenchHelp(), 0;
-    if (a == "--backends") o.backends = splitComma(args.value(a));
-    else if (a == "--presets") o.presetNames = splitComma(args.value(a));
-    else if (a == "--presets-file") o.presetsFile = args.value(a);
-    else if (a == "--list-presets") o.listPresets = true;
-    else if (a == "--runs") o.runs = args.intValue(a), o.runsGiven = true;
-    else if (a == "--warmup") o.warmup = args.intValue(a), o.warmupGiven = true;
-    else if (a == "--json") o.json = args.value(a);
-    else if (a == "--csv") o.csv = args.value(a);
-    else if (a == "--report") o.report = args.value(a);
-    else if (a == "--no-flip") o.flip = false;
-    else if (a == "--thesis") o.thesis = true;
-    else if (a == "--tables") o.tables = splitComma(args.value(a));
-    else if (a == "--tables-file") o.tablesFile = args.value(a);
-    else if (a == "--lights") o.lights = args.intValue(a);
-    else if (a == "--seed") o.seed = seedValue(args, a);
-    else if (a == "--scale-budget") o.budget = args.numberValue(a);
-    else if (a == "--scale-point") o.scalePoint = args.intValue(a);
-    else if (a == "--scale") {
-      for (const std::string& s : splitComma(args.value(a))) {
-        char* end = nullptr;
-        const long n = std::strtol(s.c_str(), &end, 10);
-        if (*end || n < 0 || n > 100000000) throw UsageError("--scale needs sphere counts, got '" + s + "'");
-        o.scale.push_back(int(n));
-      }
-    } else if (a == "--backend") {
-      o.backends = {args.value(a)};
-    } else if (takeCommonFlag(a, args, o.sets)) {
-      continue;
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown option '" + a + "'");
-    } else {
-      o.scenes.push_back(a);
-    }
-  }
-  if (o.runs < 1 || o.runs > 10000) throw UsageError("--runs must be in [1, 10000]");
-  if (o.warmup < 0 || o.warmup > 1000) throw UsageError("--warmup must be in [0, 1000]");
-  if (o.lights < 0 || o.lights > 64) throw UsageError("--lights must be in [0, 64]");
+  std::vector<std::string> backends;
+  SwitchOptions switches;
+  addPlanOptions(app, o, backends);
+  addOutputOptions(app, o);
+  addModeOptions(app, o);
+  switches.add(app, "--width", "resolution.width");
+  switches.add(app, "--height", "resolution.height");
+  switches.add(app, "--threads", "threads.value");
+  switches.addSet(app);
+  if (auto rc = parseArgs(app, argc, argv)) return *rc;
+  o.backends = flatten(backends);
+  o.presetNames = flatten(o.presetNames);
+  o.tables = flatten(o.tables);
+  o.sets = switches.sets(app);
+  o.runsGiven = app.count("--runs") > 0;
+  o.warmupGiven = app.count("--warmup") > 0;
+  parseModeValues(o);
+  for (const std::string& b : o.backends)
+    if (std::find(backendNames().begin(), backendNames().end(), b) == backendNames().end())
+      throw UsageError("--backends: unknown backend '" + b + "' (" + backendList() + ")");
   if (o.thesis || !o.scale.empty()) {  // only the plain bench writes files
     const char* mode = o.thesis ? "--thesis" : "--scale";
     for (const auto& [flag, value] : {std::pair{"--json", &o.json}, {"--csv", &o.csv}, {"--report", &o.report}})
       if (!value->empty()) throw UsageError(std::string(flag) + " is not supported with " + mode);
+    if (!o.baseline.empty()) throw UsageError(std::string("--baseline is not supported with ") + mode);
   }
   {  // every --set must be a known switch before anything runs
     Config probe;
@@ -218,7 +252,8 @@ int runBench(int argc, char** argv) {
     }
     return 0;
   }
-  const auto progress = bench::stderrProgress("bench");
+  const bench::Progress progressLine = bench::stderrProgress("bench");
+  const bench::Progress* progress = quiet() ? nullptr : &progressLine;
 
   if (o.thesis) {
     bench::ThesisOptions t;
@@ -230,10 +265,21 @@ int runBench(int argc, char** argv) {
     const auto tables = bench::loadThesisTables(bench::findDataFile(o.tablesFile));
     std::printf("thesis tables (%s): 2004 = Pentium III 863 MHz, seconds/frame; ours = ms/frame, median of %d "
                 "runs after %d warm-up\n", o.tablesFile.c_str(), o.runs, o.warmup);
-    bench::runThesisTables(tables, presets, t, stdout, &progress);
+    bench::runThesisTables(tables, presets, t, stdout, progress);
     return 0;
   }
 
+  return runPlan(o, presets, presetsPath);
+}
+
+namespace {
+
+int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::string& presetsPath) {
+  const bench::Progress progressLine = bench::stderrProgress("bench");
+  const bench::Progress* progress = quiet() ? nullptr : &progressLine;
+  const double maxSlowdown = slowdownFraction(o.maxSlowdown);
+  nlohmann::json baseline;
+  if (!o.baseline.empty()) baseline = readJson(o.baseline);
   bench::BenchPlan plan;
   plan.runs = o.runs;
   plan.warmup = o.warmup;
@@ -272,7 +318,7 @@ int runBench(int argc, char** argv) {
     for (const std::string& s : o.sets) applySet(bs.config, s);
     plan.scenes.push_back(std::move(bs));
   }
-  std::vector<bench::Result> results = bench::runBench(plan, &progress);
+  std::vector<bench::Result> results = bench::runBench(plan, progress);
   bench::printTable(plan, results, stdout);
   if (!o.json.empty()) bench::writeJson(plan, results, o.json);
   if (!o.csv.empty()) bench::writeCsv(results, o.csv);
@@ -280,7 +326,13 @@ int runBench(int argc, char** argv) {
     bench::writeReport(plan, results, o.report);
     std::printf("\nreport: %s/index.html\n", o.report.c_str());
   }
-  return 0;
+  if (o.baseline.empty()) return kExitOk;
+  const bench::GateResult gate =
+      bench::compareRuns(baseline, bench::benchJson(plan, results), maxSlowdown, o.baseline);
+  bench::printGate(gate, maxSlowdown, stdout);
+  return gate.slower > 0 ? kExitSlower : kExitOk;
 }
+
+}  // namespace
 
 }  // namespace tt

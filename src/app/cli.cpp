@@ -1,38 +1,131 @@
 #include "app/cli.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <cstdio>
+#include <map>
 
+#include "backends/backend.h"
 #include "core/error.h"
 #include "scene/loader.h"
+#include "scene/settings.h"
 #include "util/strings.h"
 
 namespace tt {
 
-std::string Args::value(const std::string& flag) {
-  if (done()) throw UsageError(flag + " needs a value");
-  return next();
+namespace {
+
+bool gQuiet = false;
+
+// The registry's check of a value (type, range, choices) as a CLI11 validator.
+CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
+  return CLI::Validator(
+      [key, flag](std::string& value) -> std::string {
+        try {
+          checkSetting(key, value, flag);
+          return "";
+        } catch (const InputError& e) {
+          const std::string m = e.what(), prefix = flag + ": ";  // CLI11 names the flag itself
+          return m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m;
+        }
+      },
+      "");
 }
 
-int Args::intValue(const std::string& flag) {
-  const std::string v = value(flag);
-  char* end = nullptr;
-  errno = 0;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno != 0 || n < INT32_MIN || n > INT32_MAX)
-    throw UsageError(flag + " needs an integer, got '" + v + "'");
-  return int(n);
+std::string registryHelp(const Setting& s) {
+  std::string help = s.help + " (" + s.key + ", default " + (s.defaultValue.empty() ? "\"\"" : s.defaultValue);
+  if (s.appliesTo != kAllTargets) help += "; " + describeTargets(s.appliesTo);
+  return help + ")";
 }
 
-double Args::numberValue(const std::string& flag) {
-  const std::string v = value(flag);
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(d))
-    throw UsageError(flag + " needs a number, got '" + v + "'");
-  return d;
+}  // namespace
+
+const char* exitCodeTable() {
+  return "exit codes (every verb):\n"
+         "   0  ok\n"
+         "   1  check failed: diff over --warn; regress: a case failed or none ran; stress: the\n"
+         "      config defaults do not win\n"
+         "   2  diff: over --fail\n"
+         "   3  diff: the images differ in size; render: NaN/Inf pixels (written black)\n"
+         "   4  unreadable or invalid input: scene, config, manifest, image, presets, JSON baseline\n"
+         "   5  bench --baseline: a case is slower than --max-slowdown\n"
+         "  64  usage: unknown option or verb, missing or out-of-range value\n"
+         "  70  any other failure (e.g. an output file that cannot be written)\n";
 }
+
+void describeExits(CLI::App& app, const std::string& exits) {
+  app.footer("\nexit codes: " + exits + "; 64 usage; 70 other failure (twintrace --help lists them all)");
+  app.get_formatter()->column_width(34);
+}
+
+std::optional<int> parseArgs(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::fprintf(stderr, "%s: %s (see %s --help)\n", app.get_name().c_str(), e.what(), app.get_name().c_str());
+    return kExitUsage;
+  }
+  return std::nullopt;
+}
+
+void SwitchOptions::addCommon(CLI::App& app) {
+  add(app, "--backend", "backend.name");
+  add(app, "--width", "resolution.width");
+  add(app, "--height", "resolution.height");
+  add(app, "--threads", "threads.value");
+  addSet(app);
+}
+
+CLI::Option* SwitchOptions::add(CLI::App& app, const std::string& flag, const std::string& key) {
+  const Setting* s = findSetting(key);
+  if (!s) throw std::logic_error("no setting '" + key + "' for " + flag);
+  CLI::Option* o = app.add_option(flag)->description(registryHelp(*s));
+  o->type_name(key == "backend.name" ? backendList() : describeValues(*s));
+  o->allow_extra_args(false)->check(registryCheck(key, flag));
+  keys_.emplace_back(o, key);
+  return o;
+}
+
+CLI::Option* SwitchOptions::addSet(CLI::App& app) {
+  CLI::Option* o = app.add_option("--set")->description(
+      "any config switch, e.g. --set shadow.use=0 (see twintrace render --list-settings)");
+  o->type_name("KEY=VALUE")->allow_extra_args(false);
+  o->check(CLI::Validator(
+      [](std::string& v) -> std::string {
+        return util::splitKeyValue(v) ? "" : "--set needs element.attribute=value, got '" + v + "'";
+      },
+      ""));
+  keys_.emplace_back(o, "");
+  return o;
+}
+
+std::vector<std::string> SwitchOptions::sets(const CLI::App& app) const {
+  std::map<const CLI::Option*, size_t> seen;
+  std::vector<std::string> out;
+  for (const CLI::Option* o : app.parse_order()) {
+    for (const auto& [opt, key] : keys_) {
+      if (opt != o) continue;
+      const std::string& value = o->results().at(seen[o]++);
+      out.push_back(key.empty() ? value : key + "=" + value);
+    }
+  }
+  return out;
+}
+
+std::string backendList() {
+  std::string s;
+  for (const std::string& b : backendNames()) s += (s.empty() ? "" : " | ") + b;
+  return s;
+}
+
+std::vector<std::string> flatten(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& i : items)
+    for (const std::string& s : util::splitList(i)) out.push_back(s);
+  return out;
+}
+
+void setQuiet(bool q) { gQuiet = q; }
+bool quiet() { return gQuiet; }
 
 Job loadJob(const std::string& path) {
   SceneInput in = loadSceneOrConfig(path);
@@ -43,24 +136,6 @@ void applySet(Config& config, const std::string& assignment) {
   const auto kv = util::splitKeyValue(assignment);
   if (!kv) throw UsageError("--set needs element.attribute=value, got '" + assignment + "'");
   config.set(kv->key, kv->value, "--set");
-}
-
-bool takeCommonFlag(const std::string& flag, Args& args, std::vector<std::string>& sets) {
-  if (flag == "--set") sets.push_back(args.value(flag));
-  else if (flag == "--backend") sets.push_back("backend.name=" + args.value(flag));
-  else if (flag == "--width") sets.push_back("resolution.width=" + std::to_string(args.intValue(flag)));
-  else if (flag == "--height") sets.push_back("resolution.height=" + std::to_string(args.intValue(flag)));
-  else if (flag == "--threads") sets.push_back("threads.value=" + std::to_string(args.intValue(flag)));
-  else return false;
-  return true;
-}
-
-const char* commonFlagsHelp() {
-  return "  --backend B        traversal backend: thesis | embree (config: backend.name)\n"
-         "  --width W          image width (config: resolution.width)\n"
-         "  --height H         image height (config: resolution.height)\n"
-         "  --threads N        render threads, 0 = all cores (config: threads.value)\n"
-         "  --set K=V          any config switch, e.g. --set shadow.use=0 (see --list-settings)\n";
 }
 
 }  // namespace tt

@@ -24,19 +24,18 @@ struct DiffOptions {
   float scale = 0.0f;  // 0: scale so the largest difference is white
 };
 
-void printDiffHelp() {
-  std::printf(
-      "usage: twintrace diff A B [-o DIFF.png] [options]\n\n"
-      "Compares two images of the same size: prints mean, max and RMS error, PSNR and the count\n"
-      "of pixels over the thresholds. Exit 0: same (within --warn), 1: over --warn, 2: over\n"
-      "--fail, 3: different sizes, 4: cannot read.\n\n"
-      "options:\n"
-      "  -o F               write |A-B| scaled so small differences show\n"
-      "  --scale S          diff image gain (default: largest difference becomes white)\n"
-      "  --warn T           per-channel warn threshold (default 1e-6)\n"
-      "  --warnpercent P    allow P%% of pixels over --warn (default 0)\n"
-      "  --fail T           per-channel fail threshold (default 1e-6)\n"
-      "  --failpercent P    allow P%% of pixels over --fail (default 0)\n");
+void addDiffOptions(CLI::App& app, DiffOptions& o) {
+  app.add_option("A", o.a, "first image")->required();
+  app.add_option("B", o.b, "second image")->required();
+  app.add_option("-o,--output", o.output, "write |A-B| scaled so small differences show");
+  app.add_option("--scale", o.scale, "diff image gain (default: largest difference becomes white)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--warn", o.warn, "per-channel warn threshold (default 1e-6)")->check(CLI::NonNegativeNumber);
+  app.add_option("--warnpercent", o.warnPercent, "allow P% of pixels over --warn (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--fail", o.fail, "per-channel fail threshold (default 1e-6)")->check(CLI::NonNegativeNumber);
+  app.add_option("--failpercent", o.failPercent, "allow P% of pixels over --fail (default 0)")
+      ->check(CLI::Range(0.0, 100.0));
 }
 
 void writeDiffImage(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const DiffOptions& o,
@@ -56,32 +55,22 @@ void writeDiffImage(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const Diff
 }  // namespace
 
 int runDiff(int argc, char** argv) {
-  Args args(argc, argv, 1);
+  CLI::App app("Compares two images of the same size: prints mean, max and RMS error, PSNR and the count\n"
+               "of pixels over the thresholds (like OpenImageIO's idiff).",
+               "twintrace diff");
+  describeExits(app, "0 same (within --warn), 1 over --warn, 2 over --fail, 3 sizes differ, 4 unreadable");
   DiffOptions o;
-  while (!args.done()) {
-    const std::string f = args.next();
-    if (f == "--help" || f == "-h") return printDiffHelp(), 0;
-    if (f == "-o" || f == "--output") o.output = args.value(f);
-    else if (f == "--scale") o.scale = float(args.numberValue(f));
-    else if (f == "--warn") o.warn = float(args.numberValue(f));
-    else if (f == "--fail") o.fail = float(args.numberValue(f));
-    else if (f == "--warnpercent") o.warnPercent = args.numberValue(f);
-    else if (f == "--failpercent") o.failPercent = args.numberValue(f);
-    else if (!f.empty() && f[0] == '-') throw UsageError("unknown option '" + f + "'");
-    else if (o.a.empty()) o.a = f;
-    else if (o.b.empty()) o.b = f;
-    else throw UsageError("diff takes two images");
-  }
-  if (o.b.empty()) throw UsageError("diff needs two images");
+  addDiffOptions(app, o);
+  if (auto rc = parseArgs(app, argc, argv)) return *rc;
   OIIO::ImageBuf a(o.a), b(o.b);
   if (!a.read(0, 0, true, OIIO::TypeDesc::FLOAT) || !b.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
     std::fprintf(stderr, "twintrace diff: cannot read: %s%s\n", a.geterror().c_str(), b.geterror().c_str());
-    return 4;
+    return kExitBadInput;
   }
   if (a.spec().width != b.spec().width || a.spec().height != b.spec().height) {
     std::fprintf(stderr, "twintrace diff: sizes differ: %dx%d vs %dx%d\n", a.spec().width,
                  a.spec().height, b.spec().width, b.spec().height);
-    return 3;
+    return kExitBadImage;
   }
   const PixelDiff r = diffPixels(a, b, o.fail, o.warn);
   const double pixels = double(a.spec().width) * a.spec().height;

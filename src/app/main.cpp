@@ -1,4 +1,6 @@
 // twintrace: a CPU ray tracer running the thesis's hand-written tracer beside Intel Embree.
+// main picks the verb (each parses its own options with CLI11) and maps exceptions to the exit
+// codes of cli.h: InputError 4, UsageError 64, anything else 70.
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -6,6 +8,8 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "build_info.h"
+#include "core/error.h"
 
 namespace {
 
@@ -17,40 +21,56 @@ struct Verb {
 
 const Verb kVerbs[] = {
     {"render", tt::runRender, "render a scene or config to PNG/EXR"},
-    {"diff", tt::runDiff, "compare two images (exit 0 same, 1 warn, 2 fail)"},
+    {"diff", tt::runDiff, "compare two images (exit 0 same, 1 warn, 2 fail, 3 sizes differ)"},
     {"stress", tt::runStress, "numerical stress study: ray/sphere formulas, offsets (acne)"},
     {"regress", tt::runRegress, "image regression against reference/ (--update, --report)"},
     {"bench", tt::runBench, "time backends x presets, error vs reference, thesis tables, scaling"},
 };
 
-void printHelp() {
-  std::printf(
-      "twintrace: the 2004 real-time ray tracing thesis's tracer beside Intel Embree\n\n"
-      "usage: twintrace <verb> [options]   (twintrace <verb> --help for a verb's options)\n\n"
-      "verbs:\n");
-  for (const Verb& v : kVerbs) std::printf("  %-8s %s\n", v.name, v.summary);
+std::string versionText() {
+  return std::string("twintrace ") + TT_VERSION + "\ncommit " + TT_GIT_COMMIT + "\nbuild " + TT_BUILD_TYPE +
+         ", " + TT_COMPILER + "\nisa " + TT_ISA_KIND + " (-march=" + TT_MARCH + ")\nflags " + TT_CXX_FLAGS;
+}
+
+int runVerb(const Verb& v, int argc, char** argv) {
+  try {
+    return v.run(argc, argv);
+  } catch (const tt::UsageError& e) {
+    std::fprintf(stderr, "twintrace %s: %s (see twintrace %s --help)\n", v.name, e.what(), v.name);
+    return tt::kExitUsage;
+  } catch (const tt::InputError& e) {
+    std::fprintf(stderr, "twintrace %s: error: %s\n", v.name, e.what());
+    return tt::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twintrace %s: error: %s\n", v.name, e.what());
+    return tt::kExitInternal;
+  }
+}
+
+// No verb: --help, --version, or a usage error (no verb, unknown verb).
+int runTop(int argc, char** argv) {
+  CLI::App app("twintrace: the 2004 real-time ray tracing thesis's tracer beside Intel Embree", "twintrace");
+  app.set_version_flag("--version", versionText());
+  for (const Verb& v : kVerbs) app.add_subcommand(v.name, v.summary);
+  app.require_subcommand(1);
+  app.footer(std::string("\n'twintrace VERB --help' for a verb's options.\n\n") + tt::exitCodeTable());
+  if (argc < 2) {
+    std::fputs(app.help().c_str(), stderr);
+    return tt::kExitUsage;
+  }
+  if (argv[1][0] != '-') {
+    std::fprintf(stderr, "twintrace: unknown verb '%s' (see twintrace --help)\n", argv[1]);
+    return tt::kExitUsage;
+  }
+  if (auto rc = tt::parseArgs(app, argc, argv)) return *rc;
+  return tt::kExitUsage;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    printHelp();
-    return argc < 2 ? 64 : 0;
-  }
-  for (const Verb& v : kVerbs) {
-    if (std::strcmp(argv[1], v.name) != 0) continue;
-    try {
-      return v.run(argc - 1, argv + 1);
-    } catch (const tt::UsageError& e) {
-      std::fprintf(stderr, "twintrace %s: %s (see twintrace %s --help)\n", v.name, e.what(), v.name);
-      return 64;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "twintrace %s: error: %s\n", v.name, e.what());
-      return 4;
-    }
-  }
-  std::fprintf(stderr, "twintrace: unknown verb '%s'\n\n", argv[1]);
-  printHelp();
-  return 64;
+  if (argc >= 2)
+    for (const Verb& v : kVerbs)
+      if (!std::strcmp(argv[1], v.name)) return runVerb(v, argc - 1, argv + 1);
+  return runTop(argc, argv);
 }

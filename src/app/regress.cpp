@@ -12,7 +12,10 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "backends/backend.h"
+#include "compare/bench.h"
 #include "compare/regression.h"
+#include "util/files.h"
 
 namespace tt {
 
@@ -20,31 +23,39 @@ namespace {
 
 constexpr const char* kCiReportDir = "out/regress-report";
 
-void printRegressHelp() {
-  std::printf(
-      "usage: twintrace regress [--manifest M] [--filter PATTERN] [--backend B] [--update]\n"
-      "                         [--report DIR] [--threads N] [--set K=V]\n\n"
-      "Renders every case of the manifest (default reference/manifest.txt, run from the source\n"
-      "folder) with every backend the case names, compares each image with the case's reference\n"
-      "(NAME.png beside the manifest) by ImageBufAlgo::compare and prints one line per case and\n"
-      "backend: PASS/FAIL/NEW/ERROR, max error, pixels over the fail threshold, PSNR, time.\n"
-      "Exit 0 when everything passes, 1 on any failure, 4 on a bad manifest (file:line).\n"
-      "Default thresholds: a pixel is over when a channel differs by any 8-bit step (fail 0.002);\n"
-      "at most 0.01%% of pixels may be over (failpercent) and none by more than one step\n"
-      "(hardfail 0.004). The manifest's header explains its format.\n\n"
-      "options:\n"
-      "  --manifest M       the manifest file (default reference/manifest.txt)\n"
-      "  --filter PATTERN   only cases whose name matches a shell glob; comma-separate several\n"
-      "  --backend B        render with B instead of the case's backends (repeatable, or a,b)\n"
-      "  --update           rewrite the references that fail or are missing (rendered by the\n"
-      "                     case's reference backend), leave passing ones alone; names each\n"
-      "  --report DIR       write DIR/index.html (new / reference / diff, failing cases first)\n"
-      "                     with its images in DIR/img; opens from file:// without a server.\n"
-      "                     With CI=true a failing run always writes one, to %s\n"
-      "  --threads N        render threads, 0 = all cores (images are the same for any N)\n"
-      "  --set K=V          apply a config switch to every case, e.g. --set shadow.caching=1:\n"
-      "                     checks that a lossless switch keeps every reference\n",
-      kCiReportDir);
+struct RegressFlags {
+  std::string root, reportDir, json;
+  std::vector<std::string> backends;
+};
+
+void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, SwitchOptions& switches) {
+  app.add_option("--manifest", o.manifest, "the manifest file (default: ROOT/reference/manifest.txt)");
+  app.add_option("--root", f.root,
+                 "data root holding reference/manifest.txt (default: the current folder if it has one, "
+                 "else the source tree or the installed share/twintrace)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--filter", o.filter, "only cases whose name matches a shell glob; comma-separate several");
+  app.add_option("--backend", f.backends, "render with B instead of the case's backends (repeatable, or a,b): " +
+                                              backendList())
+      ->allow_extra_args(false);
+  app.add_flag("--update", o.update,
+               "rewrite the references that fail or are missing (rendered by the case's reference backend), "
+               "leave passing ones alone; names each");
+  app.add_option("--report", f.reportDir,
+                 std::string("write DIR/index.html (new / reference / diff, failing cases first) with its images "
+                             "in DIR/img; with CI=true a failing run always writes one, to ") + kCiReportDir);
+  app.add_option("--json", f.json, "write every case's outcome as JSON to F");
+  switches.add(app, "--threads", "threads.value");
+  switches.addSet(app);
+  app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
+}
+
+// --manifest as given; else ROOT/reference/manifest.txt; else the current folder's, the source
+// tree's or the installed one (bench::findDataFile).
+std::string manifestPath(const regress::Options& o, const RegressFlags& f, bool manifestGiven) {
+  if (manifestGiven) return o.manifest;
+  if (!f.root.empty()) return (std::filesystem::path(f.root) / "reference/manifest.txt").string();
+  return bench::findDataFile("reference/manifest.txt");
 }
 
 std::string selfPath() {
@@ -58,35 +69,34 @@ std::string selfPath() {
 }  // namespace
 
 int runRegress(int argc, char** argv) {
-  Args args(argc, argv, 1);
+  CLI::App app("Renders every case of the manifest with every backend the case names, compares each image\n"
+               "with the case's reference (NAME.png beside the manifest) by ImageBufAlgo::compare and\n"
+               "prints one line per case and backend: PASS/FAIL/NEW/ERROR, max error, pixels over the\n"
+               "fail threshold, PSNR, time. Default thresholds: a pixel is over when a channel differs\n"
+               "by any 8-bit step (fail 0.002); at most 0.01% of pixels may be over (failpercent) and\n"
+               "none by more than one step (hardfail 0.004). The manifest's header explains its format.",
+               "twintrace regress");
+  describeExits(app, "0 every case passes, 1 a case failed or none ran, 4 bad manifest (file:line)");
   regress::Options o;
-  std::string reportDir;
-  bool manifestGiven = false;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--help" || a == "-h") return printRegressHelp(), 0;
-    if (a == "--manifest") {
-      o.manifest = args.value(a);
-      manifestGiven = true;
-    } else if (a == "--filter") o.filter = args.value(a);
-    else if (a == "--backend") {
-      std::string list = args.value(a);
-      for (size_t p = 0; p <= list.size();) {
-        const size_t q = std::min(list.find(',', p), list.size());
-        if (q > p) o.backends.push_back(list.substr(p, q - p));
-        p = q + 1;
-      }
-    } else if (a == "--update") o.update = true;
-    else if (a == "--report") reportDir = args.value(a);
-    else if (a == "--threads") o.threads = args.intValue(a);
-    else if (a == "--set") o.sets.push_back(args.value(a));
-    else throw UsageError("unknown argument '" + a + "'");
-  }
-  o.updateCommand = selfPath() + " regress" + (manifestGiven ? " --manifest " + o.manifest : "");
+  RegressFlags f;
+  SwitchOptions switches;
+  addRegressOptions(app, o, f, switches);
+  if (auto rc = parseArgs(app, argc, argv)) return *rc;
+  const bool manifestGiven = app.count("--manifest") > 0;
+  o.manifest = manifestPath(o, f, manifestGiven);
+  o.backends = flatten(f.backends);
+  for (const std::string& b : o.backends)
+    if (std::find(backendNames().begin(), backendNames().end(), b) == backendNames().end())
+      throw UsageError("--backend: unknown backend '" + b + "' (" + backendList() + ")");
+  o.sets = switches.sets(app);
+  o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
+  if (!quiet()) o.progress = bench::stderrProgress("regress").report;
   const regress::Summary s = regress::run(o, stdout);
   const char* ci = std::getenv("CI");
   const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");
+  std::string reportDir = f.reportDir;
   if (reportDir.empty() && inCi && s.failed > 0) reportDir = kCiReportDir;
+  if (!f.json.empty()) util::writeTextAtomically(f.json, regress::summaryJson(s).dump(2) + "\n");
   if (!reportDir.empty()) {
     const std::string page = regress::writeReport(reportDir, s, o);
     std::error_code ec;
@@ -97,7 +107,7 @@ int runRegress(int argc, char** argv) {
   });
   if (updatable)
     std::printf("regress: FAILED. If the new images are right: %s --update\n", o.updateCommand.c_str());
-  return s.failed > 0 || s.cases == 0 ? 1 : 0;
+  return s.failed > 0 || s.cases == 0 ? kExitCheckFailed : kExitOk;
 }
 
 }  // namespace tt

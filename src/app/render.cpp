@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/backend.h"
@@ -15,24 +17,6 @@
 #include "render/renderer.h"
 
 namespace tt {
-
-static void printRenderHelp() {
-  std::printf(
-      "usage: twintrace render SCENE.xml|CONFIG.xml -o OUT.png|OUT.exr [options]\n\n"
-      "Renders one frame. A config file (<rayman>) names its scene and switches; a scene file\n"
-      "renders with the default config. The output is written atomically: a failed render\n"
-      "leaves no file.\n\n"
-      "options:\n"
-      "  -o, --output F     output image (.png: clamped 8-bit, no gamma; .exr: float)\n"
-      "%s"
-      "  --stats            print ray and intersection-test counters\n"
-      "  --repeat N         render N frames, print the median, min and max frame time\n"
-      "  --explain          print the work skipped for this scene and switches that do not apply\n"
-      "  --preset NAME      apply a preset of tools/presets.txt; 'auto' times every lossless\n"
-      "                     preset for a few frames and renders with the fastest\n"
-      "  --list-settings    print every config switch with its default\n",
-      commonFlagsHelp());
-}
 
 static void listSettings() {
   std::printf("  %-26s %-10s %-9s %-34s %s\n", "key", "default", "kind", "values", "help (applies to)");
@@ -85,56 +69,110 @@ static void applyNamedPreset(Job& job, const std::string& name) {
   bench::applyPreset(job.config, *pick.preset);
 }
 
-int runRender(int argc, char** argv) {
-  Args args(argc, argv, 1);
-  std::string input, output;
+namespace {
+
+struct RenderOptions {
+  std::string input, output, preset;
   std::vector<std::string> sets;
-  bool stats = false, explain = false;
-  std::string preset;
+  bool stats = false, explain = false, json = false, listSettings = false;
   int repeat = 1;
-  while (!args.done()) {
-    const std::string a = args.next();
-    if (a == "--help" || a == "-h") return printRenderHelp(), 0;
-    if (a == "--list-settings") return listSettings(), 0;
-    if (a == "-o" || a == "--output") output = args.value(a);
-    else if (a == "--stats") stats = true;
-    else if (a == "--explain") explain = true;
-    else if (a == "--preset") preset = args.value(a);
-    else if (a == "--repeat") repeat = args.intValue(a);
-    else if (takeCommonFlag(a, args, sets)) continue;
-    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "'");
-    else if (input.empty()) input = a;
-    else throw UsageError("more than one input file ('" + input + "', '" + a + "')");
-  }
-  if (input.empty()) throw UsageError("no scene or config file given");
-  if (output.empty()) throw UsageError("no output file given (-o OUT.png)");
-  Job job = loadJob(input);
-  for (const std::string& s : sets) applySet(job.config, s);
-  if (!preset.empty()) applyNamedPreset(job, preset);
-  if (repeat < 1 || repeat > 1000) throw UsageError("--repeat must be in [1, 1000]");
-  const Pipeline pipeline(job.scene, job.config);
-  if (explain) printExplain(pipeline.analysis());
+};
+
+void addRenderOptions(CLI::App& app, RenderOptions& o, SwitchOptions& switches) {
+  app.add_option("input", o.input, "scene file, or config file (<rayman>) naming its scene")->type_name("SCENE|CONFIG");
+  app.add_option("-o,--output", o.output, "output image (.png: clamped 8-bit, no gamma; .exr: float)")
+      ->type_name("OUT.png|OUT.exr");
+  switches.addCommon(app);
+  app.add_flag("--stats", o.stats, "print ray and intersection-test counters");
+  app.add_flag("--json", o.json, "print the frame, its counters and --explain as one JSON document on stdout");
+  app.add_option("--repeat", o.repeat, "render N frames, print the median, min and max frame time")
+      ->check(CLI::Range(1, 1000));
+  app.add_flag("--explain", o.explain, "print the work skipped for this scene and switches that do not apply");
+  app.add_option("--preset", o.preset,
+                 "apply a preset of tools/presets.txt; 'auto' times every lossless preset for a few "
+                 "frames and renders with the fastest");
+  app.add_flag("--list-settings", o.listSettings, "print every config switch with its default");
+  app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
+}
+
+nlohmann::json statsJson(const RenderStats& s) {
+  return {{"primary_rays", s.primaryRays},     {"shadow_rays", s.shadowRays},
+          {"reflection_rays", s.reflectionRays}, {"object_tests", s.objectTests},
+          {"bound_tests", s.boundTests},       {"shadow_blocked", s.shadowBlocked},
+          {"shadow_cache_hits", s.shadowCacheHits}, {"shadow_cache_tests", s.shadowCacheTests},
+          {"skipped_pixels", s.skippedPixels}, {"filled_pixels", s.filledPixels},
+          {"culled_objects", s.culledObjects}, {"unlit_objects", s.unlitObjects},
+          {"non_finite_pixels", s.nonFinite}};
+}
+
+void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st, const std::vector<double>& ms) {
   const RenderSettings& settings = pipeline.settings();
+  nlohmann::json j = {{"input", o.input},
+                      {"output", o.output},
+                      {"width", settings.width},
+                      {"height", settings.height},
+                      {"backend", pipeline.backend().name()},
+                      {"frames_ms", ms},
+                      {"median_ms", bench::median(ms)}};
+  if (o.stats) j["stats"] = statsJson(st);
+  if (o.explain)
+    j["explain"] = {{"skipped", pipeline.analysis().skipped}, {"not_applicable", pipeline.analysis().notApplicable}};
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void printSummary(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st, const std::vector<double>& ms) {
+  const RenderSettings& settings = pipeline.settings();
+  const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
+  std::printf("%s: %dx%d, backend %s, %.2f ms", o.input.c_str(), settings.width, settings.height,
+              pipeline.backend().name().c_str(), bench::median(ms));
+  if (o.repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", o.repeat, *lo, *hi);
+  std::printf(" -> %s\n", o.output.c_str());
+  if (o.stats) printStats(st, settings.width, settings.height);
+}
+
+int renderJob(const Job& job, const RenderOptions& o) {
+  const Pipeline pipeline(job.scene, job.config);
+  if (o.explain && !o.json) printExplain(pipeline.analysis());
   RenderStats st;
   Image img;
   std::vector<double> ms;
-  for (int i = 0; i < repeat; ++i) {
+  const bench::Progress progress = bench::stderrProgress("render");
+  double elapsed = 0.0;
+  for (int i = 0; i < o.repeat; ++i) {
     img = pipeline.render(&st);
     ms.push_back(st.seconds * 1e3);
+    elapsed += st.seconds;
+    if (o.repeat > 1 && !quiet()) progress.report(o.input, i + 1, o.repeat, elapsed);
   }
-  writeImage(img, output);
-  const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
-  std::printf("%s: %dx%d, backend %s, %.2f ms", input.c_str(), settings.width, settings.height,
-              pipeline.backend().name().c_str(), bench::median(ms));
-  if (repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", repeat, *lo, *hi);
-  std::printf(" -> %s\n", output.c_str());
-  if (stats) printStats(st, settings.width, settings.height);
+  writeImage(img, o.output);
+  if (o.json) printJson(o, pipeline, st, ms);
+  else printSummary(o, pipeline, st, ms);
   if (st.nonFinite) {
-    std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n",
-                 (unsigned long long)st.nonFinite);
-    return 3;
+    std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n", (unsigned long long)st.nonFinite);
+    return kExitBadImage;
   }
-  return 0;
+  return kExitOk;
+}
+
+}  // namespace
+
+int runRender(int argc, char** argv) {
+  CLI::App app("Renders one frame. A config file (<rayman>) names its scene and switches; a scene file\n"
+               "renders with the default config. The output is written atomically: a failed render\n"
+               "leaves no file.",
+               "twintrace render");
+  describeExits(app, "0 ok, 3 NaN/Inf pixels, 4 unreadable input");
+  RenderOptions o;
+  SwitchOptions switches;
+  addRenderOptions(app, o, switches);
+  if (auto rc = parseArgs(app, argc, argv)) return *rc;
+  if (o.listSettings) return listSettings(), 0;
+  if (o.input.empty()) throw UsageError("no scene or config file given");
+  if (o.output.empty()) throw UsageError("no output file given (-o OUT.png)");
+  Job job = loadJob(o.input);
+  for (const std::string& s : switches.sets(app)) applySet(job.config, s);
+  if (!o.preset.empty()) applyNamedPreset(job, o.preset);
+  return renderJob(job, o);
 }
 
 }  // namespace tt

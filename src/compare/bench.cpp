@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include "build_info.h"
+#include "compare/bench_json.h"
 #include "core/error.h"
 #include "util/files.h"
 #include "util/strings.h"
@@ -302,27 +304,6 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
   }
 }
 
-std::string jsonEscape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    switch (ch) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        if ((unsigned char)ch < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", ch);
-          o += b;
-        } else {
-          o += ch;
-        }
-    }
-  }
-  return o;
-}
-
 static std::string jnum(double v) {
   if (!std::isfinite(v)) return "null";
   char b[48];
@@ -334,35 +315,7 @@ static std::string jnum(double v) {
 static std::string csvMaybe(double v) { return std::isnan(v) ? "" : jnum(v); }
 
 void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const std::string& path) {
-  std::ostringstream o;
-  const Config& c = plan.scenes.front().config;
-  o << "{\n  \"tool\": \"twintrace bench\",\n  \"runs\": " << plan.runs << ",\n  \"warmup\": " << plan.warmup
-    << ",\n  \"width\": " << c.integer("resolution.width") << ",\n  \"height\": "
-    << c.integer("resolution.height") << ",\n  \"threads\": " << c.integer("threads.value")
-    << ",\n  \"error_reference\": \"backend thesis, preset none\",\n  \"results\": [";
-  for (size_t i = 0; i < results.size(); ++i) {
-    const Result& r = results[i];
-    o << (i ? "," : "") << "\n    {\"scene\": \"" << jsonEscape(r.scene) << "\", \"backend\": \""
-      << jsonEscape(r.backend) << "\", \"preset\": \"" << jsonEscape(r.preset) << "\", \"lossy\": "
-      << (r.lossy ? "true" : "false") << ",\n     \"runs_ms\": [";
-    for (size_t k = 0; k < r.ms.size(); ++k) o << (k ? ", " : "") << jnum(r.ms[k]);
-    o << "],\n     \"median_ms\": " << jnum(r.medianMs) << ", \"min_ms\": " << jnum(r.minMs)
-      << ", \"max_ms\": " << jnum(r.maxMs) << ",\n     \"rays\": {\"primary\": " << r.stats.primaryRays
-      << ", \"shadow\": " << r.stats.shadowRays << ", \"reflection\": " << r.stats.reflectionRays
-      << "}, \"object_tests\": " << r.stats.objectTests << ", \"bound_tests\": " << r.stats.boundTests
-      << ",\n     \"mrays_per_s\": {\"primary\": " << jnum(double(r.stats.primaryRays) / (r.medianMs * 1e3))
-      << ", \"shadow\": " << jnum(double(r.stats.shadowRays) / (r.medianMs * 1e3))
-      << ", \"reflection\": " << jnum(double(r.stats.reflectionRays) / (r.medianMs * 1e3))
-      << ", \"all\": " << jnum(mrays(r.stats, r.medianMs)) << "},\n     \"speedup_vs_none\": "
-      << jnum(r.speedupVsNone) << ", \"speedup_vs_thesis\": " << jnum(r.speedupVsThesis)
-      << ", \"no_effect_seen\": " << (r.noEffect ? "true" : "false")
-      << ",\n     \"error\": {\"mae\": " << jnum(r.error.meanAbs) << ", \"rmse\": " << jnum(r.error.rmse)
-      << ", \"psnr\": " << jnum(r.error.psnr) << ", \"max\": " << jnum(r.error.maxError)
-      << ", \"pixels_over_1_255\": " << r.error.pixelsOver << ", \"flip\": " << jnum(r.error.flip)
-      << "}}";
-  }
-  o << "\n  ]\n}\n";
-  util::writeTextAtomically(path, o.str());
+  util::writeTextAtomically(path, benchJson(plan, results).dump(2) + "\n");
 }
 
 void writeCsv(const std::vector<Result>& results, const std::string& path) {
@@ -575,9 +528,14 @@ ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string
 std::string findDataFile(const std::string& relative) {
   if (fs::exists(relative) || fs::path(relative).is_absolute()) return relative;
   std::error_code ec;
+  if (const char* root = std::getenv("TWINTRACE_DATA"); root && fs::exists(fs::path(root) / relative, ec))
+    return (fs::path(root) / relative).string();
+  // From the executable up: a source tree (build/<preset>/src/twintrace) or an install prefix
+  // (bin/twintrace beside share/twintrace).
   fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
   for (int i = 0; i < 6 && !ec && !dir.empty(); ++i) {
-    if (fs::exists(dir / relative)) return (dir / relative).string();
+    if (fs::exists(dir / relative, ec)) return (dir / relative).string();
+    if (fs::exists(dir / TT_DATA_SUBDIR / relative, ec)) return (dir / TT_DATA_SUBDIR / relative).string();
     if (dir == dir.parent_path()) break;
     dir = dir.parent_path();
   }

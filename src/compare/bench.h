@@ -135,9 +135,9 @@ ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string
 double vmKb(const char* field);  // "VmHWM" / "VmRSS" from /proc/self/status, 0 if unknown
 
 // ---- files -----------------------------------------------------------------------------------
-// Finds a project data file (tools/presets.txt, scenes/...): as given, else under the parents of
-// the executable's folder. Returns `relative` unchanged when not found.
+// Finds a project data file (tools/presets.txt, scenes/...): as given, else under $TWINTRACE_DATA,
+// else under the parents of the executable's folder, each also as PARENT/share/twintrace/... (an
+// installed tree). Returns `relative` unchanged when not found.
 std::string findDataFile(const std::string& relative);
-std::string jsonEscape(const std::string& s);
 
 }  // namespace tt::bench

@@ -266,9 +266,15 @@ Summary run(const Options& o, std::FILE* out) {
   const auto t0 = std::chrono::steady_clock::now();
   const Manifest man = parseManifest(o.manifest);
   Summary s;
+  const int total = int(std::count_if(man.cases.begin(), man.cases.end(),
+                                      [&](const Case& c) { return matchesFilter(c.name, o.filter); }));
   for (const Case& c : man.cases) {
     if (!matchesFilter(c.name, o.filter)) continue;
     ++s.cases;
+    if (o.progress) {
+      const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - t0;
+      o.progress(c.name, s.cases - 1, total, spent.count());
+    }
     Image ref;
     bool haveRef = fs::exists(c.reference);
     std::string refError;
@@ -361,6 +367,7 @@ Summary run(const Options& o, std::FILE* out) {
     }
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (o.progress && total > 0) o.progress("done", total, total, s.seconds);
   std::fprintf(out, "regress: %d passed, %d failed, %zu reference%s updated (%d case%s from %s) in %.2f s\n",
                s.passed, s.failed, s.updated.size(), s.updated.size() == 1 ? "" : "s", s.cases,
                s.cases == 1 ? "" : "s", o.manifest.c_str(), s.seconds);
@@ -437,6 +444,26 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
   const std::string path = (root / "index.html").string();
   util::writeTextAtomically(path, h.str());
   return path;
+}
+
+nlohmann::json summaryJson(const Summary& s) {
+  nlohmann::json outcomes = nlohmann::json::array();
+  for (const Outcome& oc : s.outcomes) {
+    nlohmann::json j = {{"case", oc.c.name},
+                        {"backend", oc.backend},
+                        {"status", statusName(oc.status)},
+                        {"ms", oc.ms},
+                        {"message", oc.message},
+                        {"where", oc.c.where}};
+    if (oc.status == Status::Pass || oc.status == Status::Fail)
+      j["comparison"] = {{"max_error", oc.cmp.maxError}, {"mean_error", oc.cmp.meanError},
+                         {"psnr", std::isfinite(oc.cmp.psnr) ? nlohmann::json(oc.cmp.psnr) : nlohmann::json()},
+                         {"pixels_over", oc.cmp.over}, {"percent_over", oc.cmp.overPercent},
+                         {"size_mismatch", oc.cmp.sizeMismatch}};
+    outcomes.push_back(j);
+  }
+  return {{"cases", s.cases}, {"passed", s.passed},   {"failed", s.failed},
+          {"seconds", s.seconds}, {"updated", s.updated}, {"outcomes", outcomes}};
 }
 
 }  // namespace tt::regress

@@ -15,8 +15,11 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "core/image.h"
 
@@ -105,6 +108,8 @@ struct Options {
   int threads = -1;                   // -1: the config's value
   bool update = false;
   std::string updateCommand;          // e.g. "build/release/src/twintrace regress --manifest M"
+  // Called after every case: its name, cases done, cases total, seconds elapsed.
+  std::function<void(const std::string& name, int done, int total, double elapsed)> progress;
 };
 
 struct Summary {
@@ -118,6 +123,9 @@ struct Summary {
 // Runs the regression, printing one line per (case, backend) to `out`. Throws InputError on a
 // bad manifest; a case that cannot render is an Error outcome (counted as failed).
 Summary run(const Options& o, std::FILE* out);
+
+// Every outcome (case, backend, status, errors, time) and the totals, for regress --json.
+nlohmann::json summaryJson(const Summary& s);
 
 // Writes DIR/index.html and its images (DIR/img/...), failing cases first. Returns the html path.
 std::string writeReport(const std::string& dir, const Summary& s, const Options& o);
