@@ -46,9 +46,9 @@ if(TWINTRACE_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
-include(cmake/build_info.cmake)
 include(GNUInstallDirs)
 set(TT_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/twintrace")
+include(cmake/build_info.cmake)
 
 add_subdirectory(src)
 

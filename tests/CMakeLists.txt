@@ -18,3 +18,7 @@ endforeach()
 add_test(NAME regress
   COMMAND twintrace regress --manifest reference/manifest.txt
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# install(): the installed binary finds its data under PREFIX/share/twintrace and regress runs
+# from any folder (tools/test_install.sh installs to a temporary prefix).
+add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_install.sh ${PROJECT_BINARY_DIR})

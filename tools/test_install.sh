@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs a build to a temporary prefix and runs the installed twintrace from another folder:
+# the data (scenes, references + manifest, presets, thesis tables) must come from
+# PREFIX/share/twintrace, found relative to the executable, with no source tree in reach.
+#   tools/test_install.sh BUILD_DIR
+set -euo pipefail
+build=$(cd "${1:?usage: test_install.sh BUILD_DIR}" && pwd)
+tmp=$(mktemp -d /tmp/tt_install.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+prefix="$tmp/prefix"
+cmake --install "$build" --prefix "$prefix" >/dev/null
+for f in bin/twintrace share/twintrace/reference/manifest.txt share/twintrace/reference/scene1.png \
+         share/twintrace/scenes/scene1_config.xml share/twintrace/tools/presets.txt \
+         share/twintrace/tools/thesis_tables.txt; do
+  [ -e "$prefix/$f" ] || { echo "test_install: $f is not installed" >&2; exit 1; }
+done
+mkdir "$tmp/elsewhere"
+cd "$tmp/elsewhere"
+tt="$prefix/bin/twintrace"
+"$tt" --version
+# The default manifest: the installed one (nothing in this folder, no source tree above it).
+"$tt" regress --quiet
+# --root names the data folder explicitly; any folder works.
+"$tt" regress --quiet --root "$prefix/share/twintrace" --filter scene3
+# The presets and scenes are found too.
+"$tt" bench --list-presets >/dev/null
+"$tt" render "$prefix/share/twintrace/scenes/scene2_config.xml" --width 32 --height 24 --preset lossless -o x.png
+echo "test_install: ok"
