@@ -13,8 +13,11 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 #include "compare/bench.h"
+#include "compare/bench_json.h"
 #include "compare/bench_metrics.h"
 #include "compare/bench_thesis.h"
 #include "compare/regression.h"
@@ -222,13 +225,21 @@ TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
   EXPECT_EQ(lines[0].rfind("scene,backend,preset,lossy,run,ms,", 0), 0u);
   const size_t columns = size_t(std::count(lines[0].begin(), lines[0].end(), ',')) + 1;
   for (const auto& l : lines) EXPECT_EQ(size_t(std::count(l.begin(), l.end(), ',')) + 1, columns) << l;
-  // JSON: four results, each with its raw runs and error block; the lossless ones exact.
-  const std::string j = slurp(json);
-  size_t results = 0;
-  for (size_t p = j.find("\"runs_ms\""); p != std::string::npos; p = j.find("\"runs_ms\"", p + 1)) ++results;
-  EXPECT_EQ(results, 4u);
-  for (const char* key : {"\"median_ms\"", "\"mrays_per_s\"", "\"speedup_vs_none\"", "\"flip\"", "\"psnr\""})
-    EXPECT_NE(j.find(key), std::string::npos) << key;
+  // JSON: four results, each with its raw runs and error block; the lossless ones exact; the
+  // context block names the machine and the build.
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j.at("results").size(), 4u);
+  for (const auto& r : j["results"]) {
+    EXPECT_EQ(r.at("runs_ms").size(), 2u);
+    for (const char* key : {"median_ms", "mrays_per_s", "speedup_vs_none", "error"}) EXPECT_TRUE(r.contains(key)) << key;
+    EXPECT_TRUE(r["error"].contains("flip") && r["error"].contains("psnr"));
+    if (r["preset"] == "none") {
+      EXPECT_EQ(r["error"]["mae"].get<double>(), 0.0);
+    }
+  }
+  for (const char* key : {"date", "cpu_model", "num_cpus", "git_commit", "build_type", "flags", "isa"})
+    EXPECT_TRUE(j.at("context").contains(key)) << key;
+  EXPECT_GE(j["context"]["num_cpus"].get<int>(), 1);
   for (const auto& l : lines) {
     if (l.find(",none,") == std::string::npos) continue;
     // mae,rmse,psnr,max_error,pixels_over_1_255,flip are the last six fields
@@ -358,7 +369,7 @@ TEST(BenchFlip, NotMeasuredIsNotZero) {
   EXPECT_EQ(row.substr(row.size() - 2), " -") << row;
   // JSON: null. CSV: an empty last field.
   bench::writeJson(plan, results, dir / "out.json");
-  EXPECT_NE(slurp(dir / "out.json").find("\"flip\": null"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(slurp(dir / "out.json"))["results"][0]["error"]["flip"].is_null());
   bench::writeCsv(results, dir / "out.csv");
   const auto rows = parseCsv(slurp(dir / "out.csv"));
   ASSERT_EQ(rows.size(), 3u);
@@ -483,4 +494,69 @@ TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
     const std::string line = printed.substr(at + 1, printed.find('\n', at + 1) - at - 1);
     EXPECT_EQ(std::count(line.begin(), line.end(), '%'), 2) << line;
   }
+}
+
+// ---- the baseline gate -------------------------------------------------------------------------
+
+namespace {
+
+nlohmann::json runsDoc(const std::vector<double>& ms) {
+  return {{"results", {{{"scene", "s.xml"}, {"backend", "thesis"}, {"preset", "none"}, {"runs_ms", ms}}}}};
+}
+
+}  // namespace
+
+TEST(BenchGate, MannWhitneyTellsAShiftFromNoise) {
+  const std::vector<double> a = {10, 11, 9, 10.5, 9.5, 10.2, 9.8, 10.1};
+  std::vector<double> slower;
+  for (double v : a) slower.push_back(v * 1.3);
+  EXPECT_LT(bench::mannWhitneyGreater(a, slower), 0.01);
+  EXPECT_GT(bench::mannWhitneyGreater(slower, a), 0.99);
+  EXPECT_GT(bench::mannWhitneyGreater(a, a), 0.3);
+  EXPECT_EQ(bench::mannWhitneyGreater({}, a), 1.0);
+}
+
+TEST(BenchGate, FlagsASignificantSlowdownOnly) {
+  const std::vector<double> base = {10, 11, 9, 10.5, 9.5, 10.2, 9.8};
+  std::vector<double> slow, slightly;
+  for (double v : base) slow.push_back(v * 1.25), slightly.push_back(v * 1.05);
+  EXPECT_EQ(bench::compareRuns(runsDoc(base), runsDoc(slow), 0.10, "b.json").slower, 1);
+  EXPECT_EQ(bench::compareRuns(runsDoc(base), runsDoc(slightly), 0.10, "b.json").slower, 0);
+  EXPECT_EQ(bench::compareRuns(runsDoc(base), runsDoc(base), 0.10, "b.json").slower, 0);
+  // 25% slower on the median but the runs overlap wholly: not significant, not flagged.
+  EXPECT_EQ(bench::compareRuns(runsDoc({10, 10, 10, 10, 30}), runsDoc({12.5, 12.5, 1, 1, 30}), 0.10, "b").slower, 0);
+  const bench::GateResult other = bench::compareRuns(runsDoc(base), {{"results", nlohmann::json::array()}}, 0.1, "b");
+  EXPECT_TRUE(other.cases.empty());
+  EXPECT_THROW(bench::compareRuns({{"tool", "x"}}, runsDoc(base), 0.1, "b.json"), tt::InputError);
+}
+
+// The exit code of `twintrace ARGS > out`.
+int code(const std::string& args, const std::string& out) {
+  const int status = run(args, out);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The verb: a baseline made from a real run with a synthetic slowdown (its runs scaled so today's
+// run is 3x slower) fails with exit 5; scaled the other way it passes.
+TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
+  tt::testing::TempDir dir("bench_gate");
+  const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
+  const std::string common = "bench " + scene + " --width 32 --height 24 --runs 7 --warmup 1 --backends thesis "
+                             "--presets none --no-flip --quiet ";
+  ASSERT_EQ(code(common + "--json " + (dir / "a.json"), dir / "a.txt"), 0) << slurp(dir / "a.txt");
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir / "a.json"));
+  auto scaled = [&](double f, const std::string& name) {
+    nlohmann::json b = a;
+    for (auto& r : b["results"])
+      for (auto& ms : r["runs_ms"]) ms = ms.get<double>() * f;
+    std::ofstream(dir / name) << b.dump();
+    return dir / name;
+  };
+  const std::string faster = scaled(1 / 3.0, "old_faster.json"), slower = scaled(3.0, "old_slower.json");
+  EXPECT_EQ(code(common + "--baseline " + faster, dir / "f.txt"), 5) << slurp(dir / "f.txt");
+  EXPECT_NE(slurp(dir / "f.txt").find("SLOWER"), std::string::npos) << slurp(dir / "f.txt");
+  EXPECT_EQ(code(common + "--baseline " + slower + " --max-slowdown=10%", dir / "s.txt"), 0) << slurp(dir / "s.txt");
+  EXPECT_NE(slurp(dir / "s.txt").find("gate: 0 of 1 cases"), std::string::npos) << slurp(dir / "s.txt");
+  EXPECT_EQ(code(common + "--baseline " + (dir / "missing.json"), dir / "m.txt"), 4);
+  EXPECT_EQ(code(common + "--baseline " + faster + " --max-slowdown lots", dir / "u.txt"), 64);
 }

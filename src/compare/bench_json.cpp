@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -177,7 +178,8 @@ void printGate(const GateResult& g, double maxSlowdown, std::FILE* out) {
   std::fprintf(out, "%-28s %-13s %-16s %10s %10s %8s %7s  %s\n", "scene", "backend", "preset", "base ms", "new ms",
                "change", "p", "verdict");
   for (const CaseChange& c : g.cases)
-    std::fprintf(out, "%-28s %-13s %-16s %10.3f %10.3f %+7.1f%% %7.4f  %s\n", c.scene.c_str(), c.backend.c_str(),
+    std::fprintf(out, "%-28s %-13s %-16s %10.3f %10.3f %+7.1f%% %7.4f  %s\n",
+                 std::filesystem::path(c.scene).filename().c_str(), c.backend.c_str(),
                  c.preset.c_str(), c.baseMedianMs, c.newMedianMs, c.change * 100, c.pValue,
                  c.slower ? "SLOWER" : (c.change > maxSlowdown ? "noise (not significant)" : "ok"));
   for (const std::string& m : g.missing) std::fprintf(out, "%s: not in the baseline\n", m.c_str());
