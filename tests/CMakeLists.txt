@@ -22,3 +22,7 @@ add_test(NAME regress
 # install(): the installed binary finds its data under PREFIX/share/twintrace and regress runs
 # from any folder (tools/test_install.sh installs to a temporary prefix).
 add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_install.sh ${PROJECT_BINARY_DIR})
+
+# FLIP against NVIDIA's reference (flip-evaluator from PyPI, in a venv the script makes).
+add_test(NAME flip_nvidia COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_flip.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(flip_nvidia PROPERTIES TIMEOUT 600)

@@ -104,3 +104,15 @@ TEST(Cli, EveryExitCodeOfTheTable) {
   EXPECT_EQ(run("render " + kScenes + "scene2.xml --width=0 -o " + (d / "u.png")).code, 64);
   EXPECT_EQ(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 70);
 }
+
+TEST(Cli, DiffWritesAFlipMapInMagmaAndPrintsTheMeanFlip) {
+  TempDir d("cli");
+  const std::string a = d / "a.png", b = d / "b.png", map = d / "map.png";
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 -o " + a).code, 0);
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 --set shadow.use=0 -o " + b).code, 0);
+  const CmdResult r = run("diff " + a + " " + b + " --flip --map=flip -o " + map);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(has(r, "mean FLIP 0.")) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(map));
+  EXPECT_EQ(run("diff " + a + " " + b + " --map viridis -o " + map).code, 64);
+}

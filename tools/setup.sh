@@ -5,7 +5,8 @@ set -euo pipefail
 
 PACKAGES=(build-essential cmake ninja-build pkg-config python3
           libembree-dev libtbb-dev libglm-dev libopenimageio-dev openimageio-tools
-          libtinyxml2-dev libgtest-dev libbenchmark-dev)
+          libtinyxml2-dev libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+          python3-venv python3-pip)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -22,12 +22,18 @@ struct DiffOptions {
   float warn = 1e-6f, fail = 1e-6f;
   double warnPercent = 0.0, failPercent = 0.0;
   float scale = 0.0f;  // 0: scale so the largest difference is white
+  std::string map = "abs";
+  bool flip = false;
 };
 
 void addDiffOptions(CLI::App& app, DiffOptions& o) {
   app.add_option("A", o.a, "first image")->required();
   app.add_option("B", o.b, "second image")->required();
-  app.add_option("-o,--output", o.output, "write |A-B| scaled so small differences show");
+  app.add_option("-o,--output", o.output, "write the difference image (see --map)");
+  app.add_option("--map", o.map, "what -o shows: abs (|A-B| scaled so small differences show) or flip (the "
+                                 "FLIP error map in NVIDIA's magma colours, A the reference)")
+      ->check(CLI::IsMember({"abs", "flip"}));
+  app.add_flag("--flip", o.flip, "also print the mean FLIP error (A the reference; 67 pixels per degree)");
   app.add_option("--scale", o.scale, "diff image gain (default: largest difference becomes white)")
       ->check(CLI::PositiveNumber);
   app.add_option("--warn", o.warn, "per-channel warn threshold (default 1e-6)")->check(CLI::NonNegativeNumber);
@@ -38,18 +44,22 @@ void addDiffOptions(CLI::App& app, DiffOptions& o) {
       ->check(CLI::Range(0.0, 100.0));
 }
 
-void writeDiffImage(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const DiffOptions& o,
-                    float maxError) {
-  OIIO::ImageBuf d = OIIO::ImageBufAlgo::absdiff(a, b);
-  const float gain = o.scale > 0.0f ? o.scale : (maxError > 0.0f ? 1.0f / maxError : 1.0f);
-  d = OIIO::ImageBufAlgo::mul(d, gain);
-  Image img(d.spec().width, d.spec().height);
-  const int nc = d.spec().nchannels;
+Image toImage(const OIIO::ImageBuf& buf) {
+  Image img(buf.spec().width, buf.spec().height);
+  const int nc = buf.spec().nchannels;
   for (int y = 0; y < img.height(); ++y)
     for (int x = 0; x < img.width(); ++x)
       for (int c = 0; c < 3; ++c)
-        img.at(x, y)[c] = d.getchannel(d.spec().x + x, d.spec().y + y, 0, std::min(c, nc - 1));
-  writeImage(img, o.output);
+        img.at(x, y)[c] = buf.getchannel(buf.spec().x + x, buf.spec().y + y, 0, std::min(c, nc - 1));
+  return img;
+}
+
+void writeDiffImage(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, const DiffOptions& o,
+                    float maxError) {
+  if (o.map == "flip") return writeImage(flipMapImage(toImage(a), toImage(b)), o.output);
+  OIIO::ImageBuf d = OIIO::ImageBufAlgo::absdiff(a, b);
+  const float gain = o.scale > 0.0f ? o.scale : (maxError > 0.0f ? 1.0f / maxError : 1.0f);
+  writeImage(toImage(OIIO::ImageBufAlgo::mul(d, gain)), o.output);
 }
 
 }  // namespace
@@ -80,6 +90,7 @@ int runDiff(int argc, char** argv) {
   std::printf("  pixels over warn %g: %llu (%.4f%%), over fail %g: %llu (%.4f%%)\n", o.warn,
               (unsigned long long)r.overWarn, 100.0 * double(r.overWarn) / pixels, o.fail,
               (unsigned long long)r.overFail, 100.0 * double(r.overFail) / pixels);
+  if (o.flip) std::printf("  mean FLIP %.6f\n", meanFlip(toImage(a), toImage(b)));
   if (!o.output.empty()) writeDiffImage(a, b, o, float(r.maxError));
   const bool failed = 100.0 * double(r.overFail) / pixels > o.failPercent;
   const bool warned = 100.0 * double(r.overWarn) / pixels > o.warnPercent;

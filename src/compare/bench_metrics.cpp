@@ -246,6 +246,30 @@ double meanFlip(const Image& reference, const Image& test, double ppd) {
   return m.empty() ? 0.0 : s / double(m.size());
 }
 
+Color magma(float v) {
+  static const float kMagma[17][3] = {
+      {0.0015f, 0.0005f, 0.0139f}, {0.0396f, 0.0311f, 0.1335f}, {0.1131f, 0.0655f, 0.2768f},
+      {0.2117f, 0.0620f, 0.4186f}, {0.3167f, 0.0717f, 0.4854f}, {0.4147f, 0.1104f, 0.5047f},
+      {0.5128f, 0.1482f, 0.5076f}, {0.6136f, 0.1818f, 0.4985f}, {0.7164f, 0.2150f, 0.4753f},
+      {0.8169f, 0.2559f, 0.4365f}, {0.9043f, 0.3196f, 0.3881f}, {0.9609f, 0.4183f, 0.3596f},
+      {0.9867f, 0.5356f, 0.3822f}, {0.9961f, 0.6537f, 0.4462f}, {0.9969f, 0.7696f, 0.5349f},
+      {0.9924f, 0.8843f, 0.6401f}, {0.9871f, 0.9914f, 0.7495f}};
+  const float x = std::clamp(std::isfinite(v) ? v : 1.0f, 0.0f, 1.0f) * 16.0f;
+  const int i = std::min(int(x), 15);
+  const float t = x - float(i);
+  Color c;
+  for (int k = 0; k < 3; ++k) c[k] = kMagma[i][k] + t * (kMagma[i + 1][k] - kMagma[i][k]);
+  return c;
+}
+
+Image flipMapImage(const Image& reference, const Image& test, double ppd) {
+  const std::vector<float> m = flipErrorMap(reference, test, ppd);
+  Image out(reference.width(), reference.height());
+  for (int y = 0; y < out.height(); ++y)
+    for (int x = 0; x < out.width(); ++x) out.at(x, y) = magma(m[size_t(y) * out.width() + x]);
+  return out;
+}
+
 PixelDiff diffPixels(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, float fail, float warn) {
   const auto r = OIIO::ImageBufAlgo::compare(a, b, fail, warn);
   PixelDiff d;

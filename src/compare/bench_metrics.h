@@ -56,4 +56,12 @@ std::vector<float> flipErrorMap(const Image& reference, const Image& test,
 double meanFlip(const Image& reference, const Image& test,
                 double pixelsPerDegree = flipDefaultPixelsPerDegree());
 
+// The colour NVIDIA's FLIP shows an error v in [0, 1] with: matplotlib's magma colour map
+// (CC0), sampled at 17 points and interpolated linearly between them.
+Color magma(float v);
+// The FLIP error map of two images as a magma-coloured image (what NVIDIA's flip writes).
+Image flipMapImage(const Image& reference, const Image& test,
+                   double pixelsPerDegree = flipDefaultPixelsPerDegree());
+
+
 }  // namespace tt
