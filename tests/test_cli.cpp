@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "backends/backend.h"
 #include "support.h"
 
@@ -115,4 +117,46 @@ TEST(Cli, DiffWritesAFlipMapInMagmaAndPrintsTheMeanFlip) {
   EXPECT_TRUE(has(r, "mean FLIP 0.")) << r.out;
   EXPECT_TRUE(std::filesystem::exists(map));
   EXPECT_EQ(run("diff " + a + " " + b + " --map viridis -o " + map).code, 64);
+}
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+}  // namespace
+
+TEST(Cli, RenderStatsJsonParses) {
+  TempDir d("cli");
+  const CmdResult r = tt::testing::runShell(std::string(TT_BINARY) + " render " + kScenes +
+                                            "scene3_config.xml --width 64 --height 48 --stats --explain --json -o " +
+                                            (d / "e.png") + " 2>/dev/null");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("width"), 64);
+  EXPECT_EQ(j.at("stats").at("primary_rays"), 3072);
+  EXPECT_EQ(j["stats"].at("unlit_objects"), 26);
+  EXPECT_TRUE(j.at("explain").at("skipped").is_array());
+}
+
+TEST(Cli, RegressAndStressJsonParse) {
+  TempDir d("cli");
+  const std::string manifest = std::string(TT_SOURCE_DIR) + "/reference/manifest.txt";
+  ASSERT_EQ(run("regress --quiet --manifest " + manifest + " --filter scene2 --json " + (d / "r.json")).code, 0);
+  const nlohmann::json r = nlohmann::json::parse(slurp(d / "r.json"));
+  EXPECT_EQ(r.at("cases"), 1);
+  EXPECT_EQ(r.at("failed"), 0);
+  ASSERT_EQ(r.at("outcomes").size(), 2u);  // thesis and embree
+  EXPECT_EQ(r["outcomes"][0].at("status"), "PASS");
+  EXPECT_EQ(r["outcomes"][0].at("comparison").at("pixels_over"), 0);
+
+  const CmdResult s = run("stress --quiet --rays 2000 --regime unit --threads 2 --json " + (d / "s.json"));
+  ASSERT_EQ(s.code, 0) << s.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(d / "s.json"));
+  ASSERT_EQ(j.at("regimes").size(), 1u);
+  EXPECT_EQ(j["regimes"][0].at("name"), "unit");
+  EXPECT_FALSE(j["regimes"][0].at("formulas").empty());
+  EXPECT_TRUE(j.at("defaults").at("win").get<bool>());
 }
