@@ -43,6 +43,7 @@ endif()
 
 if(TWINTRACE_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_compile_definitions(TT_TSAN)  # render tiles on std::thread (see render/renderer.cpp)
   add_link_options(-fsanitize=thread)
 endif()
 

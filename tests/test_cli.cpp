@@ -160,3 +160,20 @@ TEST(Cli, RegressAndStressJsonParse) {
   EXPECT_FALSE(j["regimes"][0].at("formulas").empty());
   EXPECT_TRUE(j.at("defaults").at("win").get<bool>());
 }
+
+TEST(Cli, ProgressWithAnEtaOnStderrUnlessQuiet) {
+  TempDir d("cli");
+  const std::string render = "render " + kScenes + "scene1.xml --width 16 --height 12 --repeat 3 -o " + (d / "r.png");
+  EXPECT_TRUE(has(run(render), "[render]")) << run(render).out;
+  EXPECT_TRUE(has(run(render), "s left")) << run(render).out;
+  EXPECT_FALSE(has(run(render + " --quiet"), "[render]"));
+  const std::string stress = "stress --rays 500 --regime unit --regime tiny --threads 2";
+  EXPECT_TRUE(has(run(stress), "[stress] tiny")) << run(stress).out;
+  EXPECT_FALSE(has(run(stress + " -q"), "[stress]"));
+  const std::string regress = "regress --manifest " + std::string(TT_SOURCE_DIR) + "/reference/manifest.txt --filter scene2";
+  EXPECT_TRUE(has(run(regress), "[regress] done")) << run(regress).out;
+  EXPECT_FALSE(has(run(regress + " --quiet"), "[regress]"));
+  const std::string autoPreset = "render " + kScenes + "scene2.xml --width 16 --height 12 --preset auto -o " + (d / "a.png");
+  EXPECT_TRUE(has(run(autoPreset), "[preset auto]")) << run(autoPreset).out;
+  EXPECT_FALSE(has(run(autoPreset + " --quiet"), "[preset auto]"));
+}

@@ -90,7 +90,7 @@ int runRegress(int argc, char** argv) {
       throw UsageError("--backend: unknown backend '" + b + "' (" + backendList() + ")");
   o.sets = switches.sets(app);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
-  if (!quiet()) o.progress = bench::stderrProgress("regress").report;
+  if (!quiet()) o.progress = bench::stderrProgress("regress", "case").report;
   const regress::Summary s = regress::run(o, stdout);
   const char* ci = std::getenv("CI");
   const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");

@@ -61,7 +61,8 @@ static void applyNamedPreset(Job& job, const std::string& name) {
     bench::applyPreset(job.config, *p);
     return;
   }
-  const AutoPick pick = pickFastestLossless(job.scene, job.config, presets);
+  const bench::Progress progress = bench::stderrProgress("preset auto");
+  const AutoPick pick = pickFastestLossless(job.scene, job.config, presets, 3, quiet() ? nullptr : &progress);
   if (!pick.preset) throw UsageError("--preset auto: no lossless preset could run");
   std::printf("auto:");
   for (const auto& [n, ms] : pick.medians) std::printf(" %s %.2f ms;", n.c_str(), ms);

@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "compare/bench.h"
 #include "compare/stress.h"
 #include "scene/config.h"
 #include "util/files.h"
@@ -85,6 +86,7 @@ int runStress(int argc, char** argv) {
   std::string json;
   addStressOptions(app, opt, json);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
+  if (!quiet()) opt.progress = bench::stderrProgress("stress", "regime").report;
   for (const std::string& r : opt.regimes) {
     bool known = false;
     for (const auto& [name, what] : stressRegimes()) known |= name == r;

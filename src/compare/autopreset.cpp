@@ -3,7 +3,7 @@
 namespace tt {
 
 AutoPick pickFastestLossless(const Scene& scene, const Config& config,
-                             const std::vector<bench::Preset>& presets, int runs) {
+                             const std::vector<bench::Preset>& presets, int runs, const bench::Progress* progress) {
   std::vector<bench::Cell> cells;
   std::vector<const bench::Preset*> used;
   for (const bench::Preset& p : presets) {
@@ -16,7 +16,7 @@ AutoPick pickFastestLossless(const Scene& scene, const Config& config,
     cells.push_back(std::move(c));
     used.push_back(&p);
   }
-  bench::runInterleaved(cells, runs, 1, nullptr);
+  bench::runInterleaved(cells, runs, 1, progress);
   AutoPick pick;
   double best = 0.0;
   for (size_t i = 0; i < cells.size(); ++i) {

@@ -16,6 +16,7 @@ struct AutoPick {
 
 // Candidates: the lossless presets of `presets` whose switches exist ("none" included).
 AutoPick pickFastestLossless(const Scene& scene, const Config& config,
-                             const std::vector<bench::Preset>& presets, int runs = 3);
+                             const std::vector<bench::Preset>& presets, int runs = 3,
+                             const bench::Progress* progress = nullptr);
 
 }  // namespace tt

@@ -64,7 +64,7 @@ struct Progress {
 void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progress* progress);
 
 // A progress line on stderr: "\r" updates on a terminal, a line every few seconds otherwise.
-Progress stderrProgress(const std::string& prefix);
+Progress stderrProgress(const std::string& prefix, const std::string& unit = "frame");
 
 // ---- statistics ------------------------------------------------------------------------------
 double median(std::vector<double> v);

@@ -376,6 +376,7 @@ StressReport runStressStudy(const StressOptions& options) {
   constexpr uint64_t kBatchesPerChunk = 16;
   const uint64_t chunks = (batches + kBatchesPerChunk - 1) / kBatchesPerChunk;
   uint64_t regimeIndex = 0;
+  const int regimeCount = options.regimes.empty() ? int(std::size(kRegimes)) : int(options.regimes.size());
   for (const Regime& regime : kRegimes) {
     ++regimeIndex;
     if (!options.regimes.empty() &&
@@ -435,6 +436,9 @@ StressReport runStressStudy(const StressOptions& options) {
       report.secondaryRays += a.rays;
     }
     report.regimes.push_back(std::move(rr));
+    if (options.progress)
+      options.progress(regime.name, int(report.regimes.size()), regimeCount,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct StressOptions {
   bool embree = true;  // include Embree's own sphere (RTC_GEOMETRY_TYPE_SPHERE_POINT)
   int threads = 0;     // 0: all cores
   std::vector<std::string> regimes;  // empty: all
+  // Called after every regime: its name, regimes done, regimes total, seconds elapsed.
+  std::function<void(const std::string& regime, int done, int total, double elapsed)> progress;
 };
 
 // One float ray/sphere formula in one regime, against the reference.

@@ -4,7 +4,10 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <thread>
+#include <vector>
 #include <cmath>
 
 #include <tbb/blocked_range2d.h>
@@ -134,6 +137,26 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 }
 
 template <class TileFn>
+#ifdef TT_TSAN
+// The ThreadSanitizer build (preset tsan) hands tiles out with std::thread and one atomic
+// counter instead of TBB: Debian's libtbb is not built with TSan, so its scheduler's hand-offs are
+// invisible to it and every task would be reported. What TSan checks is the same either way: the
+// tile work on several threads (tracers, caches, backends, image rows).
+static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
+  const int tilesX = (settings.width + tile - 1) / tile;
+  const int tilesY = (settings.height + tile - 1) / tile;
+  const int threads = settings.threads > 0 ? settings.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    for (int t = next++; t < tilesX * tilesY; t = next++) fn((t % tilesX) * tile, (t / tilesX) * tile);
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (std::thread& th : pool) th.join();
+}
+#else
 static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
@@ -151,6 +174,7 @@ static void forEachTile(const RenderSettings& settings, int tile, TileFn fn) {
                       });
   });
 }
+#endif
 
 Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
              RenderStats* stats) {

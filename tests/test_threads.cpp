@@ -1,0 +1,70 @@
+// Every switch (every preset of tools/presets.txt) on every backend renders the same image at 2
+// and 8 threads as at 1: the per-thread tracers, shadow caches and tile batches share nothing
+// they write. tools/test_tsan.sh runs this file under ThreadSanitizer.
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <string>
+#include <vector>
+
+#include "backends/backend.h"
+#include "compare/bench.h"
+#include "render/pipeline.h"
+#include "scene/loader.h"
+
+namespace {
+
+using namespace tt;
+
+struct ThreadCase {
+  std::string backend, preset;
+};
+
+std::vector<bench::Preset> presets() {
+  return bench::loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+}
+
+std::vector<ThreadCase> cases() {
+  std::vector<ThreadCase> out;
+  for (const std::string& b : backendNames())
+    for (const bench::Preset& p : presets())
+      if (p.error.empty()) out.push_back({b, p.name});
+  return out;
+}
+
+Image renderAt(const SceneInput& in, const ThreadCase& c, int threads) {
+  Config config = in.config;
+  bench::applyPreset(config, *bench::findPreset(presets(), c.preset));
+  config.set("backend.name", c.backend, "test");
+  config.set("resolution.width", "48", "test");
+  config.set("resolution.height", "36", "test");
+  config.set("threads.value", std::to_string(threads), "test");
+  return Pipeline(in.scene, config).render();
+}
+
+class Threads : public ::testing::TestWithParam<ThreadCase> {};
+
+TEST_P(Threads, SameImageAtTwoAndEightThreads) {
+  for (const char* scene : {"scene1_config.xml", "scene3_config.xml"}) {
+    const SceneInput in = loadSceneOrConfig(std::string(TT_SOURCE_DIR) + "/scenes/" + scene);
+    const Image one = renderAt(in, GetParam(), 1);
+    for (int threads : {2, 8}) {
+      const Image many = renderAt(in, GetParam(), threads);
+      ASSERT_EQ(one.pixels().size(), many.pixels().size());
+      size_t differ = 0;
+      for (size_t i = 0; i < one.pixels().size(); ++i) differ += one.pixels()[i] != many.pixels()[i];
+      EXPECT_EQ(differ, 0u) << scene << " at " << threads << " threads";
+    }
+  }
+}
+
+std::string caseName(const ::testing::TestParamInfo<ThreadCase>& info) {
+  std::string n = info.param.backend + "_" + info.param.preset;
+  for (char& ch : n)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(EverySwitch, Threads, ::testing::ValuesIn(cases()), caseName);
+
+}  // namespace
