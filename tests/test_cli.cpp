@@ -70,7 +70,7 @@ TEST(Cli, TopLevelHelpListsVerbsAndTheExitCodeTable) {
   ASSERT_EQ(r.code, 0);
   for (const char* verb : {"render", "diff", "stress", "regress", "bench"}) EXPECT_TRUE(has(r, verb)) << verb;
   for (const char* code : {"   0  ok", "   1  check failed", "   2  diff", "   3  diff", "   4  unreadable",
-                           "   5  bench --baseline", "  64  usage", "  70  any other"})
+                           "   5  bench --baseline", "  64  usage", "  70  internal error"})
     EXPECT_TRUE(has(r, code)) << code << "\n" << r.out;
   EXPECT_EQ(run("").code, 64);
   const CmdResult unknown = run("frobnicate");
@@ -104,7 +104,8 @@ TEST(Cli, EveryExitCodeOfTheTable) {
   EXPECT_EQ(run("render " + kScenes + "missing.xml -o " + (d / "m.png")).code, 4);
   EXPECT_EQ(run("regress --manifest " + (d / "missing.txt")).code, 4);
   EXPECT_EQ(run("render " + kScenes + "scene2.xml --width=0 -o " + (d / "u.png")).code, 64);
-  EXPECT_EQ(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 70);
+  EXPECT_EQ(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 4);  // unwritable
+  // 70 (an internal error) has no trigger from the command line: it is what a bug would give.
 }
 
 TEST(Cli, DiffWritesAFlipMapInMagmaAndPrintsTheMeanFlip) {

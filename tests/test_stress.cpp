@@ -248,7 +248,9 @@ TEST(Hostile, HugeResolutionAndDepthFromTheCommandLine) {
   };
   for (const Case& c : cases) {
     const CmdResult r = run("render " + scene + " " + c.args + out);
-    EXPECT_EQ(r.code, 4) << c.args << ": " << r.out;
+    // --width is checked by the command line (CLI11, the registry's range): a usage error, 64;
+    // a --set value by Config::set, as in a config file: invalid input, 4.
+    EXPECT_EQ(r.code, c.args.rfind("--set", 0) == 0 ? 4 : 64) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << ": " << r.out;
   }
   // The same limits in a config file.

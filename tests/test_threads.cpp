@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ using namespace tt;
 struct ThreadCase {
   std::string backend, preset;
 };
+void PrintTo(const ThreadCase& c, std::ostream* os) { *os << c.backend << " " << c.preset; }
 
 std::vector<bench::Preset> presets() {
   return bench::loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");

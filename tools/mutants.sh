@@ -32,7 +32,7 @@ survivors=0
 for m in "${MUTANTS[@]}"; do
   IFS='|' read -r file old new binary filter <<<"$m"
   cp "$file" "$file.orig"
-  trap 'mv -f "$file.orig" "$file"' EXIT
+  trap 'mv -f "$file.orig" "$file"; touch "$file"' EXIT
   mutate "$file" "$old" "$new"
   cmake --build --preset ci -j "$JOBS" --target "$binary" >/dev/null
   if "build/ci/tests/$binary" --gtest_filter="$filter" >/dev/null 2>&1; then
@@ -42,6 +42,7 @@ for m in "${MUTANTS[@]}"; do
     echo "KILLED    $file: '$old' -> '$new' (by $filter)"
   fi
   mv -f "$file.orig" "$file"
+  touch "$file"  # newer than the mutant's objects, so the next build recompiles it
   trap - EXIT
 done
 cmake --build --preset ci -j "$JOBS" >/dev/null  # the unmutated build again

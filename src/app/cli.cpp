@@ -45,14 +45,15 @@ const char* exitCodeTable() {
          "      config defaults do not win\n"
          "   2  diff: over --fail\n"
          "   3  diff: the images differ in size; render: NaN/Inf pixels (written black)\n"
-         "   4  unreadable or invalid input: scene, config, manifest, image, presets, JSON baseline\n"
+         "   4  unreadable or invalid input (scene, config, manifest, image, presets, JSON\n"
+         "      baseline), or an output file that cannot be written\n"
          "   5  bench --baseline: a case is slower than --max-slowdown\n"
          "  64  usage: unknown option or verb, missing or out-of-range value\n"
-         "  70  any other failure (e.g. an output file that cannot be written)\n";
+         "  70  internal error (a bug: please report it)\n";
 }
 
 void describeExits(CLI::App& app, const std::string& exits) {
-  app.footer("\nexit codes: " + exits + "; 64 usage; 70 other failure (twintrace --help lists them all)");
+  app.footer("\nexit codes: " + exits + "; 64 usage; 70 internal error (twintrace --help lists them all)");
   app.get_formatter()->column_width(34);
 }
 

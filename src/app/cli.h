@@ -21,10 +21,11 @@ enum ExitCode : int {
   kExitCheckFailed = 1,  // diff over --warn; regress: a case failed; stress: the defaults lose
   kExitOverFail = 2,     // diff over --fail
   kExitBadImage = 3,     // diff: sizes differ; render: NaN/Inf pixels
-  kExitBadInput = 4,     // unreadable or invalid input: scene, config, manifest, image, JSON
+  kExitBadInput = 4,     // unreadable or invalid input (scene, config, manifest, image, JSON), or
+                         // an output that cannot be written
   kExitSlower = 5,       // bench --baseline: slower than --max-slowdown
   kExitUsage = 64,       // bad command line (EX_USAGE)
-  kExitInternal = 70,    // any other failure, e.g. an output that cannot be written (EX_SOFTWARE)
+  kExitInternal = 70,    // an internal error: a bug (EX_SOFTWARE)
 };
 const char* exitCodeTable();
 

@@ -1,15 +1,16 @@
 // twintrace: a CPU ray tracer running the thesis's hand-written tracer beside Intel Embree.
 // main picks the verb (each parses its own options with CLI11) and maps exceptions to the exit
-// codes of cli.h: InputError 4, UsageError 64, anything else 70.
+// codes of cli.h: UsageError 64; InputError and other runtime errors (an output that cannot be
+// written) 4; anything else (a bug: logic_error, bad_alloc) 70.
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "build_info.h"
-#include "core/error.h"
 
 namespace {
 
@@ -38,7 +39,7 @@ int runVerb(const Verb& v, int argc, char** argv) {
   } catch (const tt::UsageError& e) {
     std::fprintf(stderr, "twintrace %s: %s (see twintrace %s --help)\n", v.name, e.what(), v.name);
     return tt::kExitUsage;
-  } catch (const tt::InputError& e) {
+  } catch (const std::runtime_error& e) {  // InputError, or an output that cannot be written
     std::fprintf(stderr, "twintrace %s: error: %s\n", v.name, e.what());
     return tt::kExitBadInput;
   } catch (const std::exception& e) {
