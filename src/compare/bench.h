@@ -68,7 +68,7 @@ void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const Progre
                     bool orbit = false);
 
 // A progress line on stderr: "\r" updates on a terminal, a line every few seconds otherwise.
-Progress stderrProgress(const std::string& prefix);
+Progress stderrProgress(const std::string& prefix, const std::string& unit = "frame");
 
 // ---- statistics ------------------------------------------------------------------------------
 double median(std::vector<double> v);
@@ -146,9 +146,9 @@ ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string
 double vmKb(const char* field);  // "VmHWM" / "VmRSS" from /proc/self/status, 0 if unknown
 
 // ---- files -----------------------------------------------------------------------------------
-// Finds a project data file (tools/presets.txt, scenes/...): as given, else under the parents of
-// the executable's folder. Returns `relative` unchanged when not found.
+// Finds a project data file (tools/presets.txt, scenes/...): as given, else under $TWINTRACE_DATA,
+// else under the parents of the executable's folder, each also as PARENT/share/twintrace/... (an
+// installed tree). Returns `relative` unchanged when not found.
 std::string findDataFile(const std::string& relative);
-std::string jsonEscape(const std::string& s);
 
 }  // namespace tt::bench
