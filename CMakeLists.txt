@@ -49,7 +49,7 @@ endif()
 
 if(TWINTRACE_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_compile_definitions(TT_TSAN)  # render tiles on std::thread (see render/renderer.cpp)
+  add_compile_definitions(TT_TSAN)  # render tiles on std::thread (see render/parallel.h)
   add_link_options(-fsanitize=thread)
 endif()
 

@@ -5,11 +5,9 @@
 #include <chrono>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "backends/common/exact_scene.h"
+#include "render/parallel.h"
 
 namespace tt {
 
@@ -144,17 +142,13 @@ Image renderReference(const Scene& scene, const Camera& camera, const RenderSett
   const ExactCamera cam = exactCamera(camera, s.width, s.height);
   const ExactTracer tracer(scene, s);
   std::atomic<uint64_t> nonFinite{0};
-  tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, s.height), [&](const tbb::blocked_range<int>& rows) {
-      for (int y = rows.begin(); y < rows.end(); ++y)
-        for (int x = 0; x < s.width; ++x) {
-          const dcolor c = tracePixel(tracer, cam, x, y);
-          const bool ok = std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b);
-          nonFinite += !ok;
-          img.at(x, y) = ok ? Color(c) : Color(0.0f);
-        }
-    });
+  parallelFor(s.threads, s.height, [&](int y) {
+    for (int x = 0; x < s.width; ++x) {
+      const dcolor c = tracePixel(tracer, cam, x, y);
+      const bool ok = std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b);
+      nonFinite += !ok;
+      img.at(x, y) = ok ? Color(c) : Color(0.0f);
+    }
   });
   if (stats) {
     *stats = {};

@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "render/camera.h"
 #include "render/overlay.h"
+#include "render/parallel.h"
 #include "render/subsample.h"
 #include "render/tracer.h"
 
@@ -142,27 +143,17 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 
 template <class TileFn>
 #ifdef TT_TSAN
-// The ThreadSanitizer build (preset tsan) hands tiles out with std::thread and one atomic
-// counter instead of TBB: Debian's libtbb is not built with TSan, so its scheduler's hand-offs are
-// invisible to it and every task would be reported. What TSan checks is the same either way: the
-// tile work on several threads (tracers, caches, backends, image rows).
+// The ThreadSanitizer build: the tiles through render/parallel.h's std::thread loop.
 static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
                         TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
-  const int threads = settings.threads > 0 ? settings.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<int> next{0};
-  auto worker = [&] {
+  parallelFor(settings.threads, tilesX * tilesY, [&](int t) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return;
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-    for (int t = next++; t < tilesX * tilesY; t = next++) {
-      if (cancel && cancel->load(std::memory_order_relaxed)) return;
-      fn((t % tilesX) * tile, (t / tilesX) * tile);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  for (std::thread& th : pool) th.join();
+    fn((t % tilesX) * tile, (t / tilesX) * tile);
+  });
 }
 #else
 static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
