@@ -401,11 +401,11 @@ TEST(ViewCommand, NoDisplayNamesHeadless) {
 
 namespace {
 
-// Skips without xvfb-run and xdotool, unless TT_REQUIRE_XVFB is set (CI sets it): then fails.
+// The window tests need xvfb-run and xdotool (tools/setup.sh installs them): without them they fail.
 bool haveXvfb() {
-  if (runShell("command -v xvfb-run && command -v xdotool").code == 0) return true;
-  EXPECT_EQ(std::getenv("TT_REQUIRE_XVFB"), nullptr) << "xvfb-run or xdotool missing; run tools/setup.sh";
-  return false;
+  const bool have = runShell("command -v xvfb-run && command -v xdotool").code == 0;
+  EXPECT_TRUE(have) << "xvfb-run or xdotool missing; run tools/setup.sh";
+  return have;
 }
 
 // xvfb-run -a searches a free display from -n: start each test elsewhere, so that tests run in
@@ -419,7 +419,7 @@ tt::testing::CmdResult underXvfb(const std::string& script, int display) {
 }  // namespace
 
 TEST(ViewWindow, ScreenshotEqualsRender) {
-  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run or xdotool missing (tools/setup.sh installs them)";
+  if (!haveXvfb()) return;  // failed above
   TempDir dir("view_window");
   const std::string flags = " --width 120 --height 90";
   const auto w = underXvfb(std::string(TT_BINARY) + " view " + kScene1 + flags + " --frames 3 --screenshot " +
@@ -434,7 +434,7 @@ TEST(ViewWindow, ScreenshotEqualsRender) {
 
 // C prints the camera; W flies; a drag orbits; the window shrunk to 1x1 keeps running; Esc quits.
 TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
-  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run or xdotool missing (tools/setup.sh installs them)";
+  if (!haveXvfb()) return;  // failed above
   const std::string script = std::string(TT_BINARY) + " view " + kScene1 +
                              " --width 160 --height 120 & pid=$!; "
                              "wid=$(xdotool search --sync --name \"twintrace view\" | head -1); "
