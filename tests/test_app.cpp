@@ -1,14 +1,15 @@
 // The command line as a user runs it: render, diff and their exit codes and files.
 #include <gtest/gtest.h>
-
-#include "support.h"
-
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "support.h"
 
 namespace fs = std::filesystem;
 
@@ -20,7 +21,9 @@ const std::string kScenes = std::string(TT_SOURCE_DIR) + "/scenes/";
 using Result = tt::testing::CmdResult;
 using tt::testing::TempDir;
 
-Result run(const std::string& args) { return tt::testing::runTwintrace(args); }
+Result run(const std::string& args) {
+  return tt::testing::runTwintrace(args);
+}
 
 }  // namespace
 
@@ -51,14 +54,17 @@ TEST(App, DiffExitCodesFollowIdiff) {
   TempDir d("app");
   const std::string a = d / "a.png", b = d / "b.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 -o " + a).code, 0);
-  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b).code, 0);
-  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                               // fails
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);     // only warns
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);        // passes
+  ASSERT_EQ(
+      run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b)
+          .code,
+      0);
+  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                            // fails
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);  // only warns
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);     // passes
   const std::string small = d / "s.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 -o " + small).code, 0);
-  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                           // sizes differ
-  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);             // unreadable
+  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                // sizes differ
+  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);  // unreadable
 }
 
 TEST(App, FailedRenderLeavesNoFile) {
@@ -66,7 +72,8 @@ TEST(App, FailedRenderLeavesNoFile) {
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 0);
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "x.bmpx")).code, 0);
   EXPECT_NE(run("render " + kScenes + "missing.xml -o " + (d / "y.png")).code, 0);
-  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code, 0);
+  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code,
+            0);
   EXPECT_TRUE(fs::is_empty(d.path()));
 }
 
@@ -82,7 +89,8 @@ TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
 
 TEST(App, ConfigFileRendersItsScene) {
   TempDir d("app");
-  const Result r = run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
+  const Result r =
+      run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 }
@@ -101,8 +109,9 @@ TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
 
 TEST(App, ExplainAndStatsReportTheThesisCounts) {
   TempDir d("app");
-  const Result r = run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
-                       (d / "e.png"));
+  const Result r =
+      run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
+          (d / "e.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("light loops for 26 of 122 objects"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("26 beyond every light"), std::string::npos) << r.out;
@@ -112,12 +121,57 @@ TEST(App, ExplainAndStatsReportTheThesisCounts) {
 // --repeat with an even count: the median is the mean of the two middle frames (it was the upper).
 TEST(App, RepeatMedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
   TempDir dir("repeat");
-  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " + (dir / "r.png"));
+  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " +
+                       (dir / "r.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   double median = 0, lo = 0, hi = 0;
   const size_t at = r.out.find("backend thesis, ");
   ASSERT_NE(at, std::string::npos) << r.out;
-  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)", &median, &lo, &hi), 3)
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)",
+                  &median, &lo, &hi),
+      3)
       << r.out;
   EXPECT_NEAR(median, 0.5 * (lo + hi), 0.006);
+}
+
+// render --profile: the median frame split into its six parts, each present and non-negative,
+// summing to the frame (+ writing the image); the rays traced one at a time (shadow caching turns
+// the shadow batches off) are in the shadow part. Not a timing test: no part is bounded.
+TEST(App, ProfileSplitsTheFrameIntoPartsThatSumToIt) {
+  TempDir d("app_profile");
+  for (const std::string preset : {"fast", "lossless"}) {
+    const Result r =
+        run("render " + kScenes +
+            "scene3.xml --width 64 --height 48 --repeat 3 --profile --json -q --preset " + preset +
+            " -o " + (d / "p.png"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("profile")) << r.out;
+    const nlohmann::json& p = j["profile"];
+    double sum = 0.0;
+    for (const char* part :
+         {"setup_ms", "primary_ms", "shadow_ms", "reflection_ms", "shading_ms", "output_ms"}) {
+      ASSERT_TRUE(p.contains(part)) << part;
+      EXPECT_GE(p[part].get<double>(), 0.0) << part;
+      sum += p[part].get<double>();
+    }
+    const double total = p["total_ms"].get<double>();
+    EXPECT_NEAR(sum, total, 1e-6 * total + 1e-9) << preset;
+    // The render parts (all but output) lie within one of the timed frames.
+    const double frame = total - p["output_ms"].get<double>();
+    double longest = 0.0;
+    for (const auto& ms : j["frames_ms"]) longest = std::max(longest, ms.get<double>());
+    EXPECT_LE(frame, longest + 1e-6) << preset;
+    EXPECT_GT(p["primary_ms"].get<double>(), 0.0) << preset;
+    EXPECT_GT(p["shadow_ms"].get<double>(), 0.0) << preset;  // batched (fast) or single (lossless)
+    EXPECT_GT(p["reflection_ms"].get<double>(), 0.0) << preset;
+    EXPECT_GT(p["shading_ms"].get<double>(), 0.0) << preset;
+  }
+  const Result text =
+      run("render " + kScenes + "scene1.xml --width 32 --height 24 --profile -o " + (d / "t.png"));
+  ASSERT_EQ(text.code, 0) << text.out;
+  for (const char* part :
+       {"profile: frame ", "setup ", "primary ", "shadow ", "reflection ", "shading ", "output "})
+    EXPECT_NE(text.out.find(part), std::string::npos) << part << "\n" << text.out;
 }

@@ -1,31 +1,33 @@
 // twintrace render: one frame of a scene or config, written atomically through OpenImageIO.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/backend.h"
-#include "core/image.h"
-#include "render/analysis.h"
 #include "compare/autopreset.h"
 #include "compare/bench.h"
+#include "core/image.h"
+#include "render/analysis.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
 
 namespace tt {
 
 static void listSettings() {
-  std::printf("  %-26s %-10s %-9s %-34s %s\n", "key", "default", "kind", "values", "help (applies to)");
+  std::printf("  %-26s %-10s %-9s %-34s %s\n", "key", "default", "kind", "values",
+              "help (applies to)");
   for (const Setting& k : settingsRegistry()) {
     std::string help = k.help;
     if (k.appliesTo != kAllTargets) help += " (" + describeTargets(k.appliesTo) + ")";
     if (k.kind == SettingKind::Thesis) help += " (accepted, no effect in render)";
-    std::printf("  %-26s %-10s %-9s %-34s %s\n", k.key.c_str(), k.defaultValue.empty() ? "\"\"" : k.defaultValue.c_str(),
-                kindName(k.kind), describeValues(k).c_str(), help.c_str());
+    std::printf("  %-26s %-10s %-9s %-34s %s\n", k.key.c_str(),
+                k.defaultValue.empty() ? "\"\"" : k.defaultValue.c_str(), kindName(k.kind),
+                describeValues(k).c_str(), help.c_str());
   }
 }
 
@@ -36,7 +38,8 @@ static void printStats(const RenderStats& s, int width, int height) {
               ull(s.primaryRays), pixels, ull(s.shadowRays), ull(s.reflectionRays));
   std::printf("tests: ray/object %llu, ray/bound %llu\n", ull(s.objectTests), ull(s.boundTests));
   std::printf("shadows: %llu of %llu shadow rays blocked; cache: %llu hits, %llu cache tests\n",
-              ull(s.shadowBlocked), ull(s.shadowRays), ull(s.shadowCacheHits), ull(s.shadowCacheTests));
+              ull(s.shadowBlocked), ull(s.shadowRays), ull(s.shadowCacheHits),
+              ull(s.shadowCacheTests));
   std::printf("pixels: %llu skipped (skip pixels), %llu filled (sub-sampling)\n",
               ull(s.skippedPixels), ull(s.filledPixels));
   std::printf("objects: %llu culled from primary rays, %llu beyond every light\n",
@@ -62,7 +65,8 @@ static void applyNamedPreset(Job& job, const std::string& name) {
     return;
   }
   const bench::Progress progress = bench::stderrProgress("preset auto");
-  const AutoPick pick = pickFastestLossless(job.scene, job.config, presets, 3, quiet() ? nullptr : &progress);
+  const AutoPick pick =
+      pickFastestLossless(job.scene, job.config, presets, 3, quiet() ? nullptr : &progress);
   if (!pick.preset) throw UsageError("--preset auto: no lossless preset could run");
   std::printf("auto:");
   for (const auto& [n, ms] : pick.medians) std::printf(" %s %.2f ms;", n.c_str(), ms);
@@ -75,38 +79,74 @@ namespace {
 struct RenderOptions {
   std::string input, output, preset;
   std::vector<std::string> sets;
-  bool stats = false, explain = false, json = false, listSettings = false;
+  bool stats = false, explain = false, json = false, listSettings = false, profile = false;
   int repeat = 1;
 };
 
 void addRenderOptions(CLI::App& app, RenderOptions& o, SwitchOptions& switches) {
-  app.add_option("input", o.input, "scene file, or config file (<rayman>) naming its scene")->type_name("SCENE|CONFIG");
-  app.add_option("-o,--output", o.output, "output image (.png: clamped 8-bit, no gamma; .exr: float)")
+  app.add_option("input", o.input, "scene file, or config file (<rayman>) naming its scene")
+      ->type_name("SCENE|CONFIG");
+  app.add_option("-o,--output", o.output,
+                 "output image (.png: clamped 8-bit, no gamma; .exr: float)")
       ->type_name("OUT.png|OUT.exr");
   switches.addCommon(app);
   app.add_flag("--stats", o.stats, "print ray and intersection-test counters");
-  app.add_flag("--json", o.json, "print the frame, its counters and --explain as one JSON document on stdout");
+  app.add_flag(
+      "--profile", o.profile,
+      "split the frame (the median of --repeat) into setup, primary, shadow and reflection "
+      "traversal, shading and output (image writing), in ms and %");
+  app.add_flag("--json", o.json,
+               "print the frame, its counters and --explain as one JSON document on stdout");
   app.add_option("--repeat", o.repeat, "render N frames, print the median, min and max frame time")
       ->check(CLI::Range(1, 1000));
-  app.add_flag("--explain", o.explain, "print the work skipped for this scene and switches that do not apply");
-  app.add_option("--preset", o.preset,
-                 "apply a preset of tools/presets.txt; 'auto' times every lossless preset for a few "
-                 "frames and renders with the fastest");
+  app.add_flag("--explain", o.explain,
+               "print the work skipped for this scene and switches that do not apply");
+  app.add_option(
+      "--preset", o.preset,
+      "apply a preset of tools/presets.txt; 'auto' times every lossless preset for a few "
+      "frames and renders with the fastest");
   app.add_flag("--list-settings", o.listSettings, "print every config switch with its default");
-  app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
+  app.add_flag(
+      "-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
 }
 
 nlohmann::json statsJson(const RenderStats& s) {
-  return {{"primary_rays", s.primaryRays},     {"shadow_rays", s.shadowRays},
-          {"reflection_rays", s.reflectionRays}, {"object_tests", s.objectTests},
-          {"bound_tests", s.boundTests},       {"shadow_blocked", s.shadowBlocked},
-          {"shadow_cache_hits", s.shadowCacheHits}, {"shadow_cache_tests", s.shadowCacheTests},
-          {"skipped_pixels", s.skippedPixels}, {"filled_pixels", s.filledPixels},
-          {"culled_objects", s.culledObjects}, {"unlit_objects", s.unlitObjects},
+  return {{"primary_rays", s.primaryRays},
+          {"shadow_rays", s.shadowRays},
+          {"reflection_rays", s.reflectionRays},
+          {"object_tests", s.objectTests},
+          {"bound_tests", s.boundTests},
+          {"shadow_blocked", s.shadowBlocked},
+          {"shadow_cache_hits", s.shadowCacheHits},
+          {"shadow_cache_tests", s.shadowCacheTests},
+          {"skipped_pixels", s.skippedPixels},
+          {"filled_pixels", s.filledPixels},
+          {"culled_objects", s.culledObjects},
+          {"unlit_objects", s.unlitObjects},
           {"non_finite_pixels", s.nonFinite}};
 }
 
-void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st, const std::vector<double>& ms) {
+const std::vector<std::pair<const char*, double FrameProfile::*>> kProfileParts = {
+    {"setup", &FrameProfile::setup},     {"primary", &FrameProfile::primary},
+    {"shadow", &FrameProfile::shadow},   {"reflection", &FrameProfile::reflection},
+    {"shading", &FrameProfile::shading}, {"output", &FrameProfile::output}};
+
+nlohmann::json profileJson(const FrameProfile& p) {
+  nlohmann::json j = {{"total_ms", p.total}};
+  for (const auto& [name, part] : kProfileParts) j[std::string(name) + "_ms"] = p.*part;
+  return j;
+}
+
+void printProfile(const FrameProfile& p) {
+  std::printf("profile: frame %.3f ms =", p.total);
+  for (const auto& [name, part] : kProfileParts)
+    std::printf(" %s %.3f (%.1f%%)%s", name, p.*part,
+                p.total > 0 ? 100.0 * (p.*part) / p.total : 0.0,
+                part == kProfileParts.back().second ? "\n" : " +");
+}
+
+void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st,
+               const std::vector<double>& ms, const FrameProfile* profile) {
   const RenderSettings& settings = pipeline.settings();
   nlohmann::json j = {{"input", o.input},
                       {"output", o.output},
@@ -116,12 +156,15 @@ void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderSta
                       {"frames_ms", ms},
                       {"median_ms", bench::median(ms)}};
   if (o.stats) j["stats"] = statsJson(st);
+  if (profile) j["profile"] = profileJson(*profile);
   if (o.explain)
-    j["explain"] = {{"skipped", pipeline.analysis().skipped}, {"not_applicable", pipeline.analysis().notApplicable}};
+    j["explain"] = {{"skipped", pipeline.analysis().skipped},
+                    {"not_applicable", pipeline.analysis().notApplicable}};
   std::printf("%s\n", j.dump(2).c_str());
 }
 
-void printSummary(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st, const std::vector<double>& ms) {
+void printSummary(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st,
+                  const std::vector<double>& ms) {
   const RenderSettings& settings = pipeline.settings();
   const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
   std::printf("%s: %dx%d, backend %s, %.2f ms", o.input.c_str(), settings.width, settings.height,
@@ -132,24 +175,41 @@ void printSummary(const RenderOptions& o, const Pipeline& pipeline, const Render
 }
 
 int renderJob(const Job& job, const RenderOptions& o) {
-  const Pipeline pipeline(job.scene, job.config);
+  Pipeline pipeline(job.scene, job.config);
+  pipeline.setProfiling(o.profile);
   if (o.explain && !o.json) printExplain(pipeline.analysis());
   RenderStats st;
   Image img;
   std::vector<double> ms;
+  std::vector<RenderStats> frames;  // for --profile: the median frame's split
   const bench::Progress progress = bench::stderrProgress("render");
   double elapsed = 0.0;
   for (int i = 0; i < o.repeat; ++i) {
     img = pipeline.render(&st);
     ms.push_back(st.seconds * 1e3);
+    if (o.profile) frames.push_back(st);
     elapsed += st.seconds;
     if (o.repeat > 1 && !quiet()) progress.report(o.input, i + 1, o.repeat, elapsed);
   }
+  const auto w0 = std::chrono::steady_clock::now();
   writeImage(img, o.output);
-  if (o.json) printJson(o, pipeline, st, ms);
-  else printSummary(o, pipeline, st, ms);
+  const double writeSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  FrameProfile profile;
+  if (o.profile) {  // the frame of median time (the upper middle one of an even count)
+    std::vector<size_t> order(frames.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+    profile = frameProfile(frames[order[order.size() / 2]], writeSeconds);
+  }
+  if (o.json)
+    printJson(o, pipeline, st, ms, o.profile ? &profile : nullptr);
+  else
+    printSummary(o, pipeline, st, ms);
+  if (o.profile && !o.json) printProfile(profile);
   if (st.nonFinite) {
-    std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n", (unsigned long long)st.nonFinite);
+    std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n",
+                 (unsigned long long)st.nonFinite);
     return kExitBadImage;
   }
   return kExitOk;
@@ -158,10 +218,11 @@ int renderJob(const Job& job, const RenderOptions& o) {
 }  // namespace
 
 int runRender(int argc, char** argv) {
-  CLI::App app("Renders one frame. A config file (<rayman>) names its scene and switches; a scene file\n"
-               "renders with the default config. The output is written atomically: a failed render\n"
-               "leaves no file.",
-               "twintrace render");
+  CLI::App app(
+      "Renders one frame. A config file (<rayman>) names its scene and switches; a scene file\n"
+      "renders with the default config. The output is written atomically: a failed render\n"
+      "leaves no file.",
+      "twintrace render");
   describeExits(app, "0 ok, 3 NaN/Inf pixels, 4 unreadable input");
   RenderOptions o;
   SwitchOptions switches;

@@ -32,6 +32,8 @@ class Pipeline {
   // Re-centres the scene on `origin` (a camera that moved far from the one the pipeline was
   // built for) and rebuilds the backend.
   void rebase(const dvec3& origin);
+  // render --profile: time the rays traced one at a time too (RenderSettings::profile).
+  void setProfiling(bool on) { settings_.profile = on; }
   const dvec3& origin() const { return origin_; }
 
   // The eye-centred scene the backend was built on (what its hits refer to).

@@ -1,19 +1,18 @@
 #include "render/renderer.h"
 
 #include <pmmintrin.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <xmmintrin.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <vector>
-#include <cmath>
-
-#include <tbb/blocked_range2d.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "backends/common/primitives.h"
 #include "core/error.h"
@@ -84,6 +83,26 @@ void RenderStats::add(const RenderStats& o) {
   primarySeconds += o.primarySeconds;
   shadowSeconds += o.shadowSeconds;
   reflectionSeconds += o.reflectionSeconds;
+  setupSeconds += o.setupSeconds;
+  tilesSeconds += o.tilesSeconds;
+  finishSeconds += o.finishSeconds;
+}
+
+FrameProfile frameProfile(const RenderStats& s, double writeSeconds) {
+  FrameProfile p;
+  const double ms = 1e3;
+  p.setup = s.setupSeconds * ms;
+  const double tiles = s.tilesSeconds * ms;
+  if (s.tileSeconds > 0) {
+    const double k = tiles / s.tileSeconds;
+    p.primary = s.primarySeconds * k;
+    p.shadow = s.shadowSeconds * k;
+    p.reflection = s.reflectionSeconds * k;
+  }
+  p.shading = std::max(0.0, tiles - p.primary - p.shadow - p.reflection);
+  p.output = (s.finishSeconds + writeSeconds) * ms;
+  p.total = p.setup + p.primary + p.shadow + p.reflection + p.shading + p.output;
+  return p;
 }
 
 static constexpr int kTile = 16;
@@ -134,8 +153,9 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
         continue;
       }
       bool shadowed = false;
-      img.at(x, y) = finite(tracer, batch.any() ? tracer.shadeTile(batch, i, rays[i], hits[i], found[i])
-                                                : tracer.shadePrimary(rays[i], hits[i], found[i], shadowed));
+      img.at(x, y) =
+          finite(tracer, batch.any() ? tracer.shadeTile(batch, i, rays[i], hits[i], found[i])
+                                     : tracer.shadePrimary(rays[i], hits[i], found[i], shadowed));
       skipNext = s.skipPixels && shadowed;
     }
   }
@@ -178,8 +198,8 @@ static void forEachTile(const RenderSettings& settings, int tile, const std::ato
 }
 #endif
 
-Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats, const FrameControl* control) {
+Image render(const Scene& scene, const Camera& camera, const Backend& backend,
+             const RenderSettings& settings, RenderStats* stats, const FrameControl* control) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);
@@ -188,9 +208,11 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
   const FrameShared frame{scene, backend, *frameData, settings, reach};
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
   const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
+  const auto tilesStart = std::chrono::steady_clock::now();
   const auto tileDone = [&](int x0, int y0, int size) {
     if (control && control->tileDone)
-      control->tileDone(img, x0, y0, std::min(x0 + size, img.width()), std::min(y0 + size, img.height()));
+      control->tileDone(img, x0, y0, std::min(x0 + size, img.width()),
+                        std::min(y0 + size, img.height()));
   };
   if (settings.sampling.adaptive) {
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
@@ -210,14 +232,18 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend, c
       tileDone(x0, y0, kTile);
     });
   }
+  const auto tilesEnd = std::chrono::steady_clock::now();
   if (settings.showExtents) drawExtents(scene, cam.view(), img);
   if (stats) {
     *stats = {};
     for (Tracer& t : tracers) stats->add(t.stats());
     stats->culledObjects = frameData->report.culledObjects;
     stats->unlitObjects = reach.enabled() ? reach.unlitCount() : 0;
-    stats->seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto end = std::chrono::steady_clock::now();
+    stats->seconds = std::chrono::duration<double>(end - start).count();
+    stats->setupSeconds = std::chrono::duration<double>(tilesStart - start).count();
+    stats->tilesSeconds = std::chrono::duration<double>(tilesEnd - tilesStart).count();
+    stats->finishSeconds = stats->seconds - stats->setupSeconds - stats->tilesSeconds;
   }
   return img;
 }

@@ -19,12 +19,12 @@
 namespace tt {
 
 struct SamplingSettings {
-  bool adaptive = false;     // §6.2 adaptive sub-sampling (sampling.type=1)
-  int size = 4;              // grid size N
-  float threshold = 0.1f;    // max channel difference from the corners' mean
-  bool interpolate = true;   // bilinear fill (else flat fill with the corners' mean)
-  bool full = false;         // Ludwig's variant: trace the whole square once over threshold
-  bool show = false;         // mark traced sample points (thesis fig. 6.3.2)
+  bool adaptive = false;    // §6.2 adaptive sub-sampling (sampling.type=1)
+  int size = 4;             // grid size N
+  float threshold = 0.1f;   // max channel difference from the corners' mean
+  bool interpolate = true;  // bilinear fill (else flat fill with the corners' mean)
+  bool full = false;        // Ludwig's variant: trace the whole square once over threshold
+  bool show = false;        // mark traced sample points (thesis fig. 6.3.2)
 };
 
 struct RenderSettings {
@@ -33,8 +33,8 @@ struct RenderSettings {
   bool shading = true;
   bool shadows = true;
   int reflectionDepth = 1;
-  float reflectionDistance = 0.0f;  // §4.2 cut-off on distance travelled; 0: none
-  int threads = 0;                  // 0: all cores
+  float reflectionDistance = 0.0f;                 // §4.2 cut-off on distance travelled; 0: none
+  int threads = 0;                                 // 0: all cores
   OffsetMethod offset = OffsetMethod::ErrorBound;  // pbrt: the stress study's winner
   float offsetEpsilon = 1e-3f;
   SphereMethod sphereMethod = SphereMethod::Robust;
@@ -44,9 +44,11 @@ struct RenderSettings {
   bool skipPixels = false;          // §4.1.3 (lossy)
   bool shadowBatch = true;          // primary hits' shadow rays per tile through occludedMany
   bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
-  bool reflectedShadowBatch = false;  // with both: the reflected hits' shadow rays through occludedMany
-  bool skipDarkLights = false;      // no shadow ray for a light with zero diffuse and specular
-  bool showExtents = false;         // §6.1: draw the projective extents
+  bool reflectedShadowBatch =
+      false;                    // with both: the reflected hits' shadow rays through occludedMany
+  bool skipDarkLights = false;  // no shadow ray for a light with zero diffuse and specular
+  bool showExtents = false;     // §6.1: draw the projective extents
+  bool profile = false;         // time rays traced one at a time too (render --profile)
   SamplingSettings sampling;
 };
 
@@ -66,15 +68,31 @@ struct RenderStats {
   uint64_t filledPixels = 0;      // pixels filled by sub-sampling instead of traced (§6.2)
   uint64_t culledObjects = 0;     // objects out of the primary-ray set (§5.3)
   uint64_t unlitObjects = 0;      // objects no light reaches (§3.3, with range checking)
-  uint64_t nonFinite = 0;         // pixels whose colour was NaN/Inf (replaced by black); must stay 0
+  uint64_t nonFinite = 0;  // pixels whose colour was NaN/Inf (replaced by black); must stay 0
   double seconds = 0.0;
   // Where the frame's time went, in CPU seconds summed over the render threads: all tiles, and
   // the batched traversal calls in them (a tile's primary rays, its shadow batches, its reflection
   // batch). Rays traced one at a time (shadow caching, sub-sampling, deeper reflections) are not
   // timed apart: they count in tile time with the shading.
+  // With RenderSettings::profile, the rays traced one at a time are timed too (into shadow and
+  // reflection seconds).
   double tileSeconds = 0.0, primarySeconds = 0.0, shadowSeconds = 0.0, reflectionSeconds = 0.0;
+  // Wall-clock parts of the frame (seconds = setup + tiles + finish): the per-frame setup (image,
+  // camera, the backend's beginFrame, light reach, tracers), the tiles, and what follows them
+  // (the extents overlay, gathering the stats).
+  double setupSeconds = 0.0, tilesSeconds = 0.0, finishSeconds = 0.0;
   void add(const RenderStats& o);
 };
+
+// `render --profile`: one frame's wall time split into its parts, in milliseconds. The tiles'
+// wall time is shared out by the render threads' CPU split (RenderStats: primary, shadow and
+// reflection traversal; shading is the rest of the tile time: ray generation, surface points,
+// light terms, gathering batches, Phong, writing pixels). Output is `finish` plus the caller's
+// image writing. The parts sum to total.
+struct FrameProfile {
+  double setup = 0, primary = 0, shadow = 0, reflection = 0, shading = 0, output = 0, total = 0;
+};
+FrameProfile frameProfile(const RenderStats& s, double writeSeconds = 0.0);
 
 // The viewer's hold on a frame in flight. When `cancel` becomes true, tiles not yet started are
 // skipped (checked once per tile): the frame returns early and is incomplete. `tileDone` is called
@@ -87,8 +105,9 @@ struct FrameControl {
 
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
 // builds the backend once).
-Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderSettings& settings,
-             RenderStats* stats = nullptr, const FrameControl* control = nullptr);
+Image render(const Scene& scene, const Camera& camera, const Backend& backend,
+             const RenderSettings& settings, RenderStats* stats = nullptr,
+             const FrameControl* control = nullptr);
 inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
                     RenderStats* stats = nullptr) {
   return render(scene, scene.camera, backend, settings, stats);

@@ -87,9 +87,16 @@ void Tracer::takeCounters() {
   counters_ = {};
 }
 
+// A clock read only when profiling (render --profile): rays traced one at a time are timed too.
+static std::chrono::steady_clock::time_point profileStart(bool on) {
+  return on ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+}
+
 Color Tracer::trace(const Ray& ray, int depth, float travelled) {
   Hit hit;
+  const auto t0 = profileStart(f_.settings.profile);
   const bool found = f_.backend.intersect(ray, hit, &counters_);
+  if (f_.settings.profile) stats_.reflectionSeconds += secondsSince(t0);  // trace() is reflection's
   takeCounters();
   if (!found) return f_.scene.background;
   SurfacePoint sp;
@@ -158,7 +165,11 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   r.tMin = 0.0f;
   r.tMax = distance;
   ++stats_.shadowRays;
-  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) return ++stats_.shadowBlocked, true;
+  const auto t0 = profileStart(f_.settings.profile);
+  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) {
+    if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
+    return ++stats_.shadowBlocked, true;
+  }
   uint32_t object = UINT32_MAX;
   const bool blocked = f_.settings.shadowCache > 0 ? f_.backend.occluder(r, object, &counters_)
                                                    : f_.backend.occluded(r, &counters_);
@@ -166,6 +177,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
     if (object == UINT32_MAX) object = findOccluder(f_, r, &counters_);
     if (object != UINT32_MAX) remember(light, object);
   }
+  if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
   takeCounters();
   stats_.shadowBlocked += blocked;
   return blocked;
@@ -182,7 +194,8 @@ bool Tracer::batchedShadow(const PointAnswers& a, size_t light) {
 }
 
 // What light `index` does at sp (lights() has already applied range checking).
-LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d, float& nl) const {
+LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d,
+                            float& nl) const {
   const Light& light = f_.scene.lights[index];
   const vec3 toLight = light.position - sp.p;
   d = glm::length(toLight);
@@ -212,14 +225,16 @@ Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint
     blocked = true;
     return c;
   }
-  const float att = 1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
+  const float att =
+      1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
   const vec3 r = glm::reflect(-t.l, sp.normal);
   const float rv = std::max(0.0f, glm::dot(r, -ray.dir));
   const Color spec = rv > 0.0f ? light.specular * m.specular * std::pow(rv, m.shininess) : Color(0);
   return c + att * (light.diffuse * m.diffuse * t.nl + spec);
 }
 
-Color Tracer::lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked) {
+Color Tracer::lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers,
+                     bool& blocked) {
   const Material& m = *sp.material;
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   if (ranged && !f_.reach.anyLight(sp.object)) return f_.reach.ambientOnly(sp.object);
@@ -242,7 +257,8 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   if (!f_.settings.shading) return m.diffuse;
   Color c = lights(ray, sp, answers, blocked);
   const float limit = f_.settings.reflectionDistance;
-  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
+  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth &&
+      (limit <= 0.0f || travelled < limit)) {
     if (tile) {  // traced by the tile's batch (traceTile): the same ray
       c += m.reflection * reflectBatched(*tile, answers.reflection, depth, travelled);
       return c;
@@ -284,7 +300,8 @@ void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int 
 
 // The reflection rays shade() would trace at the tile's primary points, by the same condition
 // and formula, traced with one intersectMany.
-void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
+void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
+                                  TileBatch& b) {
   const float limit = f_.settings.reflectionDistance;
   b.reflSlot.assign(size_t(n), -1);
   b.reflRays.clear();
@@ -304,7 +321,8 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   b.reflHits.resize(m);
   if (m > 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{}, &counters_);
+    f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{},
+                             &counters_);
     stats_.reflectionSeconds += secondsSince(t0);
   }
   takeCounters();
@@ -319,7 +337,8 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
 
 // The rays lights() would trace at the points sps[i] with found[i], in the same order of tests,
 // light by light so that neighbouring rays of the batch go to the same light (coherent packets).
-void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const {
+void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
+                              ShadowBatch& out) const {
   const size_t nl = f_.scene.lights.size();
   out.slot.assign(size_t(n) * nl, -1);
   out.terms.resize(size_t(n) * nl);
