@@ -40,6 +40,8 @@ tt_library(tt_backends backends)
 target_link_libraries(tt_backends PUBLIC tt_backend_common PRIVATE tt_thesis tt_embree tt_reference)
 
 tt_library(tt_render render)
+# sqrt without errno (same results), so the SoA surface-point lanes vectorize.
+set_source_files_properties(render/surfaces.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)
 
 tt_library(tt_compare compare)

@@ -2,9 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "render/camera.h"
 #include "render/pipeline.h"
+#include "render/surfaces.h"
 #include "scene/loader.h"
 
 using namespace tt;
@@ -19,7 +24,8 @@ struct PixelDiff {
 PixelDiff compare(const Image& a, const Image& b) {
   PixelDiff d;
   for (size_t i = 0; i < a.pixels().size(); ++i) {
-    const Color e = glm::abs(glm::clamp(a.pixels()[i], 0.0f, 1.0f) - glm::clamp(b.pixels()[i], 0.0f, 1.0f));
+    const Color e =
+        glm::abs(glm::clamp(a.pixels()[i], 0.0f, 1.0f) - glm::clamp(b.pixels()[i], 0.0f, 1.0f));
     const float m = std::max(e.r, std::max(e.g, e.b));
     d.maxError = std::max(d.maxError, m);
     d.over += m > 1.0f / 255.0f;
@@ -70,3 +76,58 @@ TEST_P(ThesisScene, ImageIsLitAndNotEmpty) {
 INSTANTIATE_TEST_SUITE_P(Scenes, ThesisScene,
                          ::testing::Values("scene1.xml", "scene2.xml", "scene3.xml"),
                          [](const auto& p) { return p.param.substr(0, 6); });
+
+// The tile's surface points in SoA lanes (render/surfaces.h) against one point at a time, bit for
+// bit: point, normal, offset origin, object and material of every primary hit and of every
+// reflected hit, on the thesis scenes and the stress scenes (far, grazing, inside, touching), for
+// each offset method.
+class SurfaceLanes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SurfaceLanes, EqualOnePointAtATime) {
+  const Scene file = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + GetParam());
+  const Pipeline pipeline(file, Config{});
+  const Scene& scene = pipeline.scene();
+  const CameraFrame cam(scene.camera, 61, 47);  // odd sizes: partly filled lane chunks
+  std::vector<Ray> rays;
+  for (int y = 0; y < 47; ++y)
+    for (int x = 0; x < 61; ++x) rays.push_back(cam.primary(x, y));
+  const auto same = [](const vec3& a, const vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (OffsetMethod m :
+       {OffsetMethod::ErrorBound, OffsetMethod::IntegerUlp, OffsetMethod::Epsilon}) {
+    std::vector<Ray> current = rays;
+    for (int bounce = 0; bounce < 2; ++bounce) {
+      const size_t count = current.size();
+      const int n = int(count);
+      std::vector<Hit> hits(count);
+      std::unique_ptr<bool[]> found(new bool[count]);
+      int hitCount = 0;
+      for (int i = 0; i < n; ++i)
+        hitCount += found[size_t(i)] =
+            pipeline.backend().intersect(current[size_t(i)], hits[size_t(i)]);
+      ASSERT_GT(hitCount, 0);
+      std::vector<SurfacePoint> lanes(count), single(count);
+      surfacePointsInto(scene, m, 1e-3f, current.data(), hits.data(), found.get(), n, lanes.data());
+      std::vector<Ray> next;
+      for (int i = 0; i < n; ++i) {
+        if (!found[size_t(i)]) continue;
+        surfacePointInto(scene, m, 1e-3f, current[size_t(i)], hits[size_t(i)], single[size_t(i)]);
+        const SurfacePoint &a = lanes[size_t(i)], &b = single[size_t(i)];
+        ASSERT_TRUE(same(a.p, b.p) && same(a.normal, b.normal) && same(a.leave, b.leave))
+            << GetParam() << " point " << i << " bounce " << bounce;
+        ASSERT_EQ(a.object, b.object);
+        ASSERT_EQ(a.material, b.material);
+        Ray r;
+        r.org = b.leave;
+        r.dir = glm::normalize(glm::reflect(current[size_t(i)].dir, b.normal));
+        next.push_back(r);
+      }
+      current = next;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SurfaceLanes,
+                         ::testing::Values("scene1.xml", "scene2.xml", "scene3.xml",
+                                           "stress_far.xml", "stress_grazing.xml",
+                                           "stress_inside.xml", "stress_touching.xml",
+                                           "stress_floor.xml"));

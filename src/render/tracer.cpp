@@ -8,34 +8,6 @@
 
 namespace tt {
 
-// The origin of a shadow or reflection ray leaving sp, the hit of `ray` at t: offset.h's
-// offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
-// stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
-// error (issue 12).
-static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp,
-                            const Ray& ray, float t) {
-  if (scene.isPlane(sp.object)) {
-    const vec3& c = scene.plane(sp.object).point;
-    return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, c, ray, t);
-  }
-  const Sphere& sphere = scene.spheres[sp.object];
-  return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
-}
-
-// Written in place (see Tracer::surfaceInto).
-static void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
-  sp.p = ray.org + hit.t * ray.dir;
-  sp.object = hit.object;
-  if (scene.isPlane(hit.object)) {
-    sp.normal = scene.plane(hit.object).normal;
-  } else {
-    const Sphere& s = scene.spheres[hit.object];
-    sp.normal = (sp.p - s.center) / s.radius;
-  }
-  if (glm::dot(sp.normal, ray.dir) > 0.0f) sp.normal = -sp.normal;
-  sp.material = &scene.materials[scene.materialOf(hit.object)];
-}
-
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfacePoint sp;
   surfaceAtInto(scene, ray, hit, sp);
@@ -65,8 +37,7 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 // per light and again for the reflection), written straight into its buffer: a SurfacePoint
 // built on the stack and copied costs a store-forwarding stall per point.
 void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
-  surfaceAtInto(f_.scene, ray, hit, sp);
-  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp, ray, hit.t);
+  surfacePointInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, ray, hit, sp);
 }
 
 static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
@@ -289,8 +260,8 @@ Color Tracer::reflectBatched(const TileBatch& tile, int k, int depth, float trav
 
 void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
   b.sp.resize(size_t(n));
-  for (int i = 0; i < n; ++i)
-    if (found[i]) surfaceInto(rays[i], hits[i], b.sp[size_t(i)]);
+  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, rays, hits, found, n,
+                    b.sp.data());
   if (b.shadows) {
     gatherShadowRays(b.sp.data(), found, n, b.shadow);
     traceShadows(b.shadow);
@@ -327,8 +298,8 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   }
   takeCounters();
   b.reflSp.resize(m);
-  for (size_t k = 0; k < m; ++k)
-    if (reflFound[k]) surfaceInto(b.reflRays[k], b.reflHits[k], b.reflSp[k]);
+  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, b.reflRays.data(),
+                    b.reflHits.data(), reflFound, int(m), b.reflSp.data());
   if (!b.reflectedShadows) return;
   // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
   gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);

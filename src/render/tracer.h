@@ -9,6 +9,7 @@
 #include "backends/backend.h"
 #include "render/lighting.h"
 #include "render/renderer.h"
+#include "render/surfaces.h"
 
 namespace tt {
 
@@ -16,14 +17,6 @@ namespace tt {
 inline double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
-
-struct SurfacePoint {
-  vec3 p;       // hit point
-  vec3 normal;  // unit, facing the incoming ray (planes are two-sided; inside spheres flip)
-  vec3 leave;   // where shadow and reflection rays start (the offset origin), set by the tracer
-  uint32_t object;
-  const Material* material;
-};
 
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit);
 
@@ -133,7 +126,8 @@ class Tracer {
   void takeCounters();
   void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const;
   void traceShadows(ShadowBatch& batch);
-  void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
+  void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
+                            TileBatch& b);
   void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
 
   FrameShared f_;
