@@ -197,22 +197,4 @@ void surfacePointsInto(const Scene& scene, OffsetMethod m, float epsilon, const 
   if (planes.n) flushPlanes();
 }
 
-void lightLanes(const vec3& light, const SurfacePoint* sps, const int* index, int count,
-                LightLanes& out) {
-  alignas(64) float px[kLightLanes], py[kLightLanes], pz[kLightLanes], nx[kLightLanes],
-      ny[kLightLanes], nz[kLightLanes];
-  for (int k = 0; k < kLightLanes; ++k) {  // unused lanes repeat the first point
-    const SurfacePoint& sp = sps[index[k < count ? k : 0]];
-    px[k] = sp.p.x, py[k] = sp.p.y, pz[k] = sp.p.z, nx[k] = sp.normal.x, ny[k] = sp.normal.y,
-    nz[k] = sp.normal.z;
-  }
-  for (int k = 0; k < kLightLanes; ++k) {
-    const float tx = light.x - px[k], ty = light.y - py[k], tz = light.z - pz[k];
-    const float d = std::sqrt(tx * tx + ty * ty + tz * tz);
-    const float lx = tx / d, ly = ty / d, lz = tz / d;
-    out.d[k] = d, out.lx[k] = lx, out.ly[k] = ly, out.lz[k] = lz;
-    out.nl[k] = nx[k] * lx + ny[k] * ly + nz[k] * lz;
-  }
-}
-
 }  // namespace tt

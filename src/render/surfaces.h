@@ -29,15 +29,4 @@ void surfacePointInto(const Scene& scene, OffsetMethod m, float epsilon, const R
 void surfacePointsInto(const Scene& scene, OffsetMethod m, float epsilon, const Ray* rays,
                        const Hit* hits, const bool* found, int n, SurfacePoint* out);
 
-// The geometry of a light at up to kLightLanes points (sps[index[k]], k < count): per lane
-// toLight = light - p, d = length(toLight), l = toLight / d, nl = dot(normal, l), the scalar
-// path's operations in its order (what Tracer::lightCase computes one point at a time).
-constexpr int kLightLanes = 16;
-struct LightLanes {
-  alignas(64) float lx[kLightLanes], ly[kLightLanes], lz[kLightLanes], d[kLightLanes],
-      nl[kLightLanes];
-};
-void lightLanes(const vec3& light, const SurfacePoint* sps, const int* index, int count,
-                LightLanes& out);
-
 }  // namespace tt

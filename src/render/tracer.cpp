@@ -318,46 +318,23 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
   out.rays.clear();
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   // (4x4 pixel blocks per packet instead of tile rows: no faster on 100k spheres.)
-  std::vector<int>& eligible = out.eligible;
   for (size_t li = 0; li < nl; ++li) {
-    eligible.clear();
     for (int i = 0; i < n; ++i) {
       if (!found[i]) continue;
-      const uint32_t object = sps[i].object;
-      if (ranged && (!f_.reach.anyLight(object) || !f_.reach.reaches(object, li))) continue;
-      eligible.push_back(i);
-    }
-    const Light& light = f_.scene.lights[li];
-    const bool dark =
-        f_.settings.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f);
-    for (size_t first = 0; first < eligible.size(); first += kLightLanes) {
-      const int count = int(std::min(eligible.size() - first, size_t(kLightLanes)));
-      LightLanes g;
-      lightLanes(light.position, sps, eligible.data() + first, count, g);
-      for (int k = 0; k < count; ++k) {  // lightCase's tests on the lanes' values
-        const int i = eligible[first + size_t(k)];
-        const SurfacePoint& sp = sps[i];
-        LightTerm& t = out.terms[size_t(i) * nl + li];  // kept for lightContribution
-        t.l = vec3(0.0f);
-        t.d = g.d[k];
-        t.nl = 0.0f;
-        t.k = LightCase::AmbientOnly;
-        if (t.d > light.range || t.d == 0.0f) continue;
-        t.l = vec3(g.lx[k], g.ly[k], g.lz[k]);
-        t.nl = g.nl[k];
-        if (t.nl <= 0.0f || dark) continue;
-        if (!(f_.settings.shadows && receivesShadow(f_.scene, sp.object))) {
-          t.k = LightCase::Lit;
-          continue;
-        }
-        t.k = LightCase::NeedsShadowRay;
-        out.slot[size_t(i) * nl + li] = int(out.rays.size());
-        Ray& r = out.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
-        r.org = sp.leave;
-        r.dir = t.l;
-        r.tMin = 0.0f;
-        r.tMax = t.d;
-      }
+      const SurfacePoint& sp = sps[i];
+      if (ranged && (!f_.reach.anyLight(sp.object) || !f_.reach.reaches(sp.object, li))) continue;
+      LightTerm& t = out.terms[size_t(i) * nl + li];  // kept for lightContribution
+      t.l = vec3(0.0f);
+      t.d = 0.0f;
+      t.nl = 0.0f;
+      t.k = lightCase(li, sp, t.l, t.d, t.nl);
+      if (t.k != LightCase::NeedsShadowRay) continue;
+      out.slot[size_t(i) * nl + li] = int(out.rays.size());
+      Ray& r = out.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
+      r.org = sp.leave;
+      r.dir = t.l;
+      r.tMin = 0.0f;
+      r.tMax = t.d;
     }
   }
 }

@@ -58,7 +58,6 @@ struct ShadowBatch {
   std::vector<int> slot;
   std::vector<Ray> rays;
   Flags blocked;
-  std::vector<int> eligible;  // the gather's points for one light (reused)
 };
 
 // What a tile batch already knows about one point being shaded: its lights' terms and shadow
