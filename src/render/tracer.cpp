@@ -8,34 +8,6 @@
 
 namespace tt {
 
-// The origin of a shadow or reflection ray leaving sp, the hit of `ray` at t: offset.h's
-// offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
-// stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
-// error (issue 12).
-static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp,
-                            const Ray& ray, float t) {
-  if (scene.isPlane(sp.object)) {
-    const vec3& c = scene.plane(sp.object).point;
-    return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, c, ray, t);
-  }
-  const Sphere& sphere = scene.spheres[sp.object];
-  return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
-}
-
-// Written in place (see Tracer::surfaceInto).
-static void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp) {
-  sp.p = ray.org + hit.t * ray.dir;
-  sp.object = hit.object;
-  if (scene.isPlane(hit.object)) {
-    sp.normal = scene.plane(hit.object).normal;
-  } else {
-    const Sphere& s = scene.spheres[hit.object];
-    sp.normal = (sp.p - s.center) / s.radius;
-  }
-  if (glm::dot(sp.normal, ray.dir) > 0.0f) sp.normal = -sp.normal;
-  sp.material = &scene.materials[scene.materialOf(hit.object)];
-}
-
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   SurfacePoint sp;
   surfaceAtInto(scene, ray, hit, sp);
@@ -65,8 +37,7 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 // per light and again for the reflection), written straight into its buffer: a SurfacePoint
 // built on the stack and copied costs a store-forwarding stall per point.
 void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
-  surfaceAtInto(f_.scene, ray, hit, sp);
-  sp.leave = secondaryOrigin(f_.scene, f_.settings, sp, ray, hit.t);
+  surfacePointInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, ray, hit, sp);
 }
 
 static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
@@ -87,9 +58,16 @@ void Tracer::takeCounters() {
   counters_ = {};
 }
 
+// A clock read only when profiling (render --profile): rays traced one at a time are timed too.
+static std::chrono::steady_clock::time_point profileStart(bool on) {
+  return on ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+}
+
 Color Tracer::trace(const Ray& ray, int depth, float travelled) {
   Hit hit;
+  const auto t0 = profileStart(f_.settings.profile);
   const bool found = f_.backend.intersect(ray, hit, &counters_);
+  if (f_.settings.profile) stats_.reflectionSeconds += secondsSince(t0);  // trace() is reflection's
   takeCounters();
   if (!found) return f_.scene.background;
   SurfacePoint sp;
@@ -158,7 +136,11 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   r.tMin = 0.0f;
   r.tMax = distance;
   ++stats_.shadowRays;
-  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) return ++stats_.shadowBlocked, true;
+  const auto t0 = profileStart(f_.settings.profile);
+  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) {
+    if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
+    return ++stats_.shadowBlocked, true;
+  }
   uint32_t object = UINT32_MAX;
   const bool blocked = f_.settings.shadowCache > 0 ? f_.backend.occluder(r, object, &counters_)
                                                    : f_.backend.occluded(r, &counters_);
@@ -166,6 +148,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
     if (object == UINT32_MAX) object = findOccluder(f_, r, &counters_);
     if (object != UINT32_MAX) remember(light, object);
   }
+  if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
   takeCounters();
   stats_.shadowBlocked += blocked;
   return blocked;
@@ -182,7 +165,8 @@ bool Tracer::batchedShadow(const PointAnswers& a, size_t light) {
 }
 
 // What light `index` does at sp (lights() has already applied range checking).
-LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d, float& nl) const {
+LightCase Tracer::lightCase(size_t index, const SurfacePoint& sp, vec3& l, float& d,
+                            float& nl) const {
   const Light& light = f_.scene.lights[index];
   const vec3 toLight = light.position - sp.p;
   d = glm::length(toLight);
@@ -201,25 +185,29 @@ Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint
   const Light& light = f_.scene.lights[index];
   const Material& m = *sp.material;
   Color c = light.ambient * m.ambient;
-  LightTerm t{vec3(0.0f), 0.0f, 0.0f, LightCase::AmbientOnly};
+  LightTerm own{vec3(0.0f), 0.0f, 0.0f, LightCase::AmbientOnly};
+  const LightTerm* term = &own;  // read in place from a batch: no copy per point and light
   if (answers.shadows)  // computed by the batch's gather (gatherShadowRays): the same values
-    t = answers.shadows->terms[answers.first + index];
+    term = &answers.shadows->terms[answers.first + index];
   else
-    t.k = lightCase(index, sp, t.l, t.d, t.nl);
+    own.k = lightCase(index, sp, own.l, own.d, own.nl);
+  const LightTerm& t = *term;
   if (t.k == LightCase::AmbientOnly) return c;
   if (t.k == LightCase::NeedsShadowRay &&
       (answers.shadows ? batchedShadow(answers, index) : inShadow(index, sp, t.l, t.d))) {
     blocked = true;
     return c;
   }
-  const float att = 1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
+  const float att =
+      1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
   const vec3 r = glm::reflect(-t.l, sp.normal);
   const float rv = std::max(0.0f, glm::dot(r, -ray.dir));
   const Color spec = rv > 0.0f ? light.specular * m.specular * std::pow(rv, m.shininess) : Color(0);
   return c + att * (light.diffuse * m.diffuse * t.nl + spec);
 }
 
-Color Tracer::lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked) {
+Color Tracer::lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers,
+                     bool& blocked) {
   const Material& m = *sp.material;
   const bool ranged = f_.settings.lightRangeChecking && f_.reach.enabled();
   if (ranged && !f_.reach.anyLight(sp.object)) return f_.reach.ambientOnly(sp.object);
@@ -242,7 +230,8 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   if (!f_.settings.shading) return m.diffuse;
   Color c = lights(ray, sp, answers, blocked);
   const float limit = f_.settings.reflectionDistance;
-  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth && (limit <= 0.0f || travelled < limit)) {
+  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth &&
+      (limit <= 0.0f || travelled < limit)) {
     if (tile) {  // traced by the tile's batch (traceTile): the same ray
       c += m.reflection * reflectBatched(*tile, answers.reflection, depth, travelled);
       return c;
@@ -273,8 +262,8 @@ Color Tracer::reflectBatched(const TileBatch& tile, int k, int depth, float trav
 
 void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
   b.sp.resize(size_t(n));
-  for (int i = 0; i < n; ++i)
-    if (found[i]) surfaceInto(rays[i], hits[i], b.sp[size_t(i)]);
+  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, rays, hits, found, n,
+                    b.sp.data());
   if (b.shadows) {
     gatherShadowRays(b.sp.data(), found, n, b.shadow);
     traceShadows(b.shadow);
@@ -284,7 +273,8 @@ void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int 
 
 // The reflection rays shade() would trace at the tile's primary points, by the same condition
 // and formula, traced with one intersectMany.
-void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
+void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
+                                  TileBatch& b) {
   const float limit = f_.settings.reflectionDistance;
   b.reflSlot.assign(size_t(n), -1);
   b.reflRays.clear();
@@ -304,13 +294,14 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   b.reflHits.resize(m);
   if (m > 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{}, &counters_);
+    f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{},
+                             &counters_);
     stats_.reflectionSeconds += secondsSince(t0);
   }
   takeCounters();
   b.reflSp.resize(m);
-  for (size_t k = 0; k < m; ++k)
-    if (reflFound[k]) surfaceInto(b.reflRays[k], b.reflHits[k], b.reflSp[k]);
+  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, b.reflRays.data(),
+                    b.reflHits.data(), reflFound, int(m), b.reflSp.data());
   if (!b.reflectedShadows) return;
   // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
   gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);
@@ -319,7 +310,8 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
 
 // The rays lights() would trace at the points sps[i] with found[i], in the same order of tests,
 // light by light so that neighbouring rays of the batch go to the same light (coherent packets).
-void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const {
+void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
+                              ShadowBatch& out) const {
   const size_t nl = f_.scene.lights.size();
   out.slot.assign(size_t(n) * nl, -1);
   out.terms.resize(size_t(n) * nl);
