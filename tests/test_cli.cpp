@@ -108,6 +108,24 @@ TEST(Cli, EveryExitCodeOfTheTable) {
   // 70 (an internal error) has no trigger from the command line: it is what a bug would give.
 }
 
+// --set repeats (bench --scale passes --width/--height to its children as --set too): each one
+// applies, so two sets give the image of both switches and not of either alone.
+TEST(Cli, RepeatedSetAppliesEveryAssignment) {
+  TempDir d("cli");
+  const std::string both = d / "both.png", one = d / "one.png", other = d / "other.png";
+  const std::string base = "render " + kScenes + "scene3.xml --width 32 --height 24 ";
+  ASSERT_EQ(run(base + "--set shadow.use=0 --set reflection.depth=0 -o " + both).code, 0);
+  ASSERT_EQ(run(base + "--set shadow.use=0 -o " + one).code, 0);
+  ASSERT_EQ(run(base + "--set reflection.depth=0 -o " + other).code, 0);
+  EXPECT_EQ(run("diff " + both + " " + one).code, 2);
+  EXPECT_EQ(run("diff " + both + " " + other).code, 2);
+  const CmdResult r =
+      run("bench --scale-point 200 --backends thesis --runs 1 --warmup 0 --width 16 "
+          "--height 12 --set hierarchy.type=bvh --set shadow.use=0");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(has(r, "SCALEPOINT 200 thesis ")) << r.out;
+}
+
 TEST(Cli, DiffWritesAFlipMapInMagmaAndPrintsTheMeanFlip) {
   TempDir d("cli");
   const std::string a = d / "a.png", b = d / "b.png", map = d / "map.png";

@@ -90,6 +90,7 @@ CLI::Option* SwitchOptions::addSet(CLI::App& app) {
   CLI::Option* o = app.add_option("--set")->description(
       "any config switch, e.g. --set shadow.use=0 (see twintrace render --list-settings)");
   o->type_name("KEY=VALUE")->allow_extra_args(false);
+  o->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);  // --set a=1 --set b=2: both apply
   o->check(CLI::Validator(
       [](std::string& v) -> std::string {
         return util::splitKeyValue(v) ? "" : "--set needs element.attribute=value, got '" + v + "'";
