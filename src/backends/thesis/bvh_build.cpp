@@ -77,9 +77,12 @@ struct Bins {
 // One sphere as the build moves it: its box, the sphere's index in lo's fourth lane. The build
 // partitions these 32-byte records in place (sequential memory), not indices into them (a cache
 // miss per sphere per level: 90% of the 1M build before).
+// The id's bits read as a float are a denormal (any id < 2^23): arithmetic on that lane took a
+// microcode assist per add and multiply, ~75% of the 1M-sphere build, so the centroid clears it
+// with a bitwise and first (x, y, z are unchanged: the same tree).
 struct PrimRef {
   Box4 b;
-  simd::f4 centroid() const { return (b.lo + b.hi) * simd::splat(0.5f); }
+  simd::f4 centroid() const { return (simd::zeroW(b.lo) + b.hi) * simd::splat(0.5f); }
   uint32_t id() const {
     alignas(16) float l[4];
     simd::store(l, b.lo);

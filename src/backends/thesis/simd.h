@@ -56,6 +56,8 @@ inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
 }
 inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
 inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
+// Lanes x, y, z of a and +0 in w, by a bitwise and (no floating-point operation on w).
+inline f4 zeroW(f4 a) { return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))}; }
 
 #else
 
@@ -95,6 +97,10 @@ inline f4 min(f4 a, f4 b) {
 }
 inline f4 max(f4 a, f4 b) {
   for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] > a.v[i] ? b.v[i] : a.v[i];
+  return a;
+}
+inline f4 zeroW(f4 a) {
+  a.v[3] = 0.0f;
   return a;
 }
 
