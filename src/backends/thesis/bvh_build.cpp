@@ -5,10 +5,14 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
+#ifndef TT_TSAN
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
+#endif
 
 #include "backends/thesis/simd.h"
 #include "core/bounds.h"
@@ -27,6 +31,42 @@ constexpr int kBins = 16;
 constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
 constexpr uint32_t kParallelBinning = 1u << 17;  // nodes this big bin their spheres in parallel
+constexpr uint32_t kGrain = 1u << 14;            // spheres per task of a parallel loop
+
+// The build's parallelism, as render/parallel.h does it: TBB, and in the ThreadSanitizer build
+// (TT_TSAN; Debian's libtbb is not built with TSan) std::thread for the top forks and plain loops
+// otherwise. Every result is the same on any thread count: loops write disjoint ranges, and
+// reductions are min/max and integer sums.
+template <class Fn>
+void parallelRange(uint32_t begin, uint32_t end, Fn fn) {
+#ifdef TT_TSAN
+  fn(begin, end);
+#else
+  tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain),
+                    [&](const tbb::blocked_range<uint32_t>& r) { fn(r.begin(), r.end()); });
+#endif
+}
+
+// a() and b() at once; `depth` (of the node that forks) bounds the threads of the TSan build.
+template <class A, class B>
+void fork(int depth, A a, B b) {
+#ifdef TT_TSAN
+  if (depth < 3) {
+    std::thread t(a);
+    b();
+    t.join();
+    return;
+  }
+  a();
+  b();
+#else
+  (void)depth;
+  tbb::task_group tg;
+  tg.run(a);
+  b();
+  tg.wait();
+#endif
+}
 
 // A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
 struct Box4 {
@@ -40,6 +80,14 @@ struct Box4 {
     lo = simd::min(lo, p);
     hi = simd::max(hi, p);
   }
+  // Aabb::halfArea of a box that holds a sphere (hi >= lo), in its order of operations, without
+  // making an Aabb (the SAH sweeps call it per bin: a third of the build). Lane w must not hold a
+  // denormal (see PrimRef).
+  float halfArea() const {
+    alignas(16) float e[4];
+    simd::store(e, hi - lo);
+    return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+  }
   Aabb box() const {
     alignas(16) float l[4], h[4];
     simd::store(l, lo);
@@ -48,19 +96,18 @@ struct Box4 {
   }
 };
 
-// Per axis and bin: the spheres' boxes, their centroids' box and their count. Child bounds are
-// unions of bins, so no node walks its spheres again for its own box.
+// Per axis and bin: the spheres' boxes and their count. Child boxes are unions of bins, and the
+// children's centroid boxes are grown by the partition that visits every sphere anyway.
 // Only the first nb bins are set up: a small node uses fewer bins (the per-node cost of 16
 // bins x 3 axes dominated the build below ~16 spheres).
 struct Bins {
   int nb;
-  Box4 box[3][kBins], cbox[3][kBins];
+  Box4 box[3][kBins];
   uint32_t count[3][kBins];
   explicit Bins(int bins) : nb(bins) {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < nb; ++b) {
         box[a][b] = Box4::empty();
-        cbox[a][b] = Box4::empty();
         count[a][b] = 0;
       }
   }
@@ -68,7 +115,6 @@ struct Bins {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < nb; ++b) {
         box[a][b].grow(o.box[a][b]);
-        cbox[a][b].grow(o.cbox[a][b]);
         count[a][b] += o.count[a][b];
       }
   }
@@ -94,25 +140,32 @@ struct PrimRef {
 
 class Builder {
  public:
+  // (The arrays are left uninitialised: every record is written once, in parallel.)
   Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
-      : index_(index), refs_(spheres.size()), nodes_(new BNode[2 * spheres.size()]) {
-    for (size_t i = 0; i < spheres.size(); ++i) {
-      const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
-      float w;
-      const uint32_t id = uint32_t(i);
-      std::memcpy(&w, &id, sizeof w);
-      refs_[i].b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
-      refs_[i].b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
-    }
+      : index_(index),
+        n_(uint32_t(spheres.size())),
+        refs_(new PrimRef[spheres.size()]),
+        nodes_(new BNode[2 * spheres.size()]) {
+    parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
+      for (uint32_t i = i0; i < i1; ++i) {
+        const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
+        float w;
+        std::memcpy(&w, &i, sizeof w);
+        refs_[i].b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
+        refs_[i].b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
+      }
+    });
   }
 
   // The binary nodes (root at 0), owned by the caller.
   std::unique_ptr<BNode[]> build() {
     next_ = 1;
     Box4 box = Box4::empty(), cbox = Box4::empty();
-    boundsOf(0, uint32_t(index_.size()), box, cbox);
-    build(0, 0, uint32_t(index_.size()), box, cbox);
-    for (size_t i = 0; i < refs_.size(); ++i) index_[i] = refs_[i].id();
+    boundsOf(0, n_, box, cbox);
+    build(0, 0, 0, n_, box, cbox);
+    parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
+      for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
+    });
     nodeCount = next_.load();
     return std::move(nodes_);
   }
@@ -152,15 +205,16 @@ class Builder {
       const simd::f4 c = r.centroid();
       int b[4];
       bn.bin(c, b);
+      const Box4 box{simd::zeroW(r.b.lo), r.b.hi};  // no id in the bins' lane w
       for (int a = 0; a < 3; ++a) {
-        bins.box[a][b[a]].grow(r.b);
-        bins.cbox[a][b[a]].grow(c);
+        bins.box[a][b[a]].grow(box);
         ++bins.count[a][b[a]];
       }
     }
   }
 
-  void build(uint32_t node, uint32_t start, uint32_t count, const Box4& box4, const Box4& cbox4) {
+  void build(int depth, uint32_t node, uint32_t start, uint32_t count, const Box4& box4,
+             const Box4& cbox4) {
     BNode& n = nodes_[node];
     n.box = box4.box();
     if (count <= 1) return makeLeaf(n, start, count);
@@ -180,9 +234,10 @@ class Builder {
     bn.lo[3] = bn.scale[3] = 0.0f;
     Bins bins(nb);
     if (any) {
+#ifndef TT_TSAN
       if (count >= kParallelBinning) {
         bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(start, start + count, 1u << 14), Bins(nb),
+            tbb::blocked_range<uint32_t>(start, start + count, kGrain), Bins(nb),
             [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
               binRange(bn, r.begin(), r.end(), acc);
               return acc;
@@ -191,7 +246,9 @@ class Builder {
               x.merge(y);
               return x;
             });
-      } else {
+      } else
+#endif
+      {
         binRange(bn, start, start + count, bins);
       }
     }
@@ -206,7 +263,7 @@ class Builder {
       for (int b = nb - 1; b > 0; --b) {
         acc.grow(bins.box[a][b]);
         cnt += bins.count[a][b];
-        rightArea[b] = acc.box().halfArea();
+        rightArea[b] = acc.halfArea();
         rightCount[b] = cnt;
       }
       acc = Box4::empty();
@@ -215,7 +272,8 @@ class Builder {
         acc.grow(bins.box[a][b]);
         cnt += bins.count[a][b];
         if (cnt == 0 || rightCount[b + 1] == 0) continue;
-        const float cost = acc.box().halfArea() * float(cnt) + rightArea[b + 1] * float(rightCount[b + 1]);
+        const float cost =
+            acc.halfArea() * float(cnt) + rightArea[b + 1] * float(rightCount[b + 1]);
         if (cost < bestCost) {
           bestCost = cost;
           bestAxis = a;
@@ -231,16 +289,18 @@ class Builder {
     uint32_t mid = 0;
     Box4 lbox = Box4::empty(), lcbox = Box4::empty(), rbox = Box4::empty(), rcbox = Box4::empty();
     if (bestAxis >= 0) {
-      PrimRef* first = refs_.data() + start;
+      PrimRef* first = refs_.get() + start;
+      // The predicate also grows the side's centroid box (growing twice by one centroid, should
+      // std::partition test an element twice, changes nothing).
       mid = uint32_t(std::partition(first, first + count,
                                     [&](const PrimRef& r) {
-                                      return bn.binOn(r.centroid(), bestAxis) <= bestBin;
+                                      const simd::f4 c = r.centroid();
+                                      const bool left = bn.binOn(c, bestAxis) <= bestBin;
+                                      (left ? lcbox : rcbox).grow(c);
+                                      return left;
                                     }) -
                      first);
-      for (int b = 0; b < nb; ++b) {
-        (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
-        (b <= bestBin ? lcbox : rcbox).grow(bins.cbox[bestAxis][b]);
-      }
+      for (int b = 0; b < nb; ++b) (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
     }
     if (mid == 0 || mid == count) {  // every centroid in one place: split the range in half
       mid = count / 2;
@@ -253,18 +313,18 @@ class Builder {
     n.left = left;
     n.right = left + 1;
     if (count >= kParallelBelow) {
-      tbb::task_group tg;
-      tg.run([=, this] { build(left, start, mid, lbox, lcbox); });
-      build(left + 1, start + mid, count - mid, rbox, rcbox);
-      tg.wait();
+      fork(
+          depth, [=, this] { build(depth + 1, left, start, mid, lbox, lcbox); },
+          [=, this] { build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox); });
     } else {
-      build(left, start, mid, lbox, lcbox);
-      build(left + 1, start + mid, count - mid, rbox, rcbox);
+      build(depth + 1, left, start, mid, lbox, lcbox);
+      build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox);
     }
   }
 
   std::vector<uint32_t>& index_;
-  std::vector<PrimRef> refs_;
+  uint32_t n_;
+  std::unique_ptr<PrimRef[]> refs_;
   std::unique_ptr<BNode[]> nodes_;
  public:
   uint32_t nodeCount = 0;
@@ -340,7 +400,6 @@ Tree buildTree(const std::vector<SphereData>& spheres) {
     throw std::runtime_error("bvh: too many spheres for the leaf encoding");
   if (n == 0) return tree;
   tree.order.resize(n);
-  for (uint32_t i = 0; i < n; ++i) tree.order[i] = i;
   Builder builder(spheres, tree.order);
   const std::unique_ptr<BNode[]> bin = builder.build();
   tree.nodes.reserve(builder.nodeCount / 2 + 1);
