@@ -1,13 +1,27 @@
-// Facts of the hand-written BVH itself: its shadow traversal stops early, its build statistics.
-// Its answers against brute force, with every other backend, are in test_conformance.cpp.
+// Facts of the hand-written BVH itself: its shadow traversal stops early, its build statistics,
+// its tree is valid (every sphere in exactly one leaf, every box holds what is below it) and the
+// same on any thread count. Its answers against brute force, with every other backend, are in
+// test_conformance.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#ifndef TT_TSAN
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+#endif
 
 #include "backends/backend.h"
 #include "backends/thesis/bvh.h"
+#include "backends/thesis/bvh_build.h"
 #include "conformance_support.h"
+#include "core/bounds.h"
 
 using namespace tt;
 using tt::testing::randomScene;
@@ -44,7 +58,148 @@ TEST(Bvh, BuildStatsAreReported) {
   EXPECT_GT(st->nodes, 100000u / 4 / 4);
   EXPECT_GT(st->bytes, 0u);
   EXPECT_LE(st->buildSeconds, secs);
-  std::printf("[ figure   ] bvh over 100k spheres: build %.1f ms, %zu nodes, %zu leaves, depth %d, %.1f MB\n",
-              st->buildSeconds * 1e3, st->nodes, st->leaves, st->depth, double(st->bytes) / 1e6);
+  std::printf(
+      "[ figure   ] bvh over 100k spheres: build %.1f ms, %zu nodes, %zu leaves, depth %d, %.1f "
+      "MB\n",
+      st->buildSeconds * 1e3, st->nodes, st->leaves, st->depth, double(st->bytes) / 1e6);
   EXPECT_EQ(bvhStatsOf(*makeBackend("thesis", s, Config())), nullptr);
+}
+
+namespace {
+
+std::vector<SphereData> spheresOf(const Scene& s) {
+  std::vector<SphereData> out;
+  for (const Sphere& sp : s.spheres) out.push_back({sp.center, sp.radius});
+  return out;
+}
+
+Aabb childBox(const bvh::Node4& n, int c) {
+  return Aabb{vec3(n.b[0][c], n.b[1][c], n.b[2][c]), vec3(n.b[3][c], n.b[4][c], n.b[5][c])};
+}
+
+bool contains(const Aabb& outer, const Aabb& inner) {
+  return outer.lo.x <= inner.lo.x && outer.lo.y <= inner.lo.y && outer.lo.z <= inner.lo.z &&
+         outer.hi.x >= inner.hi.x && outer.hi.y >= inner.hi.y && outer.hi.z >= inner.hi.z;
+}
+
+// Walks the tree from the root: each node reached once, each sphere in exactly one leaf (and
+// `order` a permutation), every child box holding the boxes of everything below it, leaves of
+// 1..kMaxLeaf spheres, used children before empty ones (the packet traversal stops at the first
+// empty one), the depth as reported. Returns the number of failures (each also reported).
+int checkTree(const bvh::Tree& t, const std::vector<SphereData>& spheres) {
+  int failures = 0;
+  auto fail = [&](const std::string& what) {
+    if (++failures <= 5) ADD_FAILURE() << what;
+  };
+  const size_t n = spheres.size();
+  if (t.order.size() != n) fail("order has " + std::to_string(t.order.size()) + " entries");
+  std::vector<int> inLeaf(n, 0), isOrdered(n, 0), reached(t.nodes.size(), 0);
+  for (uint32_t id : t.order)
+    if (id < n) ++isOrdered[id];
+  size_t leaves = 0;
+  int depth = 0;
+  std::function<void(uint32_t, int)> visit = [&](uint32_t node, int level) {
+    depth = std::max(depth, level);
+    if (node >= t.nodes.size() || reached[node]++)
+      return fail("node " + std::to_string(node) + " reached twice or out of range");
+    const bvh::Node4& nd = t.nodes[node];
+    bool seenEmpty = false;
+    for (int c = 0; c < 4; ++c) {
+      const uint32_t code = nd.child[c];
+      if (code == bvh::kEmpty) {
+        seenEmpty = true;
+        if (!(nd.b[0][c] == kInf && nd.b[3][c] == -kInf)) fail("an empty child has a box");
+        continue;
+      }
+      if (seenEmpty) fail("a child after an empty one");
+      const Aabb box = childBox(nd, c);
+      if (bvh::isLeaf(code)) {
+        ++leaves;
+        const uint32_t s0 = bvh::leafStart(code), cnt = bvh::leafCount(code);
+        if (cnt < 1 || cnt > bvh::kMaxLeaf || s0 + cnt > n) {
+          fail("leaf of " + std::to_string(cnt) + " at " + std::to_string(s0));
+          continue;
+        }
+        for (uint32_t k = s0; k < s0 + cnt; ++k) {
+          ++inLeaf[k];
+          const SphereData& sp = spheres[t.order[k]];
+          if (!contains(box, sphereBox(sp.center, sp.radius))) fail("a leaf box misses its sphere");
+        }
+      } else {
+        if (code <= node) fail("a child index not after its parent");
+        if (code < t.nodes.size()) {
+          const bvh::Node4& kid = t.nodes[code];
+          for (int g = 0; g < 4; ++g)
+            if (kid.child[g] != bvh::kEmpty && !contains(box, childBox(kid, g)))
+              fail("a box misses a box below it");
+        }
+        visit(code, level + 1);
+      }
+    }
+  };
+  if (n > 0) visit(0, 1);
+  for (size_t i = 0; i < n; ++i) {
+    if (inLeaf[i] != 1)
+      fail("leaf slot " + std::to_string(i) + " in " + std::to_string(inLeaf[i]) + " leaves");
+    if (isOrdered[i] != 1)
+      fail("sphere " + std::to_string(i) + " " + std::to_string(isOrdered[i]) + " times in order");
+  }
+  for (size_t i = 0; i < reached.size(); ++i)
+    if (reached[i] != 1) fail("node " + std::to_string(i) + " unreachable");
+  if (leaves != t.leaves)
+    fail("leaves " + std::to_string(leaves) + " vs reported " + std::to_string(t.leaves));
+  if (depth != t.depth)
+    fail("depth " + std::to_string(depth) + " vs reported " + std::to_string(t.depth));
+  return failures;
+}
+
+bool sameTree(const bvh::Tree& a, const bvh::Tree& b) {
+  if (a.nodes.size() != b.nodes.size() || a.order != b.order || a.depth != b.depth ||
+      a.leaves != b.leaves)
+    return false;
+  for (size_t i = 0; i < a.nodes.size(); ++i)  // field by field: Node4 has padding
+    for (int c = 0; c < 4; ++c) {
+      if (a.nodes[i].child[c] != b.nodes[i].child[c]) return false;
+      for (int r = 0; r < 6; ++r)
+        if (std::memcmp(&a.nodes[i].b[r][c], &b.nodes[i].b[r][c], sizeof(float)) != 0) return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+// Sizes around the builder's thresholds: a leaf root, small trees, one past the serial/parallel
+// split (4096) and one past the parallel binning (2^17); clustered and coincident spheres too.
+TEST(Bvh, TreeIsValid) {
+  for (int n : {1, 2, 5, 17, 1000, 5000, 140000}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const std::vector<SphereData> spheres = spheresOf(randomScene(n, 3 + n, false));
+    const bvh::Tree t = bvh::buildTree(spheres);
+    EXPECT_EQ(checkTree(t, spheres), 0);
+    EXPECT_GT(t.nodes.size(), size_t(n) / 4 / bvh::kMaxLeaf);
+  }
+  std::vector<SphereData> same(3000, SphereData{vec3(1.0f, 2.0f, 3.0f), 1.0f});  // one centroid
+  for (size_t i = 0; i < same.size(); i += 3) same[i].center.x += float(i % 2);  // and a second
+  EXPECT_EQ(checkTree(bvh::buildTree(same), same), 0);
+  EXPECT_TRUE(bvh::buildTree({}).nodes.empty());
+}
+
+// The tree (nodes, boxes, leaf order) is the same whatever the number of threads builds it: the
+// image then cannot depend on it either. Above both parallel thresholds.
+TEST(Bvh, BuildIsTheSameOnAnyThreadCount) {
+  const std::vector<SphereData> spheres = spheresOf(randomScene(150000, 21, false));
+  auto buildOn = [&](int threads) {
+    bvh::Tree t;
+#ifdef TT_TSAN
+    (void)threads;  // the TSan build forks on std::thread, whatever the count
+    t = bvh::buildTree(spheres);
+#else
+    const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);  // > cores
+    tbb::task_arena(threads).execute([&] { t = bvh::buildTree(spheres); });
+#endif
+    return t;
+  };
+  const bvh::Tree one = buildOn(1);
+  EXPECT_EQ(checkTree(one, spheres), 0);
+  for (int threads : {2, 8}) EXPECT_TRUE(sameTree(one, buildOn(threads))) << threads << " threads";
 }

@@ -70,3 +70,19 @@ std::string caseName(const ::testing::TestParamInfo<ThreadCase>& info) {
 INSTANTIATE_TEST_SUITE_P(EverySwitch, Threads, ::testing::ValuesIn(cases()), caseName);
 
 }  // namespace
+
+// The BVH's parallel build (TBB; std::thread forks in the TSan build) over a scene big enough to
+// fork, then rendered at 1, 2 and 8 threads: the same image, and no ThreadSanitizer report.
+TEST(ThreadsBvh, ParallelBuildAndRenderGiveOneImage) {
+  const Scene scene = bench::makeRandomScene(20000, 2, 7);
+  auto render = [&](int threads) {
+    Config config;
+    config.set("hierarchy.type", "bvh", "test");
+    config.set("resolution.width", "40", "test");
+    config.set("resolution.height", "30", "test");
+    config.set("threads.value", std::to_string(threads), "test");
+    return Pipeline(scene, config).render();
+  };
+  const Image one = render(1);
+  for (int threads : {2, 8}) EXPECT_TRUE(one.pixels() == render(threads).pixels()) << threads << " threads";
+}
