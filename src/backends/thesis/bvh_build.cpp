@@ -166,6 +166,7 @@ class Builder {
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
       for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
     });
+    refs_.reset();  // before the caller's collapse allocates the 4-wide nodes: a lower peak RSS
     nodeCount = next_.load();
     return std::move(nodes_);
   }
