@@ -233,6 +233,7 @@ class Builder {
       any |= bn.scale[a] != 0.0f;
     }
     bn.lo[3] = bn.scale[3] = 0.0f;
+    if (count == 2) return buildPair(depth, n, start, bn, any);
     Bins bins(nb);
     if (any) {
 #ifndef TT_TSAN
@@ -321,6 +322,38 @@ class Builder {
       build(depth + 1, left, start, mid, lbox, lcbox);
       build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox);
     }
+  }
+
+  // Two spheres (a third of the nodes: most leaves hold one sphere) get the answer of the bins and
+  // sweeps below without them. Where the two spheres' bins differ on an axis, every split between
+  // them costs area(p) * 1 + area(q) * 1, the same float on every axis (a sum commutes), so the
+  // sweep keeps the first such axis and the lower sphere's bin; the partition puts that sphere
+  // first. Same tree (the build's hash is unchanged).
+  void buildPair(int depth, BNode& n, uint32_t start, const Binner& bn, bool any) {
+    PrimRef* p = refs_.get() + start;
+    const simd::f4 c[2] = {p[0].centroid(), p[1].centroid()};
+    int bin[2][4];
+    bn.bin(c[0], bin[0]);
+    bn.bin(c[1], bin[1]);
+    int axis = -1;
+    for (int a = 0; any && a < 3 && axis < 0; ++a)
+      if (bn.scale[a] != 0.0f && bin[0][a] != bin[1][a]) axis = a;
+    const int low = axis >= 0 && bin[1][axis] < bin[0][axis] ? 1 : 0;
+    const Box4 lbox{simd::zeroW(p[low].b.lo), p[low].b.hi};
+    const Box4 rbox{simd::zeroW(p[1 - low].b.lo), p[1 - low].b.hi};
+    const float cost = axis >= 0 ? lbox.halfArea() * 1.0f + rbox.halfArea() * 1.0f : kInf;
+    if (!(cost < kInf)) axis = -1;  // the sweep's `cost < bestCost` fails for inf and NaN
+    const float area = n.box.halfArea();
+    const float splitCost = kTraversalCost + (area > 0.0f ? cost / area : 0.0f);
+    if (axis < 0 || splitCost >= 2.0f) return makeLeaf(n, start, 2);
+    if (low == 1) std::swap(p[0], p[1]);
+    const uint32_t left = next_.fetch_add(2);
+    n.count = 0;
+    n.start = 0;
+    n.left = left;
+    n.right = left + 1;
+    build(depth + 1, left, start, 1, lbox, Box4{c[low], c[low]});
+    build(depth + 1, left + 1, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
   }
 
   std::vector<uint32_t>& index_;
