@@ -73,6 +73,16 @@ inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tm
 
 constexpr int kStackSize = 256;
 
+// Asks for both cache lines of the node a child code names (nothing for a leaf): pushed children
+// are fetched while the nearer ones are traversed (at 1M spheres the node loads were over half of
+// the packet traversal's time). A hint only: the traversal and its answers are unchanged.
+inline void prefetchNode(const std::vector<Node4>& nodes, uint32_t code) {
+  if (isLeaf(code)) return;
+  const char* p = reinterpret_cast<const char*>(&nodes[code]);
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + 64);
+}
+
 // Adds `e` to the n children in `sorted`, kept by decreasing entry distance t: pushed in that
 // order, the nearest child is popped first.
 template <class Entry>
@@ -292,7 +302,10 @@ class BvhBackend final : public StructureBackend {
           insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-        for (int i = 0; i < nk; ++i) stack[sp++] = kids[i];
+        for (int i = 0; i < nk; ++i) {
+          prefetchNode(nodes_, kids[i].code);
+          stack[sp++] = kids[i];
+        }
       }
     }
     if (counters) {
@@ -349,7 +362,10 @@ class BvhBackend final : public StructureBackend {
           if (n.child[c] == kEmpty) continue;
           f16 entry;
           const unsigned hit = packet.slab(n, c, TMAX, entry) & e.mask;
-          if (hit) stack[sp++] = {n.child[c], hit};
+          if (hit) {
+            prefetchNode(nodes_, n.child[c]);
+            stack[sp++] = {n.child[c], hit};
+          }
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
       }
