@@ -40,6 +40,19 @@ TEST(Cli, EqualsFormIsAccepted) {
   EXPECT_TRUE(has(r, "40x30, backend embree")) << r.out;
 }
 
+TEST(Cli, EverySetIsApplied) {
+  // --set may repeat (and --width/--height become --set lines of bench --scale's children):
+  // with both switches the image differs from either one alone.
+  TempDir d("cli");
+  const std::string base = "render " + kScenes + "scene2.xml --width 40 --height 30 ";
+  ASSERT_EQ(run(base + "--set shadow.use=0 --set reflection.depth=0 -o " + (d / "both.png")).code,
+            0);
+  ASSERT_EQ(run(base + "--set shadow.use=0 -o " + (d / "shadow.png")).code, 0);
+  ASSERT_EQ(run(base + "--set=reflection.depth=0 -o " + (d / "refl.png")).code, 0);
+  EXPECT_NE(run("diff " + (d / "both.png") + " " + (d / "shadow.png")).code, 0);
+  EXPECT_NE(run("diff " + (d / "both.png") + " " + (d / "refl.png")).code, 0);
+}
+
 TEST(Cli, RegistryRangesAndChoicesAreChecked) {
   TempDir d("cli");
   const std::string scene = kScenes + "scene2.xml -o " + (d / "x.png");

@@ -59,6 +59,26 @@ TEST(Settings, ConfigSetRefusesThroughTheRegistry) {
   EXPECT_FALSE(c.isDefault("offset.method"));
 }
 
+TEST(Settings, AssignTakesWhatSetTakes) {
+  // Config::assign is --set's path (app/cli.cpp applySet, fuzzed by tests/fuzz/fuzz_config_set).
+  Config c;
+  EXPECT_TRUE(c.assign("offset.method=ulp"));
+  EXPECT_EQ(c.str("offset.method"), "ulp");
+  EXPECT_TRUE(c.assign("system.name=a=b"));  // the first '=' splits: the value keeps the rest
+  EXPECT_EQ(c.str("system.name"), "a=b");
+  EXPECT_FALSE(c.assign("offset.method"));  // no '=': nothing set, the CLI calls it usage
+  EXPECT_FALSE(c.assign("=ulp"));
+  EXPECT_EQ(c.str("offset.method"), "ulp");
+  try {
+    c.assign("octree.depth=17", "--set");
+    ADD_FAILURE() << "octree.depth=17 accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--set: 'octree.depth' must be an integer in [1, 16] (got '17')");
+  }
+  EXPECT_THROW(c.assign("shadow.cashing=1"), InputError);
+  EXPECT_TRUE(c.isDefault("octree.depth"));
+}
+
 TEST(Settings, TargetsNameTheStructure) {
   EXPECT_EQ(targetOf("thesis", "none"), uint32_t(kFlat));
   EXPECT_EQ(targetOf("thesis", "bvh"), uint32_t(kBvh));

@@ -2,8 +2,6 @@
 // from the command line, and output safety.
 #include <gtest/gtest.h>
 
-#include "support.h"
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,15 +11,18 @@
 #include <string>
 
 #include "backends/backend.h"
+#include "compare/stress.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/intersect.h"
 #include "core/offset.h"
-#include "render/renderer.h"
-#include "compare/stress.h"
 #include "render/pipeline.h"
+#include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/loader.h"
+#include "scene/settings.h"
+#include "support.h"
+#include "util/strings.h"
 
 namespace fs = std::filesystem;
 using namespace tt;
@@ -308,6 +309,44 @@ TEST(Hostile, FuzzRegressionCorpusLoadsOrFailsCleanly) {
     ++n;
   }
   EXPECT_GE(n, 20u);
+}
+
+TEST(Hostile, ConfigSetFuzzCorpusLoadsOrFailsCleanly) {
+  // tests/fuzz/fuzz_config_set's seeds and findings, read as the harness reads them: a document,
+  // then after a "%%" line one --set assignment a line. Each step loads or throws InputError, and
+  // what the config holds afterwards is still a value of every setting.
+  const fs::path dir = fs::path(TT_SOURCE_DIR) / "tests/fuzz/corpus_config_set";
+  ASSERT_TRUE(fs::is_directory(dir));
+  size_t n = 0, assigned = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string input = ss.str();
+    const size_t sep = input.find("\n%%\n");
+    const std::string doc = input.substr(0, sep);
+    auto quiet = [](const std::string&) {};
+    Config c;
+    try {
+      parseConfig(doc, e.path().filename().string(), c, quiet);
+    } catch (const InputError&) {
+      c = Config();
+    }
+    if (sep != std::string::npos) {
+      for (const std::string& line : util::split(input.substr(sep + 4), '\n')) {
+        try {
+          assigned += c.assign(line) ? 1 : 0;
+        } catch (const InputError&) {
+        }
+      }
+    }
+    for (const Setting& s : settingsRegistry())
+      EXPECT_NO_THROW(checkSetting(s.key, c.str(s.key), "check")) << e.path() << " " << s.key;
+    EXPECT_NE(c.target(), 0u) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 10u);
+  EXPECT_GE(assigned, 10u);  // the seeds do reach the --set lines
 }
 
 // ---------------------------------------------------------------------------------------------

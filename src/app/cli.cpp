@@ -89,7 +89,7 @@ CLI::Option* SwitchOptions::add(CLI::App& app, const std::string& flag, const st
 CLI::Option* SwitchOptions::addSet(CLI::App& app) {
   CLI::Option* o = app.add_option("--set")->description(
       "any config switch, e.g. --set shadow.use=0 (see twintrace render --list-settings)");
-  o->type_name("KEY=VALUE")->allow_extra_args(false);
+  o->type_name("KEY=VALUE")->allow_extra_args(false)->take_all();  // --set A --set B: both
   o->check(CLI::Validator(
       [](std::string& v) -> std::string {
         return util::splitKeyValue(v) ? "" : "--set needs element.attribute=value, got '" + v + "'";
@@ -134,9 +134,8 @@ Job loadJob(const std::string& path) {
 }
 
 void applySet(Config& config, const std::string& assignment) {
-  const auto kv = util::splitKeyValue(assignment);
-  if (!kv) throw UsageError("--set needs element.attribute=value, got '" + assignment + "'");
-  config.set(kv->key, kv->value, "--set");
+  if (!config.assign(assignment, "--set"))
+    throw UsageError("--set needs element.attribute=value, got '" + assignment + "'");
 }
 
 }  // namespace tt

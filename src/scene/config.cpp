@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "util/strings.h"
 
 namespace tt {
 
@@ -14,6 +15,13 @@ Config::Config() {
 void Config::set(const std::string& key, const std::string& value, const std::string& where) {
   checkSetting(key, value, where);
   values_[key] = value;
+}
+
+bool Config::assign(const std::string& assignment, const std::string& where) {
+  const auto kv = util::splitKeyValue(assignment);
+  if (!kv) return false;
+  set(kv->key, kv->value, where);
+  return true;
 }
 
 bool Config::has(const std::string& key) const { return findSetting(key) != nullptr; }

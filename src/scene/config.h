@@ -17,6 +17,10 @@ class Config {
   // Throws InputError naming `where` when the key is unknown or the value is not one of its
   // (see checkSetting).
   void set(const std::string& key, const std::string& value, const std::string& where = "--set");
+  // One "element.attribute=value" as --set takes it (the CLI's path, fuzzed with the config files
+  // by tests/fuzz/fuzz_config_set.cpp): false, nothing set, when it has no '=' or an empty key;
+  // otherwise set() (which throws InputError on a bad key or value).
+  bool assign(const std::string& assignment, const std::string& where = "--set");
   bool has(const std::string& key) const;
   const std::string& str(const std::string& key) const;
   int integer(const std::string& key) const;
