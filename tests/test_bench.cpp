@@ -2,25 +2,25 @@
 // tiny end-to-end run checking the JSON/CSV shape and that a lossless preset's error is zero.
 // No timing assertions anywhere.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
-
-#include "core/error.h"
 #include "compare/bench.h"
 #include "compare/bench_json.h"
 #include "compare/bench_metrics.h"
 #include "compare/bench_thesis.h"
+#include "compare/plot.h"
 #include "compare/regression.h"
+#include "core/error.h"
 #include "scene/loader.h"
 #include "support.h"
 
@@ -256,6 +256,38 @@ TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
   EXPECT_TRUE(fs::exists(dir / "r" / "index.html"));
   EXPECT_NE(slurp((dir / "r" / "index.html").string()).find("<svg"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "r" / "scene2_config_thesis_none.png"));
+  // A FLIP map beside every lossy image (subsample), none beside the lossless ones; the map is
+  // the FLIP map of the image against the reference backend's.
+  ASSERT_EQ(run("render " + scene + " --width 32 --height 24 --backend reference -o " +
+                    (dir / "ref.png").string(),
+                (dir / "ref.txt").string()),
+            0);
+  const Image reference = readImage((dir / "ref.png").string());
+  const std::string html = slurp((dir / "r" / "index.html").string());
+  for (const char* b : {"thesis", "embree"}) {
+    const std::string map = std::string("scene2_config_") + b + "_subsample_flip.png";
+    EXPECT_NE(html.find("src='" + map + "'"), std::string::npos) << map;
+    ASSERT_TRUE(fs::exists(dir / "r" / map)) << map;
+    EXPECT_FALSE(fs::exists(dir / "r" / (std::string("scene2_config_") + b + "_none_flip.png")));
+    const Image shown = readImage((dir / "r" / map).string());
+    const Image image =
+        readImage((dir / "r" / (std::string("scene2_config_") + b + "_subsample.png")).string());
+    const Image expected = flipMapImage(reference, image);
+    ASSERT_EQ(shown.width(), expected.width());
+    ASSERT_EQ(shown.height(), expected.height());
+    // The image went through an 8-bit PNG before this FLIP, the report's map did not: a few levels.
+    double worst = 0;
+    for (int y = 0; y < shown.height(); ++y)
+      for (int x = 0; x < shown.width(); ++x)
+        for (int k = 0; k < 3; ++k)
+          worst = std::max(worst, double(std::abs(shown.at(x, y)[k] - expected.at(x, y)[k])));
+    EXPECT_LT(worst, 8.0 / 255) << map;
+  }
+  for (const auto& r : j["results"]) {
+    if (r["preset"] == "subsample") {
+      EXPECT_GT(r["truth"]["flip"].get<double>(), 0.0) << r["backend"];
+    }
+  }
   fs::remove_all(dir);
 }
 
@@ -317,6 +349,7 @@ bench::Result fakeResult(const std::string& scene, const std::string& preset, do
   r.maxMs = 3.0;
   r.speedupVsNone = r.speedupVsThesis = std::nan("");
   r.error.flip = flip;
+  r.truth.flip = flip;
   r.image = flat(4, 3, Color(0.5f));
   return r;
 }
@@ -387,9 +420,115 @@ TEST(BenchReport, EscapesQuotesInsideSingleQuotedAttributes) {
   EXPECT_NE(html.find("src='s_thesis_it&#39;s.png'"), std::string::npos) << html;
 }
 
+// The label boxes of the time-vs-error plot, read back from the SVG: x, y - baseline, textLength.
+static std::vector<plot::Box> svgLabelBoxes(const std::string& svg) {
+  std::vector<plot::Box> boxes;
+  const std::regex re("<text class='lbl' x='([-0-9.e]+)' y='([-0-9.e]+)' textLength='([-0-9.e]+)'");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator();
+       ++it)
+    boxes.push_back({std::stod((*it)[1]), std::stod((*it)[2]) - plot::kBaseline,
+                     std::stod((*it)[3]), plot::kLabelH});
+  return boxes;
+}
+
+TEST(BenchReport, TimeVsErrorLabelsNeverOverlap) {
+  // Twenty-four presets on two backends crowded near two points (what the thesis scenes give:
+  // many lossless switches with the same error and nearly the same time).
+  tt::testing::TempDir dir("bench_labels");
+  bench::BenchPlan plan = fakePlan("s.xml");
+  plan.backends = {"thesis", "embree"};
+  plan.flip = true;
+  std::vector<bench::Result> results;
+  for (int i = 0; i < 24; ++i) {
+    bench::Result r = fakeResult("s.xml", "preset_" + std::to_string(i), i % 3 == 0 ? 0.02 : 0.0);
+    r.backend = i < 12 ? "thesis" : "embree";
+    r.medianMs = (i < 12 ? 10.0 : 2.0) + 0.01 * i;
+    results.push_back(r);
+  }
+  bench::writeReport(plan, results, dir / "r");
+  const std::string html = slurp(dir / "r/index.html");
+  const std::vector<plot::Box> boxes = svgLabelBoxes(html);
+  ASSERT_EQ(boxes.size(), results.size()) << html;
+  for (size_t i = 0; i < boxes.size(); ++i)
+    for (size_t j = i + 1; j < boxes.size(); ++j)
+      EXPECT_FALSE(plot::overlaps(boxes[i], boxes[j])) << i << " " << j;
+  // The labels are stretched to exactly their box (lengthAdjust), and the error is the reference's.
+  EXPECT_NE(html.find("lengthAdjust='spacingAndGlyphs'"), std::string::npos);
+  EXPECT_NE(html.find("mean FLIP vs the reference backend"), std::string::npos);
+}
+
+TEST(BenchReport, TimeVsErrorPlotsTheErrorAgainstTheReference) {
+  tt::testing::TempDir dir("bench_truth");
+  bench::BenchPlan plan = fakePlan("s.xml");
+  bench::Result r = fakeResult("s.xml", "lossy_one", 0.0);
+  r.truth.flip = 0.125;  // thesis/none agrees with the image, the reference does not
+  std::vector<bench::Result> results = {r};
+  bench::writeReport(plan, results, dir / "r");
+  const std::string html = slurp(dir / "r/index.html");
+  EXPECT_NE(html.find("thesis/lossy_one: 2.00 ms, FLIP 0.1250"), std::string::npos) << html;
+}
+
+TEST(BenchScaleReport, LogLogPlotsOfTimeBuildAndMemoryWithTheirFits) {
+  tt::testing::TempDir dir("bench_scale");
+  std::vector<bench::ScalePoint> pts;
+  for (int n : {100, 1000, 10000, 100000}) {
+    bench::ScalePoint p;
+    p.n = n;
+    p.backend = "thesis";
+    p.medianMs = p.minMs = p.maxMs = 0.02 * n;        // N^1
+    p.buildMs = 1e-3 * n * std::log2(double(n)) / 4;  // N log N: R^2 just under 1
+    p.startRssMb = 10;
+    p.peakRssMb = 10 + 1e-4 * std::pow(double(n), 1.5);  // N^1.5
+    pts.push_back(p);
+    p.backend = "embree";
+    p.medianMs = p.minMs = p.maxMs = 0.5 * std::sqrt(double(n));  // N^0.5
+    p.buildMs = 1e-4 * n;
+    p.peakRssMb = 10 + 1e-3 * n;
+    if (n == 100000) p.skipped = "skipped: predicted 99 s > --scale-budget 60 s";
+    pts.push_back(p);
+  }
+  bench::writeScaleReport(pts, "test points", dir / "r");
+  const std::string html = slurp(dir / "r/index.html");
+  for (const char* f : {"scale_frame.svg", "scale_build.svg", "scale_memory.svg"})
+    EXPECT_TRUE(fs::exists(fs::path(dir / "r") / f)) << f;
+  const std::string frame = slurp(dir / "r/scale_frame.svg"),
+                    memory = slurp(dir / "r/scale_memory.svg");
+  const std::string build = slurp(dir / "r/scale_build.svg");
+  EXPECT_NE(frame.find("thesis: ~ N^1.00, R\u00b2 1.0000 (4 points)"), std::string::npos) << frame;
+  EXPECT_NE(frame.find("embree: ~ N^0.50, R\u00b2 1.0000 (3 points)"), std::string::npos) << frame;
+  EXPECT_NE(memory.find("thesis: ~ N^1.50, R\u00b2 1.0000 (4 points)"), std::string::npos)
+      << memory;
+  // N log N over three decades reads as ~N^1.13 with R^2 just below 1 (0.999x).
+  EXPECT_NE(build.find("thesis: ~ N^1.13, R\u00b2 0.999"), std::string::npos) << build;
+  EXPECT_NE(html.find("skipped: predicted 99 s"), std::string::npos);
+  EXPECT_NE(html.find(frame.substr(0, 60)), std::string::npos);  // the plots are inline too
+}
+
+TEST(BenchVerb, ScaleWritesItsReport) {
+  tt::testing::TempDir dir("bench_scale_verb");
+  const auto r = tt::testing::runTwintrace(
+      "bench --scale 4,16,64 --backends thesis --width 16 --height 12 "
+      "--runs 1 --warmup 0 --report " +
+      dir / "r");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("R^2 "), std::string::npos) << r.out;
+  const std::string html = slurp(dir / "r/index.html"), frame = slurp(dir / "r/scale_frame.svg");
+  size_t circles = 0;
+  for (size_t at = frame.find("class='pt'"); at != std::string::npos;
+       at = frame.find("class='pt'", at + 1))
+    ++circles;
+  EXPECT_EQ(circles,
+            3u);  // one per measured N (memory above the start may be 0 at N = 4: not drawn)
+  EXPECT_NE(frame.find("thesis: ~ N^"), std::string::npos) << frame;
+  EXPECT_NE(html.find(frame.substr(0, 80)), std::string::npos);
+  EXPECT_NE(slurp(dir / "r/scale_memory.svg").find("thesis: "), std::string::npos);
+}
+
 TEST(BenchVerb, ThesisAndScaleRefuseFileOutputs) {
   for (const char* mode : {"--thesis", "--scale 10"})
     for (const char* flag : {"--json", "--csv", "--report"}) {
+      if (std::string(mode) == "--scale 10" && std::string(flag) == "--report")
+        continue;  // its plots
       const auto r = tt::testing::runTwintrace(std::string("bench ") + mode + " " + flag + " /tmp/tt_never_written");
       EXPECT_EQ(r.code, 64) << mode << " " << flag << ": " << r.out;
       EXPECT_NE(r.out.find(std::string(flag) + " is not supported with"), std::string::npos) << r.out;
@@ -408,7 +547,9 @@ TEST(BenchVerb, SeedIsAnUnsigned64BitNumber) {
       "bench --scale 5 --seed 18446744073709551615 --backends thesis --width 8 --height 6 --runs 1 --warmup 0");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("seed 18446744073709551615"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("frame time ~ n/a, memory above start ~ n/a"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frame time ~ n/a, build ~ n/a, memory above start ~ n/a"),
+            std::string::npos)
+      << r.out;
   EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }
 

@@ -1,10 +1,12 @@
 // twintrace bench: hand-written versus Embree, frame time against error, the thesis's tables and
 // scaling. Argument parsing only; the work lives in src/render/bench*.{h,cpp}.
+#include "compare/bench.h"
+
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -13,12 +15,12 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "core/error.h"
-#include "compare/bench.h"
-#include "compare/bench_json.h"
-#include "compare/budget.h"
-#include "compare/bench_thesis.h"
 #include "backends/backend.h"
+#include "compare/bench_json.h"
+#include "compare/bench_thesis.h"
+#include "compare/budget.h"
+#include "compare/plot.h"
+#include "core/error.h"
 #include "util/strings.h"
 
 namespace tt {
@@ -64,16 +66,22 @@ int runScale(const Opts& o, char** argv0) {
               o.lights, (unsigned long long)o.seed, runs, warmup);
   std::printf("%-13s %10s %10s %10s %10s %10s %11s %11s\n", "backend", "spheres", "median ms", "min", "max",
               "build ms", "peak RSS MB", "+scene MB");
+  std::vector<bench::ScalePoint> points;  // for --report
   for (const std::string& b : o.backends) {
-    std::vector<double> ns, ts, ms;
+    std::vector<double> ns, ts, ms, bs;
     for (int n : o.scale) {
       if (ns.size() >= 1) {
         const double k = ns.size() >= 2 ? std::max(1.0, bench::growthExponent(ns, ts)) : 1.0;
         const double predicted = ts.back() * std::pow(n / ns.back(), k) * (runs + warmup) / 1e3;
         if (predicted > o.budget) {
-          std::printf("%-13s %10d  skipped: predicted %.0f s > --scale-budget %.0f s\n", b.c_str(), n,
-                      predicted, o.budget);
+          char why[128];
+          std::snprintf(why, sizeof why, "skipped: predicted %.0f s > --scale-budget %.0f s",
+                        predicted, o.budget);
+          std::printf("%-13s %10d  %s\n", b.c_str(), n, why);
           std::fflush(stdout);
+          bench::ScalePoint skip;
+          skip.n = n, skip.backend = b, skip.skipped = why;
+          points.push_back(skip);
           continue;
         }
       }
@@ -97,6 +105,10 @@ int runScale(const Opts& o, char** argv0) {
       const int rc = ::pclose(p);
       if (!got || rc != 0) {
         std::printf("%-13s %10d  failed (child exit %d)\n", b.c_str(), n, rc);
+        bench::ScalePoint failed;
+        failed.n = n, failed.backend = b,
+        failed.skipped = "failed (child exit " + std::to_string(rc) + ")";
+        points.push_back(failed);
         continue;
       }
       std::printf("%-13s %10d %10.2f %10.2f %10.2f %10.1f %11.1f %11.1f\n", b.c_str(), n, pt.medianMs, pt.minMs,
@@ -105,10 +117,30 @@ int runScale(const Opts& o, char** argv0) {
       ns.push_back(n);
       ts.push_back(pt.medianMs);
       ms.push_back(pt.peakRssMb - pt.startRssMb);
+      bs.push_back(pt.buildMs);
+      pt.backend = b;
+      points.push_back(pt);
     }
-    std::printf("%-13s fitted growth: frame time ~ %s, memory above start ~ %s (least squares on log-log)\n",
-                b.c_str(), powerOfN(bench::growthExponent(ns, ts)).c_str(),
-                powerOfN(bench::growthExponent(ns, ms)).c_str());
+    auto fit = [&ns](const std::vector<double>& y) {
+      const plot::PowerFit f = plot::fitPowerLaw(ns, y);
+      char r2[32] = "";
+      if (std::isfinite(f.r2)) std::snprintf(r2, sizeof r2, " (R^2 %.3f)", f.r2);
+      return powerOfN(f.exponent) + r2;
+    };
+    std::printf(
+        "%-13s fitted growth (least squares on log-log): frame time ~ %s, build ~ %s, memory above "
+        "start ~ %s\n",
+        b.c_str(), fit(ts).c_str(), fit(bs).c_str(), fit(ms).c_str());
+  }
+  if (!o.report.empty()) {
+    char about[256];
+    std::snprintf(
+        about, sizeof about,
+        "random spheres + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, one child "
+        "process per point (peak RSS = its VmHWM)",
+        o.lights, (unsigned long long)o.seed, runs, warmup);
+    bench::writeScaleReport(points, about, o.report);
+    std::printf("\nreport: %s/index.html\n", o.report.c_str());
   }
   return 0;
 }
@@ -152,7 +184,9 @@ int runFrameBudget(Opts& o, int argc, char** argv) {
 void addOutputOptions(CLI::App& app, Opts& o) {
   app.add_option("--json", o.json, "every raw run and the run's context (CPU, cores, date, commit, build) as JSON");
   app.add_option("--csv", o.csv, "every raw run as CSV");
-  app.add_option("--report", o.report, "DIR/index.html with the time/error plot (not with --thesis or --scale)");
+  app.add_option(
+      "--report", o.report,
+      "DIR/index.html: the time/error plot, or with --scale the log-log plots (not with --thesis)");
   app.add_option("--baseline", o.baseline, "compare with an earlier --json run case by case; exit 5 when a case "
                                            "is slower by more than --max-slowdown (Mann-Whitney U, p < 0.05)");
   app.add_option("--max-slowdown", o.maxSlowdown, "the gate's threshold, in percent (default 10%)");
@@ -245,7 +279,8 @@ int runBench(int argc, char** argv) {
   if (o.thesis || !o.scale.empty()) {  // only the plain bench writes files
     const char* mode = o.thesis ? "--thesis" : "--scale";
     for (const auto& [flag, value] : {std::pair{"--json", &o.json}, {"--csv", &o.csv}, {"--report", &o.report}})
-      if (!value->empty()) throw UsageError(std::string(flag) + " is not supported with " + mode);
+      if (!value->empty() && !(value == &o.report && !o.thesis))  // --scale plots go to --report
+        throw UsageError(std::string(flag) + " is not supported with " + mode);
     if (!o.baseline.empty()) throw UsageError(std::string("--baseline is not supported with ") + mode);
   }
   {  // every --set must be a known switch before anything runs

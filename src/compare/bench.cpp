@@ -14,6 +14,7 @@
 
 #include "build_info.h"
 #include "compare/bench_json.h"
+#include "compare/plot.h"
 #include "core/error.h"
 #include "render/camera.h"
 #include "util/files.h"
@@ -158,16 +159,7 @@ double pairedSpeedup(const std::vector<double>& opt, const std::vector<double>& 
 }
 
 double growthExponent(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    const double a = std::log(x[i]), b = std::log(y[i]);
-    sx += a, sy += b, sxx += a * a, sxy += a * b, ++n;
-  }
-  if (n < 2) return kNaN;
-  const double d = n * sxx - sx * sx;
-  return d == 0 ? kNaN : (n * sxy - sx * sy) / d;
+  return plot::fitPowerLaw(x, y).exponent;
 }
 
 std::vector<size_t> paretoFront(const std::vector<std::pair<double, double>>& pts) {
@@ -268,7 +260,8 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
       r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
       r.error = errorMetrics(reference, c.image, plan.flip);
-      r.truth = errorMetrics(truth, c.image, false);
+      r.truth = errorMetrics(truth, c.image, plan.flip);
+      if (r.lossy && plan.flip) r.flipMap = flipMapImage(truth, c.image);
       r.notApplicable = notApplicableKeys(*keys[i].second, c.config.target());
       r.image = c.image;
       results.push_back(std::move(r));
@@ -360,55 +353,87 @@ void writeCsv(const std::vector<Result>& results, const std::string& path) {
 
 using util::htmlEscape;
 
-// One scene's scatter of median frame time (x) against the error (y): mean FLIP, or the mean
-// absolute error when FLIP was not computed (--no-flip); the Pareto front per backend.
+// One scene's scatter of median frame time (x) against the error vs the reference backend (y):
+// mean FLIP, or the mean absolute error when FLIP was not computed (--no-flip); the Pareto front
+// per backend. Point labels never overlap (plot::placeLabels): those with no free place beside
+// their point go to a column on the right, joined to it by a thin line.
 static std::string svgPlot(const std::vector<const Result*>& rs, const std::vector<std::string>& backends,
                            bool flip) {
-  auto err = [flip](const Result* r) { return flip ? r->error.flip : r->error.meanAbs; };
+  auto err = [flip](const Result* r) { return flip ? r->truth.flip : r->truth.meanAbs; };
   const char* errName = flip ? "FLIP" : "MAE";
-  const double W = 640, H = 400, L = 70, R = 20, T = 20, B = 50;
+  const double L = 70, T = 20, PW = 500, PH = 330, B = 50;
   double xmax = 0, ymax = 0;
-  for (const Result* r : rs) xmax = std::max(xmax, r->medianMs), ymax = std::max(ymax, err(r));
+  for (const Result* r : rs) {
+    if (std::isfinite(r->medianMs)) xmax = std::max(xmax, r->medianMs);
+    if (std::isfinite(err(r))) ymax = std::max(ymax, err(r));
+  }
   xmax = xmax > 0 ? xmax * 1.1 : 1;
   ymax = ymax > 0 ? ymax * 1.15 : 0.01;
-  auto X = [&](double v) { return L + v / xmax * (W - L - R); };
-  auto Y = [&](double v) { return H - B - v / ymax * (H - T - B); };
-  static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+  auto X = [&](double v) { return L + v / xmax * PW; };
+  auto Y = [&](double v) { return T + PH - v / ymax * PH; };
+  std::vector<double> px, py, widths;
+  double colW = 0;
+  for (const Result* r : rs) {
+    px.push_back(X(r->medianMs));
+    py.push_back(Y(err(r)));
+    widths.push_back(plot::labelWidth(r->preset));
+    colW = std::max(colW, widths.back());
+  }
+  const double columnX = L + PW + 14;
+  const std::vector<plot::Placed> labels =
+      plot::placeLabels(px, py, widths, {L, T, PW, PH}, 4.0, columnX, T);
+  double bottom = T + PH + B + 14.0 * double(backends.size() + 1) + 6;
+  for (const plot::Placed& p : labels) bottom = std::max(bottom, p.box.y + p.box.h + 6);
+  const double W = columnX + colW + 10, H = bottom;
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='11'>\n<rect width='100%' height='100%' fill='white'/>\n"
-    << "<line x1='" << L << "' y1='" << H - B << "' x2='" << W - R << "' y2='" << H - B << "' stroke='black'/>\n"
-    << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << H - B << "' stroke='black'/>\n";
+    << "' font-family='sans-serif' font-size='11'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n"
+    << "<line x1='" << L << "' y1='" << T + PH << "' x2='" << L + PW << "' y2='" << T + PH
+    << "' stroke='black'/>\n"
+    << "<line x1='" << L << "' y1='" << T << "' x2='" << L << "' y2='" << T + PH
+    << "' stroke='black'/>\n";
   for (int i = 0; i <= 4; ++i) {
     const double xv = xmax * i / 4, yv = ymax * i / 4;
-    o << "<text x='" << X(xv) << "' y='" << H - B + 15 << "' text-anchor='middle'>" << num(xv, "%.3g") << "</text>\n"
-      << "<text x='" << L - 5 << "' y='" << Y(yv) + 4 << "' text-anchor='end'>" << num(yv, "%.3g") << "</text>\n";
+    o << "<text x='" << X(xv) << "' y='" << T + PH + 15 << "' text-anchor='middle'>"
+      << num(xv, "%.3g") << "</text>\n"
+      << "<text x='" << L - 5 << "' y='" << Y(yv) + 4 << "' text-anchor='end'>" << num(yv, "%.3g")
+      << "</text>\n";
   }
-  o << "<text x='" << (L + W - R) / 2 << "' y='" << H - 12 << "' text-anchor='middle'>median frame time (ms)</text>\n"
-    << "<text x='15' y='" << (T + H - B) / 2 << "' transform='rotate(-90 15 " << (T + H - B) / 2
-    << ")' text-anchor='middle'>mean " << errName << " vs thesis/none</text>\n";
+  o << "<text x='" << L + PW / 2 << "' y='" << T + PH + 34
+    << "' text-anchor='middle'>median frame time (ms)</text>\n"
+    << "<text x='15' y='" << T + PH / 2 << "' transform='rotate(-90 15 " << T + PH / 2
+    << ")' text-anchor='middle'>mean " << errName << " vs the reference backend</text>\n";
   for (size_t b = 0; b < backends.size(); ++b) {
-    const char* col = colors[b % 5];
-    std::vector<const Result*> mine;
-    for (const Result* r : rs)
-      if (r->backend == backends[b]) mine.push_back(r);
+    const char* col = plot::seriesColor(b);
+    std::vector<size_t> mine;
+    for (size_t i = 0; i < rs.size(); ++i)
+      if (rs[i]->backend == backends[b]) mine.push_back(i);
     std::vector<std::pair<double, double>> pts;
-    for (const Result* r : mine) pts.emplace_back(r->medianMs, err(r));
+    for (size_t i : mine) pts.emplace_back(rs[i]->medianMs, err(rs[i]));
     const std::vector<size_t> front = paretoFront(pts);
     o << "<polyline fill='none' stroke='" << col << "' stroke-dasharray='4 3' points='";
     for (size_t i : front) o << X(pts[i].first) << ',' << Y(pts[i].second) << ' ';
     o << "'/>\n";
-    int nth = 0;
-    for (const Result* r : mine)
-      o << "<circle cx='" << X(r->medianMs) << "' cy='" << Y(err(r)) << "' r='4' fill='"
-        << (r->lossy ? "white" : col) << "' stroke='" << col << "'><title>" << htmlEscape(r->backend + "/" + r->preset)
-        << ": " << num(r->medianMs, "%.2f") << " ms, " << errName << " " << num(err(r), "%.4f") << "</title></circle>\n"
-        << "<text x='" << X(r->medianMs) + 6 << "' y='" << Y(err(r)) - 5 - 11 * (nth++ % 4) << "' fill='" << col << "'>"
+    for (size_t i : mine) {
+      const Result* r = rs[i];
+      const plot::Box& lb = labels[i].box;
+      o << "<circle cx='" << px[i] << "' cy='" << py[i] << "' r='4' fill='"
+        << (r->lossy ? "white" : col) << "' stroke='" << col << "'><title>"
+        << htmlEscape(r->backend + "/" + r->preset) << ": " << num(r->medianMs, "%.2f") << " ms, "
+        << errName << " " << num(err(r), "%.4f") << "</title></circle>\n";
+      if (labels[i].inColumn)
+        o << "<line x1='" << px[i] << "' y1='" << py[i] << "' x2='" << lb.x - 2 << "' y2='"
+          << lb.y + lb.h / 2 << "' stroke='" << col
+          << "' stroke-width='0.5' stroke-opacity='0.6'/>\n";
+      o << "<text class='lbl' x='" << lb.x << "' y='" << lb.y + plot::kBaseline << "' textLength='"
+        << lb.w << "' lengthAdjust='spacingAndGlyphs' fill='" << col << "'>"
         << htmlEscape(r->preset) << "</text>\n";
-    o << "<text x='" << W - R - 150 << "' y='" << T + 14 * (b + 1) << "' fill='" << col << "'>&#9679; "
+    }
+    o << "<text x='" << L << "' y='" << T + PH + B + 14 * b << "' fill='" << col << "'>&#9679; "
       << htmlEscape(backends[b]) << " (dashed: Pareto front)</text>\n";
   }
-  o << "<text x='" << W - R - 150 << "' y='" << T + 14 * (backends.size() + 1)
+  o << "<text x='" << L << "' y='" << T + PH + B + 14 * backends.size()
     << "'>filled: lossless, hollow: lossy</text>\n</svg>\n";
   return o.str();
 }
@@ -417,12 +442,16 @@ void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std:
   fs::create_directories(dir);
   std::ostringstream h;
   h << "<!doctype html>\n<html><head><meta charset='utf-8'><title>twintrace bench</title>\n"
-       "<style>body{font-family:sans-serif;margin:20px} table{border-collapse:collapse;font-size:12px}"
-       "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right} .imgs{display:flex;flex-wrap:wrap}"
+       "<style>body{font-family:sans-serif;margin:20px} "
+       "table{border-collapse:collapse;font-size:12px}"
+       "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right} "
+       ".imgs{display:flex;flex-wrap:wrap}"
        ".imgs figure{margin:4px} figcaption{font-size:11px}</style></head><body>\n"
        "<h1>twintrace bench</h1>\n<p>"
     << plan.runs << " timed runs after " << plan.warmup
-    << " warm-up, interleaved; error against the thesis backend's <code>none</code> image. "
+    << " warm-up, interleaved; the plot's error is against the reference backend (double "
+       "precision), "
+       "the table's PSNR, &gt;1/255 and FLIP against the thesis backend's <code>none</code> image. "
        "Speed-up is 1 &minus; t/t<sub>base</sub>, the median of per-round ratios.</p>\n";
   for (const BenchScene& bs : plan.scenes) {
     std::vector<const Result*> rs;
@@ -442,9 +471,17 @@ void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std:
         << num(r->error.psnr, "%.1f") << "</td><td>" << r->error.pixelsOver << "</td><td>"
         << num(r->error.flip, "%.5f") << "</td></tr>\n";
     h << "</table></div>\n<div class='imgs'>\n";
-    for (const Result* r : rs)
+    for (const Result* r : rs) {
       h << "<figure><img src='" << htmlEscape(r->imageFile) << "' width='" << std::min(320, r->image.width())
         << "'><figcaption>" << htmlEscape(r->backend + "/" + r->preset) << "</figcaption></figure>\n";
+      if (r->flipMap.width() == 0) continue;  // lossless, or --no-flip
+      const std::string map = r->sceneLabel + "_" + r->backend + "_" + r->preset + "_flip.png";
+      writeImage(r->flipMap, (fs::path(dir) / map).string());
+      h << "<figure><img src='" << htmlEscape(map) << "' width='"
+        << std::min(320, r->flipMap.width()) << "'><figcaption>"
+        << htmlEscape(r->backend + "/" + r->preset) << ": FLIP map vs the reference, mean "
+        << num(r->truth.flip, "%.5f") << "</figcaption></figure>\n";
+    }
     h << "</div>\n";
   }
   h << "</body></html>\n";
@@ -564,6 +601,68 @@ std::string findDataFile(const std::string& relative) {
     dir = dir.parent_path();
   }
   return relative;
+}
+
+void writeScaleReport(const std::vector<ScalePoint>& points, const std::string& about,
+                      const std::string& dir) {
+  fs::create_directories(dir);
+  std::vector<std::string> backends;
+  for (const ScalePoint& p : points)
+    if (std::find(backends.begin(), backends.end(), p.backend) == backends.end())
+      backends.push_back(p.backend);
+  struct Quantity {
+    const char* file;
+    const char* title;
+    const char* axis;
+    double (*value)(const ScalePoint&);
+  };
+  const Quantity qs[] = {
+      {"scale_frame", "frame time against N", "median frame time (ms)",
+       [](const ScalePoint& p) { return p.medianMs; }},
+      {"scale_build", "build time against N", "structure build (ms)",
+       [](const ScalePoint& p) { return p.buildMs; }},
+      {"scale_memory", "peak memory against N", "peak RSS above the start (MB)",
+       [](const ScalePoint& p) { return p.peakRssMb - p.startRssMb; }},
+  };
+  std::ostringstream h;
+  h << "<!doctype html>\n<html><head><meta charset='utf-8'><title>twintrace bench --scale</title>\n"
+       "<style>body{font-family:sans-serif;margin:20px} "
+       "table{border-collapse:collapse;font-size:12px}"
+       "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right} "
+       ".plots{display:flex;flex-wrap:wrap;"
+       "gap:16px}</style></head><body>\n<h1>twintrace bench --scale</h1>\n<p>"
+    << htmlEscape(about)
+    << "</p>\n<p>Log-log axes; dashed: the least-squares line of log y on log N, its slope the "
+       "exponent k (y ~ N<sup>k</sup>) and R<sup>2</sup> its fit on the logs.</p>\n<div "
+       "class='plots'>\n";
+  for (const Quantity& q : qs) {
+    std::vector<plot::Series> series;
+    for (const std::string& b : backends) {
+      plot::Series s{b, {}, {}};
+      for (const ScalePoint& p : points)
+        if (p.backend == b && p.skipped.empty()) s.x.push_back(p.n), s.y.push_back(q.value(p));
+      series.push_back(std::move(s));
+    }
+    const std::string svg = plot::svgLogLog(q.title, "spheres N", q.axis, series);
+    util::writeTextAtomically((fs::path(dir) / (std::string(q.file) + ".svg")).string(), svg);
+    h << "<div>" << svg << "</div>\n";
+  }
+  h << "</div>\n<table><tr><th>backend</th><th>spheres</th><th>median "
+       "ms</th><th>min</th><th>max</th>"
+       "<th>build ms</th><th>peak RSS MB</th><th>above start MB</th><th></th></tr>\n";
+  for (const ScalePoint& p : points) {
+    h << "<tr><td>" << htmlEscape(p.backend) << "</td><td>" << p.n << "</td>";
+    if (!p.skipped.empty()) {
+      h << "<td colspan='7' style='text-align:left'>" << htmlEscape(p.skipped) << "</td></tr>\n";
+      continue;
+    }
+    h << "<td>" << num(p.medianMs, "%.2f") << "</td><td>" << num(p.minMs, "%.2f") << "</td><td>"
+      << num(p.maxMs, "%.2f") << "</td><td>" << num(p.buildMs, "%.1f") << "</td><td>"
+      << num(p.peakRssMb, "%.1f") << "</td><td>" << num(p.peakRssMb - p.startRssMb, "%.1f")
+      << "</td><td></td></tr>\n";
+  }
+  h << "</table>\n</body></html>\n";
+  util::writeTextAtomically((fs::path(dir) / "index.html").string(), h.str());
 }
 
 }  // namespace tt::bench

@@ -96,6 +96,7 @@ struct Result {
   std::vector<std::string> notApplicable;  // the preset's switches the registry says do not apply here
   std::string imageFile;       // file name inside the report folder, "" if none written
   Image image;
+  Image flipMap;  // lossy presets with FLIP on: the FLIP map (magma) against the reference's image
 };
 
 struct BenchScene {
@@ -124,7 +125,8 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress);
 void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::FILE* out);
 void writeJson(const BenchPlan& plan, const std::vector<Result>& results, const std::string& path);
 void writeCsv(const std::vector<Result>& results, const std::string& path);
-// DIR/index.html: per scene a time-vs-error SVG plot with the Pareto front, the images beside.
+// DIR/index.html: per scene a time-vs-error SVG plot (error against the reference backend) with
+// the Pareto front, the images beside.
 // Writes the images as DIR/<scene>_<backend>_<preset>.png.
 void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std::string& dir);
 
@@ -143,7 +145,14 @@ struct ScalePoint {
 // Measures one point in this process (the child side of `bench --scale`).
 ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string& backend,
                              const Config& config, int runs, int warmup);
-double vmKb(const char* field);  // "VmHWM" / "VmRSS" from /proc/self/status, 0 if unknown
+double vmKb(const char* field);
+// DIR/index.html for `bench --scale --report DIR`: frame time, build time and peak memory above
+// the start against N on log-log axes, one series per backend with its fitted exponent and R^2
+// (plot::svgLogLog), each plot also as DIR/scale_{frame,build,memory}.svg; the points in a table.
+// Skipped points (ScalePoint::skipped) are listed, not drawn. `about`: one line on the run.
+void writeScaleReport(
+    const std::vector<ScalePoint>& points, const std::string& about,
+    const std::string& dir);  // "VmHWM" / "VmRSS" from /proc/self/status, 0 if unknown
 
 // ---- files -----------------------------------------------------------------------------------
 // Finds a project data file (tools/presets.txt, scenes/...): as given, else under $TWINTRACE_DATA,

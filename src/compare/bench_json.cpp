@@ -67,7 +67,8 @@ json resultJson(const Result& r) {
           {"error", {{"mae", number(r.error.meanAbs)}, {"rmse", number(r.error.rmse)},
                      {"psnr", number(r.error.psnr)}, {"max", number(r.error.maxError)},
                      {"pixels_over_1_255", r.error.pixelsOver}, {"flip", number(r.error.flip)}}},
-          {"truth", {{"mae", number(r.truth.meanAbs)}, {"pixels_over_1_255", r.truth.pixelsOver}}},
+          {"truth", {{"mae", number(r.truth.meanAbs)}, {"pixels_over_1_255", r.truth.pixelsOver},
+                     {"flip", number(r.truth.flip)}}},
           {"not_applicable", r.notApplicable}};
 }
 
