@@ -3,10 +3,10 @@
 // dimmed 5% fails with the default thresholds. --update rewrites exactly the failing or new
 // references; --report writes a page with failing cases first.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,10 +14,11 @@
 #include <sstream>
 #include <string>
 
-#include "support.h"
+#include "compare/bench_metrics.h"
+#include "compare/regression.h"
 #include "core/error.h"
 #include "core/image.h"
-#include "compare/regression.h"
+#include "support.h"
 
 namespace fs = std::filesystem;
 using namespace tt;
@@ -336,10 +337,30 @@ TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
   ASSERT_NE(pass, std::string::npos);
   EXPECT_LT(fail, pass) << "failing cases come first";
   EXPECT_NE(page.find("regress --manifest ref/manifest.txt --filter moved --update"), std::string::npos);
-  for (const char* img : {"img/0_moved_thesis_new.png", "img/0_moved_thesis_ref.png", "img/0_moved_thesis_diff.png"}) {
+  for (const char* img : {"img/0_moved_thesis_new.png", "img/0_moved_thesis_ref.png",
+                          "img/0_moved_thesis_diff.png", "img/0_moved_thesis_flip.png"}) {
     EXPECT_NE(page.find(img), std::string::npos) << img;
     EXPECT_TRUE(fs::exists(dir / ("report/" + std::string(img)))) << img;
   }
+  // The FLIP maps beside the diffs: the moved sphere lights up (magma: bright where FLIP is
+  // large), the unchanged case is magma(0) everywhere.
+  EXPECT_NE(page.find("FLIP map (magma), mean "), std::string::npos);
+  const Image movedMap = readImage(dir / "report/img/0_moved_thesis_flip.png");
+  std::string sameFile;  // N_same_thesis_flip.png, N after the failing cases
+  for (const auto& e : fs::directory_iterator(dir / "report/img"))
+    if (e.path().filename().string().find("_same_thesis_flip.png") != std::string::npos)
+      sameFile = e.path().string();
+  ASSERT_FALSE(sameFile.empty());
+  EXPECT_NE(page.find("img/" + fs::path(sameFile).filename().string()), std::string::npos);
+  const Image sameMap = readImage(sameFile);
+  const Color zero = magma(0.0f);
+  float brightest = 0.0f;
+  for (int y = 0; y < movedMap.height(); ++y)
+    for (int x = 0; x < movedMap.width(); ++x) brightest = std::max(brightest, movedMap.at(x, y).g);
+  EXPECT_GT(brightest, magma(0.5f).g) << "the moved sphere shows in its FLIP map";
+  for (int y = 0; y < sameMap.height(); ++y)
+    for (int x = 0; x < sameMap.width(); ++x)
+      ASSERT_NEAR(sameMap.at(x, y).g, zero.g, 1.0f / 255) << x << "," << y;
   // In CI a failing run writes the report even without --report.
   const Result ci = run("regress --manifest ref/manifest.txt --filter moved", dir.str(), "CI=true");
   EXPECT_EQ(ci.code, 1);

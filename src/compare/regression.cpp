@@ -437,6 +437,9 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
       const float gain = std::clamp(oc->cmp.maxError > 0 ? float(1.0 / oc->cmp.maxError) : 1.0f, 16.0f, 255.0f);
       figure(diffImage(oc->result, oc->reference, gain), base + "_diff.png",
              "|new - reference| x" + fmt("%.0f", gain) + " (amplified, clamped to white)");
+      // Where the difference is visible: NVIDIA's FLIP map in its magma colours (black: none).
+      figure(flipMapImage(oc->reference, oc->result), base + "_flip.png",
+             "FLIP map (magma), mean " + fmt("%.5f", meanFlip(oc->reference, oc->result)));
     }
     h << "</div></div>\n";
   }
