@@ -3,8 +3,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -575,4 +577,189 @@ TEST(LoadInput, ErrorsNameTheFile) {
 }
 
 }  // namespace
+}  // namespace tt
+
+// ---------------------------------------------------------------------------------------------
+// Boundary values of every loader limit (issue 14): 0, the smallest positive float, the limit
+// itself and one past it, on each side a limit has. Radius: tests/test_mutants.cpp.
+
+namespace tt {
+namespace {
+
+constexpr float kTiny = std::numeric_limits<float>::denorm_min();  // 1.4e-45
+constexpr float kFloatMax = std::numeric_limits<float>::max();
+
+// Nine significant digits: the float comes back exactly from the text.
+std::string f9(float v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", double(v));
+  return b;
+}
+
+// A scene with the camera's <fov> and <plane near far> and one light, a material and a sphere,
+// each part replaceable.
+struct Parts {
+  std::string fov = "60", near = "1", far = "1000", shininess = "10", reflection = "0.5";
+  std::string attenuation = "constant='1' linear='0' quadric='0'", range = "1000", x = "0";
+};
+
+std::string sceneXml(const Parts& p) {
+  return "<scene><camera><eye x='0' y='0' z='-10'/><target x='0' y='0' z='0'/><up x='0' y='1' "
+         "z='0'/>"
+         "<plane near='" +
+         p.near + "' far='" + p.far + "'/><fov value='" + p.fov +
+         "'/></camera>"
+         "<material name='m'><shininess value='" +
+         p.shininess + "'/><reflection value='" + p.reflection +
+         "'/></material>"
+         "<light><position x='0' y='5' z='-5'/><attenuation " +
+         p.attenuation + "/><range value='" + p.range +
+         "'/></light>"
+         "<sphere><position x='" +
+         p.x +
+         "' y='0' z='0'/><radius value='1'/><material name='m'/></sphere>"
+         "</scene>";
+}
+
+// "" when the scene loads, else the InputError's message.
+std::string refusal(const Parts& p) {
+  Collector warnings;
+  try {
+    parseScene(sceneXml(p), "b.xml", warnings.sink());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+template <class Set>
+void expectLimits(const char* what, Set set, std::initializer_list<std::string> good,
+                  std::initializer_list<std::string> bad, const std::string& message) {
+  for (const std::string& v : good) {
+    Parts p;
+    set(p, v);
+    EXPECT_EQ(refusal(p), "") << what << " = " << v;
+  }
+  for (const std::string& v : bad) {
+    Parts p;
+    set(p, v);
+    EXPECT_HAS(refusal(p), message) << what << " = " << v;
+  }
+}
+
+}  // namespace
+
+TEST(LoaderLimits, TheBaseSceneLoads) {
+  EXPECT_EQ(refusal(Parts{}), "");
+}
+
+TEST(LoaderLimits, FovIsOpenAtZeroAnd180) {
+  expectLimits(
+      "fov", [](Parts& p, const std::string& v) { p.fov = v; },
+      {f9(kTiny), "90", f9(std::nextafter(180.0f, 0.0f))},
+      {"0", "-0", f9(-kTiny), "180", f9(std::nextafter(180.0f, 360.0f))},
+      "fov must be in (0, 180) degrees");
+}
+
+TEST(LoaderLimits, NearIsAboveZeroAndFarAboveNear) {
+  expectLimits(
+      "near", [](Parts& p, const std::string& v) { p.near = v; }, {f9(kTiny), "1", "999.99994"},
+      {"0", "-0", f9(-kTiny)}, "near must be > 0");
+  // far: the limit is near itself (refused), one float past it loads.
+  expectLimits(
+      "far", [](Parts& p, const std::string& v) { p.far = v; },
+      {f9(std::nextafter(1.0f, 2.0f)), f9(kFloatMax)}, {"1", f9(std::nextafter(1.0f, 0.0f)), "0"},
+      "far must be > near");
+}
+
+TEST(LoaderLimits, ShininessFromZeroUp) {
+  expectLimits(
+      "shininess", [](Parts& p, const std::string& v) { p.shininess = v; },
+      {"0", "-0", f9(kTiny), f9(kFloatMax)}, {f9(-kTiny), "-1"}, "shininess must be >= 0");
+}
+
+TEST(LoaderLimits, ReflectionInZeroToOne) {
+  expectLimits(
+      "reflection", [](Parts& p, const std::string& v) { p.reflection = v; },
+      {"0", "-0", f9(kTiny), "1", f9(std::nextafter(1.0f, 0.0f))},
+      {f9(-kTiny), f9(std::nextafter(1.0f, 2.0f)), "2"}, "reflection must be in [0, 1]");
+}
+
+TEST(LoaderLimits, RangeAboveZero) {
+  expectLimits(
+      "range", [](Parts& p, const std::string& v) { p.range = v; }, {f9(kTiny), "1", f9(kFloatMax)},
+      {"0", "-0", f9(-kTiny)}, "range must be > 0");
+}
+
+TEST(LoaderLimits, AttenuationTermsFromZeroUpNotAllZero) {
+  auto att = [](Parts& p, const std::string& v) { p.attenuation = v; };
+  expectLimits("attenuation", att,
+               {"constant='" + f9(kTiny) + "' linear='0' quadric='0'",
+                "constant='0' linear='" + f9(kTiny) + "' quadric='0'",
+                "constant='0' linear='0' quadric='" + f9(kTiny) + "'",
+                "constant='-0' linear='-0' quadric='1'", "constant='" + f9(kFloatMax) + "'"},
+               {"constant='" + f9(-kTiny) + "' linear='1'", "linear='" + f9(-kTiny) + "'",
+                "quadric='" + f9(-kTiny) + "'"},
+               "attenuation terms must be >= 0");
+  expectLimits("attenuation", att, {}, {"constant='0' linear='0' quadric='0'", "constant='-0'"},
+               "attenuation terms must not all be zero");
+}
+
+TEST(LoaderLimits, NumbersUpToTheLargestFloat) {
+  // The limit is what a float holds: FLT_MAX, exactly or as printed with 9 digits (a little above
+  // it as a double), and every double that rounds to it; refused from FLT_MAX + half an ulp
+  // (2^128 - 2^103, which rounds to infinity) on.
+  auto text = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  const double overflow = std::ldexp(1.0, 128) - std::ldexp(1.0, 103);
+  const std::string atMax = text(kFloatMax), lastBelow = text(std::nextafter(overflow, 0.0));
+  expectLimits(
+      "position x", [](Parts& p, const std::string& v) { p.x = v; },
+      {"0", "-0", f9(kTiny), f9(-kTiny), atMax, "-" + atMax, f9(kFloatMax), "-" + f9(kFloatMax),
+       lastBelow, "-" + lastBelow},
+      {text(overflow), "-" + text(overflow), "3.5e38", "1e39"}, "must be a finite number");
+  Parts p;
+  p.x = lastBelow;
+  EXPECT_EQ(parseScene(sceneXml(p), "b.xml").spheres.at(0).center.x, kFloatMax);
+}
+
+TEST(LoaderLimits, SphereCountUpToTheLimitItself) {
+  // The count reads the raw text, so commented-out spheres count too: a cheap way to put exactly
+  // the limit (2000000) and one past it in front of the check without building 2 M elements.
+  auto withSpheres = [](int n) {
+    std::string many;
+    many.reserve(size_t(n) * 10);
+    for (int i = 0; i < n; ++i) many += "<sphere/>\n";
+    return "<scene>\n<!--\n" + many +
+           "-->\n<camera><eye x='0' y='0' z='-1'/><target x='0' y='0' z='0'/>"
+           "</camera></scene>\n";
+  };
+  Collector warnings;
+  EXPECT_NO_THROW(parseScene(withSpheres(2000000), "limit.xml", warnings.sink()));
+  try {
+    parseScene(withSpheres(2000001), "past.xml", warnings.sink());
+    ADD_FAILURE() << "one past the sphere limit loaded";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()),
+               "past.xml:2000003: <sphere>: too many spheres (the limit is 2000000)");
+  }
+}
+
+TEST(LoaderLimits, FileSizeOnePastTheLimit) {
+  // 512 MiB + 1 byte (sparse): refused before a byte is read. The limit itself (512 MiB) is read
+  // whole, so that side is left to the comment at readFile: a test would read 512 MiB.
+  TempFolder dir;
+  const std::string big = dir.write("past.xml", "");
+  std::filesystem::resize_file(big, (std::uintmax_t(512) << 20) + 1);
+  try {
+    loadSceneOrConfig(big);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_HAS(std::string(e.what()), "past.xml: file too large (512 MiB; the limit is 512 MiB)");
+  }
+}
+
 }  // namespace tt

@@ -13,6 +13,18 @@ MUTANTS=(
   "src/backends/embree/embree_backend.cpp|p.tfar[i] = r.tMax;|p.tfar[i] = N == 16 ? r.tMax * 0.99f : r.tMax;|test_mutants|Mutants.ShadowBatchesHonourTMaxNearTheBlocker"
   "src/scene/loader.cpp|if (!(s.radius > 0.0f))|if (!(s.radius >= 0.0f))|test_mutants|Mutants.RadiusZeroIsRefusedAndTinyPositiveRadiiLoad"
   "src/render/subsample.cpp|> threshold) return false;|>= threshold) return false;|test_mutants|Mutants.SubSamplingFillsFlatSquaresAtThresholdZero"
+  "src/scene/loader.cpp|cam.fovDegrees < 180.0f|cam.fovDegrees <= 180.0f|test_loader|LoaderLimits.FovIsOpenAtZeroAnd180"
+  "src/scene/loader.cpp|if (!(cam.farPlane > cam.nearPlane))|if (!(cam.farPlane >= cam.nearPlane))|test_loader|LoaderLimits.NearIsAboveZeroAndFarAboveNear"
+  "src/scene/loader.cpp|m.reflection > 1.0f)|m.reflection >= 1.0f)|test_loader|LoaderLimits.ReflectionInZeroToOne"
+  "src/scene/loader.cpp|if (m.shininess < 0.0f)|if (m.shininess <= 0.0f)|test_loader|LoaderLimits.ShininessFromZeroUp"
+  "src/scene/loader.cpp|if (!(light.range > 0.0f))|if (!(light.range >= 0.0f))|test_loader|LoaderLimits.RangeAboveZero"
+  "src/scene/loader.cpp|light.attQuadric < 0.0f)|light.attQuadric < -1.0f)|test_loader|LoaderLimits.AttenuationTermsFromZeroUpNotAllZero"
+  "src/scene/loader.cpp|std::fabs(v) >= 0x1.ffffffp+127|std::fabs(v) > std::numeric_limits<float>::max()|test_loader|LoaderLimits.NumbersUpToTheLargestFloat"
+  "src/scene/loader.cpp|++count <= kMaxSpheres|++count < kMaxSpheres|test_loader|LoaderLimits.SphereCountUpToTheLimitItself"
+  "src/scene/loader.cpp|size > kMaxFileBytes|size > kMaxFileBytes + 1|test_loader|LoaderLimits.FileSizeOnePastTheLimit"
+  "src/compare/plot.cpp|for (const Box& b : placed) free = free && !overlaps(b, c);|for (const Box& b : placed) (void)b;|test_bench|BenchReport.TimeVsErrorLabelsNeverOverlap"
+  "src/compare/plot.cpp|f.r2 = sbb > 0 ? 1.0 - ssRes / sbb : kNaN;|f.r2 = sbb > 0 ? 1.0 - ssRes / (sbb + ssRes) : kNaN;|test_plot|PowerFit.HandComputedExponentAndR2"
+  "src/compare/bench.cpp|return flip ? r->truth.flip : r->truth.meanAbs;|return flip ? r->error.flip : r->error.meanAbs;|test_bench|BenchReport.TimeVsErrorPlotsTheErrorAgainstTheReference"
 )
 
 # Replaces the one occurrence of $2 by $3 in $1 (fails if it is not there exactly once).

@@ -152,7 +152,9 @@ float toNumber(const Source& src, const XMLElement* el, const char* name, const 
   const std::string quoted = "attribute '" + std::string(name) + "'";
   if (end == value || *end != '\0')
     fail(src, el, quoted + " is not a number (got '" + value + "')");
-  if (!std::isfinite(v) || std::fabs(v) > std::numeric_limits<float>::max())
+  // A float must hold it: refused from FLT_MAX + half an ulp (2^128 - 2^103) on, where rounding
+  // to float gives infinity; FLT_MAX as printed ("3.40282347e+38", above it as a double) loads.
+  if (!std::isfinite(v) || std::fabs(v) >= 0x1.ffffffp+127)
     fail(src, el, quoted + " must be a finite number (got '" + value + "')");
   return static_cast<float>(v);
 }
