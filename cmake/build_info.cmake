@@ -1,16 +1,27 @@
 # Build facts for `twintrace --version` and the bench JSON's context block, written at configure
-# time to <build>/generated/build_info.h: version (project()), git commit (short hash, "unknown"
-# outside git), build type, compiler, ISA (native or portable, with the -march the compiler uses).
+# time to <build>/generated/build_info.h: version (project()), build type, compiler, ISA (native or
+# portable, with the -march the compiler uses), and, through generated/git_commit.h, the git commit
+# at build time (short hash; from cmake/commit.txt in a `git archive` tarball; else "unknown").
 find_package(Git QUIET)
-set(TT_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _tt_commit
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _tt_git_rc)
-  if(_tt_git_rc EQUAL 0 AND _tt_commit)
-    set(TT_GIT_COMMIT "${_tt_commit}")
-  endif()
-endif()
+# The commit is not a configure-time fact: generated/git_commit.h is rewritten on every build
+# when HEAD moved (cmake/git_commit.cmake; build_info.h includes it).
+set(_tt_commit_args -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/git_commit.h
+    -DGIT=${GIT_EXECUTABLE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${_tt_commit_args} -P ${CMAKE_CURRENT_LIST_DIR}/git_commit.cmake)
+add_custom_target(tt_git_commit
+  COMMAND ${CMAKE_COMMAND} ${_tt_commit_args} -P ${CMAKE_CURRENT_LIST_DIR}/git_commit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/git_commit.h
+  COMMENT "" VERBATIM)
+# The targets whose sources include build_info.h wait for it; deferred to the end of the top
+# folder, where they exist.
+function(_tt_git_commit_dependencies)
+  foreach(_t tt_compare twintrace)
+    if(TARGET ${_t})
+      add_dependencies(${_t} tt_git_commit)
+    endif()
+  endforeach()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL _tt_git_commit_dependencies)
 
 if(TWINTRACE_NATIVE)
   set(TT_ISA_KIND "native")

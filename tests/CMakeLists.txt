@@ -26,3 +26,7 @@ add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_install.sh $
 # FLIP against NVIDIA's reference (flip-evaluator from PyPI, in a venv the script makes).
 add_test(NAME flip_nvidia COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_flip.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(flip_nvidia PROPERTIES TIMEOUT 600)
+
+# --version's commit (cmake/git_commit.cmake): HEAD at build time, rewritten only when HEAD
+# moves, and from cmake/commit.txt in a `git archive` tarball.
+add_test(NAME version_commit COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_version.sh)
