@@ -649,17 +649,17 @@ void writeScaleReport(const std::vector<ScalePoint>& points, const std::string& 
   }
   h << "</div>\n<table><tr><th>backend</th><th>spheres</th><th>median "
        "ms</th><th>min</th><th>max</th>"
-       "<th>build ms</th><th>peak RSS MB</th><th>above start MB</th><th></th></tr>\n";
+       "<th>build ms</th><th>peak RSS MB</th><th>above start MB</th></tr>\n";
   for (const ScalePoint& p : points) {
     h << "<tr><td>" << htmlEscape(p.backend) << "</td><td>" << p.n << "</td>";
     if (!p.skipped.empty()) {
-      h << "<td colspan='7' style='text-align:left'>" << htmlEscape(p.skipped) << "</td></tr>\n";
+      h << "<td colspan='6' style='text-align:left'>" << htmlEscape(p.skipped) << "</td></tr>\n";
       continue;
     }
     h << "<td>" << num(p.medianMs, "%.2f") << "</td><td>" << num(p.minMs, "%.2f") << "</td><td>"
       << num(p.maxMs, "%.2f") << "</td><td>" << num(p.buildMs, "%.1f") << "</td><td>"
       << num(p.peakRssMb, "%.1f") << "</td><td>" << num(p.peakRssMb - p.startRssMb, "%.1f")
-      << "</td><td></td></tr>\n";
+      << "</td></tr>\n";
   }
   h << "</table>\n</body></html>\n";
   util::writeTextAtomically((fs::path(dir) / "index.html").string(), h.str());
