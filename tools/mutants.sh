@@ -10,7 +10,7 @@ JOBS=${JOBS:-2}
 # file | exact text | replacement | test binary | gtest filter that must fail
 MUTANTS=(
   "src/render/tracer.cpp|light.attLinear * t.d + light.attQuadric * t.d * t.d)|light.attLinear * t.d)|test_mutants|Mutants.PhongWithLinearAndQuadraticAttenuation"
-  "src/backends/embree/embree_backend.cpp|p.tfar[i] = r.tMax;|p.tfar[i] = N == 16 ? r.tMax * 0.99f : r.tMax;|test_mutants|Mutants.ShadowBatchesHonourTMaxNearTheBlocker"
+  "src/backends/embree/embree_backend.cpp|p.tfar[i] = r.tMax;|p.tfar[i] = sizeof(p.tfar) == 16 * sizeof(float) ? r.tMax * 0.99f : r.tMax;|test_mutants|Mutants.ShadowBatchesHonourTMaxNearTheBlocker"
   "src/scene/loader.cpp|if (!(s.radius > 0.0f))|if (!(s.radius >= 0.0f))|test_mutants|Mutants.RadiusZeroIsRefusedAndTinyPositiveRadiiLoad"
   "src/render/subsample.cpp|> threshold) return false;|>= threshold) return false;|test_mutants|Mutants.SubSamplingFillsFlatSquaresAtThresholdZero"
   "src/scene/loader.cpp|cam.fovDegrees < 180.0f|cam.fovDegrees <= 180.0f|test_loader|LoaderLimits.FovIsOpenAtZeroAnd180"
@@ -41,13 +41,16 @@ PY
 
 cmake --preset ci >/dev/null
 survivors=0
+broken=0
 for m in "${MUTANTS[@]}"; do
   IFS='|' read -r file old new binary filter <<<"$m"
   cp "$file" "$file.orig"
   trap 'mv -f "$file.orig" "$file"; touch "$file"' EXIT
   mutate "$file" "$old" "$new"
-  cmake --build --preset ci -j "$JOBS" --target "$binary" >/dev/null
-  if "build/ci/tests/$binary" --gtest_filter="$filter" >/dev/null 2>&1; then
+  if ! cmake --build --preset ci -j "$JOBS" --target "$binary" >"build/ci/mutant_build.log" 2>&1; then
+    echo "NOBUILD   $file: '$old' -> '$new' (the mutant does not compile: build/ci/mutant_build.log)"
+    broken=$((broken + 1))
+  elif "build/ci/tests/$binary" --gtest_filter="$filter" >/dev/null 2>&1; then
     echo "SURVIVED  $file: '$old' -> '$new' ($filter passed)"
     survivors=$((survivors + 1))
   else
@@ -58,5 +61,5 @@ for m in "${MUTANTS[@]}"; do
   trap - EXIT
 done
 cmake --build --preset ci -j "$JOBS" >/dev/null  # the unmutated build again
-echo "mutants: ${#MUTANTS[@]} tried, $survivors survived"
-[ "$survivors" -eq 0 ]
+echo "mutants: ${#MUTANTS[@]} tried, $survivors survived, $broken did not compile"
+[ "$survivors" -eq 0 ] && [ "$broken" -eq 0 ]
