@@ -23,7 +23,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # only in the image module (src/core/oiio)
+find_package(PNG REQUIRED)          # writes PNG frames without OpenImageIO (core/image.cpp)
+find_package(OpenEXR 3 REQUIRED)    # writes EXR frames without OpenImageIO
 # The viewer's window (src/view/window): GLFW, OpenGL 2 and Dear ImGui, whose GLFW and OpenGL2
 # backends Debian ships as sources (compiled into the viewer, see src/CMakeLists.txt).
 find_package(glfw3 3.3 REQUIRED)
@@ -55,6 +57,10 @@ endif()
 
 include(GNUInstallDirs)
 set(TT_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/twintrace")
+# Run-time modules (the OpenImageIO module; a dispatch build's engines): PREFIX/lib/twintrace,
+# found from the binary by the relative path bin -> there (util/modules.cpp).
+set(TT_MODULE_SUBDIR "${CMAKE_INSTALL_LIBDIR}/twintrace")
+file(RELATIVE_PATH TT_MODULE_RELDIR "/p/${CMAKE_INSTALL_BINDIR}" "/p/${TT_MODULE_SUBDIR}")
 include(cmake/build_info.cmake)
 
 add_subdirectory(src)
@@ -63,6 +69,7 @@ add_subdirectory(src)
 # layout (scenes/, reference/, tools/presets.txt, tools/thesis_tables.txt), so one lookup rule
 # (bench::findDataFile) serves both.
 install(TARGETS twintrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS twintrace_oiio LIBRARY DESTINATION ${TT_MODULE_SUBDIR})
 install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})
 install(FILES tools/presets.txt tools/thesis_tables.txt DESTINATION ${TT_DATA_SUBDIR}/tools)
 

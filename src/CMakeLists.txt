@@ -16,9 +16,20 @@ endfunction()
 
 # String and file helpers (standard library only): the bottom layer, beneath core.
 tt_library(tt_util util)
+target_link_libraries(tt_util PUBLIC ${CMAKE_DL_LIBS})
+target_compile_definitions(tt_util PRIVATE TT_MODULE_RELDIR="${TT_MODULE_RELDIR}"
+                                           TT_MODULE_BUILDDIR="${CMAKE_CURRENT_BINARY_DIR}")
+
+# OpenImageIO in a module of its own (core/image_io.h), opened on first read or comparison: a
+# process that only writes frames never loads it. Beside the twintrace executable in the build.
+add_library(twintrace_oiio MODULE core/oiio/oiio_module.cpp)
+target_include_directories(twintrace_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(twintrace_oiio PRIVATE PkgConfig::OIIO twintrace_warnings)
+set_target_properties(twintrace_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 tt_library(tt_core core)
-target_link_libraries(tt_core PUBLIC glm::glm PkgConfig::OIIO)
+target_link_libraries(tt_core PUBLIC glm::glm PRIVATE PNG::PNG OpenEXR::OpenEXR)
+add_dependencies(tt_core twintrace_oiio)
 target_link_libraries(tt_core PUBLIC tt_util)
 
 tt_library(tt_scene scene)

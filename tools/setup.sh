@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(build-essential cmake ninja-build pkg-config python3
-          libembree-dev libtbb-dev libglm-dev libopenimageio-dev openimageio-tools
+          libembree-dev libtbb-dev libglm-dev libopenimageio-dev openimageio-tools libpng-dev libopenexr-dev
           libtinyxml2-dev libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
           python3-venv python3-pip
           libglfw3-dev libgl-dev libimgui-dev xvfb xauth xdotool libgl1-mesa-dri)  # viewer + its window tests

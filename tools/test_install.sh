@@ -9,7 +9,7 @@ tmp=$(mktemp -d /tmp/tt_install.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 prefix="$tmp/prefix"
 cmake --install "$build" --prefix "$prefix" >/dev/null
-for f in bin/twintrace share/twintrace/reference/manifest.txt share/twintrace/reference/scene1.png \
+for f in bin/twintrace lib/twintrace/libtwintrace_oiio.so share/twintrace/reference/manifest.txt share/twintrace/reference/scene1.png \
          share/twintrace/scenes/scene1_config.xml share/twintrace/tools/presets.txt \
          share/twintrace/tools/thesis_tables.txt; do
   [ -e "$prefix/$f" ] || { echo "test_install: $f is not installed" >&2; exit 1; }
@@ -18,6 +18,7 @@ mkdir "$tmp/elsewhere"
 cd "$tmp/elsewhere"
 tt="$prefix/bin/twintrace"
 "$tt" --version
+# Reading images (regress, diff) opens the OpenImageIO module from PREFIX/lib/twintrace.
 # The default manifest: the installed one (nothing in this folder, no source tree above it).
 "$tt" regress --quiet
 # --root names the data folder explicitly; any folder works.
@@ -25,4 +26,7 @@ tt="$prefix/bin/twintrace"
 # The presets and scenes are found too.
 "$tt" bench --list-presets >/dev/null
 "$tt" render "$prefix/share/twintrace/scenes/scene2_config.xml" --width 32 --height 24 --preset lossless -o x.png
+# ... the installed module, not the build tree's.
+LD_DEBUG=files "$tt" diff x.png x.png 2>&1 >/dev/null | grep -q "file=$prefix/lib/twintrace/libtwintrace_oiio.so" ||
+  { echo "test_install: diff did not open $prefix/lib/twintrace/libtwintrace_oiio.so" >&2; exit 1; }
 echo "test_install: ok"

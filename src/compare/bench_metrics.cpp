@@ -5,27 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 namespace tt {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-OIIO::ImageBuf toBuf(const Image& img, bool clamp) {
-  OIIO::ImageSpec spec(img.width(), img.height(), 3, OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buf(spec);
-  std::vector<float> data(size_t(img.width()) * img.height() * 3);
-  for (size_t i = 0; i < img.pixels().size(); ++i)
-    for (int c = 0; c < 3; ++c)
-      data[i * 3 + c] = clamp ? std::clamp(img.pixels()[i][c], 0.0f, 1.0f) : img.pixels()[i][c];
-  if (!data.empty())
-    buf.set_pixels(OIIO::ROI(0, img.width(), 0, img.height(), 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
-                   data.data());
-  return buf;
-}
 
 // One channel plane, row-major.
 struct Plane {
@@ -41,7 +25,8 @@ struct Plane {
 
 // Separable correlation: rows with kx, then columns with ky (both 2r+1 taps), border replicate.
 // Equal to the 2D correlation with kx(i)*ky(j), replicate borders included.
-Plane sepFilter(const Plane& in, const std::vector<double>& kx, const std::vector<double>& ky, int r) {
+Plane sepFilter(const Plane& in, const std::vector<double>& kx, const std::vector<double>& ky,
+                int r) {
   Plane tmp(in.w, in.h), out(in.w, in.h);
   for (int y = 0; y < in.h; ++y)
     for (int x = 0; x < in.w; ++x) {
@@ -61,7 +46,9 @@ Plane sepFilter(const Plane& in, const std::vector<double>& kx, const std::vecto
 // Colour transforms (sRGB primaries, D65 white).
 constexpr double kWhite[3] = {0.950428545, 1.0, 1.088900371};
 
-double srgbToLinear(double c) { return c > 0.04045 ? std::pow((c + 0.055) / 1.055, 2.4) : c / 12.92; }
+double srgbToLinear(double c) {
+  return c > 0.04045 ? std::pow((c + 0.055) / 1.055, 2.4) : c / 12.92;
+}
 
 void linToXyz(const double rgb[3], double xyz[3]) {
   xyz[0] = (10135552.0 * rgb[0] + 8788810.0 * rgb[1] + 4435075.0 * rgb[2]) / 24577794.0;
@@ -114,9 +101,9 @@ double hyab(const double a[3], const double b[3]) {
 // visual angle, the 2D kernel normalised to unit sum; all three share the radius of the widest.
 // Each Gaussian is separable, so the filter is a weighted sum of separable passes.
 Plane csfFilter(const Plane& in, double ppd, int channel) {
-  static const double p[3][4] = {{1.0, 0.0047, 0.0, 1e-5},   // achromatic
-                                 {1.0, 0.0053, 0.0, 1e-5},   // red-green
-                                 {34.1, 0.04, 13.5, 0.025}}; // blue-yellow
+  static const double p[3][4] = {{1.0, 0.0047, 0.0, 1e-5},    // achromatic
+                                 {1.0, 0.0053, 0.0, 1e-5},    // red-green
+                                 {34.1, 0.04, 13.5, 0.025}};  // blue-yellow
   const int r = int(std::ceil(3.0 * std::sqrt(0.04 / (2.0 * kPi * kPi)) * ppd));
   const double* c = p[channel];
   std::vector<double> e[2];
@@ -162,7 +149,7 @@ void featureKernels(double ppd, bool edge, std::vector<double>& h, std::vector<d
 }
 
 struct Prepared {
-  Plane hl, ha, hb;  // Hunt-adjusted L*a*b* of the CSF-filtered image
+  Plane hl, ha, hb;   // Hunt-adjusted L*a*b* of the CSF-filtered image
   Plane edge, point;  // feature magnitudes of the normalised achromatic channel
   Prepared(int w, int h) : hl(w, h), ha(w, h), hb(w, h), edge(w, h), point(w, h) {}
 };
@@ -213,7 +200,9 @@ Prepared prepare(const Image& img, double ppd) {
 
 }  // namespace
 
-double flipDefaultPixelsPerDegree() { return 0.7 * 3840.0 / 0.7 * kPi / 180.0; }
+double flipDefaultPixelsPerDegree() {
+  return 0.7 * 3840.0 / 0.7 * kPi / 180.0;
+}
 
 std::vector<float> flipErrorMap(const Image& reference, const Image& test, double ppd) {
   if (reference.width() != test.width() || reference.height() != test.height())
@@ -232,7 +221,8 @@ std::vector<float> flipErrorMap(const Image& reference, const Image& test, doubl
     const double e = std::pow(hyab(la, lb), qc);
     const double ec = e < pc * cmax ? pt / (pc * cmax) * e
                                     : pt + (e - pc * cmax) / (cmax - pc * cmax) * (1.0 - pt);
-    const double df = std::max(std::abs(a.edge.v[i] - b.edge.v[i]), std::abs(a.point.v[i] - b.point.v[i]));
+    const double df =
+        std::max(std::abs(a.edge.v[i] - b.edge.v[i]), std::abs(a.point.v[i] - b.point.v[i]));
     const double ef = std::pow(df / std::sqrt(2.0), qf);
     out[i] = float(std::clamp(std::pow(ec, 1.0 - ef), 0.0, 1.0));
   }
@@ -270,24 +260,27 @@ Image flipMapImage(const Image& reference, const Image& test, double ppd) {
   return out;
 }
 
-PixelDiff diffPixels(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, float fail, float warn) {
-  const auto r = OIIO::ImageBufAlgo::compare(a, b, fail, warn);
+PixelDiff diffPixels(const imageio::Pixels& a, const imageio::Pixels& b, float fail, float warn) {
+  imageio::Comparison r;
+  std::string error;
+  if (!imageio::api().compare(a, b, fail, warn, r, error))
+    throw std::runtime_error("compare: " + error);
   PixelDiff d;
-  d.meanError = r.meanerror;
-  d.rmsError = r.rms_error;
-  d.psnr = r.rms_error > 0.0 ? r.PSNR : std::numeric_limits<double>::infinity();
-  d.maxError = r.maxerror;
-  d.maxX = r.maxx;
-  d.maxY = r.maxy;
-  d.overFail = uint64_t(r.nfail);
-  d.overWarn = uint64_t(r.nwarn);
+  d.meanError = r.meanError;
+  d.rmsError = r.rmsError;
+  d.psnr = r.rmsError > 0.0 ? r.psnr : std::numeric_limits<double>::infinity();
+  d.maxError = r.maxError;
+  d.maxX = r.maxX;
+  d.maxY = r.maxY;
+  d.overFail = r.nfail;
+  d.overWarn = r.nwarn;
   return d;
 }
 
 PixelDiff diffPixels(const Image& a, const Image& b, float fail, float warn, bool clamp) {
   if (a.width() != b.width() || a.height() != b.height())
     throw std::invalid_argument("compare: images differ in size");
-  return diffPixels(toBuf(a, clamp), toBuf(b, clamp), fail, warn);
+  return diffPixels(toPixels(a, clamp), toPixels(b, clamp), fail, warn);
 }
 
 ErrorMetrics errorMetrics(const Image& reference, const Image& test, bool withFlip) {

@@ -1,19 +1,13 @@
 // Image comparison: one pixel-difference pass (OpenImageIO's compare) that bench, regress and
 // diff all use, and the error metrics of `twintrace bench`: that pass's mean, RMS, PSNR, max,
-// pixels over a threshold, and mean LDR-FLIP (Andersson et al. 2020, "FLIP: A Difference Evaluator for
-// Alternating Images"), implemented here from the paper because OpenImageIO 2.4 has none.
+// pixels over a threshold, and mean LDR-FLIP (Andersson et al. 2020, "FLIP: A Difference Evaluator
+// for Alternating Images"), implemented here from the paper because OpenImageIO 2.4 has none.
 #pragma once
-
-#include <OpenImageIO/oiioversion.h>
 
 #include <cstdint>
 #include <vector>
 
 #include "core/image.h"
-
-OIIO_NAMESPACE_BEGIN
-class ImageBuf;
-OIIO_NAMESPACE_END
 
 namespace tt {
 
@@ -21,25 +15,26 @@ namespace tt {
 struct PixelDiff {
   double meanError = 0.0;  // mean absolute channel difference
   double rmsError = 0.0;
-  double psnr = 0.0;       // dB, +inf when the images are equal
-  double maxError = 0.0;   // largest channel difference, at (maxX, maxY)
+  double psnr = 0.0;      // dB, +inf when the images are equal
+  double maxError = 0.0;  // largest channel difference, at (maxX, maxY)
   int maxX = 0, maxY = 0;
-  uint64_t overFail = 0;   // pixels with a channel difference over `fail`
-  uint64_t overWarn = 0;   // pixels with a channel difference over `warn`
+  uint64_t overFail = 0;  // pixels with a channel difference over `fail`
+  uint64_t overWarn = 0;  // pixels with a channel difference over `warn`
 };
 
-// ImageBufAlgo::compare(a, b, fail, warn): the single pass every comparison here is built on.
-PixelDiff diffPixels(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, float fail, float warn);
+// ImageBufAlgo::compare(a, b, fail, warn) (in the image module): the single pass every comparison
+// here is built on. Throws std::runtime_error when the module fails.
+PixelDiff diffPixels(const imageio::Pixels& a, const imageio::Pixels& b, float fail, float warn);
 // The same over two images of the same size (RGB floats), clamped to [0, 1] first when `clamp`.
 PixelDiff diffPixels(const Image& a, const Image& b, float fail, float warn, bool clamp);
 
 struct ErrorMetrics {
-  double meanAbs = 0.0;   // mean absolute error over pixels and channels
+  double meanAbs = 0.0;  // mean absolute error over pixels and channels
   double rmse = 0.0;
-  double psnr = 0.0;      // dB; +inf when the images are equal
-  double maxError = 0.0;  // largest channel difference
+  double psnr = 0.0;        // dB; +inf when the images are equal
+  double maxError = 0.0;    // largest channel difference
   uint64_t pixelsOver = 0;  // pixels with a channel difference over 1/255
-  double flip = 0.0;      // mean LDR-FLIP in [0, 1]; NaN when not measured (withFlip false)
+  double flip = 0.0;        // mean LDR-FLIP in [0, 1]; NaN when not measured (withFlip false)
 };
 
 // Compares `test` with `reference` (same size), both clamped to [0, 1] first (what a PNG shows).
@@ -62,6 +57,5 @@ Color magma(float v);
 // The FLIP error map of two images as a magma-coloured image (what NVIDIA's flip writes).
 Image flipMapImage(const Image& reference, const Image& test,
                    double pixelsPerDegree = flipDefaultPixelsPerDegree());
-
 
 }  // namespace tt

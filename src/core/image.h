@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/color.h"
+#include "core/image_io.h"
 
 namespace tt {
 
@@ -24,12 +26,23 @@ class Image {
   std::vector<Color> px_;
 };
 
-// Writes PNG (clamped to [0,1], x255 rounded, no gamma) or EXR (floats), by the path's extension,
-// through a temporary file in the same folder renamed on success: a failure leaves no file and
-// an existing file is replaced only on success. Throws std::runtime_error naming the path.
+// Writes PNG (clamped to [0,1], x255 rounded, no gamma; libpng) or EXR (floats; OpenEXR), by the
+// path's extension, through a temporary file in the same folder renamed on success: a failure
+// leaves no file and an existing file is replaced only on success. The files equal what
+// OpenImageIO writes (tests/test_image.cpp), without loading it. Throws std::runtime_error naming
+// the path.
 void writeImage(const Image& img, const std::string& path);
 
-// Reads any image OpenImageIO reads, as float RGB. Throws std::runtime_error naming the path.
+// Reads any image OpenImageIO reads (through its module, core/image_io.h), as float RGB. Throws
+// std::runtime_error naming the path.
 Image readImage(const std::string& path);
+
+// The PNG's bytes: RGB interleaved, round(clamp(c, 0, 1) * 255).
+std::vector<uint8_t> toBytes(const Image& img);
+
+// Module pixels as float RGB (one channel: grey; more than three: the first three), and back
+// (clamped to [0, 1] when `clamp`).
+Image toImage(const imageio::Pixels& p);
+imageio::Pixels toPixels(const Image& img, bool clamp = false);
 
 }  // namespace tt
