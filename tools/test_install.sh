@@ -27,6 +27,7 @@ tt="$prefix/bin/twintrace"
 "$tt" bench --list-presets >/dev/null
 "$tt" render "$prefix/share/twintrace/scenes/scene2_config.xml" --width 32 --height 24 --preset lossless -o x.png
 # ... the installed module, not the build tree's.
-LD_DEBUG=files "$tt" diff x.png x.png 2>&1 >/dev/null | grep -q "file=$prefix/lib/twintrace/libtwintrace_oiio.so" ||
+opened=$(LD_DEBUG=files "$tt" diff x.png x.png 2>&1 >/dev/null)
+grep -q "file=$prefix/lib/twintrace/libtwintrace_oiio.so" <<<"$opened" ||
   { echo "test_install: diff did not open $prefix/lib/twintrace/libtwintrace_oiio.so" >&2; exit 1; }
 echo "test_install: ok"
