@@ -13,6 +13,7 @@ option(TWINTRACE_WERROR "Treat compiler warnings as errors" OFF)
 option(TWINTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TWINTRACE_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(TWINTRACE_TSAN "Build with ThreadSanitizer" OFF)
+option(TWINTRACE_DISPATCH "One engine module per ISA path (SSE4.2/AVX2/AVX-512) chosen at start" OFF)
 
 find_package(embree 3.0 REQUIRED)
 find_package(glm REQUIRED)
@@ -69,7 +70,7 @@ add_subdirectory(src)
 # layout (scenes/, reference/, tools/presets.txt, tools/thesis_tables.txt), so one lookup rule
 # (bench::findDataFile) serves both.
 install(TARGETS twintrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS twintrace_oiio LIBRARY DESTINATION ${TT_MODULE_SUBDIR})
+install(TARGETS twintrace_oiio ${TT_ENGINE_MODULES} LIBRARY DESTINATION ${TT_MODULE_SUBDIR})
 install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})
 install(FILES tools/presets.txt tools/thesis_tables.txt DESTINATION ${TT_DATA_SUBDIR}/tools)
 

@@ -6,19 +6,8 @@ add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
 
-function(tt_library name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  add_library(${name} STATIC ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE twintrace_warnings)
-  add_dependencies(${name} tt_layer_check)
-endfunction()
-
-# String and file helpers (standard library only): the bottom layer, beneath core.
-tt_library(tt_util util)
-target_link_libraries(tt_util PUBLIC ${CMAKE_DL_LIBS})
-target_compile_definitions(tt_util PRIVATE TT_MODULE_RELDIR="${TT_MODULE_RELDIR}"
-                                           TT_MODULE_BUILDDIR="${CMAKE_CURRENT_BINARY_DIR}")
+# The OpenImageIO module and the folders modules are looked for in (util/modules.cpp).
+set(TT_MODULE_DEFS TT_MODULE_RELDIR="${TT_MODULE_RELDIR}" TT_MODULE_BUILDDIR="${CMAKE_CURRENT_BINARY_DIR}")
 
 # OpenImageIO in a module of its own (core/image_io.h), opened on first read or comparison: a
 # process that only writes frames never loads it. Beside the twintrace executable in the build.
@@ -27,59 +16,133 @@ target_include_directories(twintrace_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(twintrace_oiio PRIVATE PkgConfig::OIIO twintrace_warnings)
 set_target_properties(twintrace_oiio PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
-tt_library(tt_core core)
-target_link_libraries(tt_core PUBLIC glm::glm PRIVATE PNG::PNG OpenEXR::OpenEXR)
-add_dependencies(tt_core twintrace_oiio)
-target_link_libraries(tt_core PUBLIC tt_util)
-
-tt_library(tt_scene scene)
-target_link_libraries(tt_scene PUBLIC tt_core PRIVATE tinyxml2::tinyxml2)
-
-tt_library(tt_backend_common backends/common)
-target_link_libraries(tt_backend_common PUBLIC tt_scene)
-
-tt_library(tt_thesis backends/thesis)
-target_link_libraries(tt_thesis PUBLIC tt_backend_common PRIVATE TBB::tbb)
-
-tt_library(tt_embree backends/embree)
-target_link_libraries(tt_embree PUBLIC tt_backend_common PRIVATE embree)
-
-tt_library(tt_reference backends/reference)
-target_link_libraries(tt_reference PUBLIC tt_backend_common)
-
-tt_library(tt_backends backends)
-target_link_libraries(tt_backends PUBLIC tt_backend_common PRIVATE tt_thesis tt_embree tt_reference)
-
-tt_library(tt_render render)
-target_link_libraries(tt_render PUBLIC tt_backends TBB::tbb)
-
-tt_library(tt_compare compare)
-target_link_libraries(tt_compare PUBLIC tt_render nlohmann_json::nlohmann_json PRIVATE tt_scene)
-# build_info.h (cmake/build_info.cmake): version, commit, build type and flags for the JSON context.
-target_include_directories(tt_compare PUBLIC ${PROJECT_BINARY_DIR}/generated)
-
-# The viewer without its window (frame loop, camera, compare views, benchmark): tested headless.
-tt_library(tt_view view)
-target_link_libraries(tt_view PUBLIC tt_compare)
-
 # The viewer's window: GLFW + OpenGL 2 + Dear ImGui. ImGui's two backends are third-party sources,
-# compiled without the project's warnings.
+# compiled without the project's warnings (once: no ISA-dependent code).
 set(TT_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 add_library(tt_imgui_backends STATIC ${TT_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
                                      ${TT_IMGUI_BACKENDS}/imgui_impl_opengl2.cpp)
 target_include_directories(tt_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
 target_link_libraries(tt_imgui_backends PUBLIC PkgConfig::IMGUI glfw OpenGL::GL)
-tt_library(tt_view_window view/window)
-target_link_libraries(tt_view_window PUBLIC tt_view PRIVATE tt_imgui_backends)
+set_target_properties(tt_imgui_backends PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# Everything a verb or a test links: the top library.
-add_library(twintrace_lib INTERFACE)
-target_link_libraries(twintrace_lib INTERFACE tt_compare tt_view)
+# One engine library: NAME+TT_SFX from the folder DIR, compiled with TT_OPTS and TT_DEFS.
+function(tt_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_library(${name}${TT_SFX} STATIC ${srcs})
+  target_include_directories(${name}${TT_SFX} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name}${TT_SFX} PRIVATE twintrace_warnings)
+  target_compile_options(${name}${TT_SFX} PRIVATE ${TT_OPTS})
+  target_compile_definitions(${name}${TT_SFX} PRIVATE ${TT_DEFS})
+  if(TWINTRACE_DISPATCH)  # linked into shared engine modules: PIC, nothing exported
+    set_target_properties(${name}${TT_SFX} PROPERTIES POSITION_INDEPENDENT_CODE ON
+      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  endif()
+  add_dependencies(${name}${TT_SFX} tt_layer_check)
+endfunction()
+
+# The engine: every layer, one static library per folder, names suffixed by TT_SFX, each compiled
+# with the extra options TT_OPTS and definitions TT_DEFS (a dispatch build's ISA path).
+macro(tt_engine)
+  # String, file and module helpers (standard library + dlfcn): the bottom layer, beneath core.
+  tt_library(tt_util util)
+  target_link_libraries(tt_util${TT_SFX} PUBLIC ${CMAKE_DL_LIBS})
+  target_compile_definitions(tt_util${TT_SFX} PRIVATE ${TT_MODULE_DEFS})
+
+  tt_library(tt_core core)
+  target_link_libraries(tt_core${TT_SFX} PUBLIC glm::glm tt_util${TT_SFX} PRIVATE PNG::PNG OpenEXR::OpenEXR)
+  add_dependencies(tt_core${TT_SFX} twintrace_oiio)
+
+  tt_library(tt_scene scene)
+  target_link_libraries(tt_scene${TT_SFX} PUBLIC tt_core${TT_SFX} PRIVATE tinyxml2::tinyxml2)
+
+  tt_library(tt_backend_common backends/common)
+  target_link_libraries(tt_backend_common${TT_SFX} PUBLIC tt_scene${TT_SFX})
+
+  tt_library(tt_thesis backends/thesis)
+  target_link_libraries(tt_thesis${TT_SFX} PUBLIC tt_backend_common${TT_SFX} PRIVATE TBB::tbb)
+
+  tt_library(tt_embree backends/embree)
+  target_link_libraries(tt_embree${TT_SFX} PUBLIC tt_backend_common${TT_SFX} PRIVATE embree)
+
+  tt_library(tt_reference backends/reference)
+  target_link_libraries(tt_reference${TT_SFX} PUBLIC tt_backend_common${TT_SFX})
+
+  tt_library(tt_backends backends)
+  target_link_libraries(tt_backends${TT_SFX} PUBLIC tt_backend_common${TT_SFX}
+                        PRIVATE tt_thesis${TT_SFX} tt_embree${TT_SFX} tt_reference${TT_SFX})
+
+  tt_library(tt_render render)
+  target_link_libraries(tt_render${TT_SFX} PUBLIC tt_backends${TT_SFX} TBB::tbb)
+
+  tt_library(tt_compare compare)
+  target_link_libraries(tt_compare${TT_SFX} PUBLIC tt_render${TT_SFX} nlohmann_json::nlohmann_json
+                        PRIVATE tt_scene${TT_SFX})
+  # build_info.h (cmake/build_info.cmake): version, commit, build type and flags for the JSON context.
+  target_include_directories(tt_compare${TT_SFX} PUBLIC ${PROJECT_BINARY_DIR}/generated)
+
+  # The viewer without its window (frame loop, camera, compare views, benchmark): tested headless.
+  tt_library(tt_view view)
+  target_link_libraries(tt_view${TT_SFX} PUBLIC tt_compare${TT_SFX})
+
+  tt_library(tt_view_window view/window)
+  target_link_libraries(tt_view_window${TT_SFX} PUBLIC tt_view${TT_SFX} PRIVATE tt_imgui_backends)
+
+  # Everything a verb or a test links: the top library.
+  add_library(twintrace_lib${TT_SFX} INTERFACE)
+  target_link_libraries(twintrace_lib${TT_SFX} INTERFACE tt_compare${TT_SFX} tt_view${TT_SFX})
+endmacro()
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
-add_executable(twintrace ${TT_APP_SOURCES})
-target_link_libraries(twintrace PRIVATE twintrace_lib tt_view_window CLI11::CLI11 twintrace_warnings)
+list(REMOVE_ITEM TT_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/launcher.cpp)
 
+if(NOT TWINTRACE_DISPATCH)
+  set(TT_SFX "")
+  set(TT_OPTS "")
+  set(TT_DEFS "")
+  tt_engine()
+  add_executable(twintrace ${TT_APP_SOURCES})
+  target_link_libraries(twintrace PRIVATE twintrace_lib tt_view_window CLI11::CLI11 twintrace_warnings)
+else()
+  # Runtime ISA dispatch (issue 13): the whole engine once per ISA path (name=-march), each a
+  # self-contained shared module libtwintrace_engine_NAME.so exporting only twintrace_engine_main
+  # (hidden visibility, -Bsymbolic, static libraries' symbols excluded: no inline function
+  # compiled for one -march can stand in for another's), and the twintrace executable a small
+  # launcher (app/launcher.cpp) that picks the best path the CPU runs (cpuid; TWINTRACE_ISA
+  # forces one) and opens it. The tests link the lowest path's libraries (no suffix).
+  set(TT_ISA_PATHS "sse4.2=x86-64-v2" "avx2=x86-64-v3" "avx512=x86-64-v4")
+  set(TT_ISA_NAMES "")
+  set(TT_ENGINE_MODULES "")
+  foreach(path ${TT_ISA_PATHS})
+    string(REPLACE "=" ";" pair ${path})
+    list(GET pair 0 isa)
+    list(GET pair 1 march)
+    if(TT_ISA_NAMES)
+      string(MAKE_C_IDENTIFIER "_${isa}" TT_SFX)
+    else()
+      set(TT_SFX "")  # the lowest path: the libraries the tests link
+    endif()
+    list(APPEND TT_ISA_NAMES ${isa})
+    set(TT_OPTS -march=${march})
+    set(TT_DEFS TT_ISA_PATH="${isa}" TT_ISA_MARCH="${march}")
+    tt_engine()
+    add_library(twintrace_engine_${isa} MODULE ${TT_APP_SOURCES})
+    target_compile_options(twintrace_engine_${isa} PRIVATE ${TT_OPTS})
+    target_compile_definitions(twintrace_engine_${isa} PRIVATE TT_ENGINE_MODULE ${TT_DEFS})
+    target_link_libraries(twintrace_engine_${isa} PRIVATE twintrace_lib${TT_SFX} tt_view_window${TT_SFX}
+                          CLI11::CLI11 twintrace_warnings -Wl,-Bsymbolic -Wl,--exclude-libs,ALL)
+    set_target_properties(twintrace_engine_${isa} PROPERTIES CXX_VISIBILITY_PRESET hidden
+                          VISIBILITY_INLINES_HIDDEN ON PREFIX "lib")
+    list(APPEND TT_ENGINE_MODULES twintrace_engine_${isa})
+  endforeach()
+  string(REPLACE ";" "," TT_ISA_LIST "${TT_ISA_NAMES}")
+  add_executable(twintrace app/launcher.cpp util/modules.cpp)
+  target_include_directories(twintrace PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(twintrace PRIVATE ${TT_MODULE_DEFS} TT_ISA_LIST="${TT_ISA_LIST}")
+  target_link_libraries(twintrace PRIVATE ${CMAKE_DL_LIBS} twintrace_warnings)
+  add_dependencies(twintrace ${TT_ENGINE_MODULES} twintrace_oiio)
+  set(TT_ENGINE_MODULES ${TT_ENGINE_MODULES} PARENT_SCOPE)
+  set(TT_ISA_LIST ${TT_ISA_LIST} PARENT_SCOPE)
+endif()
 
 # Google Benchmark micro-benchmarks (issue 6): built when libbenchmark-dev is installed, never
 # run by CTest. build/<dir>/src/twintrace_microbench

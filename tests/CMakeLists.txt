@@ -9,6 +9,9 @@ foreach(src ${TT_TESTS})
     TT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TT_BINARY="$<TARGET_FILE:twintrace>")
   add_dependencies(${name} twintrace)
+  if(TWINTRACE_DISPATCH)  # test_app forces each ISA path
+    target_compile_definitions(${name} PRIVATE TT_DISPATCH_ISAS="${TT_ISA_LIST}")
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
 

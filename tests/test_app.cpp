@@ -1,14 +1,13 @@
 // The command line as a user runs it: render, diff and their exit codes and files.
 #include <gtest/gtest.h>
-
-#include "support.h"
-
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "support.h"
 
 namespace fs = std::filesystem;
 
@@ -20,7 +19,9 @@ const std::string kScenes = std::string(TT_SOURCE_DIR) + "/scenes/";
 using Result = tt::testing::CmdResult;
 using tt::testing::TempDir;
 
-Result run(const std::string& args) { return tt::testing::runTwintrace(args); }
+Result run(const std::string& args) {
+  return tt::testing::runTwintrace(args);
+}
 
 }  // namespace
 
@@ -51,14 +52,17 @@ TEST(App, DiffExitCodesFollowIdiff) {
   TempDir d("app");
   const std::string a = d / "a.png", b = d / "b.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 -o " + a).code, 0);
-  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b).code, 0);
-  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                               // fails
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);     // only warns
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);        // passes
+  ASSERT_EQ(
+      run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b)
+          .code,
+      0);
+  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                            // fails
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);  // only warns
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);     // passes
   const std::string small = d / "s.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 -o " + small).code, 0);
-  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                           // sizes differ
-  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);             // unreadable
+  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                // sizes differ
+  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);  // unreadable
 }
 
 TEST(App, FailedRenderLeavesNoFile) {
@@ -66,7 +70,8 @@ TEST(App, FailedRenderLeavesNoFile) {
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 0);
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "x.bmpx")).code, 0);
   EXPECT_NE(run("render " + kScenes + "missing.xml -o " + (d / "y.png")).code, 0);
-  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code, 0);
+  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code,
+            0);
   EXPECT_TRUE(fs::is_empty(d.path()));
 }
 
@@ -82,7 +87,8 @@ TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
 
 TEST(App, ConfigFileRendersItsScene) {
   TempDir d("app");
-  const Result r = run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
+  const Result r =
+      run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 }
@@ -101,8 +107,9 @@ TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
 
 TEST(App, ExplainAndStatsReportTheThesisCounts) {
   TempDir d("app");
-  const Result r = run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
-                       (d / "e.png"));
+  const Result r =
+      run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
+          (d / "e.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("light loops for 26 of 122 objects"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("26 beyond every light"), std::string::npos) << r.out;
@@ -112,12 +119,100 @@ TEST(App, ExplainAndStatsReportTheThesisCounts) {
 // --repeat with an even count: the median is the mean of the two middle frames (it was the upper).
 TEST(App, RepeatMedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
   TempDir dir("repeat");
-  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " + (dir / "r.png"));
+  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " +
+                       (dir / "r.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   double median = 0, lo = 0, hi = 0;
   const size_t at = r.out.find("backend thesis, ");
   ASSERT_NE(at, std::string::npos) << r.out;
-  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)", &median, &lo, &hi), 3)
+  ASSERT_EQ(
+      std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)",
+                  &median, &lo, &hi),
+      3)
       << r.out;
   EXPECT_NEAR(median, 0.5 * (lo + hi), 0.006);
 }
+
+#ifdef TT_DISPATCH_ISAS
+// A dispatch build (TWINTRACE_DISPATCH): every ISA path this CPU runs, forced with
+// TWINTRACE_ISA, renders bit for bit the image of the default path (EXR: every float bit), on
+// every backend and with the lossless switches on; a path the CPU cannot run, or one the build
+// does not have, is refused with a usage error; --version names the path.
+#include <cstring>
+
+#include "core/image.h"
+
+namespace {
+
+bool cpuRuns(const std::string& isa) {
+  __builtin_cpu_init();
+  if (isa == "sse4.2") return __builtin_cpu_supports("x86-64-v2");
+  if (isa == "avx2") return __builtin_cpu_supports("x86-64-v3");
+  if (isa == "avx512") return __builtin_cpu_supports("x86-64-v4");
+  ADD_FAILURE() << "unknown path " << isa;
+  return false;
+}
+
+Result runIsa(const std::string& isa, const std::string& args) {
+  return tt::testing::runShell("TWINTRACE_ISA=" + isa + " " + kBin + " " + args);
+}
+
+bool sameBits(const tt::Image& a, const tt::Image& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         !std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(tt::Color));
+}
+
+}  // namespace
+
+TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
+  TempDir d("dispatch");
+  std::vector<std::string> paths;
+  for (std::string list = TT_DISPATCH_ISAS; !list.empty();) {
+    const size_t comma = list.find(',');
+    paths.push_back(list.substr(0, comma));
+    list = comma == std::string::npos ? "" : list.substr(comma + 1);
+  }
+  ASSERT_EQ(paths.size(), 3u);
+  // The default is the best path the CPU runs.
+  std::string best;
+  for (const std::string& p : paths)
+    if (cpuRuns(p)) best = p;
+  const Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("isa dispatch " + best + " "), std::string::npos) << v.out;
+
+  const std::string cases[] = {
+      "scene1.xml --width 96 --height 72",
+      "scene2_config.xml --width 96 --height 72 --preset lossless",
+      "scene3.xml --width 96 --height 72 --preset fast",
+      "scene3.xml --width 64 --height 48 --backend embree",
+      "scene3.xml --width 64 --height 48 --backend embree-native",
+      "scene1.xml --width 48 --height 36 --backend reference",
+  };
+  int rendered = 0;
+  for (size_t c = 0; c < std::size(cases); ++c) {
+    const std::string ref = d / ("ref" + std::to_string(c) + ".exr");
+    const Result r = run("render " + kScenes + cases[c] + " -o " + ref);
+    ASSERT_EQ(r.code, 0) << cases[c] << "\n" << r.out;
+    for (const std::string& p : paths) {
+      const std::string out = d / (p + std::to_string(c) + ".exr");
+      const Result f = runIsa(p, "render " + kScenes + cases[c] + " -o " + out);
+      if (!cpuRuns(p)) {
+        EXPECT_EQ(f.code, 64) << p << ": " << f.out;
+        EXPECT_NE(f.out.find("does not run"), std::string::npos) << f.out;
+        continue;
+      }
+      ASSERT_EQ(f.code, 0) << p << " " << cases[c] << "\n" << f.out;
+      EXPECT_TRUE(sameBits(tt::readImage(out), tt::readImage(ref))) << p << ": " << cases[c];
+      ++rendered;
+    }
+  }
+  EXPECT_GE(rendered, int(std::size(cases)));  // at least the lowest path ran every case
+  for (const std::string& p : paths)
+    if (cpuRuns(p))
+      EXPECT_NE(runIsa(p, "--version").out.find("isa dispatch " + p + " "), std::string::npos) << p;
+  const Result bad = runIsa("mmx", "--version");
+  EXPECT_EQ(bad.code, 64);
+  EXPECT_NE(bad.out.find("not a path of this build"), std::string::npos) << bad.out;
+}
+#endif

@@ -30,8 +30,12 @@ const Verb kVerbs[] = {
 };
 
 std::string versionText() {
-  return std::string("twintrace ") + TT_VERSION + "\ncommit " + TT_GIT_COMMIT + "\nbuild " + TT_BUILD_TYPE +
-         ", " + TT_COMPILER + "\nisa " + TT_ISA_KIND + " (-march=" + TT_MARCH + ")\nflags " + TT_CXX_FLAGS;
+  std::string isa = std::string(TT_ISA_KIND) + " (-march=" + TT_MARCH + ")";
+#ifdef TT_ENGINE_MODULE
+  isa += ", chosen by the launcher from cpuid (TWINTRACE_ISA=NAME forces one)";
+#endif
+  return std::string("twintrace ") + TT_VERSION + "\ncommit " + TT_GIT_COMMIT + "\nbuild " +
+         TT_BUILD_TYPE + ", " + TT_COMPILER + "\nisa " + isa + "\nflags " + TT_CXX_FLAGS;
 }
 
 int runVerb(const Verb& v, int argc, char** argv) {
@@ -51,11 +55,13 @@ int runVerb(const Verb& v, int argc, char** argv) {
 
 // No verb: --help, --version, or a usage error (no verb, unknown verb).
 int runTop(int argc, char** argv) {
-  CLI::App app("twintrace: the 2004 real-time ray tracing thesis's tracer beside Intel Embree", "twintrace");
+  CLI::App app("twintrace: the 2004 real-time ray tracing thesis's tracer beside Intel Embree",
+               "twintrace");
   app.set_version_flag("--version", versionText());
   for (const Verb& v : kVerbs) app.add_subcommand(v.name, v.summary);
   app.require_subcommand(1);
-  app.footer(std::string("\n'twintrace VERB --help' for a verb's options.\n\n") + tt::exitCodeTable());
+  app.footer(std::string("\n'twintrace VERB --help' for a verb's options.\n\n") +
+             tt::exitCodeTable());
   if (argc < 2) {
     std::fputs(app.help().c_str(), stderr);
     return tt::kExitUsage;
@@ -70,7 +76,13 @@ int runTop(int argc, char** argv) {
 
 }  // namespace
 
+#ifdef TT_ENGINE_MODULE
+// A dispatch build's engine module (src/CMakeLists.txt): its one exported symbol, called by the
+// launcher (app/launcher.cpp) that chose this ISA path.
+extern "C" __attribute__((visibility("default"))) int twintrace_engine_main(int argc, char** argv) {
+#else
 int main(int argc, char** argv) {
+#endif
   if (argc >= 2)
     for (const Verb& v : kVerbs)
       if (!std::strcmp(argv[1], v.name)) return runVerb(v, argc - 1, argv + 1);
