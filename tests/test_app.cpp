@@ -1,13 +1,14 @@
 // The command line as a user runs it: render, diff and their exit codes and files.
 #include <gtest/gtest.h>
+
+#include "support.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "support.h"
 
 namespace fs = std::filesystem;
 
@@ -19,9 +20,7 @@ const std::string kScenes = std::string(TT_SOURCE_DIR) + "/scenes/";
 using Result = tt::testing::CmdResult;
 using tt::testing::TempDir;
 
-Result run(const std::string& args) {
-  return tt::testing::runTwintrace(args);
-}
+Result run(const std::string& args) { return tt::testing::runTwintrace(args); }
 
 }  // namespace
 
@@ -52,17 +51,14 @@ TEST(App, DiffExitCodesFollowIdiff) {
   TempDir d("app");
   const std::string a = d / "a.png", b = d / "b.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 -o " + a).code, 0);
-  ASSERT_EQ(
-      run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b)
-          .code,
-      0);
-  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                            // fails
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);  // only warns
-  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);     // passes
+  ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 64 --height 48 --set shadow.use=0 -o " + b).code, 0);
+  EXPECT_EQ(run("diff " + a + " " + b).code, 2);                               // fails
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1e-6").code, 1);     // only warns
+  EXPECT_EQ(run("diff " + a + " " + b + " --fail 1 --warn 1").code, 0);        // passes
   const std::string small = d / "s.png";
   ASSERT_EQ(run("render " + kScenes + "scene3.xml --width 32 --height 24 -o " + small).code, 0);
-  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                // sizes differ
-  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);  // unreadable
+  EXPECT_EQ(run("diff " + a + " " + small).code, 3);                           // sizes differ
+  EXPECT_EQ(run("diff " + a + " " + (d / "missing.png")).code, 4);             // unreadable
 }
 
 TEST(App, FailedRenderLeavesNoFile) {
@@ -70,8 +66,7 @@ TEST(App, FailedRenderLeavesNoFile) {
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "nodir/x.png")).code, 0);
   EXPECT_NE(run("render " + kScenes + "scene2.xml -o " + (d / "x.bmpx")).code, 0);
   EXPECT_NE(run("render " + kScenes + "missing.xml -o " + (d / "y.png")).code, 0);
-  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code,
-            0);
+  EXPECT_NE(run("render " + kScenes + "scene2.xml --set shadow.bogus=1 -o " + (d / "z.png")).code, 0);
   EXPECT_TRUE(fs::is_empty(d.path()));
 }
 
@@ -87,8 +82,7 @@ TEST(App, ExistingFileIsReplacedOnlyOnSuccess) {
 
 TEST(App, ConfigFileRendersItsScene) {
   TempDir d("app");
-  const Result r =
-      run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
+  const Result r = run("render " + kScenes + "scene1_config.xml --backend embree -o " + (d / "c.png"));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("320x240"), std::string::npos) << r.out;
 }
@@ -107,9 +101,8 @@ TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
 
 TEST(App, ExplainAndStatsReportTheThesisCounts) {
   TempDir d("app");
-  const Result r =
-      run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
-          (d / "e.png"));
+  const Result r = run("render " + kScenes + "scene3_config.xml --width 64 --height 48 --explain --stats -o " +
+                       (d / "e.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("light loops for 26 of 122 objects"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("26 beyond every light"), std::string::npos) << r.out;
@@ -119,16 +112,12 @@ TEST(App, ExplainAndStatsReportTheThesisCounts) {
 // --repeat with an even count: the median is the mean of the two middle frames (it was the upper).
 TEST(App, RepeatMedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
   TempDir dir("repeat");
-  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " +
-                       (dir / "r.png"));
+  const Result r = run("render " + kScenes + "scene1.xml --width 32 --height 24 --repeat 2 -o " + (dir / "r.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   double median = 0, lo = 0, hi = 0;
   const size_t at = r.out.find("backend thesis, ");
   ASSERT_NE(at, std::string::npos) << r.out;
-  ASSERT_EQ(
-      std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)",
-                  &median, &lo, &hi),
-      3)
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)", &median, &lo, &hi), 3)
       << r.out;
   EXPECT_NEAR(median, 0.5 * (lo + hi), 0.006);
 }
