@@ -25,14 +25,18 @@ OIIO::ImageBuf bufOf(const Pixels& p) {
   return buf;
 }
 
-bool pixelsOf(const OIIO::ImageBuf& buf, Pixels& out, std::string& error) {
-  const OIIO::ImageSpec& s = buf.spec();
+// The spec's window and channels, the pixels zeroed.
+void shapeAs(const OIIO::ImageSpec& s, Pixels& out) {
   out.x = s.x;
   out.y = s.y;
   out.width = s.width;
   out.height = s.height;
   out.channels = s.nchannels;
   out.data.assign(size_t(s.width) * s.height * s.nchannels, 0.0f);
+}
+
+bool pixelsOf(const OIIO::ImageBuf& buf, Pixels& out, std::string& error) {
+  shapeAs(buf.spec(), out);
   if (out.data.empty() || buf.get_pixels(buf.roi(), OIIO::TypeDesc::FLOAT, out.data.data()))
     return true;
   error = buf.geterror();
@@ -46,12 +50,7 @@ bool readImpl(const std::string& path, Pixels& out, std::string& error) {
     return false;
   }
   const OIIO::ImageSpec& spec = in->spec();
-  out.x = spec.x;
-  out.y = spec.y;
-  out.width = spec.width;
-  out.height = spec.height;
-  out.channels = spec.nchannels;
-  out.data.assign(size_t(spec.width) * spec.height * spec.nchannels, 0.0f);
+  shapeAs(spec, out);
   if (in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.data.data())) return true;
   error = in->geterror();
   return false;
