@@ -197,9 +197,10 @@ TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
     }
   }
   EXPECT_GE(rendered, int(std::size(cases)));  // at least the lowest path ran every case
-  for (const std::string& p : paths)
-    if (cpuRuns(p))
-      EXPECT_NE(runIsa(p, "--version").out.find("isa dispatch " + p + " "), std::string::npos) << p;
+  for (const std::string& p : paths) {
+    if (!cpuRuns(p)) continue;
+    EXPECT_NE(runIsa(p, "--version").out.find("isa dispatch " + p + " "), std::string::npos) << p;
+  }
   const Result bad = runIsa("mmx", "--version");
   EXPECT_EQ(bad.code, 64);
   EXPECT_NE(bad.out.find("not a path of this build"), std::string::npos) << bad.out;
