@@ -13,6 +13,7 @@ option(TWINTRACE_WERROR "Treat compiler warnings as errors" OFF)
 option(TWINTRACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TWINTRACE_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(TWINTRACE_TSAN "Build with ThreadSanitizer" OFF)
+option(TWINTRACE_DISPATCH "One engine module per ISA path (SSE4.2/AVX2/AVX-512) chosen at start" OFF)
 
 find_package(embree 3.0 REQUIRED)
 find_package(glm REQUIRED)
@@ -23,7 +24,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # only in the image module (src/core/oiio)
+find_package(PNG REQUIRED)          # writes PNG frames without OpenImageIO (core/image.cpp)
+find_package(OpenEXR 3 REQUIRED)    # writes EXR frames without OpenImageIO
 # The viewer's window (src/view/window): GLFW, OpenGL 2 and Dear ImGui, whose GLFW and OpenGL2
 # backends Debian ships as sources (compiled into the viewer, see src/CMakeLists.txt).
 find_package(glfw3 3.3 REQUIRED)
@@ -55,6 +58,10 @@ endif()
 
 include(GNUInstallDirs)
 set(TT_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/twintrace")
+# Run-time modules (the OpenImageIO module; a dispatch build's engines): PREFIX/lib/twintrace,
+# found from the binary by the relative path bin -> there (util/modules.cpp).
+set(TT_MODULE_SUBDIR "${CMAKE_INSTALL_LIBDIR}/twintrace")
+file(RELATIVE_PATH TT_MODULE_RELDIR "/p/${CMAKE_INSTALL_BINDIR}" "/p/${TT_MODULE_SUBDIR}")
 include(cmake/build_info.cmake)
 
 add_subdirectory(src)
@@ -63,6 +70,7 @@ add_subdirectory(src)
 # layout (scenes/, reference/, tools/presets.txt, tools/thesis_tables.txt), so one lookup rule
 # (bench::findDataFile) serves both.
 install(TARGETS twintrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS twintrace_oiio ${TT_ENGINE_MODULES} LIBRARY DESTINATION ${TT_MODULE_SUBDIR})
 install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})
 install(FILES tools/presets.txt tools/thesis_tables.txt DESTINATION ${TT_DATA_SUBDIR}/tools)
 

@@ -175,3 +175,88 @@ TEST(App, ProfileSplitsTheFrameIntoPartsThatSumToIt) {
        {"profile: frame ", "setup ", "primary ", "shadow ", "reflection ", "shading ", "output "})
     EXPECT_NE(text.out.find(part), std::string::npos) << part << "\n" << text.out;
 }
+
+#ifdef TT_DISPATCH_ISAS
+// A dispatch build (TWINTRACE_DISPATCH): every ISA path this CPU runs, forced with
+// TWINTRACE_ISA, renders bit for bit the image of the default path (EXR: every float bit), on
+// every backend and with the lossless switches on; a path the CPU cannot run, or one the build
+// does not have, is refused with a usage error; --version names the path.
+#include <cstring>
+
+#include "core/image.h"
+
+namespace {
+
+bool cpuRuns(const std::string& isa) {
+  __builtin_cpu_init();
+  if (isa == "sse4.2") return __builtin_cpu_supports("x86-64-v2");
+  if (isa == "avx2") return __builtin_cpu_supports("x86-64-v3");
+  if (isa == "avx512") return __builtin_cpu_supports("x86-64-v4");
+  ADD_FAILURE() << "unknown path " << isa;
+  return false;
+}
+
+Result runIsa(const std::string& isa, const std::string& args) {
+  return tt::testing::runShell("TWINTRACE_ISA=" + isa + " " + kBin + " " + args);
+}
+
+bool sameBits(const tt::Image& a, const tt::Image& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         !std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(tt::Color));
+}
+
+}  // namespace
+
+TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
+  TempDir d("dispatch");
+  std::vector<std::string> paths;
+  for (std::string list = TT_DISPATCH_ISAS; !list.empty();) {
+    const size_t comma = list.find(',');
+    paths.push_back(list.substr(0, comma));
+    list = comma == std::string::npos ? "" : list.substr(comma + 1);
+  }
+  ASSERT_EQ(paths.size(), 3u);
+  // The default is the best path the CPU runs.
+  std::string best;
+  for (const std::string& p : paths)
+    if (cpuRuns(p)) best = p;
+  const Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("isa dispatch " + best + " "), std::string::npos) << v.out;
+
+  const std::string cases[] = {
+      "scene1.xml --width 96 --height 72",
+      "scene2_config.xml --width 96 --height 72 --preset lossless",
+      "scene3.xml --width 96 --height 72 --preset fast",
+      "scene3.xml --width 64 --height 48 --backend embree",
+      "scene3.xml --width 64 --height 48 --backend embree-native",
+      "scene1.xml --width 48 --height 36 --backend reference",
+  };
+  int rendered = 0;
+  for (size_t c = 0; c < std::size(cases); ++c) {
+    const std::string ref = d / ("ref" + std::to_string(c) + ".exr");
+    const Result r = run("render " + kScenes + cases[c] + " -o " + ref);
+    ASSERT_EQ(r.code, 0) << cases[c] << "\n" << r.out;
+    for (const std::string& p : paths) {
+      const std::string out = d / (p + std::to_string(c) + ".exr");
+      const Result f = runIsa(p, "render " + kScenes + cases[c] + " -o " + out);
+      if (!cpuRuns(p)) {
+        EXPECT_EQ(f.code, 64) << p << ": " << f.out;
+        EXPECT_NE(f.out.find("does not run"), std::string::npos) << f.out;
+        continue;
+      }
+      ASSERT_EQ(f.code, 0) << p << " " << cases[c] << "\n" << f.out;
+      EXPECT_TRUE(sameBits(tt::readImage(out), tt::readImage(ref))) << p << ": " << cases[c];
+      ++rendered;
+    }
+  }
+  EXPECT_GE(rendered, int(std::size(cases)));  // at least the lowest path ran every case
+  for (const std::string& p : paths) {
+    if (!cpuRuns(p)) continue;
+    EXPECT_NE(runIsa(p, "--version").out.find("isa dispatch " + p + " "), std::string::npos) << p;
+  }
+  const Result bad = runIsa("mmx", "--version");
+  EXPECT_EQ(bad.code, 64);
+  EXPECT_NE(bad.out.find("not a path of this build"), std::string::npos) << bad.out;
+}
+#endif
