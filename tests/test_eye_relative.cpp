@@ -91,5 +91,25 @@ TEST(EyeRelative, PipelineSceneIsEyeCentred) {
   EXPECT_LE(over2(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
 }
 
+// Precise spheres (tested in double) are chosen per sphere for the eye the scene is centred on:
+// stress_floor's floor only; no sphere of the thesis scenes, the §7.2 example or the other stress
+// scenes (their fast path stays as it was).
+TEST(EyeRelative, OnlyTheHugeFloorIsPrecise) {
+  for (const char* name :
+       {"scene1.xml", "scene2.xml", "scene3.xml", "thesis_example.xml", "stress_far.xml",
+        "stress_floor.xml", "stress_inside.xml", "stress_grazing.xml", "stress_touching.xml"}) {
+    const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+    const Pipeline p(s, Config());
+    for (size_t i = 0; i < s.spheres.size(); ++i)
+      EXPECT_EQ(p.scene().spheres[i].precise, std::string(name) == "stress_floor.xml" && i == 0)
+          << name << " " << i;
+  }
+  // Seen from far above, the floor is an ordinary sphere again.
+  Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/stress_floor.xml");
+  EXPECT_TRUE(relativeTo(s, dvec3(0.0)).spheres[0].precise);
+  s.camera.eye = vec3(0.0f, 1e5f, 0.0f);
+  EXPECT_FALSE(relativeTo(s, dvec3(0.0)).spheres[0].precise);
+}
+
 }  // namespace
 }  // namespace tt

@@ -97,9 +97,8 @@ TEST(Reference, PlaneLitAndReflectsBackground) {
 }
 
 // Issue 12's targets at 640x480: every float backend within 2/255 of the reference on all but
-// 0.01% of the pixels, on the thesis scenes, the §7.2 example and the stress scenes. The
-// stress_floor sphere of radius 1e6 is beyond float (its surface is known to ~0.06 and pbrt's
-// bound lifts shadow rays by as much): measured 8.1-8.2%, held at 10% so it cannot get worse.
+// 0.01% of the pixels, on the thesis scenes, the §7.2 example and the stress scenes (the
+// stress_floor sphere of radius 1e6, 8.1% wrong in float, is tested in double: Sphere::precise).
 class Truth : public ::testing::TestWithParam<const char*> {};
 
 Image render640(const Scene& scene, const std::string& backend) {
@@ -114,7 +113,6 @@ TEST_P(Truth, EveryBackendWithinTwoStepsOfTheReference) {
   const std::string name = GetParam();
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
   const Image truth = render640(scene, "reference");
-  const double allowedPercent = name == "stress_floor.xml" ? 10.0 : 0.01;
   for (const std::string& b : floatBackendNames()) {
     const Image img = render640(scene, b);
     uint64_t over = 0;
@@ -123,7 +121,7 @@ TEST_P(Truth, EveryBackendWithinTwoStepsOfTheReference) {
       over += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
     }
     const double percent = 100.0 * double(over) / double(img.pixels().size());
-    EXPECT_LE(percent, allowedPercent) << name << " " << b << ": " << over;
+    EXPECT_LE(percent, 0.01) << name << " " << b << ": " << over;
   }
 }
 

@@ -139,4 +139,15 @@ inline vec3 offsetPlaneOrigin(OffsetMethod m, const vec3& p, const vec3& n, floa
   return offsetRayOriginErrorBound(p, err, n);
 }
 
+// The origin of a secondary ray from the hit p = ray.org + t ray.dir on a precise sphere (its test
+// in double, intersectSphereDouble): the surface is known far better than float, so p's error is
+// the float rounding of t and of o + t d alone. ErrorBound moves p by the plane bound without
+// its plane-test term (c = 0: no float test of the surface): gamma(7) of 2|o| + |p| + 2|t d|
+// along n; the other methods as offsetRayOrigin. Reprojecting onto the float sphere (pbrt's
+// refinement) would bring back the float centre's rounding, ulp(|c|).
+inline vec3 offsetPreciseSphereOrigin(OffsetMethod m, const vec3& p, const vec3& n, float epsilon,
+                                      const Ray& ray, float t) {
+  return offsetPlaneOrigin(m, p, n, epsilon, vec3(0.0f), ray, t);
+}
+
 }  // namespace tt

@@ -11,7 +11,7 @@ namespace tt {
 // The origin of a shadow or reflection ray leaving sp, the hit of `ray` at t: offset.h's
 // offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
 // stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
-// error (issue 12).
+// error (issue 12); a precise sphere's hit (tested in double) as a plane's without the plane test.
 static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const SurfacePoint& sp,
                             const Ray& ray, float t) {
   if (scene.isPlane(sp.object)) {
@@ -19,6 +19,8 @@ static vec3 secondaryOrigin(const Scene& scene, const RenderSettings& s, const S
     return offsetPlaneOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, c, ray, t);
   }
   const Sphere& sphere = scene.spheres[sp.object];
+  if (sphere.precise && s.sphereMethod == SphereMethod::Robust) [[unlikely]]
+    return offsetPreciseSphereOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, ray, t);
   return offsetHitOrigin(s.offset, sp.p, sp.normal, s.offsetEpsilon, sphere.center, sphere.radius);
 }
 
@@ -58,6 +60,9 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
     return intersectPlane(r.org, r.dir, p.point, p.normal, r.tMin, r.tMax) < kInf;
   }
   const Sphere& s = scene.spheres[object];
+  if (s.precise && m == SphereMethod::Robust) [[unlikely]]
+    return intersectSphereDouble(r.org, r.dir, exactPosition(s.center, s.centerExact),
+                                 double(s.radius), r.tMin, r.tMax) < kInf;
   return intersectSphere(m, r.org, r.dir, s.center, s.radius, r.tMin, r.tMax) < kInf;
 }
 

@@ -1,3 +1,4 @@
+#include "core/intersect.h"
 #include "scene/scene.h"
 
 namespace tt {
@@ -23,7 +24,11 @@ Scene relativeTo(const Scene& scene, const dvec3& origin) {
   Scene s = scene;
   s.camera = relativeTo(scene.camera, origin);
   for (Light& l : s.lights) rebase(l.position, l.positionExact, origin);
-  for (Sphere& sp : s.spheres) rebase(sp.center, sp.centerExact, origin);
+  const dvec3 eye = exactPosition(s.camera.eye, s.camera.eyeExact);
+  for (Sphere& sp : s.spheres) {
+    rebase(sp.center, sp.centerExact, origin);
+    sp.precise = sphereNeedsDouble(sp.centerExact, double(sp.radius), eye);
+  }
   for (Plane& p : s.planes) rebase(p.point, p.pointExact, origin);
   return s;
 }

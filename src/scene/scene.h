@@ -53,6 +53,10 @@ struct Sphere {
   bool receiveShadow = true;
   int line = 0;  // source line, for messages
   dvec3 centerExact{0.0};
+  // Tested in double on centerExact under the robust method (core/intersect.h
+  // sphereNeedsDouble): set by relativeTo for the eye it centres on, so once per sphere and frame
+  // of reference (a huge sphere the eye stands close to, like stress_floor's floor).
+  bool precise = false;
 };
 
 struct Plane {
@@ -98,7 +102,8 @@ struct Scene {
 // The scene with every position moved by -origin, computed in double from the exact positions
 // and rounded to float once: an eye-centred scene when origin is the eye (issue 12), so float
 // spends its digits near the viewer, not on where the file put the origin. Directions, radii
-// and everything else are unchanged.
+// and everything else are unchanged, but Sphere::precise, which is chosen anew for the moved
+// camera's eye.
 Scene relativeTo(const Scene& scene, const dvec3& origin);
 // The camera moved the same way (a viewer's camera handed to an eye-centred pipeline).
 Camera relativeTo(const Camera& camera, const dvec3& origin);

@@ -41,9 +41,9 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
 // A primary ray (origin = eye): the per-frame terms when switched on, else the full formula.
 bool PrimaryFrame::test(const Ray& ray, uint32_t i, Hit& best) const {
   const SphereData& s = prims_.spheres[i];
-  const float t = opt_.precompute ? intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, best.t)
-                                  : intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
-                                                    ray.tMin, best.t);
+  const float t = opt_.precompute && !prims_.isPrecise(i)
+                      ? intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, best.t)
+                      : prims_.hitSphere(i, s, ray, ray.tMin, best.t);
   if (t >= best.t) return false;
   best = Hit{t, i};
   return true;
@@ -54,9 +54,9 @@ bool PrimaryFrame::test(const Ray& ray, uint32_t i, Hit& best) const {
 bool PrimaryFrame::testTie(const Ray& ray, uint32_t i, Hit& best) const {
   const float tMax = std::nextafter(best.t, kInf);
   const SphereData& s = prims_.spheres[i];
-  const float t = opt_.precompute ? intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, tMax)
-                                  : intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
-                                                    ray.tMin, tMax);
+  const float t = opt_.precompute && !prims_.isPrecise(i)
+                      ? intersectSphere(prims_.method, terms_[i], ray.dir, ray.tMin, tMax)
+                      : prims_.hitSphere(i, s, ray, ray.tMin, tMax);
   if (t >= ray.tMax || t > best.t || (t == best.t && i > best.object)) return false;
   best = Hit{t, i};
   return true;

@@ -11,6 +11,13 @@ Primitives::Primitives(const Scene& scene, const Config& config) : method(sphere
   for (const Sphere& s : scene.spheres) {
     spheres.push_back({s.center, s.radius});
     casts.push_back(s.castShadow);
+    anyPrecise |= s.precise && method == SphereMethod::Robust;
+  }
+  if (anyPrecise) {
+    for (const Sphere& s : scene.spheres) {
+      precise.push_back(s.precise);
+      exactCenters.push_back(exactPosition(s.center, s.centerExact));
+    }
   }
   for (const Plane& p : scene.planes) {
     planes.push_back({p.point, p.normal});

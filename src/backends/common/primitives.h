@@ -30,8 +30,27 @@ struct Primitives {
   std::vector<PlaneData> planes;
   std::vector<uint8_t> casts;  // per object id (spheres then planes): casts shadows
   SphereMethod method = SphereMethod::Robust;
+  // Spheres tested in double (Scene::Sphere::precise, under the robust method only): per sphere
+  // id a flag and the exact centre; both empty when there are none (anyPrecise false).
+  bool anyPrecise = false;
+  std::vector<uint8_t> precise;
+  std::vector<dvec3> exactCenters;
 
   Primitives(const Scene& scene, const Config& config);
+
+  bool isPrecise(uint32_t id) const { return anyPrecise && precise[id]; }
+  // The sphere test every structure calls for sphere `id` (s = spheres[id], possibly a copy in
+  // the structure's order): intersectSphere on the float data, or intersectSphereDouble for a
+  // precise sphere. Ordinary spheres pay one predictable branch.
+  float hitSphere(uint32_t id, const SphereData& s, const vec3& o, const vec3& d, float tMin,
+                  float tMax) const {
+    if (isPrecise(id)) [[unlikely]]
+      return intersectSphereDouble(o, d, exactCenters[id], double(s.radius), tMin, tMax);
+    return intersectSphere(method, o, d, s.center, s.radius, tMin, tMax);
+  }
+  float hitSphere(uint32_t id, const SphereData& s, const Ray& ray, float tMin, float tMax) const {
+    return hitSphere(id, s, ray.org, ray.dir, tMin, tMax);
+  }
   // Closest plane hit below hit.t; updates hit. Returns true if one was found.
   bool intersectPlanes(const Ray& ray, Hit& hit, TraceCounters* counters) const;
   bool occludedByPlanes(const Ray& ray, TraceCounters* counters) const;

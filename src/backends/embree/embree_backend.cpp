@@ -4,14 +4,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "backends/common/primitives.h"
 #include "core/bounds.h"
 #include "core/error.h"
-
-#include "backends/common/primitives.h"
 
 namespace tt {
 
@@ -21,11 +21,19 @@ void onDeviceError(void*, RTCError code, const char* message) {
   std::fprintf(stderr, "embree error %d: %s\n", int(code), message ? message : "");
 }
 
+// A user geometry's spheres: every sphere (ids empty: primID is the object id) or, for
+// embree-native, the precise spheres that Embree's float SPHERE_POINT cannot hold (ids[primID]).
+struct SphereSet {
+  const Primitives* prims = nullptr;
+  std::vector<uint32_t> ids;
+  uint32_t id(unsigned primID) const { return ids.empty() ? primID : ids[primID]; }
+};
+
 void sphereBounds(const RTCBoundsFunctionArguments* args) {
   // The userPtr given to rtcSetGeometryBoundsFunction is ignored by this build: use the
   // geometry's user data.
-  const auto* prims = static_cast<const Primitives*>(args->geometryUserPtr);
-  const SphereData& s = prims->spheres[args->primID];
+  const auto* set = static_cast<const SphereSet*>(args->geometryUserPtr);
+  const SphereData& s = set->prims->spheres[set->id(args->primID)];
   const Aabb box = sphereBox(s.center, s.radius);  // the padding rule of core/bounds.h
   RTCBounds* b = args->bounds_o;
   b->lower_x = box.lo.x;
@@ -36,21 +44,21 @@ void sphereBounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = box.hi.z;
 }
 
-float laneHit(const Primitives& prims, unsigned primID, RTCRayN* ray, unsigned N, unsigned i) {
+float laneHit(const Primitives& prims, uint32_t id, RTCRayN* ray, unsigned N, unsigned i) {
   const vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
   const vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-  const SphereData& s = prims.spheres[primID];
-  return intersectSphere(prims.method, o, d, s.center, s.radius, RTCRayN_tnear(ray, N, i),
+  return prims.hitSphere(id, prims.spheres[id], o, d, RTCRayN_tnear(ray, N, i),
                          RTCRayN_tfar(ray, N, i));
 }
 
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-  const auto* prims = static_cast<const Primitives*>(args->geometryUserPtr);
+  const auto* set = static_cast<const SphereSet*>(args->geometryUserPtr);
+  const uint32_t id = set->id(args->primID);
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    const float t = laneHit(*prims, args->primID, ray, args->N, i);
+    const float t = laneHit(*set->prims, id, ray, args->N, i);
     if (t == kInf) continue;
     RTCRayN_tfar(ray, args->N, i) = t;
     RTCHitN_geomID(hit, args->N, i) = args->geomID;
@@ -65,11 +73,12 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
 }
 
 void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-  const auto* prims = static_cast<const Primitives*>(args->geometryUserPtr);
-  if (!prims->casts[args->primID]) return;
+  const auto* set = static_cast<const SphereSet*>(args->geometryUserPtr);
+  const uint32_t id = set->id(args->primID);
+  if (!set->prims->casts[id]) return;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] == 0) continue;
-    if (laneHit(*prims, args->primID, args->ray, args->N, i) < kInf)
+    if (laneHit(*set->prims, id, args->ray, args->N, i) < kInf)
       RTCRayN_tfar(args->ray, args->N, i) = -kInf;  // signals "occluded"
   }
 }
@@ -170,7 +179,8 @@ inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext*
 }
 
 // "embree": user-geometry spheres whose callbacks call intersectSphere. "embree-native":
-// RTC_GEOMETRY_TYPE_SPHERE_POINT, Embree's own ray/sphere code (compared with the others by test).
+// RTC_GEOMETRY_TYPE_SPHERE_POINT, Embree's own ray/sphere code (compared with the others by test),
+// but precise spheres (Primitives::isPrecise) are user geometry calling the shared double test.
 class EmbreeBackend final : public Backend {
  public:
   EmbreeBackend(const Scene& scene, const Config& config, bool native)
@@ -187,8 +197,12 @@ class EmbreeBackend final : public Backend {
       if (native_) {
         attachPoints(true);
         attachPoints(false);
+        std::vector<uint32_t> precise;
+        for (uint32_t i = 0; i < prims_.spheres.size(); ++i)
+          if (prims_.isPrecise(i)) precise.push_back(i);
+        if (!precise.empty()) attachSpheres(std::move(precise));
       } else {
-        attachSpheres();
+        attachSpheres({});
       }
     }
     rtcCommitScene(scene_);
@@ -356,10 +370,14 @@ class EmbreeBackend final : public Backend {
     }
   }
 
-  void attachSpheres() {
+  // User-geometry spheres calling the shared test: `only` (empty: every sphere).
+  void attachSpheres(std::vector<uint32_t> only) {
+    sets_.push_back(std::make_unique<SphereSet>(SphereSet{&prims_, std::move(only)}));
+    const SphereSet& set = *sets_.back();
+    const size_t count = set.ids.empty() ? prims_.spheres.size() : set.ids.size();
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(geom, unsigned(prims_.spheres.size()));
-    rtcSetGeometryUserData(geom, const_cast<Primitives*>(&prims_));
+    rtcSetGeometryUserPrimitiveCount(geom, unsigned(count));
+    rtcSetGeometryUserData(geom, sets_.back().get());
     rtcSetGeometryBoundsFunction(geom, sphereBounds, nullptr);
     rtcSetGeometryIntersectFunction(geom, sphereIntersect);
     rtcSetGeometryOccludedFunction(geom, sphereOccluded);  // skips spheres that cast no shadow
@@ -368,15 +386,15 @@ class EmbreeBackend final : public Backend {
     const unsigned id = rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
     std::vector<uint32_t>& ids = idsOf(id);
-    ids.resize(prims_.spheres.size());
-    for (uint32_t i = 0; i < ids.size(); ++i) ids[i] = i;
+    ids.resize(count);
+    for (uint32_t i = 0; i < ids.size(); ++i) ids[i] = set.id(i);
   }
 
   // One SPHERE_POINT geometry for the spheres that cast shadows and one for those that don't.
   void attachPoints(bool casting) {
     std::vector<uint32_t> ids;
     for (uint32_t i = 0; i < prims_.spheres.size(); ++i)
-      if (bool(prims_.casts[i]) == casting) ids.push_back(i);
+      if (bool(prims_.casts[i]) == casting && !prims_.isPrecise(i)) ids.push_back(i);
     if (ids.empty()) return;
     RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -402,6 +420,7 @@ class EmbreeBackend final : public Backend {
   }
 
   Primitives prims_;
+  std::vector<std::unique_ptr<SphereSet>> sets_;  // the user geometries' data
   bool native_;
   int packet_;
   int shadowPacket_;

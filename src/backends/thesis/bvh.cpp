@@ -213,8 +213,7 @@ class BvhBackend final : public StructureBackend {
         objectTests += s1 - s0;
         for (uint32_t k = s0; k < s1; ++k) {
           const SphereData& s = spheres_[k];
-          const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
-                                          ray.tMin, best.t);
+          const float t = prims_.hitSphere(ids_[k], s, ray, ray.tMin, best.t);
           if (t < best.t) {
             best = Hit{t, ids_[k]};
             found = true;
@@ -272,8 +271,7 @@ class BvhBackend final : public StructureBackend {
             for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
               const int i = __builtin_ctz(lanes);
               const Ray& ray = r[i];
-              const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius,
-                                              ray.tMin, best[i]);
+              const float t = prims_.hitSphere(ids_[k], s, ray, ray.tMin, best[i]);
               if (t < best[i]) {
                 best[i] = t;
                 obj[i] = ids_[k];
@@ -336,9 +334,7 @@ class BvhBackend final : public StructureBackend {
             for (unsigned lanes = e.mask & ~done; lanes; lanes &= lanes - 1) {
               const int i = __builtin_ctz(lanes);
               ++objectTests;
-              if (intersectSphere(prims_.method, r[i].org, r[i].dir, s.center, s.radius,
-                                  r[i].tMin, r[i].tMax) < kInf)
-                done |= 1u << i;
+              if (prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, r[i].tMax) < kInf) done |= 1u << i;
             }
           }
           if ((done & all) == all) break;
@@ -380,8 +376,7 @@ class BvhBackend final : public StructureBackend {
           if (!casts_[k]) continue;
           ++objectTests;
           const SphereData& s = spheres_[k];
-          if (intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin,
-                              ray.tMax) < kInf) {
+          if (prims_.hitSphere(ids_[k], s, ray, ray.tMin, ray.tMax) < kInf) {
             object = ids_[k];
             hit = true;
             break;

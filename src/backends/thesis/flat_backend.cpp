@@ -33,7 +33,7 @@ class FlatBackend final : public StructureBackend {
       if (!prims_.casts[i]) continue;
       if (counters) ++counters->objectTests;
       const SphereData& s = prims_.spheres[i];
-      if (intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, ray.tMax) < kInf) {
+      if (prims_.hitSphere(i, s, ray, ray.tMin, ray.tMax) < kInf) {
         object = i;
         return true;
       }
@@ -47,7 +47,7 @@ class FlatBackend final : public StructureBackend {
  private:
   bool test(const Ray& ray, uint32_t i, Hit& best) const {
     const SphereData& s = prims_.spheres[i];
-    const float t = intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, best.t);
+    const float t = prims_.hitSphere(i, s, ray, ray.tMin, best.t);
     if (t >= best.t) return false;
     best = Hit{t, i};
     return true;

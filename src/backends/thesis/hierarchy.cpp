@@ -231,7 +231,7 @@ class HierarchyBackend final : public StructureBackend {
       if (!prims_.casts[i]) continue;
       ++c.objectTests;
       const SphereData& s = prims_.spheres[i];
-      if (intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, ray.tMax) < kInf) {
+      if (prims_.hitSphere(i, s, ray, ray.tMin, ray.tMax) < kInf) {
         object = i;
         return true;
       }

@@ -34,7 +34,7 @@ inline void closestSphereTest(const Primitives& prims, uint32_t i, const Ray& ra
                               bool& found) {
   const SphereData& s = prims.spheres[i];
   const float limit = found ? std::nextafter(best.t, kInf) : ray.tMax;  // let a tie through
-  const float t = intersectSphere(prims.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, limit);
+  const float t = prims.hitSphere(i, s, ray, ray.tMin, limit);
   if (t < best.t || (t == best.t && t < kInf && i < best.object)) {
     best = Hit{t, i};
     found = true;

@@ -188,7 +188,7 @@ class OctreeBackend final : public StructureBackend {
         if (!prims_.casts[i] || mail.seen(i)) continue;
         ++c.objectTests;
         const SphereData& s = prims_.spheres[i];
-        if (intersectSphere(prims_.method, ray.org, ray.dir, s.center, s.radius, ray.tMin, ray.tMax) < kInf) {
+        if (prims_.hitSphere(i, s, ray, ray.tMin, ray.tMax) < kInf) {
           object = i;
           return true;
         }
