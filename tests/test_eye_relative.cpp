@@ -91,6 +91,45 @@ TEST(EyeRelative, PipelineSceneIsEyeCentred) {
   EXPECT_LE(over2(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
 }
 
+// coordinates.eyerelative=0: the backends see the file's coordinates in float, as the thesis
+// did: the pipeline's origin is 0, and scene 1 moved by 1e7 falls apart again (it renders like
+// its unmoved self with the switch on, the test above).
+TEST(EyeRelative, SwitchOffKeepsTheFilesCoordinates) {
+  const std::string path = std::string(TT_SOURCE_DIR) + "/scenes/scene1.xml";
+  const std::string xml = readText(path);
+  const Scene here = parseScene(xml, path), there = parseScene(moved(xml, dvec3(1e7)), path);
+  Config off;
+  off.set("coordinates.eyerelative", "0");
+  off.set("resolution.width", "160");
+  off.set("resolution.height", "120");
+  const Pipeline p(there, off);
+  EXPECT_EQ(p.origin(), dvec3(0.0));
+  EXPECT_EQ(p.scene().spheres[0].center, there.spheres[0].center);
+  EXPECT_EQ(p.scene().camera.eye, there.camera.eye);
+  EXPECT_FALSE(p.farFromOrigin(there.camera));  // never re-based with the switch off
+  const Image moved = regress::quantize8(p.render());
+  const Image unmoved = regress::quantize8(Pipeline(here, off).render());
+  EXPECT_GT(over2(unmoved, moved), unmoved.pixels().size() / 100);  // > 1%
+  Config on = off;
+  on.set("coordinates.eyerelative", "1");
+  EXPECT_LE(over2(unmoved, regress::quantize8(Pipeline(there, on).render())), 1u);
+}
+
+// Pipeline::farFromOrigin: past kRebaseFactor view distances from the origin, not before.
+TEST(EyeRelative, FarFromOriginAtAThousandViewDistances) {
+  const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene1.xml");
+  const Pipeline p(s, Config());
+  Camera c = s.camera;
+  const vec3 along = glm::normalize(vec3(1, 2, 3));
+  const float view = glm::length(c.target - c.eye);
+  EXPECT_FALSE(p.farFromOrigin(c));
+  for (const auto& [k, far] : {std::pair{1000.0f, false}, std::pair{1050.0f, true}}) {
+    c.eye = s.camera.eye + k * view * along;
+    c.target = s.camera.target + k * view * along;
+    EXPECT_EQ(p.farFromOrigin(c), far) << k;
+  }
+}
+
 // Precise spheres (tested in double) are chosen per sphere for the eye the scene is centred on:
 // stress_floor's floor only; no sphere of the thesis scenes, the §7.2 example or the other stress
 // scenes (their fast path stays as it was).

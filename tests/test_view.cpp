@@ -7,14 +7,15 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
 
+#include "compare/regression.h"
 #include "core/image.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
@@ -187,6 +188,61 @@ TEST(ViewFrames, HeadlessFrameEqualsThePipelinesFromAnyCamera) {
   EXPECT_LE(s.primarySeconds + s.shadowSeconds + s.reflectionSeconds, s.tileSeconds);
   const view::TimeSplit t = view::timeSplit(s);
   EXPECT_NEAR(t.primary + t.shadow + t.reflection + t.rest, 100.0, 1e-6);
+}
+
+// The viewer re-bases by itself: scene 1 moved 1e7 away from a file camera left at the origin;
+// flying the camera to the moved spheres (1e7 away from the pipeline's origin) gives a model
+// centred on the new eye, whose frame equals a fresh Pipeline centred there, bit for bit, and the
+// unmoved scene's image (within 0.01% of the pixels by 2/255). Without the re-base, the old
+// pipeline's frame is off by more than 1% of them.
+TEST(ViewFrames, FarCameraRebasesTheModel) {
+  TempDir dir("view_far");
+  std::string xml = *util::readText(kScene1);
+  const Scene unmoved = parseScene(xml, kScene1);
+  for (const char* tag : {"<position ", "<eye ", "<target "}) {
+    for (size_t at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1)) {
+      for (const char* axis : {"x=\"", "y=\"", "z=\""}) {
+        const size_t v = xml.find(axis, at) + 3, end = xml.find('"', v);
+        const double moved = std::stod(xml.substr(v, end - v)) + 1e7;
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.17g", moved);
+        xml.replace(v, end - v, buf);
+      }
+    }
+  }
+  const Scene there = parseScene(xml, kScene1);
+  const size_t cam = xml.find("<camera>"), camEnd = xml.find("</camera>");
+  xml.replace(cam, camEnd - cam,
+              "<camera> <eye x=\"0\" y=\"0\" z=\"-10\"/> <target x=\"0\" y=\"0\" z=\"0\"/> <fov "
+              "value=\"60\"/> ");
+  const std::string file = dir / "far.xml";
+  writeFile(file, xml);
+  view::FrameLoop loop(specFor(file, {"resolution.width=160", "resolution.height=120"}));
+  const std::shared_ptr<const view::Model> before = loop.model();
+  EXPECT_EQ(before->a->origin(), dvec3(0, 0, -10));
+  Camera c = there.camera;
+  c.eyeExact = dvec3(c.eye);  // as the controller holds it: floats in the file's frame
+  c.targetExact = dvec3(c.target);
+  loop.controller().set(c);
+  loop.request();
+  const std::optional<view::Frame> f = loop.wait();
+  ASSERT_TRUE(f);
+  EXPECT_NE(loop.model(), before);
+  EXPECT_EQ(loop.model()->a->origin(), dvec3(c.eye));
+  const Pipeline fresh(before->scene, before->config, dvec3(c.eye));
+  EXPECT_TRUE(samePixels(f->a, fresh.render(c)));
+  Config config = before->config;
+  const Image truth = regress::quantize8(Pipeline(unmoved, config).render());
+  auto over2 = [&](const Image& img) {
+    size_t n = 0;
+    for (size_t i = 0; i < img.pixels().size(); ++i) {
+      const Color d = glm::abs(img.pixels()[i] - truth.pixels()[i]);
+      n += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
+    }
+    return n;
+  };
+  EXPECT_LE(over2(regress::quantize8(f->a)), truth.pixels().size() / 10000);
+  EXPECT_GT(over2(regress::quantize8(before->a->render(c))), truth.pixels().size() / 100);
 }
 
 TEST(ViewFrames, CompareRendersBothBackends) {

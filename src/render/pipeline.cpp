@@ -6,8 +6,16 @@
 
 namespace tt {
 
+dvec3 Pipeline::originFor(const Scene& scene, const Config& config) {
+  if (!config.flag("coordinates.eyerelative")) return dvec3(0.0);
+  return exactPosition(scene.camera.eye, scene.camera.eyeExact);
+}
+
 Pipeline::Pipeline(const Scene& scene, Config config)
-    : origin_(exactPosition(scene.camera.eye, scene.camera.eyeExact)),
+    : Pipeline(scene, config, originFor(scene, config)) {}
+
+Pipeline::Pipeline(const Scene& scene, Config config, const dvec3& origin)
+    : origin_(origin),
       scene_(relativeTo(scene, origin_)),
       config_(std::move(config)),
       settings_(renderSettings(config_)) {
@@ -25,6 +33,13 @@ void Pipeline::rebase(const dvec3& origin) {
   scene_ = relativeTo(scene_, origin - origin_);
   origin_ = origin;
   build();
+}
+
+bool Pipeline::farFromOrigin(const Camera& camera) const {
+  if (!config_.flag("coordinates.eyerelative")) return false;
+  const dvec3 eye = exactPosition(camera.eye, camera.eyeExact);
+  const double view = glm::length(exactPosition(camera.target, camera.targetExact) - eye);
+  return glm::length(eye - origin_) > kRebaseFactor * view;
 }
 
 Image Pipeline::render(RenderStats* stats) const { return renderLocal(scene_.camera, stats, nullptr); }

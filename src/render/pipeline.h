@@ -17,9 +17,15 @@ namespace tt {
 class Pipeline {
  public:
   // Reads the settings, runs the analysis (config analysis.use=0 turns its skips off) and builds
-  // the backend on the eye-centred scene (relativeTo the camera's eye, in double: issue 12).
+  // the backend on the eye-centred scene (relativeTo the camera's eye, in double: issue 12), or
+  // on the file's coordinates with coordinates.eyerelative=0 (the thesis's numerics).
   // Throws InputError on a bad setting.
   Pipeline(const Scene& scene, Config config);
+  // The same centred on `origin` (in the scene file's coordinates), whatever the switch says.
+  Pipeline(const Scene& scene, Config config, const dvec3& origin);
+  // Where the first constructor centres `scene`: its camera's eye, or 0 when
+  // coordinates.eyerelative is off.
+  static dvec3 originFor(const Scene& scene, const Config& config);
 
   // One frame from the scene's camera, or from another (the viewer's, in the scene file's
   // coordinates: moved by the same origin in double); the backend prepares the per-frame work
@@ -33,6 +39,14 @@ class Pipeline {
   // built for) and rebuilds the backend.
   void rebase(const dvec3& origin);
   const dvec3& origin() const { return origin_; }
+  // True when `camera` (file coordinates) has moved so far from origin() that float positions
+  // near it lose more than 2^-14 of its view distance |target - eye|: farther than
+  // kRebaseFactor x that distance (a point of the eye-centred scene at distance D from the
+  // origin carries D 2^-24 of rounding; 2^-14 of the view distance is 1/27 of a pixel at 640
+  // wide and 60 degrees). Never with coordinates.eyerelative off. The viewer then centres a new
+  // pipeline on the camera's eye (view/frame_loop.cpp).
+  static constexpr double kRebaseFactor = 1024.0;
+  bool farFromOrigin(const Camera& camera) const;
 
   // The eye-centred scene the backend was built on (what its hits refer to).
   const Scene& scene() const { return scene_; }

@@ -111,7 +111,12 @@ FrameLoop::FrameLoop(ModelSpec spec)
   stamp_ = newestChange(model_->files);
 }
 
+// A camera far from the pipelines' origin gets pipelines centred on its eye first (built here,
+// on the caller's thread; frames in flight keep the old model).
 void FrameLoop::request() {
+  const Camera& c = controller_.camera();
+  if (model_->a->farFromOrigin(c))
+    model_ = rebasedModel(*model_, spec_, exactPosition(c.eye, c.eyeExact));
   requestedModel_ = model_;
   requestedCamera_ = controller_.camera();
   worker_.submit(model_, requestedCamera_, nextId_++);

@@ -77,7 +77,8 @@ class FrameLoop {
   const ModelSpec& spec() const { return spec_; }
   const std::shared_ptr<const Model>& model() const { return model_; }
 
-  // Asks for a frame of the current camera (cancels the frame in flight).
+  // Asks for a frame of the current camera (cancels the frame in flight). A camera that moved far
+  // from the model's origin (Pipeline::farFromOrigin) re-bases the model on its eye first.
   void request();
   // Asks again only when the camera or the model changed since the last request.
   void requestIfChanged();

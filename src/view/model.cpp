@@ -33,6 +33,16 @@ static void applySets(Config& config, const std::vector<std::string>& sets) {
   }
 }
 
+// A (and B when comparing) on the model's scene and switches, centred on `origin`.
+static void buildPipelines(Model& model, const ModelSpec& spec, const dvec3& origin) {
+  model.a = std::make_unique<Pipeline>(model.scene, model.config, origin);
+  if (!spec.comparing()) return;
+  Config b = model.config;
+  if (!spec.compareBackend.empty()) b.set("backend.name", spec.compareBackend, "--compare");
+  if (!spec.comparePreset.empty()) applyPresetByName(b, spec.comparePreset);
+  model.b = std::make_unique<Pipeline>(model.scene, b, origin);
+}
+
 std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
   SceneInput in = loadSceneOrConfig(spec.input);
   auto model = std::make_shared<Model>();
@@ -43,13 +53,18 @@ std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
   applySets(model->config, spec.sets);
   if (!spec.preset.empty()) applyPresetByName(model->config, spec.preset);
   applySets(model->config, spec.overrides);
-  model->a = std::make_unique<Pipeline>(model->scene, model->config);
-  if (!spec.comparing()) return model;
-  Config b = model->config;
-  if (!spec.compareBackend.empty()) b.set("backend.name", spec.compareBackend, "--compare");
-  if (!spec.comparePreset.empty()) applyPresetByName(b, spec.comparePreset);
-  model->b = std::make_unique<Pipeline>(model->scene, b);
+  buildPipelines(*model, spec, Pipeline::originFor(model->scene, model->config));
   return model;
+}
+
+std::shared_ptr<const Model> rebasedModel(const Model& model, const ModelSpec& spec,
+                                          const dvec3& origin) {
+  auto next = std::make_shared<Model>();
+  next->scene = model.scene;
+  next->config = model.config;
+  next->files = model.files;
+  buildPipelines(*next, spec, origin);
+  return next;
 }
 
 std::filesystem::file_time_type newestChange(const std::vector<std::string>& files) {

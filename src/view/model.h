@@ -34,6 +34,10 @@ struct Model {
 // Loads the files and builds the pipelines. Throws InputError (file:line) or UsageError-like
 // std::invalid_argument for a bad option.
 std::shared_ptr<const Model> loadModel(const ModelSpec& spec);
+// The same model with its pipelines centred on `origin` (file coordinates), from its scene and
+// switches (no file is read): the viewer's automatic re-base (Pipeline::farFromOrigin).
+std::shared_ptr<const Model> rebasedModel(const Model& model, const ModelSpec& spec,
+                                          const dvec3& origin);
 
 // A preset of tools/presets.txt applied to `config`; throws std::invalid_argument when unknown.
 void applyPresetByName(Config& config, const std::string& name);
