@@ -89,7 +89,8 @@ CLI::Option* SwitchOptions::add(CLI::App& app, const std::string& flag, const st
 CLI::Option* SwitchOptions::addSet(CLI::App& app) {
   CLI::Option* o = app.add_option("--set")->description(
       "any config switch, e.g. --set shadow.use=0 (see twintrace render --list-settings)");
-  o->type_name("KEY=VALUE")->allow_extra_args(false);
+  // Repeatable (--set a=1 --set b=2): CLI11's default policy refuses a second occurrence.
+  o->type_name("KEY=VALUE")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   o->check(CLI::Validator(
       [](std::string& v) -> std::string {
         return util::splitKeyValue(v) ? "" : "--set needs element.attribute=value, got '" + v + "'";
