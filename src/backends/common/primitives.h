@@ -51,6 +51,13 @@ struct Primitives {
   float hitSphere(uint32_t id, const SphereData& s, const Ray& ray, float tMin, float tMax) const {
     return hitSphere(id, s, ray.org, ray.dir, tMin, tMax);
   }
+  // For a loop that branches once per ray on anyPrecise: without precise spheres the float test
+  // alone, exactly as before them.
+  template <bool kAnyPrecise>
+  float hitSphereIf(uint32_t id, const SphereData& s, const Ray& ray, float tMin, float tMax) const {
+    if constexpr (kAnyPrecise) return hitSphere(id, s, ray, tMin, tMax);
+    else return intersectSphere(method, ray.org, ray.dir, s.center, s.radius, tMin, tMax);
+  }
   // Closest plane hit below hit.t; updates hit. Returns true if one was found.
   bool intersectPlanes(const Ray& ray, Hit& hit, TraceCounters* counters) const;
   bool occludedByPlanes(const Ray& ray, TraceCounters* counters) const;

@@ -13,10 +13,16 @@ class FlatBackend final : public StructureBackend {
       : StructureBackend(scene, config) {}
 
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
+    return prims_.anyPrecise ? closest<true>(ray, hit, counters) : closest<false>(ray, hit, counters);
+  }
+
+  // One branch per ray on Primitives::anyPrecise, not one per sphere test.
+  template <bool kAnyPrecise>
+  bool closest(const Ray& ray, Hit& hit, TraceCounters* counters) const {
     Hit best;
     best.t = ray.tMax;
     bool found = false;
-    for (uint32_t i = 0; i < prims_.spheres.size(); ++i) found |= test(ray, i, best);
+    for (uint32_t i = 0; i < prims_.spheres.size(); ++i) found |= test<kAnyPrecise>(ray, i, best);
     if (counters) counters->objectTests += prims_.spheres.size();
     found |= prims_.intersectPlanes(ray, best, counters);
     if (found) hit = best;
@@ -29,11 +35,16 @@ class FlatBackend final : public StructureBackend {
   }
 
   bool occluder(const Ray& ray, uint32_t& object, TraceCounters* counters) const override {
+    return prims_.anyPrecise ? any<true>(ray, object, counters) : any<false>(ray, object, counters);
+  }
+
+  template <bool kAnyPrecise>
+  bool any(const Ray& ray, uint32_t& object, TraceCounters* counters) const {
     for (uint32_t i = 0; i < prims_.spheres.size(); ++i) {
       if (!prims_.casts[i]) continue;
       if (counters) ++counters->objectTests;
       const SphereData& s = prims_.spheres[i];
-      if (prims_.hitSphere(i, s, ray, ray.tMin, ray.tMax) < kInf) {
+      if (prims_.hitSphereIf<kAnyPrecise>(i, s, ray, ray.tMin, ray.tMax) < kInf) {
         object = i;
         return true;
       }
@@ -45,9 +56,10 @@ class FlatBackend final : public StructureBackend {
   std::string name() const override { return "thesis"; }
 
  private:
+  template <bool kAnyPrecise>
   bool test(const Ray& ray, uint32_t i, Hit& best) const {
     const SphereData& s = prims_.spheres[i];
-    const float t = prims_.hitSphere(i, s, ray, ray.tMin, best.t);
+    const float t = prims_.hitSphereIf<kAnyPrecise>(i, s, ray, ray.tMin, best.t);
     if (t >= best.t) return false;
     best = Hit{t, i};
     return true;
