@@ -106,11 +106,11 @@ TEST_P(SurfaceLanes, EqualOnePointAtATime) {
             pipeline.backend().intersect(current[size_t(i)], hits[size_t(i)]);
       ASSERT_GT(hitCount, 0);
       std::vector<SurfacePoint> lanes(count), single(count);
-      surfacePointsInto(scene, m, 1e-3f, current.data(), hits.data(), found.get(), n, lanes.data());
+      surfacePointsInto(scene, SphereMethod::Robust, m, 1e-3f, current.data(), hits.data(), found.get(), n, lanes.data());
       std::vector<Ray> next;
       for (int i = 0; i < n; ++i) {
         if (!found[size_t(i)]) continue;
-        surfacePointInto(scene, m, 1e-3f, current[size_t(i)], hits[size_t(i)], single[size_t(i)]);
+        surfacePointInto(scene, SphereMethod::Robust, m, 1e-3f, current[size_t(i)], hits[size_t(i)], single[size_t(i)]);
         const SurfacePoint &a = lanes[size_t(i)], &b = single[size_t(i)];
         ASSERT_TRUE(same(a.p, b.p) && same(a.normal, b.normal) && same(a.leave, b.leave))
             << GetParam() << " point " << i << " bounce " << bounce;

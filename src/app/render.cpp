@@ -1,4 +1,4 @@
-// twintrace render: one frame of a scene or config, written atomically through OpenImageIO.
+// twintrace render: one frame of a scene or config, written atomically (PNG via libpng, EXR via OpenEXR: core/image.h).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -20,9 +20,9 @@ void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePo
 
 // offsetHitOrigin, told the surface so pbrt's error bound can reproject sphere points (issue 5
 // stress study), or offsetPlaneOrigin, told the ray so the bound carries its origin's and t's
-// error (issue 12).
-void surfacePointInto(const Scene& scene, OffsetMethod m, float epsilon, const Ray& ray,
-                      const Hit& hit, SurfacePoint& sp) {
+// error (issue 12); a precise sphere's hit (tested in double) as a plane's without the plane test.
+void surfacePointInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
+                      const Ray& ray, const Hit& hit, SurfacePoint& sp) {
   surfaceAtInto(scene, ray, hit, sp);
   if (scene.isPlane(sp.object)) {
     sp.leave =
@@ -30,6 +30,10 @@ void surfacePointInto(const Scene& scene, OffsetMethod m, float epsilon, const R
     return;
   }
   const Sphere& sphere = scene.spheres[sp.object];
+  if (sphere.precise && sm == SphereMethod::Robust) [[unlikely]] {
+    sp.leave = offsetPreciseSphereOrigin(m, sp.p, sp.normal, epsilon, ray, hit.t);
+    return;
+  }
   sp.leave = offsetHitOrigin(m, sp.p, sp.normal, epsilon, sphere.center, sphere.radius);
 }
 
@@ -152,11 +156,12 @@ void scatterLanes(const Scene& scene, const Lanes& L, const Hit* hits, SurfacePo
 
 }  // namespace
 
-void surfacePointsInto(const Scene& scene, OffsetMethod m, float epsilon, const Ray* rays,
-                       const Hit* hits, const bool* found, int n, SurfacePoint* out) {
+void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
+                       const Ray* rays, const Hit* hits, const bool* found, int n,
+                       SurfacePoint* out) {
   if (m != OffsetMethod::ErrorBound) {
     for (int i = 0; i < n; ++i)
-      if (found[i]) surfacePointInto(scene, m, epsilon, rays[i], hits[i], out[i]);
+      if (found[i]) surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
     return;
   }
   Lanes spheres, planes;
@@ -185,6 +190,10 @@ void surfacePointsInto(const Scene& scene, OffsetMethod m, float epsilon, const 
       if (planes.n == kLanes) flushPlanes();
     } else {
       const Sphere& s = scene.spheres[object];
+      if (s.precise && sm == SphereMethod::Robust) [[unlikely]] {
+        surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
+        continue;
+      }
       const int k = spheres.n;
       addLane(spheres, i, rays[i], hits[i]);
       spheres.cx[k] = s.center.x, spheres.cy[k] = s.center.y, spheres.cz[k] = s.center.z;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "core/intersect.h"
 #include "core/math.h"
 #include "core/offset.h"
 #include "scene/scene.h"
@@ -21,12 +22,15 @@ struct SurfacePoint {
 
 // p, normal, object and material (not leave).
 void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePoint& sp);
-// Also `leave`: offset.h's offsetHitOrigin (spheres) or offsetPlaneOrigin (planes).
-void surfacePointInto(const Scene& scene, OffsetMethod m, float epsilon, const Ray& ray,
-                      const Hit& hit, SurfacePoint& sp);
+// Also `leave`: offset.h's offsetHitOrigin (spheres), offsetPlaneOrigin (planes) or, for a
+// precise sphere hit by the double test (sm robust), offsetPreciseSphereOrigin.
+void surfacePointInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
+                      const Ray& ray, const Hit& hit, SurfacePoint& sp);
 // surfacePointInto for each i < n with found[i] (out[i] of the others is left alone): with the
-// pbrt error-bound offset, sixteen points at a time in SoA lanes; bit for bit the same points.
-void surfacePointsInto(const Scene& scene, OffsetMethod m, float epsilon, const Ray* rays,
-                       const Hit* hits, const bool* found, int n, SurfacePoint* out);
+// pbrt error-bound offset, sixteen points at a time in SoA lanes (precise spheres one at a
+// time); bit for bit the same points.
+void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
+                       const Ray* rays, const Hit* hits, const bool* found, int n,
+                       SurfacePoint* out);
 
 }  // namespace tt

@@ -30,6 +30,9 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
     return intersectPlane(r.org, r.dir, p.point, p.normal, r.tMin, r.tMax) < kInf;
   }
   const Sphere& s = scene.spheres[object];
+  if (s.precise && m == SphereMethod::Robust) [[unlikely]]
+    return intersectSphereDouble(r.org, r.dir, exactPosition(s.center, s.centerExact),
+                                 double(s.radius), r.tMin, r.tMax) < kInf;
   return intersectSphere(m, r.org, r.dir, s.center, s.radius, r.tMin, r.tMax) < kInf;
 }
 
@@ -37,7 +40,8 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
 // per light and again for the reflection), written straight into its buffer: a SurfacePoint
 // built on the stack and copied costs a store-forwarding stall per point.
 void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const {
-  surfacePointInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, ray, hit, sp);
+  surfacePointInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
+                   f_.settings.offsetEpsilon, ray, hit, sp);
 }
 
 static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
@@ -262,8 +266,8 @@ Color Tracer::reflectBatched(const TileBatch& tile, int k, int depth, float trav
 
 void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
   b.sp.resize(size_t(n));
-  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, rays, hits, found, n,
-                    b.sp.data());
+  surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
+                    f_.settings.offsetEpsilon, rays, hits, found, n, b.sp.data());
   if (b.shadows) {
     gatherShadowRays(b.sp.data(), found, n, b.shadow);
     traceShadows(b.shadow);
@@ -300,8 +304,9 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   }
   takeCounters();
   b.reflSp.resize(m);
-  surfacePointsInto(f_.scene, f_.settings.offset, f_.settings.offsetEpsilon, b.reflRays.data(),
-                    b.reflHits.data(), reflFound, int(m), b.reflSp.data());
+  surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
+                    f_.settings.offsetEpsilon, b.reflRays.data(), b.reflHits.data(), reflFound,
+                    int(m), b.reflSp.data());
   if (!b.reflectedShadows) return;
   // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
   gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);
