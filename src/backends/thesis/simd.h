@@ -107,7 +107,8 @@ inline f4 zeroW(f4 a) {
 #endif
 
 // 16 lanes (one ray per lane) for packets of coherent primary rays: AVX-512 when the build
-// targets it, a plain loop the compiler may vectorise otherwise. Masks are 16-bit lane sets.
+// targets it, two 8-lane halves on AVX2, a plain loop the compiler may vectorise otherwise.
+// Masks are 16-bit lane sets.
 #if defined(__AVX512F__)
 
 struct f16 {
@@ -127,6 +128,51 @@ inline f16 select(unsigned m, f16 a, f16 b) { return {_mm512_mask_blend_ps(__mma
 inline float minOf(unsigned m, f16 a) {
   alignas(64) float t[16];
   _mm512_store_ps(t, a.v);
+  float r = t[__builtin_ctz(m)];
+  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
+  return r;
+}
+
+#elif defined(__AVX2__)
+
+// Two 8-lane halves (AVX2 has no 16-lane registers); the same lane answers as the AVX-512 and
+// plain paths (maxps/minps: the second operand when either is NaN), so the same image.
+struct f16 {
+  __m256 lo, hi;
+};
+inline f16 load16(const float* p) { return {_mm256_load_ps(p), _mm256_load_ps(p + 8)}; }  // 32-byte aligned
+inline f16 splat16(float x) {
+  const __m256 v = _mm256_set1_ps(x);
+  return {v, v};
+}
+inline f16 operator-(f16 a, f16 b) { return {_mm256_sub_ps(a.lo, b.lo), _mm256_sub_ps(a.hi, b.hi)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm256_mul_ps(a.lo, b.lo), _mm256_mul_ps(a.hi, b.hi)}; }
+inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
+  return {_mm256_max_ps(maybeNaN.lo, b.lo), _mm256_max_ps(maybeNaN.hi, b.hi)};
+}
+inline f16 minNaNFirst(f16 maybeNaN, f16 b) {
+  return {_mm256_min_ps(maybeNaN.lo, b.lo), _mm256_min_ps(maybeNaN.hi, b.hi)};
+}
+inline unsigned lessEqualMask(f16 a, f16 b) {
+  const unsigned lo = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a.lo, b.lo, _CMP_LE_OQ)));
+  const unsigned hi = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a.hi, b.hi, _CMP_LE_OQ)));
+  return lo | (hi << 8);
+}
+// All-ones in the lanes whose bit of m (8 bits) is set.
+inline __m256 laneMask8(unsigned m) {
+  const __m256i bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256i set = _mm256_and_si256(_mm256_set1_epi32(int(m & 0xFF)), bits);
+  return _mm256_castsi256_ps(_mm256_cmpeq_epi32(set, bits));
+}
+// Lanes in m take a, the others b.
+inline f16 select(unsigned m, f16 a, f16 b) {
+  return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)), _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
+}
+// Smallest of the lanes in m (m != 0).
+inline float minOf(unsigned m, f16 a) {
+  alignas(32) float t[16];
+  _mm256_store_ps(t, a.lo);
+  _mm256_store_ps(t + 8, a.hi);
   float r = t[__builtin_ctz(m)];
   for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
   return r;
