@@ -40,19 +40,6 @@ TEST(Cli, EqualsFormIsAccepted) {
   EXPECT_TRUE(has(r, "40x30, backend embree")) << r.out;
 }
 
-TEST(Cli, EverySetIsApplied) {
-  // --set may repeat (and --width/--height become --set lines of bench --scale's children):
-  // with both switches the image differs from either one alone.
-  TempDir d("cli");
-  const std::string base = "render " + kScenes + "scene2.xml --width 40 --height 30 ";
-  ASSERT_EQ(run(base + "--set shadow.use=0 --set reflection.depth=0 -o " + (d / "both.png")).code,
-            0);
-  ASSERT_EQ(run(base + "--set shadow.use=0 -o " + (d / "shadow.png")).code, 0);
-  ASSERT_EQ(run(base + "--set=reflection.depth=0 -o " + (d / "refl.png")).code, 0);
-  EXPECT_NE(run("diff " + (d / "both.png") + " " + (d / "shadow.png")).code, 0);
-  EXPECT_NE(run("diff " + (d / "both.png") + " " + (d / "refl.png")).code, 0);
-}
-
 TEST(Cli, RegistryRangesAndChoicesAreChecked) {
   TempDir d("cli");
   const std::string scene = kScenes + "scene2.xml -o " + (d / "x.png");
@@ -122,16 +109,19 @@ TEST(Cli, EveryExitCodeOfTheTable) {
 }
 
 // --set repeats (bench --scale passes --width/--height to its children as --set too): each one
-// applies, so two sets give the image of both switches and not of either alone.
+// applies, in either form (--set K=V, --set=K=V), so two sets give the image of both switches and
+// not of either alone, on scenes 2 and 3.
 TEST(Cli, RepeatedSetAppliesEveryAssignment) {
   TempDir d("cli");
-  const std::string both = d / "both.png", one = d / "one.png", other = d / "other.png";
-  const std::string base = "render " + kScenes + "scene3.xml --width 32 --height 24 ";
-  ASSERT_EQ(run(base + "--set shadow.use=0 --set reflection.depth=0 -o " + both).code, 0);
-  ASSERT_EQ(run(base + "--set shadow.use=0 -o " + one).code, 0);
-  ASSERT_EQ(run(base + "--set reflection.depth=0 -o " + other).code, 0);
-  EXPECT_EQ(run("diff " + both + " " + one).code, 2);
-  EXPECT_EQ(run("diff " + both + " " + other).code, 2);
+  for (const char* scene : {"scene2.xml --width 40 --height 30 ", "scene3.xml --width 32 --height 24 "}) {
+    const std::string both = d / "both.png", one = d / "one.png", other = d / "other.png";
+    const std::string base = "render " + kScenes + scene;
+    ASSERT_EQ(run(base + "--set shadow.use=0 --set reflection.depth=0 -o " + both).code, 0);
+    ASSERT_EQ(run(base + "--set shadow.use=0 -o " + one).code, 0);
+    ASSERT_EQ(run(base + "--set=reflection.depth=0 -o " + other).code, 0);
+    EXPECT_EQ(run("diff " + both + " " + one).code, 2) << scene;
+    EXPECT_EQ(run("diff " + both + " " + other).code, 2) << scene;
+  }
   const CmdResult r =
       run("bench --scale-point 200 --backends thesis --runs 1 --warmup 0 --width 16 "
           "--height 12 --set hierarchy.type=bvh --set shadow.use=0");

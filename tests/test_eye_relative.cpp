@@ -11,6 +11,7 @@
 #include <string>
 
 #include "compare/regression.h"
+#include "compare/stress.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
 
@@ -42,23 +43,6 @@ std::string moved(const std::string& xml, const dvec3& by) {
   return out;
 }
 
-Image render8(const Scene& scene, const std::string& backend) {
-  Config c;
-  c.set("resolution.width", "640");
-  c.set("resolution.height", "480");
-  c.set("backend.name", backend);
-  return regress::quantize8(Pipeline(scene, c).render());
-}
-
-uint64_t over2(const Image& a, const Image& b) {
-  uint64_t n = 0;
-  for (size_t i = 0; i < a.pixels().size(); ++i) {
-    const Color d = glm::abs(a.pixels()[i] - b.pixels()[i]);
-    n += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
-  }
-  return n;
-}
-
 class Moved : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Moved, MatchesUnmovedOnEveryBackend) {
@@ -69,9 +53,9 @@ TEST_P(Moved, MatchesUnmovedOnEveryBackend) {
     const Scene there = parseScene(moved(xml, by), path);
     ASSERT_NE(there.spheres[0].center, here.spheres[0].center);
     for (const char* b : {"thesis", "embree", "embree-native"}) {
-      const Image a = render8(here, b), m = render8(there, b);
+      const Image a = renderDefault8(here, b, 640, 480), m = renderDefault8(there, b, 640, 480);
       const uint64_t allowed = a.pixels().size() / 10000;
-      EXPECT_LE(over2(a, m), allowed) << GetParam() << " " << b << " moved by " << by.x;
+      EXPECT_LE(pixelsOverTwoSteps(a, m), allowed) << GetParam() << " " << b << " moved by " << by.x;
     }
   }
 }
@@ -88,7 +72,7 @@ TEST(EyeRelative, PipelineSceneIsEyeCentred) {
   const Image a = regress::quantize8(p.render());
   p.rebase(dvec3(0.0));
   EXPECT_EQ(p.scene().spheres[0].center, s.spheres[0].center);
-  EXPECT_LE(over2(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
+  EXPECT_LE(pixelsOverTwoSteps(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
 }
 
 // coordinates.eyerelative=0: the backends see the file's coordinates in float, as the thesis
@@ -109,10 +93,10 @@ TEST(EyeRelative, SwitchOffKeepsTheFilesCoordinates) {
   EXPECT_FALSE(p.farFromOrigin(there.camera));  // never re-based with the switch off
   const Image moved = regress::quantize8(p.render());
   const Image unmoved = regress::quantize8(Pipeline(here, off).render());
-  EXPECT_GT(over2(unmoved, moved), unmoved.pixels().size() / 100);  // > 1%
+  EXPECT_GT(pixelsOverTwoSteps(unmoved, moved), unmoved.pixels().size() / 100);  // > 1%
   Config on = off;
   on.set("coordinates.eyerelative", "1");
-  EXPECT_LE(over2(unmoved, regress::quantize8(Pipeline(there, on).render())), 1u);
+  EXPECT_LE(pixelsOverTwoSteps(unmoved, regress::quantize8(Pipeline(there, on).render())), 1u);
 }
 
 // Pipeline::farFromOrigin: past kRebaseFactor view distances from the origin, not before.

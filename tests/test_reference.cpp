@@ -7,6 +7,7 @@
 #include <string>
 
 #include "compare/regression.h"
+#include "compare/stress.h"
 #include "render/pipeline.h"
 #include "render_support.h"
 #include "scene/loader.h"
@@ -101,25 +102,13 @@ TEST(Reference, PlaneLitAndReflectsBackground) {
 // stress_floor sphere of radius 1e6, 8.1% wrong in float, is tested in double: Sphere::precise).
 class Truth : public ::testing::TestWithParam<const char*> {};
 
-Image render640(const Scene& scene, const std::string& backend) {
-  Config c;
-  c.set("resolution.width", "640");
-  c.set("resolution.height", "480");
-  c.set("backend.name", backend);
-  return regress::quantize8(Pipeline(scene, c).render());
-}
-
 TEST_P(Truth, EveryBackendWithinTwoStepsOfTheReference) {
   const std::string name = GetParam();
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
-  const Image truth = render640(scene, "reference");
+  const Image truth = renderDefault8(scene, "reference", 640, 480);
   for (const std::string& b : floatBackendNames()) {
-    const Image img = render640(scene, b);
-    uint64_t over = 0;
-    for (size_t i = 0; i < img.pixels().size(); ++i) {
-      const Color d = glm::abs(img.pixels()[i] - truth.pixels()[i]);
-      over += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
-    }
+    const Image img = renderDefault8(scene, b, 640, 480);
+    const uint64_t over = pixelsOverTwoSteps(img, truth);
     const double percent = 100.0 * double(over) / double(img.pixels().size());
     EXPECT_LE(percent, 0.01) << name << " " << b << ": " << over;
   }

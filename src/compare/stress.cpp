@@ -668,9 +668,7 @@ std::string formatStressReport(const StressReport& report) {
 // ---------------------------------------------------------------------------------------------
 // Acne in a rendered scene
 
-namespace {
-
-Image renderDefault(const Scene& scene, const std::string& backend, int width, int height) {
+Image renderDefault8(const Scene& scene, const std::string& backend, int width, int height) {
   Config c;
   c.set("resolution.width", std::to_string(width));
   c.set("resolution.height", std::to_string(height));
@@ -678,7 +676,7 @@ Image renderDefault(const Scene& scene, const std::string& backend, int width, i
   return regress::quantize8(Pipeline(scene, c).render());
 }
 
-uint64_t pixelsOver2(const Image& a, const Image& b) {
+uint64_t pixelsOverTwoSteps(const Image& a, const Image& b) {
   uint64_t n = 0;
   for (size_t i = 0; i < a.pixels().size(); ++i) {
     const Color d = glm::abs(a.pixels()[i] - b.pixels()[i]);
@@ -687,18 +685,16 @@ uint64_t pixelsOver2(const Image& a, const Image& b) {
   return n;
 }
 
-}  // namespace
-
 std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height) {
   std::vector<SceneError> rows;
   for (const std::string& path : scenePaths) {
     const Scene scene = loadScene(path);
-    const Image truth = renderDefault(scene, "reference", width, height);
-    const Image thesis = renderDefault(scene, "thesis", width, height);
+    const Image truth = renderDefault8(scene, "reference", width, height);
+    const Image thesis = renderDefault8(scene, "thesis", width, height);
     for (const std::string& b : floatBackendNames()) {
-      const Image img = b == "thesis" ? thesis : renderDefault(scene, b, width, height);
+      const Image img = b == "thesis" ? thesis : renderDefault8(scene, b, width, height);
       const std::string name = std::filesystem::path(path).stem().string();
-      rows.push_back({name, b, img.pixels().size(), pixelsOver2(img, truth), pixelsOver2(img, thesis)});
+      rows.push_back({name, b, img.pixels().size(), pixelsOverTwoSteps(img, truth), pixelsOverTwoSteps(img, thesis)});
     }
   }
   return rows;

@@ -97,6 +97,11 @@ struct SceneError {
   std::string scene, backend;
   uint64_t pixels = 0, vsReference = 0, vsThesis = 0;
 };
+// What `backend` renders of the scene at width x height with the default config, in 8 bits.
+Image renderDefault8(const Scene& scene, const std::string& backend, int width, int height);
+// Pixels with a channel more than two 8-bit steps apart (> 2.5/255): issue 12's error count.
+uint64_t pixelsOverTwoSteps(const Image& a, const Image& b);
+
 std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height);
 std::string formatSceneErrors(const std::vector<SceneError>& rows);
 

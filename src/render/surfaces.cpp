@@ -30,7 +30,7 @@ void surfacePointInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float
     return;
   }
   const Sphere& sphere = scene.spheres[sp.object];
-  if (sphere.precise && sm == SphereMethod::Robust) [[unlikely]] {
+  if (testedInDouble(sphere, sm)) [[unlikely]] {
     sp.leave = offsetPreciseSphereOrigin(m, sp.p, sp.normal, epsilon, ray, hit.t);
     return;
   }
@@ -190,7 +190,7 @@ void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, floa
       if (planes.n == kLanes) flushPlanes();
     } else {
       const Sphere& s = scene.spheres[object];
-      if (s.precise && sm == SphereMethod::Robust) [[unlikely]] {
+      if (testedInDouble(s, sm)) [[unlikely]] {
         surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
         continue;
       }

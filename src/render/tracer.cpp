@@ -30,7 +30,7 @@ static bool objectBlocks(const Scene& scene, SphereMethod m, uint32_t object, co
     return intersectPlane(r.org, r.dir, p.point, p.normal, r.tMin, r.tMax) < kInf;
   }
   const Sphere& s = scene.spheres[object];
-  if (s.precise && m == SphereMethod::Robust) [[unlikely]]
+  if (testedInDouble(s, m)) [[unlikely]]
     return intersectSphereDouble(r.org, r.dir, exactPosition(s.center, s.centerExact),
                                  double(s.radius), r.tMin, r.tMax) < kInf;
   return intersectSphere(m, r.org, r.dir, s.center, s.radius, r.tMin, r.tMax) < kInf;

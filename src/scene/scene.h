@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/color.h"
+#include "core/intersect.h"
 #include "core/math.h"
 
 namespace tt {
@@ -58,6 +59,13 @@ struct Sphere {
   // of reference (a huge sphere the eye stands close to, like stress_floor's floor).
   bool precise = false;
 };
+
+// Whether sphere s is tested in double (intersectSphereDouble on its exact centre, with the
+// precise offset): marked precise at load, under the robust method (the naive one stays the
+// thesis's float formula). The one rule every backend, the shadow cache and the offsets follow.
+inline bool testedInDouble(const Sphere& s, SphereMethod m) {
+  return s.precise && m == SphereMethod::Robust;
+}
 
 struct Plane {
   vec3 point{0.0f};

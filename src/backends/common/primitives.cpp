@@ -11,11 +11,11 @@ Primitives::Primitives(const Scene& scene, const Config& config) : method(sphere
   for (const Sphere& s : scene.spheres) {
     spheres.push_back({s.center, s.radius});
     casts.push_back(s.castShadow);
-    anyPrecise |= s.precise && method == SphereMethod::Robust;
+    anyPrecise |= testedInDouble(s, method);
   }
   if (anyPrecise) {
     for (const Sphere& s : scene.spheres) {
-      precise.push_back(s.precise);
+      precise.push_back(testedInDouble(s, method));
       exactCenters.push_back(exactPosition(s.center, s.centerExact));
     }
   }
