@@ -689,7 +689,8 @@ int code(const std::string& args, const std::string& out) {
 }
 
 // The verb: a baseline made from a real run with a synthetic slowdown (its runs scaled so today's
-// run is 3x slower) fails with exit 5; scaled the other way it passes.
+// run is 1000x slower) fails with exit 5; scaled the other way it passes. (A factor of 3 was
+// within the noise of a 32x24 frame under a loaded CI machine: the test failed once there.)
 TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
   tt::testing::TempDir dir("bench_gate");
   const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
@@ -704,7 +705,7 @@ TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
     std::ofstream(dir / name) << b.dump();
     return dir / name;
   };
-  const std::string faster = scaled(1 / 3.0, "old_faster.json"), slower = scaled(3.0, "old_slower.json");
+  const std::string faster = scaled(1e-3, "old_faster.json"), slower = scaled(1e3, "old_slower.json");
   EXPECT_EQ(code(common + "--baseline " + faster, dir / "f.txt"), 5) << slurp(dir / "f.txt");
   EXPECT_NE(slurp(dir / "f.txt").find("SLOWER"), std::string::npos) << slurp(dir / "f.txt");
   EXPECT_EQ(code(common + "--baseline " + slower + " --max-slowdown=10%", dir / "s.txt"), 0) << slurp(dir / "s.txt");
