@@ -111,7 +111,7 @@ else()
   # compiled for one -march can stand in for another's), and the twintrace executable a small
   # launcher (app/launcher.cpp) that picks the best path the CPU runs (cpuid; TWINTRACE_ISA
   # forces one) and opens it. The tests link the lowest path's libraries (no suffix).
-  set(TT_ISA_PATHS "sse4.2=x86-64-v2" "avx2=x86-64-v3" "avx512=x86-64-v4")
+  set(TT_ISA_PATHS "sse2=x86-64" "sse4.2=x86-64-v2" "avx2=x86-64-v3" "avx512=x86-64-v4")
   set(TT_ISA_NAMES "")
   set(TT_ENGINE_MODULES "")
   foreach(path ${TT_ISA_PATHS})

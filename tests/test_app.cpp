@@ -189,6 +189,7 @@ namespace {
 
 bool cpuRuns(const std::string& isa) {
   __builtin_cpu_init();
+  if (isa == "sse2") return true;  // the x86-64 baseline
   if (isa == "sse4.2") return __builtin_cpu_supports("x86-64-v2");
   if (isa == "avx2") return __builtin_cpu_supports("x86-64-v3");
   if (isa == "avx512") return __builtin_cpu_supports("x86-64-v4");
@@ -215,7 +216,7 @@ TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
     paths.push_back(list.substr(0, comma));
     list = comma == std::string::npos ? "" : list.substr(comma + 1);
   }
-  ASSERT_EQ(paths.size(), 3u);
+  ASSERT_EQ(paths.size(), 4u);
   // The default is the best path the CPU runs.
   std::string best;
   for (const std::string& p : paths)

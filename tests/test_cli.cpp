@@ -84,7 +84,9 @@ TEST(Cli, VersionNamesVersionCommitBuildAndIsa) {
   EXPECT_TRUE(has(r, "twintrace 0.")) << r.out;
   EXPECT_TRUE(has(r, "\ncommit ")) << r.out;
   EXPECT_TRUE(has(r, "\nbuild ")) << r.out;
-  EXPECT_TRUE(has(r, "\nisa native (-march=") || has(r, "\nisa portable (-march=")) << r.out;
+  EXPECT_TRUE(has(r, "\nisa native (-march=") || has(r, "\nisa portable (-march=") ||
+              has(r, "\nisa dispatch "))  // the dispatch build: the path the launcher chose
+      << r.out;
 }
 
 // One check per code of the table (1 and 2 of diff and regress are also in test_app and

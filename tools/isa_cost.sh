@@ -17,7 +17,7 @@ python3 - "$native" "$dispatch" "$rounds" "$tmp" "${opts[@]}" <<'PY'
 import os, re, statistics, subprocess, sys
 native, dispatch, rounds, tmp, opts = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5:]
 variants = [("native", native, None), ("avx512", dispatch, "avx512"), ("avx2", dispatch, "avx2"),
-            ("sse4.2", dispatch, "sse4.2")]
+            ("sse4.2", dispatch, "sse4.2"), ("sse2", dispatch, "sse2")]
 times = {name: [] for name, _, _ in variants}
 for r in range(rounds):
     for name, binary, isa in variants:

@@ -1,6 +1,7 @@
 // twintrace in a dispatch build (TWINTRACE_DISPATCH, the portable preset): a launcher that picks
 // the engine module for the best ISA path this CPU runs (cpuid, as Embree does:
-// x86-64-v4 = AVX-512 F/BW/CD/DQ/VL, v3 = AVX2/FMA/BMI, v2 = SSE4.2/POPCNT), or the one
+// x86-64-v4 = AVX-512 F/BW/CD/DQ/VL, v3 = AVX2/FMA/BMI, v2 = SSE4.2/POPCNT, and plain x86-64 =
+// SSE2, which every x86-64 runs), or the one
 // TWINTRACE_ISA names, opens libtwintrace_engine_NAME.so (beside it or PREFIX/lib/twintrace) and
 // runs its twintrace_engine_main. Links only libc: nothing else is loaded before the choice.
 #include <cstdio>
@@ -20,6 +21,7 @@ struct Path {
 
 // Lowest first, as TT_ISA_LIST (src/CMakeLists.txt) names them.
 const Path kPaths[] = {
+    {"sse2", [] { return true; }},  // the x86-64 baseline
     {"sse4.2", [] { return bool(__builtin_cpu_supports("x86-64-v2")); }},
     {"avx2", [] { return bool(__builtin_cpu_supports("x86-64-v3")); }},
     {"avx512", [] { return bool(__builtin_cpu_supports("x86-64-v4")); }},
@@ -49,12 +51,6 @@ int main(int argc, char** argv) {
   } else {
     for (const Path& p : kPaths)
       if (p.runs()) chosen = &p;
-    if (!chosen) {
-      std::fprintf(
-          stderr,
-          "twintrace: this CPU has no SSE4.2/POPCNT (x86-64-v2): no engine of this build runs\n");
-      return kExitInternal;
-    }
   }
   const std::string file = std::string("libtwintrace_engine_") + chosen->name + ".so";
   try {
