@@ -73,7 +73,8 @@ macro(tt_engine)
 
   tt_library(tt_render render)
   # sqrt without errno (same results), so the SoA surface-point lanes vectorize.
-  set_source_files_properties(render/surfaces.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+  set_source_files_properties(render/surfaces.cpp render/shading.cpp PROPERTIES COMPILE_OPTIONS
+                              -fno-math-errno)
   target_link_libraries(tt_render${TT_SFX} PUBLIC tt_backends${TT_SFX} TBB::tbb)
 
   tt_library(tt_compare compare)

@@ -62,6 +62,7 @@ RenderSettings renderSettings(const Config& config) {
   s.shadowBatch = config.flag("shadow.batch");
   s.reflectionBatch = config.flag("reflection.batch");
   s.reflectedShadowBatch = config.flag("reflection.shadowbatch");
+  s.shadingBatch = config.flag("shading.batch");
   s.showExtents = config.flag("projectionextents.show");
   s.sampling = samplingSettings(config);
   return s;
@@ -143,6 +144,12 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   TileBatch& batch = tracer.tileBatch();
   if (batch.any()) tracer.traceTile(rays, hits, found, n, batch);
   int i = 0;
+  if (batch.shaded) {  // shading.batch: traceTile shaded every pixel of the tile
+    const Color* colors = batch.lane->color.data();
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x, ++i) img.at(x, y) = finite(tracer, colors[i]);
+    return;
+  }
   for (int y = y0; y < y1; ++y) {
     bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile
     for (int x = x0; x < x1; ++x, ++i) {

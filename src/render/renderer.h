@@ -46,6 +46,7 @@ struct RenderSettings {
   bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
   bool reflectedShadowBatch =
       false;                    // with both: the reflected hits' shadow rays through occludedMany
+  bool shadingBatch = true;     // with every batch that applies: Phong of a tile in SoA lanes
   bool skipDarkLights = false;  // no shadow ray for a light with zero diffuse and specular
   bool showExtents = false;     // §6.1: draw the projective extents
   bool profile = false;         // time rays traced one at a time too (render --profile)

@@ -14,11 +14,6 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
   return sp;
 }
 
-static bool receivesShadow(const Scene& scene, uint32_t object) {
-  return scene.isPlane(object) ? scene.plane(object).receiveShadow
-                               : scene.spheres[object].receiveShadow;
-}
-
 static bool castsShadow(const Scene& scene, uint32_t object) {
   return scene.isPlane(object) ? scene.plane(object).castShadow : scene.spheres[object].castShadow;
 }
@@ -50,6 +45,16 @@ static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
               !scene.lights.empty();
   b.reflections = s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
   b.reflectedShadows = s.reflectedShadowBatch && b.shadows && b.reflections;
+  // shading.batch: when every batch that applies is on (no ray of depth 0 or 1's lights traced
+  // one point at a time, where shadow caching's or skip pixels' order would matter).
+  b.lanes = s.shadingBatch && s.shading && s.shadowCache == 0 && !s.skipPixels &&
+            (b.shadows || !s.shadows || scene.lights.empty()) &&
+            (b.reflections || s.reflectionDepth == 0);
+  if (b.lanes) {
+    b.lane = std::make_unique<TileBatch::Lanes>();
+    b.lane->terms.resize(scene.lights.size());
+    b.lane->reflTerms.resize(scene.lights.size());
+  }
   return b;
 }
 
@@ -233,22 +238,31 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   const Material& m = *sp.material;
   if (!f_.settings.shading) return m.diffuse;
   Color c = lights(ray, sp, answers, blocked);
-  const float limit = f_.settings.reflectionDistance;
-  if (m.reflection > 0.0f && depth < f_.settings.reflectionDepth &&
-      (limit <= 0.0f || travelled < limit)) {
-    if (tile) {  // traced by the tile's batch (traceTile): the same ray
+  if (reflects(m, depth, travelled)) {
+    if (tile)  // traced by the tile's batch (traceTile): the same ray
       c += m.reflection * reflectBatched(*tile, answers.reflection, depth, travelled);
-      return c;
-    }
-    Ray r;
-    r.org = sp.leave;
-    r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
-    r.tMin = 0.0f;
-    r.tMax = kInf;
-    ++stats_.reflectionRays;
-    c += m.reflection * trace(r, depth + 1, travelled);
+    else
+      c += m.reflection * traceReflection(ray, sp, depth, travelled);
   }
   return c;
+}
+
+// Whether shade() adds a reflection at a point of material m.
+bool Tracer::reflects(const Material& m, int depth, float travelled) const {
+  const float limit = f_.settings.reflectionDistance;
+  return m.reflection > 0.0f && depth < f_.settings.reflectionDepth &&
+         (limit <= 0.0f || travelled < limit);
+}
+
+// The colour the reflection ray at sp (hit by `ray`) brings back, traced singly.
+Color Tracer::traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled) {
+  Ray r;
+  r.org = sp.leave;
+  r.dir = glm::normalize(glm::reflect(ray.dir, sp.normal));
+  r.tMin = 0.0f;
+  r.tMax = kInf;
+  ++stats_.reflectionRays;
+  return trace(r, depth + 1, travelled);
 }
 
 // The colour the reflection ray k of a tile batch brings back, as trace() would.
@@ -268,24 +282,25 @@ void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int 
   b.sp.resize(size_t(n));
   surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
                     f_.settings.offsetEpsilon, rays, hits, found, n, b.sp.data());
+  b.shaded = b.lanes && n <= kMaxShadePoints;
+  if (b.shaded) return shadeTileLanes(rays, hits, found, n, b);
   if (b.shadows) {
     gatherShadowRays(b.sp.data(), found, n, b.shadow);
     traceShadows(b.shadow);
   }
-  if (b.reflections) traceTileReflections(rays, hits, found, n, b);
+  if (b.reflections) traceTileReflections(rays, hits, found, n, b, b.reflectedShadows);
 }
 
 // The reflection rays shade() would trace at the tile's primary points, by the same condition
 // and formula, traced with one intersectMany.
 void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
-                                  TileBatch& b) {
-  const float limit = f_.settings.reflectionDistance;
+                                  TileBatch& b, bool reflectedShadows) {
   b.reflSlot.assign(size_t(n), -1);
   b.reflRays.clear();
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
     const SurfacePoint& sp = b.sp[size_t(i)];
-    if (!(sp.material->reflection > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
+    if (!reflects(*sp.material, 0, hits[i].t)) continue;
     b.reflSlot[size_t(i)] = int(b.reflRays.size());
     Ray& r = b.reflRays.emplace_back();  // in place: no stack copy (store-forwarding stall)
     r.org = sp.leave;
@@ -307,7 +322,7 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
                     f_.settings.offsetEpsilon, b.reflRays.data(), b.reflHits.data(), reflFound,
                     int(m), b.reflSp.data());
-  if (!b.reflectedShadows) return;
+  if (!reflectedShadows) return;
   // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
   gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);
   traceShadows(b.reflShadow);
@@ -355,12 +370,105 @@ void Tracer::traceShadows(ShadowBatch& batch) {
 }
 
 Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hit, bool found) {
+  if (b.shaded) return b.lane->color[size_t(i)];
   if (!found) return f_.scene.background;
   PointAnswers answers;
   if (b.shadows) answers.shadows = &b.shadow, answers.first = size_t(i) * f_.scene.lights.size();
   if (b.reflections) answers.reflection = b.reflSlot[size_t(i)];
   bool blocked = false;
   return shade(ray, b.sp[size_t(i)], 0, hit.t, answers, b.reflections ? &b : nullptr, blocked);
+}
+
+// The shadow rays of lanes pts (points sps), light by light as gatherShadowRays orders them,
+// traced as one batch or (batched false) one at a time as inShadow would, their answers folded
+// into the lanes' states.
+void Tracer::laneShadows(const SurfacePoint* sps, const ShadePoints& pts, LightLanes& terms,
+                         std::vector<int>& ray, ShadowBatch& batch, bool batched) {
+  const size_t nl = f_.scene.lights.size();
+  batch.rays.clear();
+  ray.resize(nl * size_t(kMaxShadePoints));
+  for (size_t li = 0; li < nl; ++li) {
+    const size_t base = li * size_t(kMaxShadePoints);
+    for (int k = 0; k < pts.n; ++k) {
+      if (terms.state[base + size_t(k)] != kLaneNeedsShadowRay) continue;
+      ray[base + size_t(k)] = int(batch.rays.size());
+      Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
+      r.org = sps[pts.index[k]].leave;
+      r.dir =
+          vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
+      r.tMin = 0.0f;
+      r.tMax = terms.d[base + size_t(k)];
+    }
+  }
+  if (batched) {
+    traceShadows(batch);
+  } else {
+    bool* blocked = batch.blocked.reserve(batch.rays.size());
+    const auto t0 = profileStart(f_.settings.profile);
+    for (size_t j = 0; j < batch.rays.size(); ++j)
+      blocked[j] = f_.backend.occluded(batch.rays[j], &counters_);
+    if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
+    takeCounters();
+  }
+  stats_.shadowRays += batch.rays.size();
+  for (size_t li = 0; li < nl; ++li) {
+    const size_t base = li * size_t(kMaxShadePoints);
+    for (int k = 0; k < pts.n; ++k) {
+      int32_t& state = terms.state[base + size_t(k)];
+      if (state != kLaneNeedsShadowRay) continue;
+      const bool blocked = batch.blocked[size_t(ray[base + size_t(k)])];
+      stats_.shadowBlocked += blocked;
+      state = blocked ? kLaneAmbientOnly : kLaneLit;
+    }
+  }
+}
+
+// shading.batch: the whole tile's colours, as shadeTile would shade pixel after pixel (the same
+// rays, counters and floats): the primary points' shadow batch, the reflection batch, the
+// reflected points' shadow rays (batched or one at a time), Phong in lanes for both sets of
+// points, reflections deeper than 1 traced singly.
+void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n,
+                            TileBatch& b) {
+  TileBatch::Lanes& L = *b.lane;
+  const Scene& scene = f_.scene;
+  loadShadePoints(scene, f_.settings.shadows, b.sp.data(), rays, found, n, L.points);
+  lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
+  if (b.shadows) laneShadows(b.sp.data(), L.points, L.terms, L.ray, b.shadow, true);
+  size_t m = 0;
+  if (b.reflections) {
+    traceTileReflections(rays, hits, found, n, b, false);
+    m = b.reflRays.size();
+    stats_.reflectionRays += m;
+    const bool* reflFound = b.reflFound.data.get();
+    loadShadePoints(scene, f_.settings.shadows, b.reflSp.data(), b.reflRays.data(), reflFound,
+                    int(m), L.reflPoints);
+    lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
+    if (b.shadows)
+      laneShadows(b.reflSp.data(), L.reflPoints, L.reflTerms, L.reflRay, b.reflShadow,
+                  b.reflectedShadows);
+    phongLanes(scene, L.reflTerms, L.reflPoints);
+    L.reflColor.assign(m, scene.background);
+    const ShadePoints& R = L.reflPoints;
+    for (int k = 0; k < R.n; ++k)
+      L.reflColor[size_t(R.index[k])] = Color(R.cr[k], R.cg[k], R.cb[k]);
+  }
+  phongLanes(scene, L.terms, L.points);
+  L.color.assign(size_t(n), scene.background);
+  const ShadePoints& P = L.points;
+  for (int k = 0; k < P.n; ++k) {
+    const size_t i = size_t(P.index[k]);
+    Color c(P.cr[k], P.cg[k], P.cb[k]);
+    const int j = b.reflections ? b.reflSlot[i] : -1;
+    if (j >= 0) {  // reflectBatched: the reflected point's colour, and its own reflection
+      Color& rc = L.reflColor[size_t(j)];
+      const SurfacePoint& rsp = b.reflSp[size_t(j)];
+      const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
+      if (b.reflFound[size_t(j)] && reflects(*rsp.material, 1, travelled))
+        rc += rsp.material->reflection * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
+      c += b.sp[i].material->reflection * rc;
+    }
+    L.color[i] = c;
+  }
 }
 
 }  // namespace tt

@@ -9,6 +9,7 @@
 #include "backends/backend.h"
 #include "render/lighting.h"
 #include "render/renderer.h"
+#include "render/shading.h"
 #include "render/surfaces.h"
 
 namespace tt {
@@ -72,8 +73,10 @@ struct PointAnswers {
 // The batches of one tile of primary hits (shadow.batch, reflection.batch,
 // reflection.shadowbatch): the surface points, their shadow rays, their reflection rays and
 // hits, and the reflected points' shadow rays. Filled by Tracer::traceTile, read by shadeTile.
+// With `lanes` (shading.batch), traceTile also shades the tile's primary and depth-1 reflected
+// points in SoA lanes (render/shading.h) and shadeTile reads the pixel's colour.
 struct TileBatch {
-  bool shadows = false, reflections = false, reflectedShadows = false;
+  bool shadows = false, reflections = false, reflectedShadows = false, lanes = false;
   std::vector<SurfacePoint> sp;
   ShadowBatch shadow;
   std::vector<int> reflSlot;  // per pixel: its reflection ray, -1 none
@@ -82,7 +85,17 @@ struct TileBatch {
   Flags reflFound;
   std::vector<SurfacePoint> reflSp;
   ShadowBatch reflShadow;
-  bool any() const { return shadows || reflections; }
+  // shading.batch: the points in lanes, their lights' terms, the shadow ray of each light and
+  // lane (-1 none), and per pixel its colour; `shaded` says whether this tile used them.
+  struct Lanes {
+    ShadePoints points, reflPoints;
+    LightLanes terms, reflTerms;
+    std::vector<int> ray, reflRay;
+    std::vector<Color> reflColor, color;
+  };
+  std::unique_ptr<Lanes> lane;
+  bool shaded = false;
+  bool any() const { return shadows || reflections || lanes; }
 };
 
 // One per render thread: traces rays and shades hits, counting into its own stats.
@@ -115,6 +128,11 @@ class Tracer {
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
               const PointAnswers& answers, const TileBatch* tile, bool& blocked);
   Color reflectBatched(const TileBatch& tile, int k, int depth, float travelled);
+  bool reflects(const Material& m, int depth, float travelled) const;
+  Color traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
+  void shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
+  void laneShadows(const SurfacePoint* sps, const ShadePoints& pts, LightLanes& terms,
+                   std::vector<int>& ray, ShadowBatch& batch, bool batched);
   Color lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked);
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp,
                           const PointAnswers& answers, bool& blocked);
@@ -127,7 +145,7 @@ class Tracer {
   void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const;
   void traceShadows(ShadowBatch& batch);
   void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
-                            TileBatch& b);
+                            TileBatch& b, bool reflectedShadows);
   void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
 
   FrameShared f_;

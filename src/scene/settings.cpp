@@ -70,6 +70,10 @@ std::vector<Setting> makeRegistry() {
            K::Lossy),
       flag("sampling.show", "0", "leave filled pixels black to show the sample dots", K::Image),
       flag("shading.use", "1", "1: Phong shading, 0: flat material colour", K::Image),
+      flag("shading.batch", "1",
+           "with the shadow and reflection batches that apply: Phong of a tile's primary and "
+           "first reflected points in SoA lanes",
+           K::Lossless),
       flag("shadow.use", "1", "hard shadows", K::Image),
       flag("shadow.caching", "0", "test the last occluder per light first (§4.1.2)", K::Lossless),
       flag("shadow.skipnext", "0", "reuse every other shadowed pixel (§4.1.3)", K::Lossy),

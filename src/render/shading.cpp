@@ -1,0 +1,141 @@
+#include "render/shading.h"
+
+#include <cassert>
+#include <cmath>
+
+namespace tt {
+
+bool receivesShadow(const Scene& scene, uint32_t object) {
+  return scene.isPlane(object) ? scene.plane(object).receiveShadow
+                               : scene.spheres[object].receiveShadow;
+}
+
+void LightLanes::resize(size_t lights) {
+  const size_t n = lights * size_t(kMaxShadePoints);
+  d.resize(n), lx.resize(n), ly.resize(n), lz.resize(n), nl.resize(n), state.resize(n);
+}
+
+void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, const Ray* rays,
+                     const bool* found, int n, ShadePoints& out) {
+  assert(n <= kMaxShadePoints);
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!found[i]) continue;
+    const SurfacePoint& sp = sps[i];
+    const Material& m = *sp.material;
+    out.index[k] = i;
+    out.object[k] = sp.object;
+    out.receive[k] = shadows && receivesShadow(scene, sp.object);
+    out.px[k] = sp.p.x, out.py[k] = sp.p.y, out.pz[k] = sp.p.z;
+    out.nx[k] = sp.normal.x, out.ny[k] = sp.normal.y, out.nz[k] = sp.normal.z;
+    out.vx[k] = rays[i].dir.x, out.vy[k] = rays[i].dir.y, out.vz[k] = rays[i].dir.z;
+    out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
+    out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
+    out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
+    out.shininess[k] = m.shininess;
+    ++k;
+  }
+  out.n = k;
+  out.padded = (k + kShadeLanes - 1) / kShadeLanes * kShadeLanes;
+  for (; k < out.padded; ++k) {  // finite inputs, results dropped
+    out.index[k] = -1, out.object[k] = 0, out.receive[k] = 0;
+    out.px[k] = out.py[k] = out.pz[k] = out.nx[k] = out.ny[k] = out.nz[k] = 0.0f;
+    out.vx[k] = out.vy[k] = out.vz[k] = 0.0f;
+    out.ar[k] = out.ag[k] = out.ab[k] = out.dr[k] = out.dg[k] = out.db[k] = 0.0f;
+    out.sr[k] = out.sg[k] = out.sb[k] = 0.0f;
+    out.shininess[k] = 1.0f;
+  }
+}
+
+namespace {
+
+// lightCase per lane for one light at (Lx, Ly, Lz) (restrict parameters: GCC honours them on a
+// function's parameters, so the loop vectorizes without alias checks).
+void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz, float range,
+                    const int32_t* __restrict reaches, float* __restrict D, float* __restrict LX,
+                    float* __restrict LY, float* __restrict LZ, float* __restrict NL,
+                    int32_t* __restrict state) {
+  for (int k = 0; k < np; ++k) {
+    const float tx = Lx - pts.px[k], ty = Ly - pts.py[k], tz = Lz - pts.pz[k];
+    const float d = std::sqrt(tx * tx + ty * ty + tz * tz);
+    const float lx = tx / d, ly = ty / d, lz = tz / d;
+    const float nl = pts.nx[k] * lx + pts.ny[k] * ly + pts.nz[k] * lz;
+    const int32_t ambient = int32_t(reaches[k] == 0) | int32_t(d > range) | int32_t(d == 0.0f) |
+                            int32_t(nl <= 0.0f);  // 32-bit lanes throughout
+    D[k] = d, LX[k] = lx, LY[k] = ly, LZ[k] = lz, NL[k] = nl;
+    // AmbientOnly, else NeedsShadowRay for a receiving object, else Lit (receive is 0 or 1)
+    state[k] = ambient ? kLaneAmbientOnly : kLaneLit + pts.receive[k];
+  }
+}
+
+}  // namespace
+
+void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,
+                const ShadePoints& pts, LightLanes& out) {
+  const bool ranged = s.lightRangeChecking && reach.enabled();
+  alignas(64) int32_t reaches[kMaxShadePoints];
+  const int n = pts.n, np = pts.padded;
+  for (size_t li = 0; li < scene.lights.size(); ++li) {
+    const Light& light = scene.lights[li];
+    const size_t base = li * size_t(kMaxShadePoints);
+    // Tracer::lights: out of range (or no light reaches the object) adds the ambient term only,
+    // and so does a light with zero diffuse and specular (analysis: skipDarkLights).
+    const bool dark =
+        s.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f);
+    for (int k = 0; k < n; ++k)
+      reaches[k] =
+          !dark && (!ranged || (reach.anyLight(pts.object[k]) && reach.reaches(pts.object[k], li)));
+    for (int k = n; k < np; ++k) reaches[k] = 0;
+    lightCaseLanes(pts, np, light.position.x, light.position.y, light.position.z, light.range,
+                   reaches, out.d.data() + base, out.lx.data() + base, out.ly.data() + base,
+                   out.lz.data() + base, out.nl.data() + base, out.state.data() + base);
+  }
+}
+
+void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
+  alignas(64) float rvs[kMaxShadePoints], pw[kMaxShadePoints];
+  const int n = pts.n, np = pts.padded;
+  for (int k = 0; k < np; ++k) pts.cr[k] = pts.cg[k] = pts.cb[k] = 0.0f;  // Color c(0.0f)
+  for (size_t li = 0; li < scene.lights.size(); ++li) {
+    const Light& light = scene.lights[li];
+    const size_t base = li * size_t(kMaxShadePoints);
+    const float* __restrict D = terms.d.data() + base;
+    const float* __restrict LX = terms.lx.data() + base;
+    const float* __restrict LY = terms.ly.data() + base;
+    const float* __restrict LZ = terms.lz.data() + base;
+    const float* __restrict NL = terms.nl.data() + base;
+    const int32_t* __restrict state = terms.state.data() + base;
+    // lightContribution's r·v: r = reflect(-l, N), rv = max(0, r·(-v)).
+    for (int k = 0; k < np; ++k) {
+      const float mlx = -LX[k], mly = -LY[k], mlz = -LZ[k];
+      const float dn = pts.nx[k] * mlx + pts.ny[k] * mly + pts.nz[k] * mlz;
+      const float rx = mlx - pts.nx[k] * dn * 2.0f, ry = mly - pts.ny[k] * dn * 2.0f,
+                  rz = mlz - pts.nz[k] * dn * 2.0f;
+      const float rv = rx * -pts.vx[k] + ry * -pts.vy[k] + rz * -pts.vz[k];
+      rvs[k] = 0.0f < rv ? rv : 0.0f;  // std::max(0.0f, rv)
+    }
+    for (int k = 0; k < n; ++k)  // the scalar libm call where lightContribution makes it
+      pw[k] = state[k] == kLaneLit && rvs[k] > 0.0f ? std::pow(rvs[k], pts.shininess[k]) : 0.0f;
+    for (int k = n; k < np; ++k) pw[k] = 0.0f;
+    const float Lar = light.ambient.r, Lag = light.ambient.g, Lab = light.ambient.b;
+    const float Ldr = light.diffuse.r, Ldg = light.diffuse.g, Ldb = light.diffuse.b;
+    const float Lsr = light.specular.r, Lsg = light.specular.g, Lsb = light.specular.b;
+    const float ac = light.attConstant, al = light.attLinear, aq = light.attQuadric;
+    for (int k = 0; k < np; ++k) {
+      assert(k >= n || state[k] != kLaneNeedsShadowRay);
+      const float cr = Lar * pts.ar[k], cg = Lag * pts.ag[k], cb = Lab * pts.ab[k];
+      const float d = D[k], nl = NL[k];
+      const float att = 1.0f / (ac + al * d + aq * d * d);
+      const bool spec = rvs[k] > 0.0f;
+      const float specr = spec ? Lsr * pts.sr[k] * pw[k] : 0.0f;
+      const float specg = spec ? Lsg * pts.sg[k] * pw[k] : 0.0f;
+      const float specb = spec ? Lsb * pts.sb[k] * pw[k] : 0.0f;
+      const bool lit = state[k] == kLaneLit;
+      pts.cr[k] += lit ? cr + att * (Ldr * pts.dr[k] * nl + specr) : cr;
+      pts.cg[k] += lit ? cg + att * (Ldg * pts.dg[k] * nl + specg) : cg;
+      pts.cb[k] += lit ? cb + att * (Ldb * pts.db[k] * nl + specb) : cb;
+    }
+  }
+}
+
+}  // namespace tt

@@ -1,0 +1,59 @@
+// Phong over a tile's points at once (shading.batch): the points in SoA lanes, light by light,
+// each lane computing Tracer::lightCase and Tracer::lightContribution with the same float
+// operations in the same order (the build has no FMA contraction), so the same colours bit for
+// bit; std::pow stays the scalar libm call, made only for the lanes the scalar path calls it for.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/lighting.h"
+#include "render/renderer.h"
+#include "render/surfaces.h"
+
+namespace tt {
+
+constexpr int kShadeLanes = 16;       // the lane loops run over a multiple of this
+constexpr int kMaxShadePoints = 256;  // points of one batch at most (a 16x16 tile)
+
+// What light li does at lane k (LightLanes::state): the lightCase cases, then, once the shadow
+// ray is answered, NeedsShadowRay becomes Lit or (blocked) AmbientOnly.
+enum : int32_t { kLaneAmbientOnly = 0, kLaneLit = 1, kLaneNeedsShadowRay = 2 };
+
+// The points of a batch that hit something, one per lane (index: the point's row in its batch),
+// with their ray direction and material; cr, cg, cb receive the lights' sum (Tracer::lights).
+struct ShadePoints {
+  int n = 0, padded = 0;  // lanes used; rounded up to kShadeLanes (the extra lanes are zeros)
+  alignas(64) int index[kMaxShadePoints];
+  alignas(64) uint32_t object[kMaxShadePoints];
+  alignas(64) int32_t receive[kMaxShadePoints];  // shadows on and the object receives them
+  alignas(64) float px[kMaxShadePoints], py[kMaxShadePoints], pz[kMaxShadePoints];
+  alignas(64) float nx[kMaxShadePoints], ny[kMaxShadePoints], nz[kMaxShadePoints];
+  alignas(64) float vx[kMaxShadePoints], vy[kMaxShadePoints], vz[kMaxShadePoints];
+  alignas(64) float ar[kMaxShadePoints], ag[kMaxShadePoints], ab[kMaxShadePoints];
+  alignas(64) float dr[kMaxShadePoints], dg[kMaxShadePoints], db[kMaxShadePoints];
+  alignas(64) float sr[kMaxShadePoints], sg[kMaxShadePoints], sb[kMaxShadePoints];
+  alignas(64) float shininess[kMaxShadePoints];
+  alignas(64) float cr[kMaxShadePoints], cg[kMaxShadePoints], cb[kMaxShadePoints];
+};
+
+// Per light li and lane k, at [li * kMaxShadePoints + k]: the distance d, the unit direction l
+// and N·l of lightCase, and the state.
+struct LightLanes {
+  std::vector<float> d, lx, ly, lz, nl;
+  std::vector<int32_t> state;
+  void resize(size_t lights);
+};
+
+bool receivesShadow(const Scene& scene, uint32_t object);
+
+// The points sps[i] with found[i] (i < n <= kMaxShadePoints), hit by rays[i], into lanes.
+void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, const Ray* rays,
+                     const bool* found, int n, ShadePoints& out);
+// Every light's case at every lane (Tracer::lights' range check, then lightCase).
+void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,
+                const ShadePoints& pts, LightLanes& out);
+// The lights' sum into pts.cr/cg/cb (no lane may be left NeedsShadowRay).
+void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts);
+
+}  // namespace tt
