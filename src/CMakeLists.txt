@@ -72,9 +72,9 @@ macro(tt_engine)
                         PRIVATE tt_thesis${TT_SFX} tt_embree${TT_SFX} tt_reference${TT_SFX})
 
   tt_library(tt_render render)
-  # sqrt without errno (same results), so the SoA surface-point lanes vectorize.
-  set_source_files_properties(render/surfaces.cpp render/shading.cpp PROPERTIES COMPILE_OPTIONS
-                              -fno-math-errno)
+  # sqrt without errno (same results), so the SoA lanes (surface points, Phong, camera rays) vectorize.
+  set_source_files_properties(render/surfaces.cpp render/shading.cpp render/renderer.cpp
+                              PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   target_link_libraries(tt_render${TT_SFX} PUBLIC tt_backends${TT_SFX} TBB::tbb)
 
   tt_library(tt_compare compare)

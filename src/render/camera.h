@@ -2,6 +2,7 @@
 // v = n x u, looking along -n; pixel (x, y), row 0 at the top, samples its centre.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "backends/backend.h"
@@ -47,6 +48,30 @@ class CameraFrame {
     const float along = -glm::dot(r.dir, n_);  // cosine to the view axis, > 0 inside the view
     r.tMin = near_ / along;
     r.tMax = far_ / along;
+  }
+
+  // rayAlong for n raw directions in SoA (rx, ry, rz), in lanes: the same floats per ray.
+  void raysAlong(const float* __restrict rx, const float* __restrict ry, const float* __restrict rz,
+                 int n, Ray* __restrict out) const {
+    constexpr int kLanes = 16;
+    alignas(64) float dx[kLanes], dy[kLanes], dz[kLanes], t0[kLanes], t1[kLanes];
+    for (int first = 0; first < n; first += kLanes) {
+      const int m = std::min(kLanes, n - first);
+      const float *x = rx + first, *y = ry + first, *z = rz + first;
+      for (int k = 0; k < kLanes; ++k) {  // past m: reads within the caller's padded arrays
+        const float s = 1.0f / std::sqrt(x[k] * x[k] + y[k] * y[k] + z[k] * z[k]);
+        dx[k] = x[k] * s, dy[k] = y[k] * s, dz[k] = z[k] * s;  // glm::normalize
+        const float along = -(dx[k] * n_.x + dy[k] * n_.y + dz[k] * n_.z);
+        t0[k] = near_ / along, t1[k] = far_ / along;
+      }
+      for (int k = 0; k < m; ++k) {
+        Ray& r = out[first + k];
+        r.org = eye_;
+        r.dir = vec3(dx[k], dy[k], dz[k]);
+        r.tMin = t0[k];
+        r.tMax = t1[k];
+      }
+    }
   }
 
   FrameView view() const {

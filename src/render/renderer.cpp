@@ -112,18 +112,24 @@ static constexpr int kTile = 16;
 // the right step along the row, starting each row from topLeft + y * downStep + x0 * rightStep.
 // The steps are doubles rounded once per ray, so both give the same floats (barring a value
 // within ~1e-16 of a rounding boundary).
+// With steps, the raw directions come first (the double additions in their order) and the
+// rays are made from them in lanes (CameraFrame::raysAlong).
 static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
   int n = 0;
+  if (!steps) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x, ++n) rays[n] = cam.primary(x, y);
+    return n;
+  }
+  alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
   const dvec3 right = cam.rightStep(), down = cam.downStep();
   for (int y = y0; y < y1; ++y) {
     dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
-    for (int x = x0; x < x1; ++x, raw += right, ++n) {
-      if (steps)
-        cam.rayAlong(vec3(raw), rays[n]);
-      else
-        rays[n] = cam.primary(x, y);
-    }
+    for (int x = x0; x < x1; ++x, raw += right, ++n)
+      rx[n] = float(raw.x), ry[n] = float(raw.y), rz[n] = float(raw.z);  // vec3(raw)
   }
+  for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // lane padding
+  cam.raysAlong(rx, ry, rz, n, rays);
   return n;
 }
 
