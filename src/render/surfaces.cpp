@@ -56,24 +56,42 @@ struct Lanes {
   int n = 0;
 };
 
-inline float nextUp(float v) {
-  return nextFloatUp(v);
-}
-inline float nextDown(float v) {
-  return nextFloatDown(v);
+// offsetRayOriginErrorBound's last step on one component, without branches (so the lanes
+// vectorize): nextFloatUp(v) if the offset is > 0, nextFloatDown(v) if < 0, else v; the same
+// bits as offset.h's functions, their special cases (NaN, infinities, signed zeros) included.
+inline float stepAway(float v, float offset) {
+  const uint32_t b = std::bit_cast<uint32_t>(v);
+  const bool neg = (b & 0x80000000u) != 0;
+  const bool nonFinite = (b & 0x7fffffffu) >= 0x7f800000u;
+  uint32_t up = neg ? b - 1 : b + 1;  // selects, not branches (& rather than &&)
+  up = b == 0x80000000u ? 1u : up;
+  up = nonFinite & (b != 0xff800000u) ? b : up;
+  uint32_t down = neg ? b + 1 : b - 1;
+  down = b == 0u ? 0x80000001u : down;
+  down = nonFinite & (b != 0x7f800000u) ? b : down;
+  uint32_t r = offset < 0.0f ? down : b;
+  r = offset > 0.0f ? up : r;
+  return std::bit_cast<float>(r);
 }
 
-// pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (px..) or the refined (lx..) point.
-void offsetLanes(Lanes& L, const float* bx, const float* by, const float* bz) {
+// pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (px..) or the refined (lx..) point
+// (restrict parameters, so the loop vectorizes without alias checks).
+void offsetLanes(const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
+                 const float* __restrict ex, const float* __restrict ey, const float* __restrict ez,
+                 const float* __restrict bx, const float* __restrict by, const float* __restrict bz,
+                 float* __restrict lx, float* __restrict ly, float* __restrict lz) {
   for (int k = 0; k < kLanes; ++k) {
-    const float d =
-        std::fabs(L.nx[k]) * L.ex[k] + std::fabs(L.ny[k]) * L.ey[k] + std::fabs(L.nz[k]) * L.ez[k];
-    const float ofx = d * L.nx[k], ofy = d * L.ny[k], ofz = d * L.nz[k];
+    const float d = std::fabs(nx[k]) * ex[k] + std::fabs(ny[k]) * ey[k] + std::fabs(nz[k]) * ez[k];
+    const float ofx = d * nx[k], ofy = d * ny[k], ofz = d * nz[k];
     const float x = bx[k] + ofx, y = by[k] + ofy, z = bz[k] + ofz;
-    L.lx[k] = ofx > 0.0f ? nextUp(x) : ofx < 0.0f ? nextDown(x) : x;
-    L.ly[k] = ofy > 0.0f ? nextUp(y) : ofy < 0.0f ? nextDown(y) : y;
-    L.lz[k] = ofz > 0.0f ? nextUp(z) : ofz < 0.0f ? nextDown(z) : z;
+    lx[k] = stepAway(x, ofx);
+    ly[k] = stepAway(y, ofy);
+    lz[k] = stepAway(z, ofz);
   }
+}
+
+void offsetLanes(Lanes& L, const float* bx, const float* by, const float* bz) {
+  offsetLanes(L.nx, L.ny, L.nz, L.ex, L.ey, L.ez, bx, by, bz, L.lx, L.ly, L.lz);
 }
 
 void sphereLanes(Lanes& L) {
