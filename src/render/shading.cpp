@@ -32,7 +32,9 @@ void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, 
     out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
     out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
     out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
+    out.ox[k] = sp.leave.x, out.oy[k] = sp.leave.y, out.oz[k] = sp.leave.z;
     out.shininess[k] = m.shininess;
+    out.reflection[k] = m.reflection;
     ++k;
   }
   out.n = k;
@@ -43,6 +45,7 @@ void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, 
     out.vx[k] = out.vy[k] = out.vz[k] = 0.0f;
     out.ar[k] = out.ag[k] = out.ab[k] = out.dr[k] = out.dg[k] = out.db[k] = 0.0f;
     out.sr[k] = out.sg[k] = out.sb[k] = 0.0f;
+    out.ox[k] = out.oy[k] = out.oz[k] = out.reflection[k] = 0.0f;
     out.shininess[k] = 1.0f;
   }
 }
@@ -105,6 +108,15 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
     const float* __restrict LZ = terms.lz.data() + base;
     const float* __restrict NL = terms.nl.data() + base;
     const int32_t* __restrict state = terms.state.data() + base;
+    const float Lar = light.ambient.r, Lag = light.ambient.g, Lab = light.ambient.b;
+    int32_t anyLit = 0;
+    for (int k = 0; k < np; ++k) anyLit |= state[k];
+    if (anyLit == 0) {  // the light adds only its ambient term at every lane of this batch
+      for (int k = 0; k < np; ++k) {
+        pts.cr[k] += Lar * pts.ar[k], pts.cg[k] += Lag * pts.ag[k], pts.cb[k] += Lab * pts.ab[k];
+      }
+      continue;
+    }
     // lightContribution's r·v: r = reflect(-l, N), rv = max(0, r·(-v)).
     for (int k = 0; k < np; ++k) {
       const float mlx = -LX[k], mly = -LY[k], mlz = -LZ[k];
@@ -117,7 +129,6 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
     for (int k = 0; k < n; ++k)  // the scalar libm call where lightContribution makes it
       pw[k] = state[k] == kLaneLit && rvs[k] > 0.0f ? std::pow(rvs[k], pts.shininess[k]) : 0.0f;
     for (int k = n; k < np; ++k) pw[k] = 0.0f;
-    const float Lar = light.ambient.r, Lag = light.ambient.g, Lab = light.ambient.b;
     const float Ldr = light.diffuse.r, Ldg = light.diffuse.g, Ldb = light.diffuse.b;
     const float Lsr = light.specular.r, Lsg = light.specular.g, Lsb = light.specular.b;
     const float ac = light.attConstant, al = light.attLinear, aq = light.attQuadric;
@@ -135,6 +146,18 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
       pts.cg[k] += lit ? cg + att * (Ldg * pts.dg[k] * nl + specg) : cg;
       pts.cb[k] += lit ? cb + att * (Ldb * pts.db[k] * nl + specb) : cb;
     }
+  }
+}
+
+void reflectLanes(const ShadePoints& pts, float* __restrict rx, float* __restrict ry,
+                  float* __restrict rz) {
+  for (int k = 0; k < pts.padded; ++k) {
+    const float vx = pts.vx[k], vy = pts.vy[k], vz = pts.vz[k];
+    const float nx = pts.nx[k], ny = pts.ny[k], nz = pts.nz[k];
+    const float dn = nx * vx + ny * vy + nz * vz;  // glm::reflect(v, N) = v - N (N·v) 2
+    const float tx = vx - nx * dn * 2.0f, ty = vy - ny * dn * 2.0f, tz = vz - nz * dn * 2.0f;
+    const float s = 1.0f / std::sqrt(tx * tx + ty * ty + tz * tz);  // glm::normalize
+    rx[k] = tx * s, ry[k] = ty * s, rz[k] = tz * s;
   }
 }
 

@@ -33,7 +33,8 @@ struct ShadePoints {
   alignas(64) float ar[kMaxShadePoints], ag[kMaxShadePoints], ab[kMaxShadePoints];
   alignas(64) float dr[kMaxShadePoints], dg[kMaxShadePoints], db[kMaxShadePoints];
   alignas(64) float sr[kMaxShadePoints], sg[kMaxShadePoints], sb[kMaxShadePoints];
-  alignas(64) float shininess[kMaxShadePoints];
+  alignas(64) float ox[kMaxShadePoints], oy[kMaxShadePoints], oz[kMaxShadePoints];  // leave
+  alignas(64) float shininess[kMaxShadePoints], reflection[kMaxShadePoints];
   alignas(64) float cr[kMaxShadePoints], cg[kMaxShadePoints], cb[kMaxShadePoints];
 };
 
@@ -55,5 +56,8 @@ void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& r
                 const ShadePoints& pts, LightLanes& out);
 // The lights' sum into pts.cr/cg/cb (no lane may be left NeedsShadowRay).
 void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts);
+// The direction of each lane's reflection ray (Tracer::traceReflection's
+// normalize(reflect(v, N))) into rx, ry, rz.
+void reflectLanes(const ShadePoints& pts, float* rx, float* ry, float* rz);
 
 }  // namespace tt

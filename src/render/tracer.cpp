@@ -308,6 +308,12 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
     r.tMin = 0.0f;
     r.tMax = kInf;
   }
+  traceReflectionBatch(b, reflectedShadows);
+}
+
+// The tile's reflection rays (b.reflRays) through one intersectMany, their surface points and,
+// with reflectedShadows, their points' shadow rays as one more batch.
+void Tracer::traceReflectionBatch(TileBatch& b, bool reflectedShadows) {
   const size_t m = b.reflRays.size();
   bool* reflFound = b.reflFound.reserve(m);
   b.reflHits.resize(m);
@@ -382,24 +388,27 @@ Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hi
 // The shadow rays of lanes pts (points sps), light by light as gatherShadowRays orders them,
 // traced as one batch or (batched false) one at a time as inShadow would, their answers folded
 // into the lanes' states.
-void Tracer::laneShadows(const SurfacePoint* sps, const ShadePoints& pts, LightLanes& terms,
-                         std::vector<int>& ray, ShadowBatch& batch, bool batched) {
+void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
+                         ShadowBatch& batch, bool batched) {
   const size_t nl = f_.scene.lights.size();
-  batch.rays.clear();
+  batch.rays.resize(nl * size_t(pts.n));  // at most; cut to the rays written below
   ray.resize(nl * size_t(kMaxShadePoints));
+  size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
     const size_t base = li * size_t(kMaxShadePoints);
+    const int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
-      if (terms.state[base + size_t(k)] != kLaneNeedsShadowRay) continue;
-      ray[base + size_t(k)] = int(batch.rays.size());
-      Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
-      r.org = sps[pts.index[k]].leave;
+      if (state[k] != kLaneNeedsShadowRay) continue;
+      ray[base + size_t(k)] = int(count);
+      Ray& r = batch.rays[count++];
+      r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
       r.dir =
           vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
       r.tMin = 0.0f;
       r.tMax = terms.d[base + size_t(k)];
     }
   }
+  batch.rays.resize(count);
   if (batched) {
     traceShadows(batch);
   } else {
@@ -410,17 +419,19 @@ void Tracer::laneShadows(const SurfacePoint* sps, const ShadePoints& pts, LightL
     if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
     takeCounters();
   }
-  stats_.shadowRays += batch.rays.size();
+  stats_.shadowRays += count;
+  uint64_t blockedCount = 0;
   for (size_t li = 0; li < nl; ++li) {
     const size_t base = li * size_t(kMaxShadePoints);
+    int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
-      int32_t& state = terms.state[base + size_t(k)];
-      if (state != kLaneNeedsShadowRay) continue;
+      if (state[k] != kLaneNeedsShadowRay) continue;
       const bool blocked = batch.blocked[size_t(ray[base + size_t(k)])];
-      stats_.shadowBlocked += blocked;
-      state = blocked ? kLaneAmbientOnly : kLaneLit;
+      blockedCount += blocked;
+      state[k] = blocked ? kLaneAmbientOnly : kLaneLit;
     }
   }
+  stats_.shadowBlocked += blockedCount;
 }
 
 // shading.batch: the whole tile's colours, as shadeTile would shade pixel after pixel (the same
@@ -433,19 +444,34 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
   const Scene& scene = f_.scene;
   loadShadePoints(scene, f_.settings.shadows, b.sp.data(), rays, found, n, L.points);
   lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
-  if (b.shadows) laneShadows(b.sp.data(), L.points, L.terms, L.ray, b.shadow, true);
+  if (b.shadows) laneShadows(L.points, L.terms, L.ray, b.shadow, true);
   size_t m = 0;
-  if (b.reflections) {
-    traceTileReflections(rays, hits, found, n, b, false);
-    m = b.reflRays.size();
+  if (b.reflections) {  // traceTileReflections' rays, their directions in lanes
+    const ShadePoints& P = L.points;
+    alignas(64) float rx[kMaxShadePoints], ry[kMaxShadePoints], rz[kMaxShadePoints];
+    reflectLanes(P, rx, ry, rz);
+    b.reflSlot.assign(size_t(n), -1);
+    b.reflRays.resize(size_t(P.n));  // at most
+    const float limit = f_.settings.reflectionDistance;
+    for (int k = 0; k < P.n; ++k) {
+      const int i = P.index[k];  // reflects(material, 0, t), reflectionDepth > 0 here
+      if (!(P.reflection[k] > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
+      b.reflSlot[size_t(i)] = int(m);
+      Ray& r = b.reflRays[m++];
+      r.org = vec3(P.ox[k], P.oy[k], P.oz[k]);
+      r.dir = vec3(rx[k], ry[k], rz[k]);
+      r.tMin = 0.0f;
+      r.tMax = kInf;
+    }
+    b.reflRays.resize(m);
+    traceReflectionBatch(b, false);
     stats_.reflectionRays += m;
     const bool* reflFound = b.reflFound.data.get();
     loadShadePoints(scene, f_.settings.shadows, b.reflSp.data(), b.reflRays.data(), reflFound,
                     int(m), L.reflPoints);
     lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
     if (b.shadows)
-      laneShadows(b.reflSp.data(), L.reflPoints, L.reflTerms, L.reflRay, b.reflShadow,
-                  b.reflectedShadows);
+      laneShadows(L.reflPoints, L.reflTerms, L.reflRay, b.reflShadow, b.reflectedShadows);
     phongLanes(scene, L.reflTerms, L.reflPoints);
     L.reflColor.assign(m, scene.background);
     const ShadePoints& R = L.reflPoints;
@@ -455,6 +481,7 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
   phongLanes(scene, L.terms, L.points);
   L.color.assign(size_t(n), scene.background);
   const ShadePoints& P = L.points;
+  const bool deeper = f_.settings.reflectionDepth > 1;
   for (int k = 0; k < P.n; ++k) {
     const size_t i = size_t(P.index[k]);
     Color c(P.cr[k], P.cg[k], P.cb[k]);
@@ -463,9 +490,9 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
       Color& rc = L.reflColor[size_t(j)];
       const SurfacePoint& rsp = b.reflSp[size_t(j)];
       const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
-      if (b.reflFound[size_t(j)] && reflects(*rsp.material, 1, travelled))
+      if (deeper && b.reflFound[size_t(j)] && reflects(*rsp.material, 1, travelled))
         rc += rsp.material->reflection * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
-      c += b.sp[i].material->reflection * rc;
+      c += P.reflection[k] * rc;
     }
     L.color[i] = c;
   }

@@ -131,8 +131,9 @@ class Tracer {
   bool reflects(const Material& m, int depth, float travelled) const;
   Color traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
   void shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
-  void laneShadows(const SurfacePoint* sps, const ShadePoints& pts, LightLanes& terms,
-                   std::vector<int>& ray, ShadowBatch& batch, bool batched);
+  void laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
+                   ShadowBatch& batch, bool batched);
+  void traceReflectionBatch(TileBatch& b, bool reflectedShadows);
   Color lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked);
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp,
                           const PointAnswers& answers, bool& blocked);
