@@ -26,7 +26,8 @@ static double distanceToObject(const Scene& scene, uint32_t object, const vec3& 
 static bool mayReach(const Scene& scene, uint32_t object, const Light& light) {
   double scale = 0.0;
   const double d = distanceToObject(scene, object, light.position, scale);
-  const double pad = 1e-4 * light.range + 16.0 * double(std::numeric_limits<float>::epsilon()) * scale;
+  const double pad =
+      1e-4 * light.range + 16.0 * double(std::numeric_limits<float>::epsilon()) * scale;
   return d <= double(light.range) + pad;
 }
 
@@ -45,6 +46,11 @@ LightReach::LightReach(const Scene& scene) : lights_(scene.lights.size()) {
       ambient_[o] += light.ambient * m.ambient;
     }
   }
+  if (lights_ > 32) return;
+  mask_.assign(n, 0u);
+  for (uint32_t o = 0; o < n; ++o)
+    for (size_t l = 0; l < lights_; ++l)
+      if (any_[o] && reaches_[o * lights_ + l]) mask_[o] |= 1u << l;
 }
 
 uint64_t LightReach::unlitCount() const {

@@ -18,6 +18,8 @@ class LightReach {
   bool enabled() const { return !reaches_.empty(); }
   bool reaches(uint32_t object, size_t light) const { return reaches_[object * lights_ + light]; }
   bool anyLight(uint32_t object) const { return any_[object]; }
+  // With at most 32 lights: bit l set when light l reaches the object (0 when none does).
+  uint32_t mask(uint32_t object) const { return mask_[object]; }
   // sum over lights of La*Ma in light order: the whole shading of an object no light reaches
   const Color& ambientOnly(uint32_t object) const { return ambient_[object]; }
   uint64_t unlitCount() const;
@@ -25,6 +27,7 @@ class LightReach {
  private:
   size_t lights_ = 0;
   std::vector<uint8_t> reaches_, any_;
+  std::vector<uint32_t> mask_;
   std::vector<Color> ambient_;
 };
 

@@ -55,16 +55,16 @@ namespace {
 // lightCase per lane for one light at (Lx, Ly, Lz) (restrict parameters: GCC honours them on a
 // function's parameters, so the loop vectorizes without alias checks).
 void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz, float range,
-                    const int32_t* __restrict reaches, float* __restrict D, float* __restrict LX,
-                    float* __restrict LY, float* __restrict LZ, float* __restrict NL,
-                    int32_t* __restrict state) {
+                    const uint32_t* __restrict reaches, uint32_t bit, float* __restrict D,
+                    float* __restrict LX, float* __restrict LY, float* __restrict LZ,
+                    float* __restrict NL, int32_t* __restrict state) {
   for (int k = 0; k < np; ++k) {
     const float tx = Lx - pts.px[k], ty = Ly - pts.py[k], tz = Lz - pts.pz[k];
     const float d = std::sqrt(tx * tx + ty * ty + tz * tz);
     const float lx = tx / d, ly = ty / d, lz = tz / d;
     const float nl = pts.nx[k] * lx + pts.ny[k] * ly + pts.nz[k] * lz;
-    const int32_t ambient = int32_t(reaches[k] == 0) | int32_t(d > range) | int32_t(d == 0.0f) |
-                            int32_t(nl <= 0.0f);  // 32-bit lanes throughout
+    const int32_t ambient = int32_t((reaches[k] & bit) == 0) | int32_t(d > range) |
+                            int32_t(d == 0.0f) | int32_t(nl <= 0.0f);  // 32-bit lanes throughout
     D[k] = d, LX[k] = lx, LY[k] = ly, LZ[k] = lz, NL[k] = nl;
     // AmbientOnly, else NeedsShadowRay for a receiving object, else Lit (receive is 0 or 1)
     state[k] = ambient ? kLaneAmbientOnly : kLaneLit + pts.receive[k];
@@ -76,21 +76,30 @@ void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz
 void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,
                 const ShadePoints& pts, LightLanes& out) {
   const bool ranged = s.lightRangeChecking && reach.enabled();
-  alignas(64) int32_t reaches[kMaxShadePoints];
+  // Tracer::lights: out of range (or no light reaches the object) adds the ambient term only,
+  // and so does a light with zero diffuse and specular (analysis: skipDarkLights). Which lights
+  // reach lane k: bit l of reaches[k] (up to 32 lights), else bit 0 of it per light.
+  alignas(64) uint32_t reaches[kMaxShadePoints];
   const int n = pts.n, np = pts.padded;
-  for (size_t li = 0; li < scene.lights.size(); ++li) {
+  const size_t nl = scene.lights.size();
+  const bool masks = nl <= 32;
+  if (masks) {
+    for (int k = 0; k < n; ++k) reaches[k] = ranged ? reach.mask(pts.object[k]) : ~0u;
+    for (int k = n; k < np; ++k) reaches[k] = 0;
+  }
+  for (size_t li = 0; li < nl; ++li) {
     const Light& light = scene.lights[li];
     const size_t base = li * size_t(kMaxShadePoints);
-    // Tracer::lights: out of range (or no light reaches the object) adds the ambient term only,
-    // and so does a light with zero diffuse and specular (analysis: skipDarkLights).
     const bool dark =
         s.skipDarkLights && light.diffuse == Color(0.0f) && light.specular == Color(0.0f);
-    for (int k = 0; k < n; ++k)
-      reaches[k] =
-          !dark && (!ranged || (reach.anyLight(pts.object[k]) && reach.reaches(pts.object[k], li)));
-    for (int k = n; k < np; ++k) reaches[k] = 0;
+    if (!masks) {
+      for (int k = 0; k < n; ++k)
+        reaches[k] = !ranged || (reach.anyLight(pts.object[k]) && reach.reaches(pts.object[k], li));
+      for (int k = n; k < np; ++k) reaches[k] = 0;
+    }
+    const uint32_t bit = dark ? 0u : masks ? 1u << li : 1u;
     lightCaseLanes(pts, np, light.position.x, light.position.y, light.position.z, light.range,
-                   reaches, out.d.data() + base, out.lx.data() + base, out.ly.data() + base,
+                   reaches, bit, out.d.data() + base, out.lx.data() + base, out.ly.data() + base,
                    out.lz.data() + base, out.nl.data() + base, out.state.data() + base);
   }
 }

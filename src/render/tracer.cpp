@@ -391,7 +391,7 @@ Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hi
 void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
                          ShadowBatch& batch, bool batched) {
   const size_t nl = f_.scene.lights.size();
-  batch.rays.resize(nl * size_t(pts.n));  // at most; cut to the rays written below
+  batch.rays.clear();
   ray.resize(nl * size_t(kMaxShadePoints));
   size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
@@ -399,8 +399,8 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<
     const int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
       if (state[k] != kLaneNeedsShadowRay) continue;
-      ray[base + size_t(k)] = int(count);
-      Ray& r = batch.rays[count++];
+      ray[base + size_t(k)] = int(count++);
+      Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
       r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
       r.dir =
           vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
@@ -408,7 +408,6 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<
       r.tMax = terms.d[base + size_t(k)];
     }
   }
-  batch.rays.resize(count);
   if (batched) {
     traceShadows(batch);
   } else {
