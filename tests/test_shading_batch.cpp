@@ -89,6 +89,18 @@ TEST(ShadingBatch, SameImageWithADarkLightAndObjectsThatReceiveNoShadow) {
   }
 }
 
+TEST(ShadingBatch, SameImageAndCountWhereColoursOverflow) {
+  Scene scene = load("scene3.xml");  // lights so bright that two of them sum past FLT_MAX
+  for (Light& l : scene.lights) l.diffuse = Color(3e38f), l.range = 1e30f;
+  for (Material& m : scene.materials) m.diffuse = Color(1.0f);
+  for (const auto& backend : kBackends) {
+    expectSame(scene, "overflow " + join(backend), small(backend));
+    RenderStats st;
+    tt::testing::renderWith(scene, small(backend), st);
+    EXPECT_GT(st.nonFinite, 0u) << join(backend);  // the case is really there
+  }
+}
+
 TEST(ShadingBatch, SameImageOnARandomField) {
   const Scene scene = bench::makeRandomScene(2000, 4, 11);
   for (const auto& backend : kBackends) {

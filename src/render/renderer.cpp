@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -139,6 +140,16 @@ static Color finite(Tracer& tracer, Color c) {
   return Color(0.0f);
 }
 
+// Whether no channel of c[0..n) is NaN or infinite (one pass without branches: |x| <= max).
+static bool allFinite(const Color* c, int n) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  int bad = 0;
+  for (int k = 0; k < n; ++k)
+    bad |= int(!(std::fabs(c[k].r) <= kMax)) | int(!(std::fabs(c[k].g) <= kMax)) |
+           int(!(std::fabs(c[k].b) <= kMax));
+  return bad == 0;
+}
+
 static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& s, Image& img,
                        int x0, int y0) {
   const int x1 = std::min(x0 + kTile, img.width()), y1 = std::min(y0 + kTile, img.height());
@@ -152,6 +163,11 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   int i = 0;
   if (batch.shaded) {  // shading.batch: traceTile shaded every pixel of the tile
     const Color* colors = batch.lane->color.data();
+    if (allFinite(colors, n)) {  // the rows as they are (else pixel by pixel)
+      for (int y = y0; y < y1; ++y, i += x1 - x0)
+        std::copy(colors + i, colors + i + (x1 - x0), &img.at(x0, y));
+      return;
+    }
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x, ++i) img.at(x, y) = finite(tracer, colors[i]);
     return;
