@@ -238,7 +238,7 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   const Material& m = *sp.material;
   if (!f_.settings.shading) return m.diffuse;
   Color c = lights(ray, sp, answers, blocked);
-  if (reflects(m, depth, travelled)) {
+  if (reflects(m.reflection, depth, travelled)) {
     if (tile)  // traced by the tile's batch (traceTile): the same ray
       c += m.reflection * reflectBatched(*tile, answers.reflection, depth, travelled);
     else
@@ -247,10 +247,10 @@ Color Tracer::shade(const Ray& ray, const SurfacePoint& sp, int depth, float tra
   return c;
 }
 
-// Whether shade() adds a reflection at a point of material m.
-bool Tracer::reflects(const Material& m, int depth, float travelled) const {
+// Whether shade() adds a reflection at a point whose material reflects `reflection`.
+bool Tracer::reflects(float reflection, int depth, float travelled) const {
   const float limit = f_.settings.reflectionDistance;
-  return m.reflection > 0.0f && depth < f_.settings.reflectionDepth &&
+  return reflection > 0.0f && depth < f_.settings.reflectionDepth &&
          (limit <= 0.0f || travelled < limit);
 }
 
@@ -300,7 +300,7 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
     const SurfacePoint& sp = b.sp[size_t(i)];
-    if (!reflects(*sp.material, 0, hits[i].t)) continue;
+    if (!reflects(sp.material->reflection, 0, hits[i].t)) continue;
     b.reflSlot[size_t(i)] = int(b.reflRays.size());
     Ray& r = b.reflRays.emplace_back();  // in place: no stack copy (store-forwarding stall)
     r.org = sp.leave;
@@ -385,7 +385,7 @@ Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hi
   return shade(ray, b.sp[size_t(i)], 0, hit.t, answers, b.reflections ? &b : nullptr, blocked);
 }
 
-// The shadow rays of lanes pts (points sps), light by light as gatherShadowRays orders them,
+// The shadow rays of lanes pts, light by light as gatherShadowRays orders them,
 // traced as one batch or (batched false) one at a time as inShadow would, their answers folded
 // into the lanes' states.
 void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
@@ -451,10 +451,9 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     reflectLanes(P, rx, ry, rz);
     b.reflSlot.assign(size_t(n), -1);
     b.reflRays.resize(size_t(P.n));  // at most
-    const float limit = f_.settings.reflectionDistance;
     for (int k = 0; k < P.n; ++k) {
-      const int i = P.index[k];  // reflects(material, 0, t), reflectionDepth > 0 here
-      if (!(P.reflection[k] > 0.0f && (limit <= 0.0f || hits[i].t < limit))) continue;
+      const int i = P.index[k];
+      if (!reflects(P.reflection[k], 0, hits[i].t)) continue;
       b.reflSlot[size_t(i)] = int(m);
       Ray& r = b.reflRays[m++];
       r.org = vec3(P.ox[k], P.oy[k], P.oz[k]);
@@ -489,7 +488,7 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
       Color& rc = L.reflColor[size_t(j)];
       const SurfacePoint& rsp = b.reflSp[size_t(j)];
       const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
-      if (deeper && b.reflFound[size_t(j)] && reflects(*rsp.material, 1, travelled))
+      if (deeper && b.reflFound[size_t(j)] && reflects(rsp.material->reflection, 1, travelled))
         rc += rsp.material->reflection * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
       c += P.reflection[k] * rc;
     }

@@ -128,7 +128,7 @@ class Tracer {
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
               const PointAnswers& answers, const TileBatch* tile, bool& blocked);
   Color reflectBatched(const TileBatch& tile, int k, int depth, float travelled);
-  bool reflects(const Material& m, int depth, float travelled) const;
+  bool reflects(float reflection, int depth, float travelled) const;
   Color traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
   void shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
   void laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
