@@ -388,18 +388,23 @@ Color Tracer::shadeTile(const TileBatch& b, int i, const Ray& ray, const Hit& hi
 // The shadow rays of lanes pts, light by light as gatherShadowRays orders them,
 // traced as one batch or (batched false) one at a time as inShadow would, their answers folded
 // into the lanes' states.
-void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
-                         ShadowBatch& batch, bool batched) {
+void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch& batch,
+                         bool batched) {
   const size_t nl = f_.scene.lights.size();
+  // Whether light li has a lane that needs a shadow ray (one pass without branches).
+  const auto needs = [&](size_t li) {
+    const int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
+    int32_t any = 0;
+    for (int k = 0; k < pts.padded; ++k) any |= int32_t(state[k] == kLaneNeedsShadowRay);
+    return any != 0;
+  };
   batch.rays.clear();
-  ray.resize(nl * size_t(kMaxShadePoints));
-  size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
+    if (!needs(li)) continue;
     const size_t base = li * size_t(kMaxShadePoints);
     const int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
       if (state[k] != kLaneNeedsShadowRay) continue;
-      ray[base + size_t(k)] = int(count++);
       Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
       r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
       r.dir =
@@ -408,24 +413,25 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<
       r.tMax = terms.d[base + size_t(k)];
     }
   }
+  const size_t count = batch.rays.size();
   if (batched) {
     traceShadows(batch);
   } else {
-    bool* blocked = batch.blocked.reserve(batch.rays.size());
+    bool* blocked = batch.blocked.reserve(count);
     const auto t0 = profileStart(f_.settings.profile);
-    for (size_t j = 0; j < batch.rays.size(); ++j)
-      blocked[j] = f_.backend.occluded(batch.rays[j], &counters_);
+    for (size_t j = 0; j < count; ++j) blocked[j] = f_.backend.occluded(batch.rays[j], &counters_);
     if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
     takeCounters();
   }
   stats_.shadowRays += count;
   uint64_t blockedCount = 0;
-  for (size_t li = 0; li < nl; ++li) {
-    const size_t base = li * size_t(kMaxShadePoints);
-    int32_t* state = terms.state.data() + base;
+  size_t j = 0;  // the rays in the order they were gathered
+  for (size_t li = 0; li < nl && j < count; ++li) {
+    if (!needs(li)) continue;
+    int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
     for (int k = 0; k < pts.n; ++k) {
       if (state[k] != kLaneNeedsShadowRay) continue;
-      const bool blocked = batch.blocked[size_t(ray[base + size_t(k)])];
+      const bool blocked = batch.blocked[j++];
       blockedCount += blocked;
       state[k] = blocked ? kLaneAmbientOnly : kLaneLit;
     }
@@ -443,7 +449,7 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
   const Scene& scene = f_.scene;
   loadShadePoints(scene, f_.settings.shadows, b.sp.data(), rays, found, n, L.points);
   lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
-  if (b.shadows) laneShadows(L.points, L.terms, L.ray, b.shadow, true);
+  if (b.shadows) laneShadows(L.points, L.terms, b.shadow, true);
   size_t m = 0;
   if (b.reflections) {  // traceTileReflections' rays, their directions in lanes
     const ShadePoints& P = L.points;
@@ -468,8 +474,7 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     loadShadePoints(scene, f_.settings.shadows, b.reflSp.data(), b.reflRays.data(), reflFound,
                     int(m), L.reflPoints);
     lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
-    if (b.shadows)
-      laneShadows(L.reflPoints, L.reflTerms, L.reflRay, b.reflShadow, b.reflectedShadows);
+    if (b.shadows) laneShadows(L.reflPoints, L.reflTerms, b.reflShadow, b.reflectedShadows);
     phongLanes(scene, L.reflTerms, L.reflPoints);
     L.reflColor.assign(m, scene.background);
     const ShadePoints& R = L.reflPoints;

@@ -85,12 +85,11 @@ struct TileBatch {
   Flags reflFound;
   std::vector<SurfacePoint> reflSp;
   ShadowBatch reflShadow;
-  // shading.batch: the points in lanes, their lights' terms, the shadow ray of each light and
-  // lane (-1 none), and per pixel its colour; `shaded` says whether this tile used them.
+  // shading.batch: the points in lanes, their lights' terms, the reflected points' colours and
+  // per pixel its colour; `shaded` says whether this tile used them.
   struct Lanes {
     ShadePoints points, reflPoints;
     LightLanes terms, reflTerms;
-    std::vector<int> ray, reflRay;
     std::vector<Color> reflColor, color;
   };
   std::unique_ptr<Lanes> lane;
@@ -131,8 +130,7 @@ class Tracer {
   bool reflects(float reflection, int depth, float travelled) const;
   Color traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
   void shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
-  void laneShadows(const ShadePoints& pts, LightLanes& terms, std::vector<int>& ray,
-                   ShadowBatch& batch, bool batched);
+  void laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch& batch, bool batched);
   void traceReflectionBatch(TileBatch& b, bool reflectedShadows);
   Color lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked);
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp,
