@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -62,6 +63,7 @@ RenderSettings renderSettings(const Config& config) {
   s.shadowBatch = config.flag("shadow.batch");
   s.reflectionBatch = config.flag("reflection.batch");
   s.reflectedShadowBatch = config.flag("reflection.shadowbatch");
+  s.shadingBatch = config.flag("shading.batch");
   s.showExtents = config.flag("projectionextents.show");
   s.sampling = samplingSettings(config);
   return s;
@@ -111,18 +113,24 @@ static constexpr int kTile = 16;
 // the right step along the row, starting each row from topLeft + y * downStep + x0 * rightStep.
 // The steps are doubles rounded once per ray, so both give the same floats (barring a value
 // within ~1e-16 of a rounding boundary).
+// With steps, the raw directions come first (the double additions in their order) and the
+// rays are made from them in lanes (CameraFrame::raysAlong).
 static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
   int n = 0;
+  if (!steps) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x, ++n) rays[n] = cam.primary(x, y);
+    return n;
+  }
+  alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
   const dvec3 right = cam.rightStep(), down = cam.downStep();
   for (int y = y0; y < y1; ++y) {
     dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
-    for (int x = x0; x < x1; ++x, raw += right, ++n) {
-      if (steps)
-        cam.rayAlong(vec3(raw), rays[n]);
-      else
-        rays[n] = cam.primary(x, y);
-    }
+    for (int x = x0; x < x1; ++x, raw += right, ++n)
+      rx[n] = float(raw.x), ry[n] = float(raw.y), rz[n] = float(raw.z);  // vec3(raw)
   }
+  for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // lane padding
+  cam.raysAlong(rx, ry, rz, n, rays);
   return n;
 }
 
@@ -130,6 +138,16 @@ static Color finite(Tracer& tracer, Color c) {
   if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b)) return c;
   ++tracer.stats().nonFinite;
   return Color(0.0f);
+}
+
+// Whether no channel of c[0..n) is NaN or infinite (one pass without branches: |x| <= max).
+static bool allFinite(const Color* c, int n) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  int bad = 0;
+  for (int k = 0; k < n; ++k)
+    bad |= int(!(std::fabs(c[k].r) <= kMax)) | int(!(std::fabs(c[k].g) <= kMax)) |
+           int(!(std::fabs(c[k].b) <= kMax));
+  return bad == 0;
 }
 
 static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& s, Image& img,
@@ -143,6 +161,17 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
   TileBatch& batch = tracer.tileBatch();
   if (batch.any()) tracer.traceTile(rays, hits, found, n, batch);
   int i = 0;
+  if (batch.shaded) {  // shading.batch: traceTile shaded every pixel of the tile
+    const Color* colors = batch.lane->color.data();
+    if (allFinite(colors, n)) {  // the rows as they are (else pixel by pixel)
+      for (int y = y0; y < y1; ++y, i += x1 - x0)
+        std::copy(colors + i, colors + i + (x1 - x0), &img.at(x0, y));
+      return;
+    }
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x, ++i) img.at(x, y) = finite(tracer, colors[i]);
+    return;
+  }
   for (int y = y0; y < y1; ++y) {
     bool skipNext = false;  // §4.1.3: the toggle, reset at each row of the tile
     for (int x = x0; x < x1; ++x, ++i) {
