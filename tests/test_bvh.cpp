@@ -1,14 +1,17 @@
 // Facts of the hand-written BVH itself: its shadow traversal stops early, its build statistics,
 // its tree is valid (every sphere in exactly one leaf, every box holds what is below it) and the
-// same on any thread count. Its answers against brute force, with every other backend, are in
+// same on any thread count; its packets answer a frame's secondary rays as its single-ray
+// traversals do. Its answers against brute force, with every other backend, are in
 // test_conformance.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +25,10 @@
 #include "backends/thesis/bvh_build.h"
 #include "conformance_support.h"
 #include "core/bounds.h"
+#include "rays_support.h"
+#include "render/camera.h"
+#include "render/surfaces.h"
+#include "scene/loader.h"
 
 using namespace tt;
 using tt::testing::randomScene;
@@ -202,4 +209,135 @@ TEST(Bvh, BuildIsTheSameOnAnyThreadCount) {
   const bvh::Tree one = buildOn(1);
   EXPECT_EQ(checkTree(one, spheres), 0);
   for (int threads : {2, 8}) EXPECT_TRUE(sameTree(one, buildOn(threads))) << threads << " threads";
+}
+
+namespace {
+
+// A frame's secondary rays as the renderer makes them (width x height primary rays through `b`):
+// from each hit's offset point (surfacePointsInto) a shadow ray to every light, light by light
+// (a tile's shadow batch), and the reflection ray; and the same from the hit point itself
+// (origins on the surface, tMin 0), and shadow rays whose tMax is exactly the primary hit's t.
+struct SecondaryRays {
+  std::vector<Ray> shadow, reflection;
+};
+
+SecondaryRays secondaryRays(const Backend& b, const Scene& s, int width, int height) {
+  const CameraFrame cam(s.camera, width, height);
+  std::vector<Ray> primary;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) primary.push_back(cam.primary(x, y));
+  std::vector<Hit> hits(primary.size());
+  std::vector<uint8_t> found(primary.size());
+  for (size_t i = 0; i < primary.size(); ++i) found[i] = b.intersect(primary[i], hits[i]);
+  std::vector<SurfacePoint> sps(primary.size());
+  std::unique_ptr<bool[]> fb(new bool[primary.size()]);
+  for (size_t i = 0; i < primary.size(); ++i) fb[i] = found[i] != 0;
+  surfacePointsInto(s, SphereMethod::Robust, OffsetMethod::ErrorBound, 1e-3f, primary.data(),
+                    hits.data(), fb.get(), int(primary.size()), sps.data());
+  SecondaryRays out;
+  std::vector<vec3> lights;
+  for (const Light& l : s.lights) lights.push_back(l.position);
+  if (lights.empty()) lights.push_back(s.camera.eye + vec3(30.0f, 80.0f, -20.0f));
+  for (const vec3& light : lights)
+    for (bool onSurface : {false, true})
+      for (size_t i = 0; i < primary.size(); ++i) {
+        if (!found[i]) continue;
+        Ray r;
+        r.org = onSurface ? sps[i].p : sps[i].leave;
+        const vec3 d = light - r.org;
+        r.tMax = glm::length(d);
+        r.dir = d / r.tMax;
+        out.shadow.push_back(r);
+      }
+  for (size_t i = 0; i < primary.size(); ++i) {
+    if (!found[i]) continue;
+    Ray r;
+    r.org = sps[i].leave;
+    r.dir = glm::normalize(glm::reflect(primary[i].dir, sps[i].normal));
+    out.reflection.push_back(r);
+    r.org = sps[i].p;
+    out.reflection.push_back(r);
+    Ray back = primary[i];  // tMax exactly at the hit: blocked by nothing there (open interval)
+    back.tMax = hits[i].t;
+    out.shadow.push_back(back);
+  }
+  return out;
+}
+
+// occludedMany and intersectMany (an incoherent batch) over the rays in batches of varied sizes
+// (full packets, partial ones, single rays) against occluded and intersect ray by ray: the same
+// answers, bit for bit (t, object).
+void expectBatchesEqualSingleRays(const Backend& b, const std::vector<Ray>& shadow,
+                                  const std::vector<Ray>& reflection, const std::string& what) {
+  const int sizes[] = {256, 37, 16, 1, 100, 15, 17};
+  size_t blockedCount = 0, differ = 0;
+  for (size_t i = 0, k = 0; i < shadow.size(); ++k) {
+    const int n = int(std::min<size_t>(size_t(sizes[k % 7]), shadow.size() - i));
+    bool blocked[256];
+    b.occludedMany(shadow.data() + i, blocked, n);
+    for (int j = 0; j < n; ++j) {
+      const bool want = b.occluded(shadow[i + size_t(j)]);
+      blockedCount += want;
+      if (blocked[j] != want && ++differ <= 5)
+        ADD_FAILURE() << what << ": shadow ray " << i + size_t(j);
+    }
+    i += size_t(n);
+  }
+  EXPECT_GT(blockedCount, 0u) << what;
+  EXPECT_LT(blockedCount, shadow.size()) << what;
+  size_t foundCount = 0;
+  for (size_t i = 0, k = 0; i < reflection.size(); ++k) {
+    const int n = int(std::min<size_t>(size_t(sizes[k % 7]), reflection.size() - i));
+    const Hit untouched{-1.0f, 12345u};
+    std::vector<Hit> hits(size_t(n), untouched);
+    bool found[256];
+    b.intersectMany(reflection.data() + i, hits.data(), found, n, RayBatch{});
+    for (int j = 0; j < n; ++j) {
+      Hit want = untouched;
+      const bool f = b.intersect(reflection[i + size_t(j)], want);
+      foundCount += f;
+      const bool same =
+          found[j] == f &&
+          std::bit_cast<uint32_t>(hits[size_t(j)].t) == std::bit_cast<uint32_t>(want.t) &&
+          hits[size_t(j)].object == want.object;
+      if (!same && ++differ <= 5)
+        ADD_FAILURE() << what << ": reflection ray " << i + size_t(j) << " t " << hits[size_t(j)].t
+                      << " vs " << want.t << ", object " << hits[size_t(j)].object << " vs "
+                      << want.object;
+    }
+    i += size_t(n);
+  }
+  EXPECT_GT(foundCount, 0u) << what;
+  EXPECT_EQ(differ, 0u) << what;
+}
+
+}  // namespace
+
+// The packets' answers (shadow16, packet16: 16-lane sphere and plane tests) against the single-ray
+// traversals, on the secondary rays of the thesis scenes and scenes with precise spheres, and on
+// random sphere fields with rays at the float test's edges.
+TEST(Bvh, SecondaryRayBatchesEqualSingleRays) {
+  Config c;
+  c.set("hierarchy.type", "bvh");
+  for (const char* name :
+       {"scene1.xml", "scene2.xml", "scene3.xml", "stress_floor.xml", "light_among.xml"}) {
+    const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+    const auto b = makeBackend("thesis", s, c);
+    const SecondaryRays rays = secondaryRays(*b, s, 80, 60);
+    expectBatchesEqualSingleRays(*b, rays.shadow, rays.reflection, name);
+  }
+  for (unsigned seed : {1u, 2u}) {
+    const Scene s = randomScene(seed == 1 ? 3000 : 200, seed);
+    for (const char* method : {"robust", "naive"}) {
+      Config m = c;
+      m.set("intersect.method", method);
+      const auto b = makeBackend("thesis", s, m);
+      SecondaryRays rays = secondaryRays(*b, s, 64, 48);
+      const std::vector<Ray> edge = tt::testing::edgeRays(s, 4000, seed);
+      rays.shadow.insert(rays.shadow.end(), edge.begin(), edge.end());
+      rays.reflection.insert(rays.reflection.end(), edge.begin(), edge.end());
+      expectBatchesEqualSingleRays(*b, rays.shadow, rays.reflection,
+                                   "random " + std::to_string(seed) + " " + method);
+    }
+  }
 }

@@ -1,11 +1,19 @@
 // The SSE2-only lane min/max (the portable build's path) against plain std::min/std::max, and
-// binIndex against its scalar definition, on every build.
+// binIndex against its scalar definition, on every build; the 16-lane ray/sphere and ray/plane
+// tests of the BVH's packets (lanes16.h) against core/intersect.h's scalar functions, bit for
+// bit, on random and edge rays (grazing, origins on surfaces, tMax exactly at a hit).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <climits>
+#include <cstdint>
+#include <vector>
 
+#include "backends/thesis/lanes16.h"
 #include "backends/thesis/simd.h"
+#include "conformance_support.h"
+#include "rays_support.h"
 
 namespace tt {
 namespace {
@@ -35,7 +43,8 @@ TEST(Simd, BinIndexClampsLikeScalar) {
   const float cs[] = {-1e9f, -3.5f, -0.2f, 0.0f, 0.3f, 2.9f, 7.0f, 15.99f, 16.0f, 1e9f};
   for (float c : cs) {
     int out[4];
-    simd::binIndex(simd::set(c, c + 1.0f, c * 0.5f, -c), simd::splat(0.0f), simd::splat(1.0f), 15, out);
+    simd::binIndex(simd::set(c, c + 1.0f, c * 0.5f, -c), simd::splat(0.0f), simd::splat(1.0f), 15,
+                   out);
     const float lanes[4] = {c, c + 1.0f, c * 0.5f, -c};
     for (int i = 0; i < 4; ++i) {
       const float v = lanes[i];
@@ -43,6 +52,89 @@ TEST(Simd, BinIndexClampsLikeScalar) {
       const int t = v >= 2147483648.0f || v < -2147483648.0f ? INT_MIN : int(v);
       EXPECT_EQ(out[i], std::clamp(t, 0, 15)) << v;
     }
+  }
+}
+
+// Every lane of sphereT / sphereHits / planeT against the scalar test of its ray, for packets of
+// 16 (and fewer: idle lanes repeat the last ray) of `rays`; returns the lanes compared.
+size_t expectLanesMatchScalar(const Scene& s, const std::vector<Ray>& rays, SphereMethod method) {
+  size_t compared = 0, differ = 0;
+  for (size_t base = 0; base < rays.size(); base += 16) {
+    const int m = int(std::min<size_t>(16, rays.size() - base));
+    const Ray* r = rays.data() + base;
+    alignas(64) float tmax[16];
+    const Lanes16 L(r, m, tmax);
+    const simd::f16 TMAX = simd::load16(tmax);
+    alignas(64) float inv[3][16];
+    simd::store16(inv[0], L.ix), simd::store16(inv[1], L.iy), simd::store16(inv[2], L.iz);
+    for (int i = 0; i < m; ++i)
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_EQ(std::bit_cast<uint32_t>(inv[a][i]), std::bit_cast<uint32_t>(1.0f / r[i].dir[a]));
+        const unsigned neg = a == 0 ? L.negX : a == 1 ? L.negY : L.negZ;
+        EXPECT_EQ(((neg >> i) & 1) != 0, std::signbit(1.0f / r[i].dir[a]));
+      }
+    for (const Sphere& sp : s.spheres) {
+      alignas(64) float t[16];
+      simd::store16(t, lanes::sphereT(method, L, sp.center, sp.radius, L.tmin, TMAX));
+      const unsigned hits = lanes::sphereHits(method, L, sp.center, sp.radius, L.tmin, TMAX);
+      for (int i = 0; i < m; ++i, ++compared) {
+        const float want =
+            intersectSphere(method, r[i].org, r[i].dir, sp.center, sp.radius, r[i].tMin, r[i].tMax);
+        const bool bad = std::bit_cast<uint32_t>(t[i]) != std::bit_cast<uint32_t>(want) ||
+                         (((hits >> i) & 1) != 0) != (want < kInf);
+        if (bad && ++differ <= 5)
+          ADD_FAILURE() << "sphere lane " << i << ": " << t[i] << " vs scalar " << want;
+      }
+    }
+    for (const Plane& p : s.planes) {
+      alignas(64) float t[16];
+      simd::store16(t, lanes::planeT(L, p.point, p.normal, L.tmin, TMAX));
+      for (int i = 0; i < m; ++i, ++compared) {
+        const float want =
+            intersectPlane(r[i].org, r[i].dir, p.point, p.normal, r[i].tMin, r[i].tMax);
+        if (std::bit_cast<uint32_t>(t[i]) != std::bit_cast<uint32_t>(want) && ++differ <= 5)
+          ADD_FAILURE() << "plane lane " << i << ": " << t[i] << " vs scalar " << want;
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0u);
+  return compared;
+}
+
+TEST(Simd, LaneSphereAndPlaneTestsEqualTheScalarOnes) {
+  Scene s = tt::testing::randomScene(60, 3);
+  Plane wall;  // an axis plane the axis-parallel rays run along (zero denominators)
+  wall.point = vec3(0.0f, 0.0f, 10.0f);
+  wall.normal = vec3(0.0f, 0.0f, 1.0f);
+  s.planes.push_back(wall);
+  Sphere unit;  // tangent rays through their origin on it: q == 0 (both roots 0 in the scalar test)
+  unit.center = vec3(0.0f);
+  unit.radius = 1.0f;
+  s.spheres.push_back(unit);
+  std::vector<Ray> tangent;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {1.0f, -1.0f}) {
+      Ray r;
+      r.org = vec3(0.0f);
+      r.org[axis] = side;
+      r.dir = vec3(0.0f);
+      r.dir[(axis + 1) % 3] = -side;
+      r.tMin = -1.0f;  // so that the roots at 0 count
+      tangent.push_back(r);
+    }
+  for (SphereMethod method : {SphereMethod::Robust, SphereMethod::Naive}) {
+    std::vector<Ray> rays = tt::testing::randomRays(s, 800, 5, 0.3f);
+    const std::vector<Ray> edge = tt::testing::edgeRays(s, 1600, 6);
+    rays.insert(rays.end(), edge.begin(), edge.end());
+    rays.resize(rays.size() - 13);
+    rays.insert(rays.end(), tangent.begin(), tangent.end());  // (a last packet of 9 lanes)
+    size_t hits = 0;
+    for (const Ray& r : rays)
+      for (const Sphere& sp : s.spheres)
+        hits += intersectSphere(method, r.org, r.dir, sp.center, sp.radius, r.tMin, r.tMax) < kInf;
+    EXPECT_GT(hits, rays.size() / 4) << "the rays should hit spheres";
+    EXPECT_EQ(expectLanesMatchScalar(s, rays, method),
+              rays.size() * (s.spheres.size() + s.planes.size()));
   }
 }
 

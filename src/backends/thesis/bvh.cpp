@@ -12,6 +12,7 @@
 #include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
 #include "backends/thesis/bvh_build.h"
+#include "backends/thesis/lanes16.h"
 #include "backends/thesis/simd.h"
 #include "core/bounds.h"
 
@@ -52,10 +53,6 @@ inline RayPre prepare(const Ray& r) {
   return p;
 }
 
-// Ize 2013, "Robust BVH ray traversal": scaling the far distances by 1 + 2 gamma(3) makes the
-// float slab test conservative (as intersectBox in core/bounds.h).
-constexpr float kFarPad = 1.0f + 2.0f * gammaBound(3);
-
 // Mask of the children whose box the ray's interval (tmin, tmax) reaches; entry distances in te.
 inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tmax, float* te) {
   using namespace simd;
@@ -95,51 +92,9 @@ inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
   sorted[j] = e;
 }
 
-// Up to 16 rays as SIMD lanes for the 4-wide node's slab test, shared by the closest-hit and
-// the any-hit packet traversals. Idle lanes (m < 16) repeat the last ray; callers mask them off.
-struct Lanes16 {
-  simd::f16 ox, oy, oz, ix, iy, iz, tmin;
-  unsigned negX = 0, negY = 0, negZ = 0;  // lanes whose reciprocal direction is negative
-
-  // Writes each lane's tMax to tmax (64-byte aligned, 16 floats).
-  Lanes16(const Ray* r, int m, float* tmax) {
-    alignas(64) float o[3][16], inv[3][16], t0[16];
-    for (int i = 0; i < 16; ++i) {
-      const Ray& ray = r[std::min(i, m - 1)];
-      for (int a = 0; a < 3; ++a) {
-        o[a][i] = ray.org[a];
-        inv[a][i] = 1.0f / ray.dir[a];
-      }
-      negX |= unsigned(std::signbit(inv[0][i])) << i;
-      negY |= unsigned(std::signbit(inv[1][i])) << i;
-      negZ |= unsigned(std::signbit(inv[2][i])) << i;
-      t0[i] = ray.tMin;
-      tmax[i] = ray.tMax;
-    }
-    ox = simd::load16(o[0]), oy = simd::load16(o[1]), oz = simd::load16(o[2]);
-    ix = simd::load16(inv[0]), iy = simd::load16(inv[1]), iz = simd::load16(inv[2]);
-    tmin = simd::load16(t0);
-  }
-
-  // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
-  unsigned slab(const Node4& n, int c, const simd::f16& far, simd::f16& entry) const {
-    using namespace simd;
-    const f16 t0x = (splat16(n.b[0][c]) - ox) * ix, t1x = (splat16(n.b[3][c]) - ox) * ix;
-    const f16 t0y = (splat16(n.b[1][c]) - oy) * iy, t1y = (splat16(n.b[4][c]) - oy) * iy;
-    const f16 t0z = (splat16(n.b[2][c]) - oz) * iz, t1z = (splat16(n.b[5][c]) - oz) * iz;
-    entry = maxNaNFirst(select(negX, t1x, t0x),
-                        maxNaNFirst(select(negY, t1y, t0y), maxNaNFirst(select(negZ, t1z, t0z), tmin)));
-    const f16 exit = minNaNFirst(select(negX, t0x, t1x),
-                                 minNaNFirst(select(negY, t0y, t1y), minNaNFirst(select(negZ, t0z, t1z), far))) *
-                     splat16(kFarPad);
-    return lessEqualMask(entry, exit);
-  }
-};
-
 class BvhBackend final : public StructureBackend {
  public:
-  BvhBackend(const Scene& scene, const Config& config)
-      : StructureBackend(scene, config) {
+  BvhBackend(const Scene& scene, const Config& config) : StructureBackend(scene, config) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
     if (3 * tree.depth + 4 > kStackSize)
@@ -185,7 +140,8 @@ class BvhBackend final : public StructureBackend {
   // lane, traversed together (each node's boxes tested against the packet's active lanes;
   // children ordered by their nearest entry; per-lane origins). Leaves call intersectSphere per
   // active lane. (A primary tile under a per-frame option goes through the frame's structures.)
-  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const override {
+  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
+                      TraceCounters* counters) const override {
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
@@ -252,6 +208,51 @@ class BvhBackend final : public StructureBackend {
     return found;
   }
 
+  // The leaf's spheres against the lanes in `mask`, one sphere on all lanes at a time (a precise
+  // sphere lane by lane, in double), keeping each lane's closest hit in best/obj.
+  void leafClosest(const Lanes16& L, const Ray* r, uint32_t code, unsigned mask, float* best,
+                   uint32_t* obj) const {
+    using namespace simd;
+    const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
+    for (uint32_t k = s0; k < s1; ++k) {
+      const SphereData& s = spheres_[k];
+      if (prims_.isPrecise(ids_[k])) [[unlikely]] {
+        for (unsigned lanes = mask; lanes; lanes &= lanes - 1) {
+          const int i = __builtin_ctz(lanes);
+          const float t = prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, best[i]);
+          if (t < best[i]) best[i] = t, obj[i] = ids_[k];
+        }
+        continue;
+      }
+      const f16 B = load16(best);
+      const f16 t = lanes::sphereT(prims_.method, L, s.center, s.radius, L.tmin, B);
+      unsigned closer = lessMask(t, B) & mask;
+      if (!closer) continue;
+      store16(best, select(closer, t, B));
+      for (; closer; closer &= closer - 1) obj[__builtin_ctz(closer)] = ids_[k];
+    }
+  }
+
+  // The planes' closest hits below best (as intersectPlanes after the spheres), then the answers.
+  void finishClosest(const Lanes16& L, int m, float* best, uint32_t* obj, Hit* hits, bool* found,
+                     TraceCounters* counters) const {
+    using namespace simd;
+    const uint32_t base = uint32_t(prims_.spheres.size());
+    for (uint32_t p = 0; p < prims_.planes.size(); ++p) {
+      const f16 B = load16(best);
+      const f16 t = lanes::planeT(L, prims_.planes[p].point, prims_.planes[p].normal, L.tmin, B);
+      unsigned closer = lessMask(t, B);
+      if (!closer) continue;
+      store16(best, select(closer, t, B));
+      for (; closer; closer &= closer - 1) obj[__builtin_ctz(closer)] = base + p;
+    }
+    if (counters) counters->objectTests += uint64_t(m) * prims_.planes.size();
+    for (int i = 0; i < m; ++i) {
+      found[i] = obj[i] != UINT32_MAX;
+      if (found[i]) hits[i] = Hit{best[i], obj[i]};
+    }
+  }
+
   void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters) const {
     using namespace simd;
     alignas(64) float best[16];
@@ -274,20 +275,8 @@ class BvhBackend final : public StructureBackend {
         e.mask &= lessEqualMask(splat16(e.t), B);  // lanes that may still find a closer hit
         if (!e.mask) continue;
         if (isLeaf(e.code)) {
-          const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
-          objectTests += uint64_t(s1 - s0) * unsigned(__builtin_popcount(e.mask));
-          for (uint32_t k = s0; k < s1; ++k) {
-            const SphereData& s = spheres_[k];
-            for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
-              const int i = __builtin_ctz(lanes);
-              const Ray& ray = r[i];
-              const float t = prims_.hitSphere(ids_[k], s, ray, ray.tMin, best[i]);
-              if (t < best[i]) {
-                best[i] = t;
-                obj[i] = ids_[k];
-              }
-            }
-          }
+          objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
+          leafClosest(packet, r, e.code, e.mask, best, obj);
           continue;
         }
         const Node4& n = nodes_[e.code];
@@ -310,13 +299,29 @@ class BvhBackend final : public StructureBackend {
       counters->boundTests += boxTests;
       counters->objectTests += objectTests;
     }
-    for (int i = 0; i < m; ++i) {
-      Hit h{best[i], obj[i]};
-      bool f = obj[i] != UINT32_MAX;
-      f |= prims_.intersectPlanes(r[i], h, counters);
-      found[i] = f;
-      if (f) hits[i] = h;
+    finishClosest(packet, m, best, obj, hits, found, counters);
+  }
+
+  // The lanes in `mask` that a casting sphere of the leaf blocks (a precise sphere lane by lane).
+  unsigned leafBlocked(const Lanes16& L, const Ray* r, uint32_t code, unsigned mask,
+                       const simd::f16& tmax, uint64_t& objectTests) const {
+    const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
+    unsigned hit = 0;
+    for (uint32_t k = s0; k < s1 && mask & ~hit; ++k) {
+      if (!casts_[k]) continue;
+      const SphereData& s = spheres_[k];
+      const unsigned open = mask & ~hit;
+      objectTests += unsigned(__builtin_popcount(open));
+      if (prims_.isPrecise(ids_[k])) [[unlikely]] {
+        for (unsigned lanes = open; lanes; lanes &= lanes - 1) {
+          const int i = __builtin_ctz(lanes);
+          if (prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, r[i].tMax) < kInf) hit |= 1u << i;
+        }
+        continue;
+      }
+      hit |= lanes::sphereHits(prims_.method, L, s.center, s.radius, L.tmin, tmax) & open;
     }
+    return hit;
   }
 
   void shadow16(const Ray* r, bool* blocked, int m, TraceCounters* counters) const {
@@ -324,10 +329,10 @@ class BvhBackend final : public StructureBackend {
     const unsigned all = m == 16 ? 0xFFFFu : (1u << m) - 1;
     unsigned done = 0;  // lanes found blocked
     uint64_t boxTests = 0, objectTests = 0;
+    alignas(64) float tmax[16];
+    const Lanes16 packet(r, m, tmax);
+    const f16 TMAX = load16(tmax);
     if (!nodes_.empty()) {
-      alignas(64) float tmax[16];
-      const Lanes16 packet(r, m, tmax);
-      const f16 TMAX = load16(tmax);
       struct Entry {
         uint32_t code;
         unsigned mask;
@@ -340,17 +345,8 @@ class BvhBackend final : public StructureBackend {
         e.mask &= ~done;
         if (!e.mask) continue;
         if (isLeaf(e.code)) {
-          const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
-          for (uint32_t k = s0; k < s1; ++k) {
-            if (!casts_[k]) continue;
-            const SphereData& s = spheres_[k];
-            for (unsigned lanes = e.mask & ~done; lanes; lanes &= lanes - 1) {
-              const int i = __builtin_ctz(lanes);
-              ++objectTests;
-              if (prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, r[i].tMax) < kInf) done |= 1u << i;
-            }
-          }
-          if ((done & all) == all) break;
+          done |= leafBlocked(packet, r, e.code, e.mask, TMAX, objectTests);
+          if (done == all) break;
           continue;
         }
         const Node4& n = nodes_[e.code];
@@ -366,12 +362,20 @@ class BvhBackend final : public StructureBackend {
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
       }
     }
+    // The casting planes, in order, for the lanes still open (occludedByPlanes per lane).
+    const uint32_t base = uint32_t(prims_.spheres.size());
+    for (uint32_t p = 0; p < prims_.planes.size() && done != all; ++p) {
+      if (!prims_.casts[base + p]) continue;
+      objectTests += unsigned(__builtin_popcount(all & ~done));
+      const f16 t =
+          lanes::planeT(packet, prims_.planes[p].point, prims_.planes[p].normal, packet.tmin, TMAX);
+      done |= lessMask(t, splat16(kInf)) & all;
+    }
     if (counters) {
       counters->boundTests += boxTests;
       counters->objectTests += objectTests;
     }
-    for (int i = 0; i < m; ++i)
-      blocked[i] = ((done >> i) & 1) != 0 || prims_.occludedByPlanes(r[i], counters);
+    for (int i = 0; i < m; ++i) blocked[i] = ((done >> i) & 1) != 0;
   }
 
   // Any casting sphere in (tMin, tMax); `object` names it.

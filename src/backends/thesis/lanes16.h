@@ -1,0 +1,131 @@
+// Up to 16 rays as SIMD lanes (simd::f16), for the BVH's packet traversals: the 4-wide node's
+// slab test, and the ray/sphere and ray/plane tests of core/intersect.h on every lane at once.
+// The lane tests do the scalar functions' operations in the same order (glm::dot is
+// (x + y) + z; the build has no FMA contraction), so each lane's answer is the scalar one's
+// bit for bit: a packet path gives the single-ray path's hits.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "backends/thesis/bvh_build.h"
+#include "backends/thesis/simd.h"
+#include "core/bounds.h"
+#include "core/intersect.h"
+#include "core/math.h"
+
+namespace tt {
+
+// Ize 2013, "Robust BVH ray traversal": scaling the far distances by 1 + 2 gamma(3) makes the
+// float slab test conservative (as intersectBox in core/bounds.h).
+constexpr float kFarPad = 1.0f + 2.0f * gammaBound(3);
+
+// Idle lanes (m < 16) repeat the last ray; callers mask them off.
+struct Lanes16 {
+  simd::f16 ox, oy, oz, dx, dy, dz, ix, iy, iz, tmin;
+  unsigned negX = 0, negY = 0, negZ = 0;  // lanes whose reciprocal direction is negative
+
+  // Writes each lane's tMax to tmax (64-byte aligned, 16 floats).
+  Lanes16(const Ray* r, int m, float* tmax) {
+    alignas(64) float o[3][16], d[3][16], t0[16];
+    for (int i = 0; i < 16; ++i) {
+      const Ray& ray = r[std::min(i, m - 1)];
+      for (int a = 0; a < 3; ++a) {
+        o[a][i] = ray.org[a];
+        d[a][i] = ray.dir[a];
+      }
+      t0[i] = ray.tMin;
+      tmax[i] = ray.tMax;
+    }
+    using namespace simd;
+    ox = load16(o[0]), oy = load16(o[1]), oz = load16(o[2]);
+    dx = load16(d[0]), dy = load16(d[1]), dz = load16(d[2]);
+    const f16 one = splat16(1.0f);  // IEEE division: 1/d per lane as the scalar 1.0f / d
+    ix = one / dx, iy = one / dy, iz = one / dz;
+    negX = signMask(ix), negY = signMask(iy), negZ = signMask(iz);
+    tmin = load16(t0);
+  }
+
+  // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
+  unsigned slab(const bvh::Node4& n, int c, const simd::f16& far, simd::f16& entry) const {
+    using namespace simd;
+    const f16 t0x = (splat16(n.b[0][c]) - ox) * ix, t1x = (splat16(n.b[3][c]) - ox) * ix;
+    const f16 t0y = (splat16(n.b[1][c]) - oy) * iy, t1y = (splat16(n.b[4][c]) - oy) * iy;
+    const f16 t0z = (splat16(n.b[2][c]) - oz) * iz, t1z = (splat16(n.b[5][c]) - oz) * iz;
+    entry =
+        maxNaNFirst(select(negX, t1x, t0x),
+                    maxNaNFirst(select(negY, t1y, t0y), maxNaNFirst(select(negZ, t1z, t0z), tmin)));
+    const f16 exit =
+        minNaNFirst(select(negX, t0x, t1x),
+                    minNaNFirst(select(negY, t0y, t1y), minNaNFirst(select(negZ, t0z, t1z), far))) *
+        splat16(kFarPad);
+    return lessEqualMask(entry, exit);
+  }
+};
+
+namespace lanes {
+
+using simd::f16;
+
+// The two roots of each lane's ray with sphere (c, r) as intersectSphere (robust) or
+// intersectSphereNaive computes them, before their check against (tMin, tMax). A lane whose
+// discriminant is negative gets NaN roots (sqrt of a negative), which fail every check as the
+// scalar test's early return does.
+struct Roots {
+  f16 near, far;  // robust: ordered as the scalar swap leaves them; naive: a - s, a + s
+};
+
+inline Roots sphereRoots(SphereMethod method, const Lanes16& L, const vec3& c, float r) {
+  using namespace simd;
+  const f16 fx = L.ox - splat16(c.x), fy = L.oy - splat16(c.y), fz = L.oz - splat16(c.z);
+  const float r2 = r * r;
+  const f16 cc = ((fx * fx + fy * fy) + fz * fz) - splat16(r2);  // sphereTerms' c
+  if (method == SphereMethod::Naive) {
+    const f16 a = -((L.dx * fx + L.dy * fy) + L.dz * fz);
+    const f16 s = sqrt16(a * a - cc);
+    return {a - s, a + s};
+  }
+  const f16 b = -((fx * L.dx + fy * L.dy) + fz * L.dz);
+  const f16 px = fx + b * L.dx, py = fy + b * L.dy, pz = fz + b * L.dz;
+  const f16 disc = splat16(r2) - ((px * px + py * py) + pz * pz);
+  const f16 q = b + copySign(sqrt16(disc), b);
+  const unsigned zero = equalMask(q, splat16(0.0f));  // tangent ray through its origin
+  const f16 t0 = select(zero, splat16(0.0f), cc / q), t1 = select(zero, splat16(0.0f), q);
+  const unsigned swap = greaterMask(t0, t1);
+  return {select(swap, t1, t0), select(swap, t0, t1)};
+}
+
+inline unsigned inside(const f16& t, const f16& tmin, const f16& tmax) {
+  return simd::greaterMask(t, tmin) & simd::lessMask(t, tmax);
+}
+
+// Per lane: intersectSphere(method, o, d, c, r, tMin, tMax), bit for bit.
+inline f16 sphereT(SphereMethod method, const Lanes16& L, const vec3& c, float r, const f16& tmin,
+                   const f16& tmax) {
+  const Roots k = sphereRoots(method, L, c, r);
+  return simd::select(inside(k.near, tmin, tmax), k.near,
+                      simd::select(inside(k.far, tmin, tmax), k.far, simd::splat16(kInf)));
+}
+
+// The lanes where intersectSphere(method, o, d, c, r, tMin, tMax) < kInf.
+inline unsigned sphereHits(SphereMethod method, const Lanes16& L, const vec3& c, float r,
+                           const f16& tmin, const f16& tmax) {
+  const Roots k = sphereRoots(method, L, c, r);
+  return inside(k.near, tmin, tmax) | inside(k.far, tmin, tmax);
+}
+
+// Per lane: intersectPlane(o, d, p, n, tMin, tMax), bit for bit.
+inline f16 planeT(const Lanes16& L, const vec3& p, const vec3& n, const f16& tmin,
+                  const f16& tmax) {
+  using namespace simd;
+  const f16 nx = splat16(n.x), ny = splat16(n.y), nz = splat16(n.z);
+  const f16 denom = (nx * L.dx + ny * L.dy) + nz * L.dz;
+  const f16 t =
+      (((splat16(p.x) - L.ox) * nx + (splat16(p.y) - L.oy) * ny) + (splat16(p.z) - L.oz) * nz) /
+      denom;
+  const unsigned ok = ~equalMask(denom, splat16(0.0f)) & inside(t, tmin, tmax);
+  return select(ok, t, splat16(kInf));
+}
+
+}  // namespace lanes
+}  // namespace tt
