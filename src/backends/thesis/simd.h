@@ -1,5 +1,6 @@
 // The one place the hand-written BVH touches SIMD: a 4-lane float vector on SSE (always there on
-// x86-64), with a plain-array fallback elsewhere. Only what the slab test needs.
+// x86-64), with a plain-array fallback elsewhere, and the 16-lane vector of its packets (the slab
+// test, and lanes16.h's ray/sphere and ray/plane tests). Only what those need.
 #pragma once
 
 #include <algorithm>
@@ -18,40 +19,20 @@ namespace tt::simd {
 struct f4 {
   __m128 v;
 };
-inline f4 load(const float* p) {
-  return {_mm_load_ps(p)};
-}  // 16-byte aligned
-inline f4 splat(float x) {
-  return {_mm_set1_ps(x)};
-}
-inline f4 operator-(f4 a, f4 b) {
-  return {_mm_sub_ps(a.v, b.v)};
-}
-inline f4 operator*(f4 a, f4 b) {
-  return {_mm_mul_ps(a.v, b.v)};
-}
+inline f4 load(const float* p) { return {_mm_load_ps(p)}; }  // 16-byte aligned
+inline f4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline f4 operator-(f4 a, f4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline f4 operator*(f4 a, f4 b) { return {_mm_mul_ps(a.v, b.v)}; }
 // maxps/minps return the SECOND operand when either is NaN: put the value that may be NaN
 // (0 * inf, a ray starting exactly on a slab plane with a zero direction component) first, so
 // that slab is ignored rather than poisoning the interval.
-inline f4 maxNaNFirst(f4 maybeNaN, f4 b) {
-  return {_mm_max_ps(maybeNaN.v, b.v)};
-}
-inline f4 minNaNFirst(f4 maybeNaN, f4 b) {
-  return {_mm_min_ps(maybeNaN.v, b.v)};
-}
+inline f4 maxNaNFirst(f4 maybeNaN, f4 b) { return {_mm_max_ps(maybeNaN.v, b.v)}; }
+inline f4 minNaNFirst(f4 maybeNaN, f4 b) { return {_mm_min_ps(maybeNaN.v, b.v)}; }
 // Bit i set where a[i] <= b[i].
-inline unsigned lessEqualMask(f4 a, f4 b) {
-  return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v)));
-}
-inline void store(float* p, f4 a) {
-  _mm_store_ps(p, a.v);
-}
-inline f4 set(float x, float y, float z, float w = 0.0f) {
-  return {_mm_setr_ps(x, y, z, w)};
-}
-inline f4 operator+(f4 a, f4 b) {
-  return {_mm_add_ps(a.v, b.v)};
-}
+inline unsigned lessEqualMask(f4 a, f4 b) { return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v))); }
+inline void store(float* p, f4 a) { _mm_store_ps(p, a.v); }
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {_mm_setr_ps(x, y, z, w)}; }
+inline f4 operator+(f4 a, f4 b) { return {_mm_add_ps(a.v, b.v)}; }
 // Signed 32-bit lane min/max: SSE4.1's pminsd/pmaxsd, or on plain SSE2 (the portable build) a
 // compare and a blend by and/andnot/or, which gives the same lanes.
 inline __m128i sse2MinEpi32(__m128i a, __m128i b) {
@@ -63,19 +44,11 @@ inline __m128i sse2MaxEpi32(__m128i a, __m128i b) {
   return _mm_or_si128(_mm_and_si128(aMore, a), _mm_andnot_si128(aMore, b));
 }
 #if defined(__SSE4_1__)
-inline __m128i minEpi32(__m128i a, __m128i b) {
-  return _mm_min_epi32(a, b);
-}
-inline __m128i maxEpi32(__m128i a, __m128i b) {
-  return _mm_max_epi32(a, b);
-}
+inline __m128i minEpi32(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
 #else
-inline __m128i minEpi32(__m128i a, __m128i b) {
-  return sse2MinEpi32(a, b);
-}
-inline __m128i maxEpi32(__m128i a, __m128i b) {
-  return sse2MaxEpi32(a, b);
-}
+inline __m128i minEpi32(__m128i a, __m128i b) { return sse2MinEpi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return sse2MaxEpi32(a, b); }
 #endif
 // Per lane: clamp(int((c - lo) * scale), 0, top) (the build's bin of a centroid).
 inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
@@ -83,34 +56,20 @@ inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
   _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
                    minEpi32(maxEpi32(i, _mm_setzero_si128()), _mm_set1_epi32(top)));
 }
-inline f4 min(f4 a, f4 b) {
-  return {_mm_min_ps(a.v, b.v)};
-}
-inline f4 max(f4 a, f4 b) {
-  return {_mm_max_ps(a.v, b.v)};
-}
+inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
+inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
 // Lanes x, y, z of a and +0 in w, by a bitwise and (no floating-point operation on w).
-inline f4 zeroW(f4 a) {
-  return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))};
-}
+inline f4 zeroW(f4 a) { return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))}; }
 
 #else
 
 struct f4 {
   float v[4];
 };
-inline f4 load(const float* p) {
-  return {{p[0], p[1], p[2], p[3]}};
-}
-inline f4 splat(float x) {
-  return {{x, x, x, x}};
-}
-inline f4 operator-(f4 a, f4 b) {
-  return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}};
-}
-inline f4 operator*(f4 a, f4 b) {
-  return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
-}
+inline f4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline f4 splat(float x) { return {{x, x, x, x}}; }
+inline f4 operator-(f4 a, f4 b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}}; }
+inline f4 operator*(f4 a, f4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
 inline f4 maxNaNFirst(f4 a, f4 b) {
   f4 r;
   for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];  // NaN compares false
@@ -129,15 +88,10 @@ inline unsigned lessEqualMask(f4 a, f4 b) {
 inline void store(float* p, f4 a) {
   for (int i = 0; i < 4; ++i) p[i] = a.v[i];
 }
-inline f4 set(float x, float y, float z, float w = 0.0f) {
-  return {{x, y, z, w}};
-}
-inline f4 operator+(f4 a, f4 b) {
-  return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}};
-}
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {{x, y, z, w}}; }
+inline f4 operator+(f4 a, f4 b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}}; }
 inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
-  for (int i = 0; i < 4; ++i)
-    out[i] = std::min(std::max(int((c.v[i] - lo.v[i]) * scale.v[i]), 0), top);
+  for (int i = 0; i < 4; ++i) out[i] = std::min(std::max(int((c.v[i] - lo.v[i]) * scale.v[i]), 0), top);
 }
 inline f4 min(f4 a, f4 b) {
   for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
@@ -154,78 +108,47 @@ inline f4 zeroW(f4 a) {
 
 #endif
 
-// 16 lanes (one ray per lane) for packets of coherent primary rays: AVX-512 when the build
-// targets it, two 8-lane halves on AVX2, a plain loop the compiler may vectorise otherwise.
+// 16 lanes (one ray per lane) for the BVH's packets (primary tiles, shadow and reflection
+// rays): AVX-512 when the build targets it, two 8-lane halves on AVX2, a plain loop the compiler
+// may vectorise otherwise.
 // Masks are 16-bit lane sets.
 #if defined(__AVX512F__)
 
 struct f16 {
   __m512 v;
 };
-inline f16 load16(const float* p) {
-  return {_mm512_load_ps(p)};
-}  // 64-byte aligned
-inline f16 splat16(float x) {
-  return {_mm512_set1_ps(x)};
-}
-inline f16 operator-(f16 a, f16 b) {
-  return {_mm512_sub_ps(a.v, b.v)};
-}
-inline f16 operator*(f16 a, f16 b) {
-  return {_mm512_mul_ps(a.v, b.v)};
-}
+inline f16 load16(const float* p) { return {_mm512_load_ps(p)}; }  // 64-byte aligned
+inline f16 splat16(float x) { return {_mm512_set1_ps(x)}; }
+inline f16 operator-(f16 a, f16 b) { return {_mm512_sub_ps(a.v, b.v)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm512_mul_ps(a.v, b.v)}; }
 // (maskz forms: GCC 12's plain _mm512_max_ps trips -Wmaybe-uninitialized on its undefined source.)
-inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
-  return {_mm512_maskz_max_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)};
-}
-inline f16 minNaNFirst(f16 maybeNaN, f16 b) {
-  return {_mm512_maskz_min_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)};
-}
-inline unsigned lessEqualMask(f16 a, f16 b) {
-  return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ));
-}
+inline f16 maxNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_max_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline f16 minNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_min_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline unsigned lessEqualMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)); }
 // Lanes in m take a, the others b.
-inline f16 select(unsigned m, f16 a, f16 b) {
-  return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)};
-}
-inline f16 operator+(f16 a, f16 b) {
-  return {_mm512_add_ps(a.v, b.v)};
-}
-inline f16 operator/(f16 a, f16 b) {
-  return {_mm512_div_ps(a.v, b.v)};
-}
-inline f16 sqrt16(f16 a) {
-  return {_mm512_maskz_sqrt_ps(__mmask16(0xFFFF), a.v)};
-}
+inline f16 select(unsigned m, f16 a, f16 b) { return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)}; }
+inline f16 operator+(f16 a, f16 b) { return {_mm512_add_ps(a.v, b.v)}; }
+inline f16 operator/(f16 a, f16 b) { return {_mm512_div_ps(a.v, b.v)}; }
+inline f16 sqrt16(f16 a) { return {_mm512_maskz_sqrt_ps(__mmask16(0xFFFF), a.v)}; }
 // -a by the sign bit (as unary minus: -(+0) = -0).
 inline f16 operator-(f16 a) {
-  return {_mm512_castsi512_ps(
-      _mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(INT32_MIN)))};
+  return {_mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(INT32_MIN)))};
 }
 // |mag| with the sign bit of sgn (std::copysign).
 inline f16 copySign(f16 mag, f16 sgn) {
   const __m512i s = _mm512_set1_epi32(INT32_MIN);
-  return {_mm512_castsi512_ps(
-      _mm512_or_si512(_mm512_maskz_andnot_epi32(__mmask16(0xFFFF), s, _mm512_castps_si512(mag.v)),
-                      _mm512_and_si512(s, _mm512_castps_si512(sgn.v))))};
+  const __m512i m = _mm512_maskz_andnot_epi32(__mmask16(0xFFFF), s, _mm512_castps_si512(mag.v));
+  return {_mm512_castsi512_ps(_mm512_or_si512(m, _mm512_and_si512(s, _mm512_castps_si512(sgn.v))))};
 }
 // Bit i set where a[i] < b[i], a[i] > b[i], a[i] == b[i] (false on NaN, as the C++ operators).
-inline unsigned lessMask(f16 a, f16 b) {
-  return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ));
-}
-inline unsigned greaterMask(f16 a, f16 b) {
-  return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ));
-}
-inline unsigned equalMask(f16 a, f16 b) {
-  return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ));
-}
-// Bit i set where the sign bit of a[i] is (std::signbit).
+inline unsigned lessMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)); }
+inline unsigned greaterMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)); }
+inline unsigned equalMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ)); }
+// Bit i set where a[i]'s sign bit is (std::signbit).
 inline unsigned signMask(f16 a) {
   return unsigned(_mm512_cmplt_epi32_mask(_mm512_castps_si512(a.v), _mm512_setzero_si512()));
 }
-inline void store16(float* p, f16 a) {
-  _mm512_store_ps(p, a.v);
-}  // 64-byte aligned
+inline void store16(float* p, f16 a) { _mm512_store_ps(p, a.v); }  // 64-byte aligned
 // Smallest of the lanes in m (m != 0).
 inline float minOf(unsigned m, f16 a) {
   alignas(64) float t[16];
@@ -242,19 +165,13 @@ inline float minOf(unsigned m, f16 a) {
 struct f16 {
   __m256 lo, hi;
 };
-inline f16 load16(const float* p) {
-  return {_mm256_load_ps(p), _mm256_load_ps(p + 8)};
-}  // 32-byte aligned
+inline f16 load16(const float* p) { return {_mm256_load_ps(p), _mm256_load_ps(p + 8)}; }  // 32-byte aligned
 inline f16 splat16(float x) {
   const __m256 v = _mm256_set1_ps(x);
   return {v, v};
 }
-inline f16 operator-(f16 a, f16 b) {
-  return {_mm256_sub_ps(a.lo, b.lo), _mm256_sub_ps(a.hi, b.hi)};
-}
-inline f16 operator*(f16 a, f16 b) {
-  return {_mm256_mul_ps(a.lo, b.lo), _mm256_mul_ps(a.hi, b.hi)};
-}
+inline f16 operator-(f16 a, f16 b) { return {_mm256_sub_ps(a.lo, b.lo), _mm256_sub_ps(a.hi, b.hi)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm256_mul_ps(a.lo, b.lo), _mm256_mul_ps(a.hi, b.hi)}; }
 inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
   return {_mm256_max_ps(maybeNaN.lo, b.lo), _mm256_max_ps(maybeNaN.hi, b.hi)};
 }
@@ -274,18 +191,11 @@ inline __m256 laneMask8(unsigned m) {
 }
 // Lanes in m take a, the others b.
 inline f16 select(unsigned m, f16 a, f16 b) {
-  return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)),
-          _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
+  return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)), _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
 }
-inline f16 operator+(f16 a, f16 b) {
-  return {_mm256_add_ps(a.lo, b.lo), _mm256_add_ps(a.hi, b.hi)};
-}
-inline f16 operator/(f16 a, f16 b) {
-  return {_mm256_div_ps(a.lo, b.lo), _mm256_div_ps(a.hi, b.hi)};
-}
-inline f16 sqrt16(f16 a) {
-  return {_mm256_sqrt_ps(a.lo), _mm256_sqrt_ps(a.hi)};
-}
+inline f16 operator+(f16 a, f16 b) { return {_mm256_add_ps(a.lo, b.lo), _mm256_add_ps(a.hi, b.hi)}; }
+inline f16 operator/(f16 a, f16 b) { return {_mm256_div_ps(a.lo, b.lo), _mm256_div_ps(a.hi, b.hi)}; }
+inline f16 sqrt16(f16 a) { return {_mm256_sqrt_ps(a.lo), _mm256_sqrt_ps(a.hi)}; }
 inline f16 operator-(f16 a) {
   const __m256 s = _mm256_set1_ps(-0.0f);
   return {_mm256_xor_ps(a.lo, s), _mm256_xor_ps(a.hi, s)};
@@ -301,18 +211,10 @@ inline unsigned compareMask(f16 a, f16 b) {
   const unsigned hi = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a.hi, b.hi, kCmp)));
   return lo | (hi << 8);
 }
-inline unsigned lessMask(f16 a, f16 b) {
-  return compareMask<_CMP_LT_OQ>(a, b);
-}
-inline unsigned greaterMask(f16 a, f16 b) {
-  return compareMask<_CMP_GT_OQ>(a, b);
-}
-inline unsigned equalMask(f16 a, f16 b) {
-  return compareMask<_CMP_EQ_OQ>(a, b);
-}
-inline unsigned signMask(f16 a) {
-  return unsigned(_mm256_movemask_ps(a.lo)) | (unsigned(_mm256_movemask_ps(a.hi)) << 8);
-}
+inline unsigned lessMask(f16 a, f16 b) { return compareMask<_CMP_LT_OQ>(a, b); }
+inline unsigned greaterMask(f16 a, f16 b) { return compareMask<_CMP_GT_OQ>(a, b); }
+inline unsigned equalMask(f16 a, f16 b) { return compareMask<_CMP_EQ_OQ>(a, b); }
+inline unsigned signMask(f16 a) { return unsigned(_mm256_movemask_ps(a.lo)) | (unsigned(_mm256_movemask_ps(a.hi)) << 8); }
 inline void store16(float* p, f16 a) {  // 32-byte aligned
   _mm256_store_ps(p, a.lo);
   _mm256_store_ps(p + 8, a.hi);
@@ -392,9 +294,7 @@ inline unsigned lessMask(f16 a, f16 b) {
   for (int i = 0; i < 16; ++i) m |= unsigned(a.v[i] < b.v[i]) << i;
   return m;
 }
-inline unsigned greaterMask(f16 a, f16 b) {
-  return lessMask(b, a);
-}
+inline unsigned greaterMask(f16 a, f16 b) { return lessMask(b, a); }
 inline unsigned equalMask(f16 a, f16 b) {
   unsigned m = 0;
   for (int i = 0; i < 16; ++i) m |= unsigned(a.v[i] == b.v[i]) << i;
