@@ -8,6 +8,7 @@
 #include <bit>
 #include <climits>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "backends/thesis/lanes16.h"
@@ -99,6 +100,20 @@ size_t expectLanesMatchScalar(const Scene& s, const std::vector<Ray>& rays, Sphe
   }
   EXPECT_EQ(differ, 0u);
   return compared;
+}
+
+TEST(Simd, MinOfIsTheSmallestMaskedLane) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-100.0f, 100.0f);
+  for (int round = 0; round < 500; ++round) {
+    alignas(64) float v[16];
+    for (float& x : v) x = round % 5 == 0 ? kInf : u(rng);
+    const unsigned m = (unsigned(rng()) & 0xFFFFu) | (1u << (round % 16));
+    float want = kInf;
+    for (int i = 0; i < 16; ++i)
+      if ((m >> i) & 1) want = std::min(want, v[i]);
+    EXPECT_EQ(simd::minOf(m, simd::load16(v)), want);
+  }
 }
 
 TEST(Simd, LaneSphereAndPlaneTestsEqualTheScalarOnes) {

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include "backends/thesis/bvh_build.h"
 #include "backends/thesis/simd.h"
@@ -20,30 +22,40 @@ namespace tt {
 // float slab test conservative (as intersectBox in core/bounds.h).
 constexpr float kFarPad = 1.0f + 2.0f * gammaBound(3);
 
+static_assert(sizeof(Ray) == 8 * sizeof(float) && offsetof(Ray, dir) == 3 * sizeof(float) &&
+                  offsetof(Ray, tMin) == 6 * sizeof(float) &&
+                  offsetof(Ray, tMax) == 7 * sizeof(float),
+              "Lanes16 gathers a Ray as eight floats");
+
+// kLaneIndex[m - 1][i]: the float offset of ray min(i, m - 1) in an array of rays.
+struct LaneIndexTable {
+  alignas(64) int32_t v[16][16];
+  constexpr LaneIndexTable() : v{} {
+    for (int m = 0; m < 16; ++m)
+      for (int i = 0; i < 16; ++i) v[m][i] = 8 * (i < m ? i : m);
+  }
+  constexpr const int32_t* operator[](int m) const { return v[m]; }
+};
+inline constexpr LaneIndexTable kLaneIndex{};
+
 // Idle lanes (m < 16) repeat the last ray; callers mask them off.
 struct Lanes16 {
   simd::f16 ox, oy, oz, dx, dy, dz, ix, iy, iz, tmin;
   unsigned negX = 0, negY = 0, negZ = 0;  // lanes whose reciprocal direction is negative
 
-  // Writes each lane's tMax to tmax (64-byte aligned, 16 floats).
+  // Writes each lane's tMax to tmax (64-byte aligned, 16 floats). The lanes are gathered from
+  // the rays (no scalar stores read back as vectors: a store-forwarding stall per load).
   Lanes16(const Ray* r, int m, float* tmax) {
-    alignas(64) float o[3][16], d[3][16], t0[16];
-    for (int i = 0; i < 16; ++i) {
-      const Ray& ray = r[std::min(i, m - 1)];
-      for (int a = 0; a < 3; ++a) {
-        o[a][i] = ray.org[a];
-        d[a][i] = ray.dir[a];
-      }
-      t0[i] = ray.tMin;
-      tmax[i] = ray.tMax;
-    }
     using namespace simd;
-    ox = load16(o[0]), oy = load16(o[1]), oz = load16(o[2]);
-    dx = load16(d[0]), dy = load16(d[1]), dz = load16(d[2]);
+    const int32_t* idx = kLaneIndex[m - 1];
+    const float* base = &r->org.x;
+    ox = gather16(base + 0, idx), oy = gather16(base + 1, idx), oz = gather16(base + 2, idx);
+    dx = gather16(base + 3, idx), dy = gather16(base + 4, idx), dz = gather16(base + 5, idx);
+    tmin = gather16(base + 6, idx);
+    store16(tmax, gather16(base + 7, idx));
     const f16 one = splat16(1.0f);  // IEEE division: 1/d per lane as the scalar 1.0f / d
     ix = one / dx, iy = one / dy, iz = one / dz;
     negX = signMask(ix), negY = signMask(iy), negZ = signMask(iz);
-    tmin = load16(t0);
   }
 
   // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.

@@ -149,13 +149,21 @@ inline unsigned signMask(f16 a) {
   return unsigned(_mm512_cmplt_epi32_mask(_mm512_castps_si512(a.v), _mm512_setzero_si512()));
 }
 inline void store16(float* p, f16 a) { _mm512_store_ps(p, a.v); }  // 64-byte aligned
-// Smallest of the lanes in m (m != 0).
+// Smallest of the lanes in m (m != 0). (A tree of minima: of +0 and -0 either may come back;
+// callers only compare the result.)
+// (maskz forms throughout, as above.)
 inline float minOf(unsigned m, f16 a) {
-  alignas(64) float t[16];
-  _mm512_store_ps(t, a.v);
-  float r = t[__builtin_ctz(m)];
-  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
-  return r;
+  const __mmask16 all = 0xFFFF;
+  __m512 x = _mm512_mask_mov_ps(_mm512_set1_ps(__builtin_inff()), __mmask16(m), a.v);
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_shuffle_f32x4(all, x, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_shuffle_f32x4(all, x, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_permute_ps(all, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_permute_ps(all, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm512_cvtss_f32(x);
+}
+// Lane i: base[idx[i]] (idx: 16 ints, 64-byte aligned).
+inline f16 gather16(const float* base, const int32_t* idx) {
+  return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(0xFFFF), _mm512_load_si512(idx), base, 4)};
 }
 
 #elif defined(__AVX2__)
@@ -219,14 +227,20 @@ inline void store16(float* p, f16 a) {  // 32-byte aligned
   _mm256_store_ps(p, a.lo);
   _mm256_store_ps(p + 8, a.hi);
 }
-// Smallest of the lanes in m (m != 0).
+// Smallest of the lanes in m (m != 0). (A tree of minima: of +0 and -0 either may come back;
+// callers only compare the result.)
 inline float minOf(unsigned m, f16 a) {
-  alignas(32) float t[16];
-  _mm256_store_ps(t, a.lo);
-  _mm256_store_ps(t + 8, a.hi);
-  float r = t[__builtin_ctz(m)];
-  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
-  return r;
+  const f16 v = select(m, a, splat16(__builtin_inff()));
+  __m256 x = _mm256_min_ps(v.lo, v.hi);
+  x = _mm256_min_ps(x, _mm256_permute2f128_ps(x, x, 1));
+  x = _mm256_min_ps(x, _mm256_shuffle_ps(x, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm256_min_ps(x, _mm256_shuffle_ps(x, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm256_cvtss_f32(x);
+}
+// Lane i: base[idx[i]] (idx: 16 ints, 32-byte aligned).
+inline f16 gather16(const float* base, const int32_t* idx) {
+  const __m256i* i = reinterpret_cast<const __m256i*>(idx);
+  return {_mm256_i32gather_ps(base, _mm256_load_si256(i), 4), _mm256_i32gather_ps(base, _mm256_load_si256(i + 1), 4)};
 }
 
 #else
@@ -312,6 +326,11 @@ inline float minOf(unsigned m, f16 a) {
   float r = a.v[__builtin_ctz(m)];
   for (int i = 0; i < 16; ++i)
     if (((m >> i) & 1) && a.v[i] < r) r = a.v[i];
+  return r;
+}
+inline f16 gather16(const float* base, const int32_t* idx) {
+  f16 r;
+  for (int i = 0; i < 16; ++i) r.v[i] = base[idx[i]];
   return r;
 }
 
