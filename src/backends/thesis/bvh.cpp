@@ -254,13 +254,23 @@ class BvhBackend final : public StructureBackend {
   }
 
   void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters) const {
-    using namespace simd;
     alignas(64) float best[16];
     uint32_t obj[16];
     std::fill(obj, obj + 16, UINT32_MAX);
     const Lanes16 packet(r, m, best);
-    uint64_t boxTests = 0, objectTests = 0;
     if (!nodes_.empty()) {
+      if (packet.sameSigns) closest16<true>(packet, r, m, best, obj, counters);
+      else closest16<false>(packet, r, m, best, obj, counters);
+    }
+    finishClosest(packet, m, best, obj, hits, found, counters);
+  }
+
+  template <bool kSameSigns>
+  void closest16(const Lanes16& packet, const Ray* r, int m, float* best, uint32_t* obj,
+                 TraceCounters* counters) const {
+    using namespace simd;
+    uint64_t boxTests = 0, objectTests = 0;
+    {
       struct Entry {
         uint32_t code;
         unsigned mask;
@@ -284,7 +294,7 @@ class BvhBackend final : public StructureBackend {
         int nk = 0;
         for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
           f16 entry;
-          const unsigned hit = packet.slab(n, c, B, entry) & e.mask;
+          const unsigned hit = packet.template slab<kSameSigns>(n, c, B, entry) & e.mask;
           if (!hit) continue;
           insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
         }
@@ -299,7 +309,6 @@ class BvhBackend final : public StructureBackend {
       counters->boundTests += boxTests;
       counters->objectTests += objectTests;
     }
-    finishClosest(packet, m, best, obj, hits, found, counters);
   }
 
   // The lanes in `mask` that a casting sphere of the leaf blocks (a precise sphere lane by lane).
@@ -324,6 +333,42 @@ class BvhBackend final : public StructureBackend {
     return hit;
   }
 
+  // The lanes of `all` a casting sphere blocks: any-hit traversal, a lane leaving once blocked.
+  template <bool kSameSigns>
+  unsigned blocked16(const Lanes16& packet, const Ray* r, unsigned all, const simd::f16& TMAX,
+                     uint64_t& boxTests, uint64_t& objectTests) const {
+    unsigned done = 0;
+    struct Entry {
+      uint32_t code;
+      unsigned mask;
+    };
+    Entry stack[kStackSize];
+    int sp = 0;
+    stack[sp++] = {0, all};
+    while (sp > 0) {
+      Entry e = stack[--sp];
+      e.mask &= ~done;
+      if (!e.mask) continue;
+      if (isLeaf(e.code)) {
+        done |= leafBlocked(packet, r, e.code, e.mask, TMAX, objectTests);
+        if (done == all) break;
+        continue;
+      }
+      const Node4& n = nodes_[e.code];
+      for (int c = 3; c >= 0; --c) {
+        if (n.child[c] == kEmpty) continue;
+        simd::f16 entry;
+        const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
+        if (hit) {
+          prefetchNode(nodes_, n.child[c]);
+          stack[sp++] = {n.child[c], hit};
+        }
+      }
+      boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+    }
+    return done;
+  }
+
   void shadow16(const Ray* r, bool* blocked, int m, TraceCounters* counters) const {
     using namespace simd;
     const unsigned all = m == 16 ? 0xFFFFu : (1u << m) - 1;
@@ -333,34 +378,8 @@ class BvhBackend final : public StructureBackend {
     const Lanes16 packet(r, m, tmax);
     const f16 TMAX = load16(tmax);
     if (!nodes_.empty()) {
-      struct Entry {
-        uint32_t code;
-        unsigned mask;
-      };
-      Entry stack[kStackSize];
-      int sp = 0;
-      stack[sp++] = {0, all};
-      while (sp > 0) {
-        Entry e = stack[--sp];
-        e.mask &= ~done;
-        if (!e.mask) continue;
-        if (isLeaf(e.code)) {
-          done |= leafBlocked(packet, r, e.code, e.mask, TMAX, objectTests);
-          if (done == all) break;
-          continue;
-        }
-        const Node4& n = nodes_[e.code];
-        for (int c = 3; c >= 0; --c) {
-          if (n.child[c] == kEmpty) continue;
-          f16 entry;
-          const unsigned hit = packet.slab(n, c, TMAX, entry) & e.mask;
-          if (hit) {
-            prefetchNode(nodes_, n.child[c]);
-            stack[sp++] = {n.child[c], hit};
-          }
-        }
-        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-      }
+      if (packet.sameSigns) done = blocked16<true>(packet, r, all, TMAX, boxTests, objectTests);
+      else done = blocked16<false>(packet, r, all, TMAX, boxTests, objectTests);
     }
     // The casting planes, in order, for the lanes still open (occludedByPlanes per lane).
     const uint32_t base = uint32_t(prims_.spheres.size());

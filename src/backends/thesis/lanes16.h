@@ -42,6 +42,11 @@ inline constexpr LaneIndexTable kLaneIndex{};
 struct Lanes16 {
   simd::f16 ox, oy, oz, dx, dy, dz, ix, iy, iz, tmin;
   unsigned negX = 0, negY = 0, negZ = 0;  // lanes whose reciprocal direction is negative
+  // Every lane's reciprocal direction has the same signs (a coherent packet: one camera, a
+  // light, a floor's reflections): the near and far box rows are the same for all lanes,
+  // nearX..Z (0..2 = lo, 3..5 = hi), and slab<true> needs no per-lane select.
+  bool sameSigns = false;
+  int nearX = 0, nearY = 1, nearZ = 2;
 
   // Writes each lane's tMax to tmax (64-byte aligned, 16 floats). The lanes are gathered from
   // the rays (no scalar stores read back as vectors: a store-forwarding stall per load).
@@ -56,21 +61,32 @@ struct Lanes16 {
     const f16 one = splat16(1.0f);  // IEEE division: 1/d per lane as the scalar 1.0f / d
     ix = one / dx, iy = one / dy, iz = one / dz;
     negX = signMask(ix), negY = signMask(iy), negZ = signMask(iz);
+    auto uniform = [](unsigned bits) { return bits == 0 || bits == 0xFFFFu; };
+    sameSigns = uniform(negX) && uniform(negY) && uniform(negZ);
+    nearX = negX ? 3 : 0, nearY = negY ? 4 : 1, nearZ = negZ ? 5 : 2;
   }
 
   // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
+  // kSameSigns (only when sameSigns): the rows picked once for the packet, the same values as
+  // the per-lane selects.
+  template <bool kSameSigns = false>
   unsigned slab(const bvh::Node4& n, int c, const simd::f16& far, simd::f16& entry) const {
     using namespace simd;
-    const f16 t0x = (splat16(n.b[0][c]) - ox) * ix, t1x = (splat16(n.b[3][c]) - ox) * ix;
-    const f16 t0y = (splat16(n.b[1][c]) - oy) * iy, t1y = (splat16(n.b[4][c]) - oy) * iy;
-    const f16 t0z = (splat16(n.b[2][c]) - oz) * iz, t1z = (splat16(n.b[5][c]) - oz) * iz;
-    entry =
-        maxNaNFirst(select(negX, t1x, t0x),
-                    maxNaNFirst(select(negY, t1y, t0y), maxNaNFirst(select(negZ, t1z, t0z), tmin)));
-    const f16 exit =
-        minNaNFirst(select(negX, t0x, t1x),
-                    minNaNFirst(select(negY, t0y, t1y), minNaNFirst(select(negZ, t0z, t1z), far))) *
-        splat16(kFarPad);
+    f16 nx, ny, nz, fx, fy, fz;
+    if constexpr (kSameSigns) {
+      nx = (splat16(n.b[nearX][c]) - ox) * ix, fx = (splat16(n.b[(nearX + 3) % 6][c]) - ox) * ix;
+      ny = (splat16(n.b[nearY][c]) - oy) * iy, fy = (splat16(n.b[(nearY + 3) % 6][c]) - oy) * iy;
+      nz = (splat16(n.b[nearZ][c]) - oz) * iz, fz = (splat16(n.b[(nearZ + 3) % 6][c]) - oz) * iz;
+    } else {
+      const f16 t0x = (splat16(n.b[0][c]) - ox) * ix, t1x = (splat16(n.b[3][c]) - ox) * ix;
+      const f16 t0y = (splat16(n.b[1][c]) - oy) * iy, t1y = (splat16(n.b[4][c]) - oy) * iy;
+      const f16 t0z = (splat16(n.b[2][c]) - oz) * iz, t1z = (splat16(n.b[5][c]) - oz) * iz;
+      nx = select(negX, t1x, t0x), fx = select(negX, t0x, t1x);
+      ny = select(negY, t1y, t0y), fy = select(negY, t0y, t1y);
+      nz = select(negZ, t1z, t0z), fz = select(negZ, t0z, t1z);
+    }
+    entry = maxNaNFirst(nx, maxNaNFirst(ny, maxNaNFirst(nz, tmin)));
+    const f16 exit = minNaNFirst(fx, minNaNFirst(fy, minNaNFirst(fz, far))) * splat16(kFarPad);
     return lessEqualMask(entry, exit);
   }
 };
