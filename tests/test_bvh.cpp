@@ -320,7 +320,8 @@ TEST(Bvh, SecondaryRayBatchesEqualSingleRays) {
   Config c;
   c.set("hierarchy.type", "bvh");
   for (const char* name :
-       {"scene1.xml", "scene2.xml", "scene3.xml", "stress_floor.xml", "light_among.xml"}) {
+       {"scene1.xml", "scene2.xml", "scene3.xml", "stress_floor.xml", "stress_touching.xml",
+        "stress_grazing.xml", "stress_inside.xml", "stress_far.xml", "light_among.xml"}) {
     const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
     const auto b = makeBackend("thesis", s, c);
     const SecondaryRays rays = secondaryRays(*b, s, 80, 60);
