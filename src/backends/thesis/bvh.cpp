@@ -208,6 +208,11 @@ class BvhBackend final : public StructureBackend {
     return found;
   }
 
+  // A leaf sphere is tested lane by lane (the same function, so the same answers) when this few
+  // lanes want it: one 16-lane test pays a full-width sqrt and division (incoherent packets of
+  // big scenes reach leaves with a lane or two).
+  static constexpr int kScalarLanes = 2;
+
   // The leaf's spheres against the lanes in `mask`, one sphere on all lanes at a time (a precise
   // sphere lane by lane, in double), keeping each lane's closest hit in best/obj.
   void leafClosest(const Lanes16& L, const Ray* r, uint32_t code, unsigned mask, float* best,
@@ -216,7 +221,7 @@ class BvhBackend final : public StructureBackend {
     const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
     for (uint32_t k = s0; k < s1; ++k) {
       const SphereData& s = spheres_[k];
-      if (prims_.isPrecise(ids_[k])) [[unlikely]] {
+      if (__builtin_popcount(mask) <= kScalarLanes || prims_.isPrecise(ids_[k])) {
         for (unsigned lanes = mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           const float t = prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, best[i]);
@@ -321,7 +326,7 @@ class BvhBackend final : public StructureBackend {
       const SphereData& s = spheres_[k];
       const unsigned open = mask & ~hit;
       objectTests += unsigned(__builtin_popcount(open));
-      if (prims_.isPrecise(ids_[k])) [[unlikely]] {
+      if (__builtin_popcount(open) <= kScalarLanes || prims_.isPrecise(ids_[k])) {
         for (unsigned lanes = open; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           if (prims_.hitSphere(ids_[k], s, r[i], r[i].tMin, r[i].tMax) < kInf) hit |= 1u << i;
