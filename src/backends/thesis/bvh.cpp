@@ -94,7 +94,8 @@ inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
 
 class BvhBackend final : public StructureBackend {
  public:
-  BvhBackend(const Scene& scene, const Config& config) : StructureBackend(scene, config) {
+  BvhBackend(const Scene& scene, const Config& config)
+      : StructureBackend(scene, config) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
     if (3 * tree.depth + 4 > kStackSize)
@@ -138,10 +139,10 @@ class BvhBackend final : public StructureBackend {
 
   // Primary tiles and reflection rays alike: packets of 16 consecutive rays, one ray per SIMD
   // lane, traversed together (each node's boxes tested against the packet's active lanes;
-  // children ordered by their nearest entry; per-lane origins). Leaves call intersectSphere per
-  // active lane. (A primary tile under a per-frame option goes through the frame's structures.)
-  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
-                      TraceCounters* counters) const override {
+  // children ordered by their nearest entry; per-lane origins). A leaf's sphere and then the planes
+  // are tested on all lanes at once (lanes16.h: the scalar tests' operations, so the same hits).
+  // (A primary tile under a per-frame option goes through the frame's structures.)
+  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const override {
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
