@@ -1,8 +1,10 @@
 // The one place the hand-written BVH touches SIMD: a 4-lane float vector on SSE (always there on
-// x86-64), with a plain-array fallback elsewhere. Only what the slab test needs.
+// x86-64), with a plain-array fallback elsewhere, and the 16-lane vector of its packets (the slab
+// test, and lanes16.h's ray/sphere and ray/plane tests). Only what those need.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #if defined(__SSE2__)
@@ -106,8 +108,9 @@ inline f4 zeroW(f4 a) {
 
 #endif
 
-// 16 lanes (one ray per lane) for packets of coherent primary rays: AVX-512 when the build
-// targets it, two 8-lane halves on AVX2, a plain loop the compiler may vectorise otherwise.
+// 16 lanes (one ray per lane) for the BVH's packets (primary tiles, shadow and reflection
+// rays): AVX-512 when the build targets it, two 8-lane halves on AVX2, a plain loop the compiler
+// may vectorise otherwise.
 // Masks are 16-bit lane sets.
 #if defined(__AVX512F__)
 
@@ -124,13 +127,43 @@ inline f16 minNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_min_ps(__mmas
 inline unsigned lessEqualMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)); }
 // Lanes in m take a, the others b.
 inline f16 select(unsigned m, f16 a, f16 b) { return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)}; }
-// Smallest of the lanes in m (m != 0).
+inline f16 operator+(f16 a, f16 b) { return {_mm512_add_ps(a.v, b.v)}; }
+inline f16 operator/(f16 a, f16 b) { return {_mm512_div_ps(a.v, b.v)}; }
+inline f16 sqrt16(f16 a) { return {_mm512_maskz_sqrt_ps(__mmask16(0xFFFF), a.v)}; }
+// -a by the sign bit (as unary minus: -(+0) = -0).
+inline f16 operator-(f16 a) {
+  return {_mm512_castsi512_ps(_mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(INT32_MIN)))};
+}
+// |mag| with the sign bit of sgn (std::copysign).
+inline f16 copySign(f16 mag, f16 sgn) {
+  const __m512i s = _mm512_set1_epi32(INT32_MIN);
+  const __m512i m = _mm512_maskz_andnot_epi32(__mmask16(0xFFFF), s, _mm512_castps_si512(mag.v));
+  return {_mm512_castsi512_ps(_mm512_or_si512(m, _mm512_and_si512(s, _mm512_castps_si512(sgn.v))))};
+}
+// Bit i set where a[i] < b[i], a[i] > b[i], a[i] == b[i] (false on NaN, as the C++ operators).
+inline unsigned lessMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ)); }
+inline unsigned greaterMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ)); }
+inline unsigned equalMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_EQ_OQ)); }
+// Bit i set where a[i]'s sign bit is (std::signbit).
+inline unsigned signMask(f16 a) {
+  return unsigned(_mm512_cmplt_epi32_mask(_mm512_castps_si512(a.v), _mm512_setzero_si512()));
+}
+inline void store16(float* p, f16 a) { _mm512_store_ps(p, a.v); }  // 64-byte aligned
+// Smallest of the lanes in m (m != 0). (A tree of minima: of +0 and -0 either may come back;
+// callers only compare the result.)
+// (maskz forms throughout, as above.)
 inline float minOf(unsigned m, f16 a) {
-  alignas(64) float t[16];
-  _mm512_store_ps(t, a.v);
-  float r = t[__builtin_ctz(m)];
-  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
-  return r;
+  const __mmask16 all = 0xFFFF;
+  __m512 x = _mm512_mask_mov_ps(_mm512_set1_ps(__builtin_inff()), __mmask16(m), a.v);
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_shuffle_f32x4(all, x, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_shuffle_f32x4(all, x, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_permute_ps(all, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm512_maskz_min_ps(all, x, _mm512_maskz_permute_ps(all, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm512_cvtss_f32(x);
+}
+// Lane i: base[idx[i]] (idx: 16 ints, 64-byte aligned).
+inline f16 gather16(const float* base, const int32_t* idx) {
+  return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(0xFFFF), _mm512_load_si512(idx), base, 4)};
 }
 
 #elif defined(__AVX2__)
@@ -168,14 +201,46 @@ inline __m256 laneMask8(unsigned m) {
 inline f16 select(unsigned m, f16 a, f16 b) {
   return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)), _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
 }
-// Smallest of the lanes in m (m != 0).
+inline f16 operator+(f16 a, f16 b) { return {_mm256_add_ps(a.lo, b.lo), _mm256_add_ps(a.hi, b.hi)}; }
+inline f16 operator/(f16 a, f16 b) { return {_mm256_div_ps(a.lo, b.lo), _mm256_div_ps(a.hi, b.hi)}; }
+inline f16 sqrt16(f16 a) { return {_mm256_sqrt_ps(a.lo), _mm256_sqrt_ps(a.hi)}; }
+inline f16 operator-(f16 a) {
+  const __m256 s = _mm256_set1_ps(-0.0f);
+  return {_mm256_xor_ps(a.lo, s), _mm256_xor_ps(a.hi, s)};
+}
+inline f16 copySign(f16 mag, f16 sgn) {
+  const __m256 s = _mm256_set1_ps(-0.0f);
+  return {_mm256_or_ps(_mm256_andnot_ps(s, mag.lo), _mm256_and_ps(s, sgn.lo)),
+          _mm256_or_ps(_mm256_andnot_ps(s, mag.hi), _mm256_and_ps(s, sgn.hi))};
+}
+template <int kCmp>
+inline unsigned compareMask(f16 a, f16 b) {
+  const unsigned lo = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a.lo, b.lo, kCmp)));
+  const unsigned hi = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(a.hi, b.hi, kCmp)));
+  return lo | (hi << 8);
+}
+inline unsigned lessMask(f16 a, f16 b) { return compareMask<_CMP_LT_OQ>(a, b); }
+inline unsigned greaterMask(f16 a, f16 b) { return compareMask<_CMP_GT_OQ>(a, b); }
+inline unsigned equalMask(f16 a, f16 b) { return compareMask<_CMP_EQ_OQ>(a, b); }
+inline unsigned signMask(f16 a) { return unsigned(_mm256_movemask_ps(a.lo)) | (unsigned(_mm256_movemask_ps(a.hi)) << 8); }
+inline void store16(float* p, f16 a) {  // 32-byte aligned
+  _mm256_store_ps(p, a.lo);
+  _mm256_store_ps(p + 8, a.hi);
+}
+// Smallest of the lanes in m (m != 0). (A tree of minima: of +0 and -0 either may come back;
+// callers only compare the result.)
 inline float minOf(unsigned m, f16 a) {
-  alignas(32) float t[16];
-  _mm256_store_ps(t, a.lo);
-  _mm256_store_ps(t + 8, a.hi);
-  float r = t[__builtin_ctz(m)];
-  for (m &= m - 1; m; m &= m - 1) r = std::min(r, t[__builtin_ctz(m)]);
-  return r;
+  const f16 v = select(m, a, splat16(__builtin_inff()));
+  __m256 x = _mm256_min_ps(v.lo, v.hi);
+  x = _mm256_min_ps(x, _mm256_permute2f128_ps(x, x, 1));
+  x = _mm256_min_ps(x, _mm256_shuffle_ps(x, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm256_min_ps(x, _mm256_shuffle_ps(x, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm256_cvtss_f32(x);
+}
+// Lane i: base[idx[i]] (idx: 16 ints, 32-byte aligned).
+inline f16 gather16(const float* base, const int32_t* idx) {
+  const __m256i* i = reinterpret_cast<const __m256i*>(idx);
+  return {_mm256_i32gather_ps(base, _mm256_load_si256(i), 4), _mm256_i32gather_ps(base, _mm256_load_si256(i + 1), 4)};
 }
 
 #else
@@ -218,10 +283,54 @@ inline f16 select(unsigned m, f16 a, f16 b) {
   for (int i = 0; i < 16; ++i) b.v[i] = ((m >> i) & 1) ? a.v[i] : b.v[i];
   return b;
 }
+inline f16 operator+(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) a.v[i] += b.v[i];
+  return a;
+}
+inline f16 operator/(f16 a, f16 b) {
+  for (int i = 0; i < 16; ++i) a.v[i] /= b.v[i];
+  return a;
+}
+inline f16 sqrt16(f16 a) {
+  for (float& e : a.v) e = std::sqrt(e);
+  return a;
+}
+inline f16 operator-(f16 a) {
+  for (float& e : a.v) e = -e;
+  return a;
+}
+inline f16 copySign(f16 mag, f16 sgn) {
+  for (int i = 0; i < 16; ++i) mag.v[i] = std::copysign(mag.v[i], sgn.v[i]);
+  return mag;
+}
+inline unsigned lessMask(f16 a, f16 b) {
+  unsigned m = 0;
+  for (int i = 0; i < 16; ++i) m |= unsigned(a.v[i] < b.v[i]) << i;
+  return m;
+}
+inline unsigned greaterMask(f16 a, f16 b) { return lessMask(b, a); }
+inline unsigned equalMask(f16 a, f16 b) {
+  unsigned m = 0;
+  for (int i = 0; i < 16; ++i) m |= unsigned(a.v[i] == b.v[i]) << i;
+  return m;
+}
+inline unsigned signMask(f16 a) {
+  unsigned m = 0;
+  for (int i = 0; i < 16; ++i) m |= unsigned(std::signbit(a.v[i])) << i;
+  return m;
+}
+inline void store16(float* p, f16 a) {
+  for (int i = 0; i < 16; ++i) p[i] = a.v[i];
+}
 inline float minOf(unsigned m, f16 a) {
   float r = a.v[__builtin_ctz(m)];
   for (int i = 0; i < 16; ++i)
     if (((m >> i) & 1) && a.v[i] < r) r = a.v[i];
+  return r;
+}
+inline f16 gather16(const float* base, const int32_t* idx) {
+  f16 r;
+  for (int i = 0; i < 16; ++i) r.v[i] = base[idx[i]];
   return r;
 }
 
