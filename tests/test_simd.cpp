@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <climits>
 
-#include "backends/thesis/simd.h"
+#include "backends/common/simd.h"
 
 namespace tt {
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "backends/common/simd.h"
 #include "core/frustum.h"
 
 namespace tt {
@@ -12,14 +13,16 @@ PrimaryOptions::PrimaryOptions(const Config& config)
       cull(config.flag("viewfrustumculling.use")),
       cone(config.flag("viewfrustumculling.cone")),
       extents(config.flag("projectionextents.value")),
-      sorted(config.flag("projectionextents.sorted")) {}
+      sorted(config.flag("projectionextents.sorted")),
+      binned(config.flag("projectionextents.binned")) {}
 
 PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const PrimaryOptions& opt,
                            const FrameView& view)
     : prims_(prims), opt_(opt), view_(view) {
   if (opt.precompute) {
     terms_.reserve(prims.spheres.size());
-    for (const SphereData& s : prims.spheres) terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
+    for (const SphereData& s : prims.spheres)
+      terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
   }
   const Frustum frustum(view);
   std::vector<uint8_t> isVisible(prims.spheres.size(), 0);
@@ -36,6 +39,154 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
   if (opt.sorted)
     std::stable_sort(rects_.begin(), rects_.end(),
                      [](const ScreenRect& a, const ScreenRect& b) { return a.depth < b.depth; });
+  if (opt.binned) binExtents();
+}
+
+// A bin is kBin x kBin pixels, the renderer's tile, so a row of a tile is one bin's; a packet
+// of rays over more than one bin takes the scalar path.
+static constexpr int kBin = 16;
+
+void PrimaryFrame::binExtents() {
+  gridW_ = (view_.width + kBin - 1) / kBin, gridH_ = (view_.height + kBin - 1) / kBin;
+  binStart_.assign(size_t(gridW_) * size_t(gridH_) + 1, 0);
+  for (const ScreenRect& r : rects_)
+    for (int by = r.y0 / kBin; by <= r.y1 / kBin; ++by)
+      for (int bx = r.x0 / kBin; bx <= r.x1 / kBin; ++bx)
+        ++binStart_[size_t(by) * size_t(gridW_) + size_t(bx) + 1];
+  for (size_t b = 1; b < binStart_.size(); ++b) binStart_[b] += binStart_[b - 1];
+  bins_.resize(binStart_.back());
+  std::vector<uint32_t> fill(binStart_.begin(), binStart_.end() - 1);
+  for (const ScreenRect& r : rects_) {
+    const SphereData& s = prims_.spheres[r.object];
+    const SphereTerms k = sphereTerms(view_.eye, s.center, s.radius);
+    const BinSphere e{k.f.x, k.f.y, k.f.z, k.c,  k.r2,     r.depth,
+                      r.x0,  r.y0,  r.x1,  r.y1, r.object, uint32_t(prims_.isPrecise(r.object))};
+    for (int by = r.y0 / kBin; by <= r.y1 / kBin; ++by)
+      for (int bx = r.x0 / kBin; bx <= r.x1 / kBin; ++bx)
+        bins_[fill[size_t(by) * size_t(gridW_) + size_t(bx)]++] = e;
+  }
+  for (const PlaneData& p : prims_.planes)
+    planes_.push_back(
+        {p.normal.x, p.normal.y, p.normal.z, glm::dot(p.point - view_.eye, p.normal)});
+}
+
+// Up to 16 primary rays (m) in SIMD lanes against their bin's spheres and the planes: every lane
+// operation is intersectSphere's / intersectPlane's on the per-frame terms, and a lane keeps the
+// lexicographic minimum of (t, object id), so each lane answers exactly Backend::intersect.
+// False (nothing written) when a ray is not from the eye or the rays span more than one bin.
+bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
+                                TraceCounters* counters) const {
+  using namespace simd;
+  alignas(64) float dx[16], dy[16], dz[16], t0[16], t1[16];
+  for (int i = 0; i < 16; ++i) {
+    const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray
+    if (ray.org != view_.eye) return false;
+    dx[i] = ray.dir.x, dy[i] = ray.dir.y, dz[i] = ray.dir.z, t0[i] = ray.tMin, t1[i] = ray.tMax;
+  }
+  const f16 DX = load16(dx), DY = load16(dy), DZ = load16(dz), TMIN = load16(t0), TMAX = load16(t1);
+  // The rays' pixels (pixelOf, lane by lane), as bounds.
+  const auto dot = [&](const vec3& a) {
+    return DX * splat16(a.x) + DY * splat16(a.y) + DZ * splat16(a.z);
+  };
+  const f16 z = neg16(dot(view_.n));
+  const f16 fx = ((dot(view_.u) / (z * splat16(view_.tanX)) + splat16(1.0f)) * splat16(0.5f) *
+                  splat16(float(view_.width))) -
+                 splat16(0.5f);
+  const f16 fy = ((splat16(1.0f) - dot(view_.v) / (z * splat16(view_.tanY))) * splat16(0.5f) *
+                  splat16(float(view_.height))) -
+                 splat16(0.5f);
+  const float loX = minOf(0xFFFF, fx), hiX = maxOf16(fx), loY = minOf(0xFFFF, fy),
+              hiY = maxOf16(fy);
+  if (!(loX > -1.0f && hiX < float(view_.width) && loY > -1.0f && hiY < float(view_.height)))
+    return false;
+  const int x0 = std::max(0, int(std::lround(loX))),
+            x1 = std::min(view_.width - 1, int(std::lround(hiX)));
+  const int y0 = std::max(0, int(std::lround(loY))),
+            y1 = std::min(view_.height - 1, int(std::lround(hiY)));
+  if (x0 / kBin != x1 / kBin || y0 / kBin != y1 / kBin) return false;
+  const size_t bin = size_t(y0 / kBin) * size_t(gridW_) + size_t(x0 / kBin);
+
+  const unsigned all = m == 16 ? 0xFFFFu : (1u << m) - 1;
+  const f16 zero = splat16(0.0f), inf = splat16(kInf);
+  f16 B = TMAX;  // each lane's best t; only ever lowered below tMax
+  uint32_t obj[16];
+  std::fill(obj, obj + 16, UINT32_MAX);
+  uint64_t tests = 0;
+  const bool robust = prims_.method == SphereMethod::Robust;
+  for (uint32_t k = binStart_[bin]; k < binStart_[bin + 1]; ++k) {
+    const BinSphere& s = bins_[k];
+    const unsigned alive = lessEqualMask(splat16(s.depth), B) & all;  // lanes it may still improve
+    if (!alive) {
+      if (opt_.sorted) break;  // every later sphere is at least as deep
+      continue;
+    }
+    if (s.y1 < y0 || s.y0 > y1 || s.x1 < x0 || s.x0 > x1) continue;
+    tests += unsigned(__builtin_popcount(alive));
+    f16 T;
+    unsigned valid;
+    if (s.precise) [[unlikely]] {
+      alignas(64) float t[16];
+      for (int i = 0; i < 16; ++i)
+        t[i] = (alive >> i) & 1 ? prims_.hitSphere(s.object, prims_.spheres[s.object], r[i],
+                                                   r[i].tMin, r[i].tMax)
+                                : kInf;
+      T = load16(t);
+      valid = lessMask(T, inf) & alive;
+    } else {
+      const f16 FX = splat16(s.fx), FY = splat16(s.fy), FZ = splat16(s.fz);
+      f16 lo, hi;
+      unsigned ok;
+      if (robust) {
+        const f16 b = neg16(FX * DX + FY * DY + FZ * DZ);  // intersectSphere's robust form
+        const f16 px = FX + b * DX, py = FY + b * DY, pz = FZ + b * DZ;
+        const f16 disc = splat16(s.r2) - (px * px + py * py + pz * pz);
+        ok = ~lessMask(disc, zero) & alive;
+        if (!ok) continue;
+        const f16 q = b + copySign16(sqrt16(disc), b);
+        const unsigned qZero = equalMask(q, zero);
+        const f16 a0 = select(qZero, zero, splat16(s.c) / q), a1 = select(qZero, zero, q);
+        const unsigned swap = lessMask(a1, a0);
+        lo = select(swap, a1, a0), hi = select(swap, a0, a1);
+      } else {
+        const f16 a = neg16(DX * FX + DY * FY + DZ * FZ);  // the naive form
+        const f16 disc = a * a - splat16(s.c);
+        ok = ~lessMask(disc, zero) & alive;
+        if (!ok) continue;
+        const f16 sq = sqrt16(disc);
+        lo = a - sq, hi = a + sq;
+      }
+      const unsigned inLo = lessMask(TMIN, lo) & lessMask(lo, TMAX);
+      const unsigned inHi = lessMask(TMIN, hi) & lessMask(hi, TMAX);
+      T = select(inLo, lo, select(inHi, hi, inf));
+      valid = (inLo | inHi) & ok;
+    }
+    // Nearer, or as near with a lower id (sorted bins visit spheres out of id order).
+    unsigned win = lessMask(T, B) & valid;
+    for (unsigned tie = equalMask(T, B) & valid; tie; tie &= tie - 1)
+      if (s.object < obj[__builtin_ctz(tie)]) win |= 1u << __builtin_ctz(tie);
+    if (!win) continue;
+    B = select(win, T, B);
+    for (unsigned w = win; w; w &= w - 1) obj[__builtin_ctz(w)] = s.object;
+  }
+  // The planes after the spheres, strictly nearer (Primitives::intersectPlanes).
+  const uint32_t base = uint32_t(prims_.spheres.size());
+  for (uint32_t p = 0; p < planes_.size(); ++p) {
+    const PlaneTerms& pl = planes_[p];
+    const f16 denom = splat16(pl.nx) * DX + splat16(pl.ny) * DY + splat16(pl.nz) * DZ;
+    const f16 T = splat16(pl.num) / denom;
+    const unsigned win = ~equalMask(denom, zero) & lessMask(TMIN, T) & lessMask(T, B) & all;
+    if (!win) continue;
+    B = select(win, T, B);
+    for (unsigned w = win; w; w &= w - 1) obj[__builtin_ctz(w)] = base + p;
+  }
+  if (counters) counters->objectTests += tests + uint64_t(m) * planes_.size();
+  alignas(64) float best[16];
+  store16(best, B);
+  for (int i = 0; i < m; ++i) {
+    found[i] = obj[i] != UINT32_MAX;
+    if (found[i]) hits[i] = Hit{best[i], obj[i]};
+  }
+  return true;
 }
 
 // A primary ray (origin = eye): the per-frame terms when switched on, else the full formula.
@@ -73,16 +224,24 @@ bool PrimaryFrame::visibleLoop(const Ray& ray, Hit& hit, TraceCounters* counters
   return f;
 }
 
-void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
-                                 TraceCounters* counters) const {
+void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
+                                 int n, TraceCounters* counters) const {
+  if (opt_.extents && opt_.binned) {
+    for (int base = 0; base < n; base += 16) {
+      const int m = std::min(16, n - base);
+      if (!binnedPacket(rays + base, hits + base, found + base, m, counters))
+        extentsTile(backend, rays + base, hits + base, found + base, m, counters);
+    }
+    return;
+  }
   if (opt_.extents) return extentsTile(backend, rays, hits, found, n, counters);
   for (int k = 0; k < n; ++k)
     found[k] = rays[k].org == view_.eye ? visibleLoop(rays[k], hits[k], counters)
                                         : backend.intersect(rays[k], hits[k], counters);
 }
 
-void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
-                               TraceCounters* counters) const {
+void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
+                               int n, TraceCounters* counters) const {
   thread_local std::vector<int> px, py;
   thread_local std::vector<const ScreenRect*> tile;  // rectangles overlapping these rays
   px.resize(size_t(n)), py.resize(size_t(n)), tile.clear();
@@ -126,10 +285,11 @@ std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) c
   return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
 }
 
-void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                                     TraceCounters* counters) const {
-  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile ? dynamic_cast<const PrimaryFrame*>(batch.frame)
-                                                                 : nullptr;
+void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+                                     const RayBatch& batch, TraceCounters* counters) const {
+  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile
+                          ? dynamic_cast<const PrimaryFrame*>(batch.frame)
+                          : nullptr;
   if (frame) return frame->intersectTile(*this, rays, hits, found, n, counters);
   intersectBatch(rays, hits, found, n, counters);
 }

@@ -1,6 +1,10 @@
 // The thesis's per-frame primary-ray optimizations, shared by every hand-written structure:
 // per-frame sphere terms (§3.1), view frustum culling with Bloom's cone pre-test (§5.3) and
-// projective extents, plain or depth-sorted with early exit (§6.1). When any is on, a tile of
+// projective extents, plain or depth-sorted with early exit (§6.1), and binned per screen tile
+// (projectionextents.binned: each 16x16-pixel bin lists the spheres whose rectangle overlaps it,
+// and a row of 16 primary rays is tested in SIMD lanes against its bin's spheres, then the
+// planes, on the per-frame terms; a lane is left out of a sphere nearer than the sphere's depth).
+// When any is on, a tile of
 // primary rays is answered from the frame's visible set or screen rectangles (a screen-space
 // structure of its own) whatever hierarchy the backend keeps for secondary rays; the hits are
 // exactly those of Backend::intersect (smallest t, ties to the lowest object id).
@@ -21,6 +25,7 @@ struct PrimaryOptions {
   bool cone = true;         // Bloom's cone pre-test (viewfrustumculling.cone)
   bool extents = false;     // §6.1 projectionextents.value
   bool sorted = false;      // §6.1 projectionextents.sorted
+  bool binned = false;      // projectionextents.binned: per screen tile, 16 rays in SIMD lanes
   explicit PrimaryOptions(const Config& config);
   bool any() const { return precompute || cull || extents; }
 };
@@ -39,6 +44,20 @@ class PrimaryFrame final : public FrameData {
   bool visibleLoop(const Ray& ray, Hit& hit, TraceCounters* counters) const;
   void extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
                    TraceCounters* counters) const;
+  void binExtents();
+  bool binnedPacket(const Ray* rays, Hit* hits, bool* found, int m, TraceCounters* counters) const;
+
+  // One sphere of a screen bin (projectionextents.binned): its rectangle and its per-frame terms
+  // for rays from the eye (§3.1), copied into every bin its rectangle overlaps.
+  struct BinSphere {
+    float fx, fy, fz, c, r2, depth;  // SphereTerms (f = eye - centre), ScreenRect::depth
+    int32_t x0, y0, x1, y1;          // ScreenRect bounds
+    uint32_t object;
+    uint32_t precise;  // tested in double (Primitives::isPrecise): lane by lane
+  };
+  struct PlaneTerms {
+    float nx, ny, nz, num;  // the normal, dot(point - eye, normal)
+  };
 
   const Primitives& prims_;
   PrimaryOptions opt_;
@@ -46,6 +65,12 @@ class PrimaryFrame final : public FrameData {
   std::vector<SphereTerms> terms_;
   std::vector<uint32_t> visible_;
   std::vector<ScreenRect> rects_;
+  // Bins of kBin x kBin pixels (the renderer's tiles), row-major, gridW_ x gridH_: bin b holds
+  // bins_[binStart_[b] .. binStart_[b + 1]), in rects_ order (index or depth order).
+  int gridW_ = 0, gridH_ = 0;
+  std::vector<uint32_t> binStart_;
+  std::vector<BinSphere> bins_;
+  std::vector<PlaneTerms> planes_;
 };
 
 // What every hand-written structure shares: the primitives, and the per-frame primary-ray
@@ -60,7 +85,8 @@ class StructureBackend : public Backend {
                      TraceCounters* counters) const final;
 
  protected:
-  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const;
+  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
+                              TraceCounters* counters) const;
 
   const Scene& scene_;
   Primitives prims_;

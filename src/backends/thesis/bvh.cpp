@@ -12,7 +12,7 @@
 #include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
 #include "backends/thesis/bvh_build.h"
-#include "backends/thesis/simd.h"
+#include "backends/common/simd.h"
 #include "core/bounds.h"
 
 namespace tt {

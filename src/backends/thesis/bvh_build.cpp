@@ -14,7 +14,7 @@
 #include <tbb/task_group.h>
 #endif
 
-#include "backends/thesis/simd.h"
+#include "backends/common/simd.h"
 #include "core/bounds.h"
 
 namespace tt::bvh {
