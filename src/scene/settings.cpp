@@ -15,8 +15,7 @@ using T = SettingType;
 using K = SettingKind;
 constexpr double kBig = 1e30;  // "no upper bound"
 
-Setting flag(const char* key, const char* def, const char* help, K kind,
-             uint32_t targets = kAllTargets) {
+Setting flag(const char* key, const char* def, const char* help, K kind, uint32_t targets = kAllTargets) {
   return Setting{key, T::Bool, def, help, kind, targets, 0, 1, {}};
 }
 Setting integer(const char* key, const char* def, double lo, double hi, const char* help, K kind,
@@ -27,8 +26,8 @@ Setting number(const char* key, const char* def, double lo, double hi, const cha
                uint32_t targets = kAllTargets) {
   return Setting{key, T::Float, def, help, kind, targets, lo, hi, {}};
 }
-Setting choice(const char* key, const char* def, std::vector<std::string> choices, const char* help,
-               K kind, uint32_t targets = kAllTargets) {
+Setting choice(const char* key, const char* def, std::vector<std::string> choices, const char* help, K kind,
+               uint32_t targets = kAllTargets) {
   return Setting{key, T::Choice, def, help, kind, targets, 0, 0, std::move(choices)};
 }
 Setting text(const char* key, const char* def, const char* help, K kind) {
@@ -200,8 +199,7 @@ std::string refusal(const Setting& s, const std::string& value) {
     case T::Choice:
       return isChoice(s, value) ? "" : "must be one of " + util::join(s.choices, " | ");
     case T::List:
-      return validList(s, value) ? ""
-                                 : "must be none or a comma list of " + util::join(s.choices, ", ");
+      return validList(s, value) ? "" : "must be none or a comma list of " + util::join(s.choices, ", ");
     case T::Text:
       return "";
   }
@@ -221,12 +219,9 @@ const Setting* findSetting(const std::string& key) {
   return nullptr;
 }
 
-const Setting& checkSetting(const std::string& key, const std::string& value,
-                            const std::string& where) {
+const Setting& checkSetting(const std::string& key, const std::string& value, const std::string& where) {
   const Setting* s = findSetting(key);
-  if (!s)
-    throw InputError(where + ": unknown setting '" + key +
-                     "' (see 'twintrace render --list-settings')");
+  if (!s) throw InputError(where + ": unknown setting '" + key + "' (see 'twintrace render --list-settings')");
   const std::string why = refusal(*s, value);
   if (!why.empty()) throw InputError(where + ": '" + key + "' " + why + " (got '" + value + "')");
   return *s;
@@ -244,9 +239,9 @@ uint32_t targetOf(const std::string& backend, const std::string& hierarchy) {
 }
 
 std::string targetName(uint32_t target) {
-  static const char* names[] = {"thesis (flat)", "thesis (scene groups)", "thesis (spheres)",
-                                "thesis (aabb)", "thesis (octree)",       "thesis (bvh)",
-                                "embree",        "embree-native",         "reference"};
+  static const char* names[] = {"thesis (flat)",  "thesis (scene groups)", "thesis (spheres)",
+                                "thesis (aabb)",  "thesis (octree)",       "thesis (bvh)",
+                                "embree",         "embree-native",         "reference"};
   for (uint32_t i = 0; i < 9; ++i)
     if (target == 1u << i) return names[i];
   return "unknown";
@@ -264,34 +259,23 @@ std::string describeTargets(uint32_t t) {
 
 std::string describeValues(const Setting& s) {
   switch (s.type) {
-    case T::Bool:
-      return "0 | 1";
-    case T::Int:
-      return "int [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
-    case T::Float:
-      return "number [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
-    case T::Choice:
-      return util::join(s.choices, " | ");
-    case T::List:
-      return "none | list of " + util::join(s.choices, ",");
-    case T::Text:
-      return "text";
+    case T::Bool: return "0 | 1";
+    case T::Int: return "int [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
+    case T::Float: return "number [" + numberText(s.lo) + ", " + numberText(s.hi) + "]";
+    case T::Choice: return util::join(s.choices, " | ");
+    case T::List: return "none | list of " + util::join(s.choices, ",");
+    case T::Text: return "text";
   }
   return "";
 }
 
 const char* kindName(SettingKind kind) {
   switch (kind) {
-    case K::Lossless:
-      return "lossless";
-    case K::Lossy:
-      return "lossy";
-    case K::Image:
-      return "image";
-    case K::Run:
-      return "run";
-    case K::Thesis:
-      return "thesis";
+    case K::Lossless: return "lossless";
+    case K::Lossy: return "lossy";
+    case K::Image: return "image";
+    case K::Run: return "run";
+    case K::Thesis: return "thesis";
   }
   return "";
 }

@@ -21,8 +21,7 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
     : prims_(prims), opt_(opt), view_(view) {
   if (opt.precompute) {
     terms_.reserve(prims.spheres.size());
-    for (const SphereData& s : prims.spheres)
-      terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
+    for (const SphereData& s : prims.spheres) terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
   }
   const Frustum frustum(view);
   std::vector<uint8_t> isVisible(prims.spheres.size(), 0);
@@ -224,8 +223,8 @@ bool PrimaryFrame::visibleLoop(const Ray& ray, Hit& hit, TraceCounters* counters
   return f;
 }
 
-void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
-                                 int n, TraceCounters* counters) const {
+void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
+                                 TraceCounters* counters) const {
   if (opt_.extents && opt_.binned) {
     for (int base = 0; base < n; base += 16) {
       const int m = std::min(16, n - base);
@@ -240,8 +239,8 @@ void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* h
                                         : backend.intersect(rays[k], hits[k], counters);
 }
 
-void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
-                               int n, TraceCounters* counters) const {
+void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
+                               TraceCounters* counters) const {
   thread_local std::vector<int> px, py;
   thread_local std::vector<const ScreenRect*> tile;  // rectangles overlapping these rays
   px.resize(size_t(n)), py.resize(size_t(n)), tile.clear();
@@ -285,11 +284,10 @@ std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) c
   return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
 }
 
-void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
-                                     const RayBatch& batch, TraceCounters* counters) const {
-  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile
-                          ? dynamic_cast<const PrimaryFrame*>(batch.frame)
-                          : nullptr;
+void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                                     TraceCounters* counters) const {
+  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile ? dynamic_cast<const PrimaryFrame*>(batch.frame)
+                                                                 : nullptr;
   if (frame) return frame->intersectTile(*this, rays, hits, found, n, counters);
   intersectBatch(rays, hits, found, n, counters);
 }

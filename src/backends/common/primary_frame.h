@@ -85,8 +85,7 @@ class StructureBackend : public Backend {
                      TraceCounters* counters) const final;
 
  protected:
-  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
-                              TraceCounters* counters) const;
+  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const;
 
   const Scene& scene_;
   Primitives prims_;

@@ -21,40 +21,20 @@ namespace tt::simd {
 struct f4 {
   __m128 v;
 };
-inline f4 load(const float* p) {
-  return {_mm_load_ps(p)};
-}  // 16-byte aligned
-inline f4 splat(float x) {
-  return {_mm_set1_ps(x)};
-}
-inline f4 operator-(f4 a, f4 b) {
-  return {_mm_sub_ps(a.v, b.v)};
-}
-inline f4 operator*(f4 a, f4 b) {
-  return {_mm_mul_ps(a.v, b.v)};
-}
+inline f4 load(const float* p) { return {_mm_load_ps(p)}; }  // 16-byte aligned
+inline f4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline f4 operator-(f4 a, f4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline f4 operator*(f4 a, f4 b) { return {_mm_mul_ps(a.v, b.v)}; }
 // maxps/minps return the SECOND operand when either is NaN: put the value that may be NaN
 // (0 * inf, a ray starting exactly on a slab plane with a zero direction component) first, so
 // that slab is ignored rather than poisoning the interval.
-inline f4 maxNaNFirst(f4 maybeNaN, f4 b) {
-  return {_mm_max_ps(maybeNaN.v, b.v)};
-}
-inline f4 minNaNFirst(f4 maybeNaN, f4 b) {
-  return {_mm_min_ps(maybeNaN.v, b.v)};
-}
+inline f4 maxNaNFirst(f4 maybeNaN, f4 b) { return {_mm_max_ps(maybeNaN.v, b.v)}; }
+inline f4 minNaNFirst(f4 maybeNaN, f4 b) { return {_mm_min_ps(maybeNaN.v, b.v)}; }
 // Bit i set where a[i] <= b[i].
-inline unsigned lessEqualMask(f4 a, f4 b) {
-  return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v)));
-}
-inline void store(float* p, f4 a) {
-  _mm_store_ps(p, a.v);
-}
-inline f4 set(float x, float y, float z, float w = 0.0f) {
-  return {_mm_setr_ps(x, y, z, w)};
-}
-inline f4 operator+(f4 a, f4 b) {
-  return {_mm_add_ps(a.v, b.v)};
-}
+inline unsigned lessEqualMask(f4 a, f4 b) { return unsigned(_mm_movemask_ps(_mm_cmple_ps(a.v, b.v))); }
+inline void store(float* p, f4 a) { _mm_store_ps(p, a.v); }
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {_mm_setr_ps(x, y, z, w)}; }
+inline f4 operator+(f4 a, f4 b) { return {_mm_add_ps(a.v, b.v)}; }
 // Signed 32-bit lane min/max: SSE4.1's pminsd/pmaxsd, or on plain SSE2 (the portable build) a
 // compare and a blend by and/andnot/or, which gives the same lanes.
 inline __m128i sse2MinEpi32(__m128i a, __m128i b) {
@@ -66,19 +46,11 @@ inline __m128i sse2MaxEpi32(__m128i a, __m128i b) {
   return _mm_or_si128(_mm_and_si128(aMore, a), _mm_andnot_si128(aMore, b));
 }
 #if defined(__SSE4_1__)
-inline __m128i minEpi32(__m128i a, __m128i b) {
-  return _mm_min_epi32(a, b);
-}
-inline __m128i maxEpi32(__m128i a, __m128i b) {
-  return _mm_max_epi32(a, b);
-}
+inline __m128i minEpi32(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
 #else
-inline __m128i minEpi32(__m128i a, __m128i b) {
-  return sse2MinEpi32(a, b);
-}
-inline __m128i maxEpi32(__m128i a, __m128i b) {
-  return sse2MaxEpi32(a, b);
-}
+inline __m128i minEpi32(__m128i a, __m128i b) { return sse2MinEpi32(a, b); }
+inline __m128i maxEpi32(__m128i a, __m128i b) { return sse2MaxEpi32(a, b); }
 #endif
 // Per lane: clamp(int((c - lo) * scale), 0, top) (the build's bin of a centroid).
 inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
@@ -86,34 +58,20 @@ inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
   _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
                    minEpi32(maxEpi32(i, _mm_setzero_si128()), _mm_set1_epi32(top)));
 }
-inline f4 min(f4 a, f4 b) {
-  return {_mm_min_ps(a.v, b.v)};
-}
-inline f4 max(f4 a, f4 b) {
-  return {_mm_max_ps(a.v, b.v)};
-}
+inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
+inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
 // Lanes x, y, z of a and +0 in w, by a bitwise and (no floating-point operation on w).
-inline f4 zeroW(f4 a) {
-  return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))};
-}
+inline f4 zeroW(f4 a) { return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))}; }
 
 #else
 
 struct f4 {
   float v[4];
 };
-inline f4 load(const float* p) {
-  return {{p[0], p[1], p[2], p[3]}};
-}
-inline f4 splat(float x) {
-  return {{x, x, x, x}};
-}
-inline f4 operator-(f4 a, f4 b) {
-  return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}};
-}
-inline f4 operator*(f4 a, f4 b) {
-  return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}};
-}
+inline f4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline f4 splat(float x) { return {{x, x, x, x}}; }
+inline f4 operator-(f4 a, f4 b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2], a.v[3] - b.v[3]}}; }
+inline f4 operator*(f4 a, f4 b) { return {{a.v[0] * b.v[0], a.v[1] * b.v[1], a.v[2] * b.v[2], a.v[3] * b.v[3]}}; }
 inline f4 maxNaNFirst(f4 a, f4 b) {
   f4 r;
   for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] > b.v[i] ? a.v[i] : b.v[i];  // NaN compares false
@@ -132,15 +90,10 @@ inline unsigned lessEqualMask(f4 a, f4 b) {
 inline void store(float* p, f4 a) {
   for (int i = 0; i < 4; ++i) p[i] = a.v[i];
 }
-inline f4 set(float x, float y, float z, float w = 0.0f) {
-  return {{x, y, z, w}};
-}
-inline f4 operator+(f4 a, f4 b) {
-  return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}};
-}
+inline f4 set(float x, float y, float z, float w = 0.0f) { return {{x, y, z, w}}; }
+inline f4 operator+(f4 a, f4 b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2], a.v[3] + b.v[3]}}; }
 inline void binIndex(f4 c, f4 lo, f4 scale, int top, int* out) {
-  for (int i = 0; i < 4; ++i)
-    out[i] = std::min(std::max(int((c.v[i] - lo.v[i]) * scale.v[i]), 0), top);
+  for (int i = 0; i < 4; ++i) out[i] = std::min(std::max(int((c.v[i] - lo.v[i]) * scale.v[i]), 0), top);
 }
 inline f4 min(f4 a, f4 b) {
   for (int i = 0; i < 4; ++i) a.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
@@ -165,32 +118,16 @@ inline f4 zeroW(f4 a) {
 struct f16 {
   __m512 v;
 };
-inline f16 load16(const float* p) {
-  return {_mm512_load_ps(p)};
-}  // 64-byte aligned
-inline f16 splat16(float x) {
-  return {_mm512_set1_ps(x)};
-}
-inline f16 operator-(f16 a, f16 b) {
-  return {_mm512_sub_ps(a.v, b.v)};
-}
-inline f16 operator*(f16 a, f16 b) {
-  return {_mm512_mul_ps(a.v, b.v)};
-}
+inline f16 load16(const float* p) { return {_mm512_load_ps(p)}; }  // 64-byte aligned
+inline f16 splat16(float x) { return {_mm512_set1_ps(x)}; }
+inline f16 operator-(f16 a, f16 b) { return {_mm512_sub_ps(a.v, b.v)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm512_mul_ps(a.v, b.v)}; }
 // (maskz forms: GCC 12's plain _mm512_max_ps trips -Wmaybe-uninitialized on its undefined source.)
-inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
-  return {_mm512_maskz_max_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)};
-}
-inline f16 minNaNFirst(f16 maybeNaN, f16 b) {
-  return {_mm512_maskz_min_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)};
-}
-inline unsigned lessEqualMask(f16 a, f16 b) {
-  return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ));
-}
+inline f16 maxNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_max_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline f16 minNaNFirst(f16 maybeNaN, f16 b) { return {_mm512_maskz_min_ps(__mmask16(0xFFFF), maybeNaN.v, b.v)}; }
+inline unsigned lessEqualMask(f16 a, f16 b) { return unsigned(_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OQ)); }
 // Lanes in m take a, the others b.
-inline f16 select(unsigned m, f16 a, f16 b) {
-  return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)};
-}
+inline f16 select(unsigned m, f16 a, f16 b) { return {_mm512_mask_blend_ps(__mmask16(m), b.v, a.v)}; }
 // Smallest of the lanes in m (m != 0).
 inline float minOf(unsigned m, f16 a) {
   alignas(64) float t[16];
@@ -245,19 +182,13 @@ inline float maxOf16(f16 a) {
 struct f16 {
   __m256 lo, hi;
 };
-inline f16 load16(const float* p) {
-  return {_mm256_load_ps(p), _mm256_load_ps(p + 8)};
-}  // 32-byte aligned
+inline f16 load16(const float* p) { return {_mm256_load_ps(p), _mm256_load_ps(p + 8)}; }  // 32-byte aligned
 inline f16 splat16(float x) {
   const __m256 v = _mm256_set1_ps(x);
   return {v, v};
 }
-inline f16 operator-(f16 a, f16 b) {
-  return {_mm256_sub_ps(a.lo, b.lo), _mm256_sub_ps(a.hi, b.hi)};
-}
-inline f16 operator*(f16 a, f16 b) {
-  return {_mm256_mul_ps(a.lo, b.lo), _mm256_mul_ps(a.hi, b.hi)};
-}
+inline f16 operator-(f16 a, f16 b) { return {_mm256_sub_ps(a.lo, b.lo), _mm256_sub_ps(a.hi, b.hi)}; }
+inline f16 operator*(f16 a, f16 b) { return {_mm256_mul_ps(a.lo, b.lo), _mm256_mul_ps(a.hi, b.hi)}; }
 inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
   return {_mm256_max_ps(maybeNaN.lo, b.lo), _mm256_max_ps(maybeNaN.hi, b.hi)};
 }
@@ -277,8 +208,7 @@ inline __m256 laneMask8(unsigned m) {
 }
 // Lanes in m take a, the others b.
 inline f16 select(unsigned m, f16 a, f16 b) {
-  return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)),
-          _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
+  return {_mm256_blendv_ps(b.lo, a.lo, laneMask8(m)), _mm256_blendv_ps(b.hi, a.hi, laneMask8(m >> 8))};
 }
 // Smallest of the lanes in m (m != 0).
 inline float minOf(unsigned m, f16 a) {
