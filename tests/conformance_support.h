@@ -68,6 +68,9 @@ inline const std::vector<std::pair<std::string, Sets>>& perFrameOptions() {
       {"precompute", {{"primary.precompute", "1"}}},
       {"frustum", {{"viewfrustumculling.use", "1"}}},
       {"extents_sorted", {{"projectionextents.value", "1"}, {"projectionextents.sorted", "1"}}},
+      {"extents_binned", {{"projectionextents.value", "1"}, {"projectionextents.binned", "1"}}},
+      {"extents_binned_sorted",
+       {{"projectionextents.value", "1"}, {"projectionextents.binned", "1"}, {"projectionextents.sorted", "1"}}},
   };
   return o;
 }

@@ -37,6 +37,10 @@ class PrimaryFrame final : public FrameData {
   // Closest hits of one tile's primary rays; rays not from the eye go through `backend`.
   void intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
                      TraceCounters* counters) const;
+  // projectionextents.binned: up to 16 rays (m) from the eye within one bin, in SIMD lanes.
+  // False (nothing written) when a ray is not from the eye or the rays span more than one bin
+  // (intersectTile then answers them one by one).
+  bool binnedPacket(const Ray* rays, Hit* hits, bool* found, int m, TraceCounters* counters) const;
 
  private:
   bool test(const Ray& ray, uint32_t i, Hit& best) const;
@@ -45,7 +49,6 @@ class PrimaryFrame final : public FrameData {
   void extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
                    TraceCounters* counters) const;
   void binExtents();
-  bool binnedPacket(const Ray* rays, Hit* hits, bool* found, int m, TraceCounters* counters) const;
 
   // One sphere of a screen bin (projectionextents.binned): its rectangle and its per-frame terms
   // for rays from the eye (§3.1), copied into every bin its rectangle overlaps.
