@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "backends/backend.h"
@@ -166,6 +167,39 @@ TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
   EXPECT_FALSE(pf->binnedPacket(across, hits, found, 16, nullptr));
   EXPECT_FALSE(pf->binnedPacket(moved, hits, found, 16, nullptr));
   EXPECT_FALSE(pf->binnedPacket(moved + 15, hits, found, 1, nullptr));
+}
+
+// projectionextents.binned=auto bins a frame only when the scene has at most a quarter as many
+// spheres as the frame has pixels; otherwise the BVH's packets answer, with the same hits.
+TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {
+  const Scene scene = bench::makeRandomScene(2000, 2, 7);
+  Config config;
+  config.set("hierarchy.type", "bvh");
+  config.set("projectionextents.value", "1");
+  config.set("projectionextents.binned", "auto");
+  const auto backend = makeBackend("thesis", scene, config);
+  for (const auto& [w, h, binned] :
+       {std::tuple{64, 48, false}, std::tuple{kWidth, kHeight, true}}) {
+    const CameraFrame cam(scene.camera, w, h);
+    const std::unique_ptr<FrameData> frame = backend->beginFrame(cam.view());
+    EXPECT_EQ(dynamic_cast<const PrimaryFrame*>(frame.get()) != nullptr, binned) << w << "x" << h;
+    Ray row[16];
+    Hit got[16], want[16];
+    bool found[16];
+    for (int y = 0; y < h; y += 5)
+      for (int x0 = 0; x0 + 16 <= w; x0 += 16) {
+        for (int i = 0; i < 16; ++i) row[i] = cam.primary(x0 + i, y);
+        backend->intersectMany(row, got, found, 16, {RayBatch::Kind::PrimaryTile, frame.get()});
+        for (int i = 0; i < 16; ++i) {
+          want[i] = Hit{-1.0f, 12345u};
+          const bool f = backend->intersect(row[i], want[i]);
+          ASSERT_EQ(found[i], f);
+          if (f) {
+            ASSERT_TRUE(got[i].t == want[i].t && got[i].object == want[i].object) << x0 + i << "," << y;
+          }
+        }
+      }
+  }
 }
 
 // The image under the binned extents is the BVH path's (preset fast) bit for bit, sorted or not.

@@ -14,7 +14,8 @@ PrimaryOptions::PrimaryOptions(const Config& config)
       cone(config.flag("viewfrustumculling.cone")),
       extents(config.flag("projectionextents.value")),
       sorted(config.flag("projectionextents.sorted")),
-      binned(config.flag("projectionextents.binned")) {}
+      binned(config.str("projectionextents.binned") != "0"),
+      binnedAuto(config.str("projectionextents.binned") == "auto") {}
 
 PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const PrimaryOptions& opt,
                            const FrameView& view)
@@ -25,6 +26,7 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
   }
   const Frustum frustum(view);
   std::vector<uint8_t> isVisible(prims.spheres.size(), 0);
+  visible_.reserve(prims.spheres.size());
   for (uint32_t i = 0; i < prims.spheres.size(); ++i) {
     const SphereData& s = prims.spheres[i];
     const bool out = opt.cull && ((opt.cone && frustum.coneCulls(s.center, s.radius)) ||
@@ -33,9 +35,14 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
   }
   report.culledObjects = prims.spheres.size() - visible_.size();
   if (!opt.extents) return;
-  for (const ScreenRect& r : projectExtents(scene, view))
-    if (isVisible[r.object]) rects_.push_back(r);
-  if (opt.sorted)
+  rects_ = projectExtents(scene, view);
+  if (opt.cull)
+    rects_.erase(std::remove_if(rects_.begin(), rects_.end(), [&](const ScreenRect& r) { return !isVisible[r.object]; }),
+                 rects_.end());
+  // Binned, each bin is sorted by itself (smaller sorts than the whole list: at 1e5 spheres the
+  // whole list's sort was a sixth of the frame's set-up); rects_ then stays in index order.
+  rectsSorted_ = opt.sorted && !opt.binned;
+  if (rectsSorted_)
     std::stable_sort(rects_.begin(), rects_.end(),
                      [](const ScreenRect& a, const ScreenRect& b) { return a.depth < b.depth; });
   if (opt.binned) binExtents();
@@ -64,6 +71,10 @@ void PrimaryFrame::binExtents() {
       for (int bx = r.x0 / kBin; bx <= r.x1 / kBin; ++bx)
         bins_[fill[size_t(by) * size_t(gridW_) + size_t(bx)]++] = e;
   }
+  if (opt_.sorted)  // any order of equal depths: the lanes keep the lowest id of equal t
+    for (size_t b = 0; b + 1 < binStart_.size(); ++b)
+      std::sort(bins_.begin() + binStart_[b], bins_.begin() + binStart_[b + 1],
+                [](const BinSphere& x, const BinSphere& y) { return x.depth < y.depth; });
   for (const PlaneData& p : prims_.planes)
     planes_.push_back(
         {p.normal.x, p.normal.y, p.normal.z, glm::dot(p.point - view_.eye, p.normal)});
@@ -264,10 +275,10 @@ void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hit
     bool f = false;
     uint64_t tests = 0;
     for (const ScreenRect* r : tile) {
-      if (opt_.sorted && r->depth > best.t) break;  // nothing later can be nearer
+      if (rectsSorted_ && r->depth > best.t) break;  // nothing later can be nearer
       if (px[k] < r->x0 || px[k] > r->x1 || py[k] < r->y0 || py[k] > r->y1) continue;
       ++tests;
-      f |= opt_.sorted ? testTie(rays[k], r->object, best) : test(rays[k], r->object, best);
+      f |= rectsSorted_ ? testTie(rays[k], r->object, best) : test(rays[k], r->object, best);
     }
     if (counters) counters->objectTests += tests;
     f |= prims_.intersectPlanes(rays[k], best, counters);
@@ -281,6 +292,9 @@ StructureBackend::StructureBackend(const Scene& scene, const Config& config)
 
 std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) const {
   if (!primary_.any()) return std::make_unique<FrameData>();
+  if (primary_.extents && primary_.binnedAuto &&
+      !PrimaryOptions::binsPay(prims_.spheres.size(), size_t(view.width) * size_t(view.height)))
+    return std::make_unique<FrameData>();  // the structure's own batches answer primary tiles
   return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
 }
 

@@ -25,9 +25,15 @@ struct PrimaryOptions {
   bool cone = true;         // Bloom's cone pre-test (viewfrustumculling.cone)
   bool extents = false;     // §6.1 projectionextents.value
   bool sorted = false;      // §6.1 projectionextents.sorted
-  bool binned = false;      // projectionextents.binned: per screen tile, 16 rays in SIMD lanes
+  bool binned = false;      // projectionextents.binned 1 or auto: per screen tile, 16 rays in lanes
+  bool binnedAuto = false;  // projectionextents.binned=auto: only while it pays (binsPay)
   explicit PrimaryOptions(const Config& config);
   bool any() const { return precompute || cull || extents; }
+  // projectionextents.binned=auto: the binned extents for a frame of `pixels` when the scene has
+  // at most a quarter as many spheres, else the structure's own packets answer the primary tiles.
+  // The bins cost ~180 ns of one thread's set-up per sphere and save ~50 ns of 2 threads' wall
+  // time per primary ray (1e5 random spheres, 640x480: set-up +15-22 ms, primary -12-21 ms).
+  static bool binsPay(size_t spheres, size_t pixels) { return spheres <= pixels / 4; }
 };
 
 class PrimaryFrame final : public FrameData {
@@ -68,6 +74,7 @@ class PrimaryFrame final : public FrameData {
   std::vector<SphereTerms> terms_;
   std::vector<uint32_t> visible_;
   std::vector<ScreenRect> rects_;
+  bool rectsSorted_ = false;  // rects_ by depth (projectionextents.sorted, not binned)
   // Bins of kBin x kBin pixels (the renderer's tiles), row-major, gridW_ x gridH_: bin b holds
   // bins_[binStart_[b] .. binStart_[b + 1]), in rects_ order (index or depth order).
   int gridW_ = 0, gridH_ = 0;
