@@ -169,7 +169,7 @@ TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
   EXPECT_FALSE(pf->binnedPacket(moved + 15, hits, found, 1, nullptr));
 }
 
-// projectionextents.binned=auto bins a frame only when the scene has at most a quarter as many
+// projectionextents.binned=auto bins a frame only when the scene has at most a sixteenth as many
 // spheres as the frame has pixels; otherwise the BVH's packets answer, with the same hits.
 TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {
   const Scene scene = bench::makeRandomScene(2000, 2, 7);

@@ -100,7 +100,7 @@ std::vector<Setting> makeRegistry() {
              "with projectionextents.value: the extents binned per 16x16-pixel screen tile each "
              "frame, a tile's primary rays tested 16 at a time in SIMD lanes against its bin's "
              "spheres (on the per-frame terms of §3.1); auto: only when the scene has at most "
-             "width*height/4 spheres, else the hierarchy's packets answer primary rays",
+             "width*height/16 spheres, else the hierarchy's packets answer primary rays",
              K::Lossless, kThesis),
       choice("hierarchy.type", "none", {"none", "scene", "spheres", "aabb", "octree", "bvh"},
              "none | scene (authored groups) | spheres | aabb (built, §5.1) | octree (§5.2) | bvh "

@@ -30,10 +30,11 @@ struct PrimaryOptions {
   explicit PrimaryOptions(const Config& config);
   bool any() const { return precompute || cull || extents; }
   // projectionextents.binned=auto: the binned extents for a frame of `pixels` when the scene has
-  // at most a quarter as many spheres, else the structure's own packets answer the primary tiles.
-  // The bins cost ~180 ns of one thread's set-up per sphere and save ~50 ns of 2 threads' wall
-  // time per primary ray (1e5 random spheres, 640x480: set-up +15-22 ms, primary -12-21 ms).
-  static bool binsPay(size_t spheres, size_t pixels) { return spheres <= pixels / 4; }
+  // at most a sixteenth as many spheres, else the structure's own packets answer the primary
+  // tiles. The bins' set-up is one thread's, per sphere and per bin a rectangle covers; it grows
+  // faster than the primary rays' saving: 1e5 random spheres, 2 threads, set-up +4-22 ms against
+  // primary -2-21 ms at 640x480, set-up +36-50 ms at 1280x720 (noisy, loaded machine).
+  static bool binsPay(size_t spheres, size_t pixels) { return spheres <= pixels / 16; }
 };
 
 class PrimaryFrame final : public FrameData {
