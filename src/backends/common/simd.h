@@ -167,13 +167,6 @@ inline unsigned equalMask(f16 a, f16 b) {
 inline void store16(float* p, f16 a) {
   _mm512_store_ps(p, a.v);
 }  // 64-byte aligned
-inline float maxOf16(f16 a) {
-  alignas(64) float t[16];
-  _mm512_store_ps(t, a.v);
-  float r = t[0];
-  for (int i = 1; i < 16; ++i) r = std::max(r, t[i]);
-  return r;
-}
 
 #elif defined(__AVX2__)
 
@@ -250,13 +243,6 @@ inline unsigned equalMask(f16 a, f16 b) {
 inline void store16(float* p, f16 a) {
   _mm256_store_ps(p, a.lo), _mm256_store_ps(p + 8, a.hi);
 }  // 32-byte aligned
-inline float maxOf16(f16 a) {
-  alignas(32) float t[16];
-  store16(t, a);
-  float r = t[0];
-  for (int i = 1; i < 16; ++i) r = std::max(r, t[i]);
-  return r;
-}
 
 #else
 
@@ -337,12 +323,16 @@ inline unsigned equalMask(f16 a, f16 b) {
 inline void store16(float* p, f16 a) {
   for (int i = 0; i < 16; ++i) p[i] = a.v[i];
 }
-inline float maxOf16(f16 a) {
-  float r = a.v[0];
-  for (int i = 1; i < 16; ++i) r = std::max(r, a.v[i]);
-  return r;
-}
 
 #endif
+
+// Largest of the 16 lanes.
+inline float maxOf16(f16 a) {
+  alignas(64) float t[16];
+  store16(t, a);
+  float r = t[0];
+  for (int i = 1; i < 16; ++i) r = std::max(r, t[i]);
+  return r;
+}
 
 }  // namespace tt::simd
