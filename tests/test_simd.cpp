@@ -1,9 +1,13 @@
-// The SSE2-only lane min/max (the portable build's path) against plain std::min/std::max, and
-// binIndex against its scalar definition, on every build.
+// The SSE2-only lane min/max (the portable build's path) against plain std::min/std::max,
+// binIndex against its scalar definition, and the 16-lane operations of the primary tiles'
+// sphere test against the scalar operations, bit for bit, on every build.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "backends/common/simd.h"
 
@@ -44,6 +48,52 @@ TEST(Simd, BinIndexClampsLikeScalar) {
       EXPECT_EQ(out[i], std::clamp(t, 0, 15)) << v;
     }
   }
+}
+
+uint32_t bitsOf(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+// Same float, or both NaN (the NaN's payload is not compared).
+void expectSameFloat(float lane, float scalar, const char* op, float a, float b) {
+  if (std::isnan(scalar))
+    EXPECT_TRUE(std::isnan(lane)) << op << " " << a << " " << b;
+  else
+    EXPECT_EQ(bitsOf(lane), bitsOf(scalar))
+        << op << " " << a << " " << b << ": " << lane << " vs " << scalar;
+}
+
+TEST(Simd, SixteenLaneOpsAreTheScalarOps) {
+  const float inf = std::numeric_limits<float>::infinity(),
+              nan = std::numeric_limits<float>::quiet_NaN();
+  const float values[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, -3.25f, 1e-30f, 3e38f,
+                          inf,  -inf,  nan,  7.0f,  2.0f, -5e-3f, 1e6f,   16.0f};
+  for (float b : values) {
+    alignas(64) float va[16], vb[16], out[16];
+    for (int i = 0; i < 16; ++i) va[i] = values[i], vb[i] = b;
+    const simd::f16 A = simd::load16(va), B = simd::load16(vb);
+    simd::store16(out, A + B);
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] + b, "+", va[i], b);
+    simd::store16(out, A / B);
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] / b, "/", va[i], b);
+    simd::store16(out, simd::copySign16(A, B));
+    for (int i = 0; i < 16; ++i)
+      expectSameFloat(out[i], std::copysign(va[i], b), "copysign", va[i], b);
+    const unsigned less = simd::lessMask(A, B), equal = simd::equalMask(A, B);
+    for (int i = 0; i < 16; ++i) {
+      EXPECT_EQ((less >> i) & 1, unsigned(va[i] < b)) << va[i] << " < " << b;
+      EXPECT_EQ((equal >> i) & 1, unsigned(va[i] == b)) << va[i] << " == " << b;
+    }
+  }
+  alignas(64) float va[16], out[16];
+  for (int i = 0; i < 16; ++i) va[i] = values[i];
+  simd::store16(out, simd::sqrt16(simd::load16(va)));
+  for (int i = 0; i < 16; ++i) expectSameFloat(out[i], std::sqrt(va[i]), "sqrt", va[i], 0.0f);
+  simd::store16(out, simd::neg16(simd::load16(va)));
+  for (int i = 0; i < 16; ++i) expectSameFloat(out[i], -va[i], "neg", va[i], 0.0f);
+  EXPECT_EQ(simd::maxOf16(simd::load16(out)), inf);  // -(-inf)
 }
 
 }  // namespace
