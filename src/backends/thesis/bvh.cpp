@@ -12,8 +12,8 @@
 #include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
 #include "backends/thesis/bvh_build.h"
+#include "backends/common/simd.h"
 #include "backends/thesis/lanes16.h"
-#include "backends/thesis/simd.h"
 #include "core/bounds.h"
 
 namespace tt {

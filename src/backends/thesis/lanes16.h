@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "backends/thesis/bvh_build.h"
-#include "backends/thesis/simd.h"
+#include "backends/common/simd.h"
 #include "core/bounds.h"
 #include "core/intersect.h"
 #include "core/math.h"

@@ -1,6 +1,9 @@
-// The one place the hand-written BVH touches SIMD: a 4-lane float vector on SSE (always there on
-// x86-64), with a plain-array fallback elsewhere, and the 16-lane vector of its packets (the slab
-// test, and lanes16.h's ray/sphere and ray/plane tests). Only what those need.
+// The one place the hand-written structures touch SIMD: a 4-lane float vector on SSE (always there
+// on x86-64), with a plain-array fallback elsewhere, for the BVH's slab test and build; and 16
+// lanes for packets of rays (the BVH's packets and thesis/lanes16.h's ray/sphere and ray/plane
+// tests, the per-frame primary tiles of primary_frame.cpp). Every lane operation is the IEEE
+// operation of the scalar code (no FMA: -ffp-contract=off), so a lane answers bit for bit what the
+// scalar formula answers.
 #pragma once
 
 #include <algorithm>
@@ -335,5 +338,14 @@ inline f16 gather16(const float* base, const int32_t* idx) {
 }
 
 #endif
+
+// Largest of the 16 lanes.
+inline float maxOf16(f16 a) {
+  alignas(64) float t[16];
+  store16(t, a);
+  float r = t[0];
+  for (int i = 1; i < 16; ++i) r = std::max(r, t[i]);
+  return r;
+}
 
 }  // namespace tt::simd
