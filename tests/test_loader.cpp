@@ -1,7 +1,6 @@
 // Scene and config loaders: the thesis's own files load unchanged, bad input names file:line.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -496,13 +495,25 @@ const char* kTinyScene =
     "<scene><camera><eye x='0' y='0' z='-5'/><target x='0' y='0' z='0'/></camera>"
     "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
 
+// Bytes this process has read through read(2) and its kin so far (/proc/self/io's rchar).
+static unsigned long long bytesRead() {
+  std::ifstream io("/proc/self/io");
+  std::string key;
+  unsigned long long value = 0;
+  while (io >> key >> value)
+    if (key == "rchar:") return value;
+  ADD_FAILURE() << "/proc/self/io has no rchar";
+  return 0;
+}
+
 TEST(LoadInput, OversizedFileIsRefusedBeforeAnyRead) {
   // A sparse 8 GiB file: reading it (as isConfigFile once did) would take minutes or fail to
-  // allocate; the size limit refuses it at once, before a byte is read or parsed.
+  // allocate; the size limit refuses it at once, before a byte is read or parsed. The process's
+  // own read count says so (no clock: a loaded machine cannot make this fail).
   TempFolder dir;
   const std::string big = dir.write("huge.xml", "");
   std::filesystem::resize_file(big, std::uintmax_t(8) << 30);
-  const auto t0 = std::chrono::steady_clock::now();
+  const unsigned long long before = bytesRead();
   EXPECT_FALSE(isConfigFile(big));
   try {
     loadSceneOrConfig(big);
@@ -511,7 +522,7 @@ TEST(LoadInput, OversizedFileIsRefusedBeforeAnyRead) {
     EXPECT_HAS(std::string(e.what()), "huge.xml: file too large (8192 MiB; the limit is 512 MiB)");
   }
   EXPECT_THROW(loadScene(big), InputError);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+  EXPECT_LT(bytesRead() - before, 64u * 1024u);  // a few small reads at most, never the file
 }
 
 TEST(LoadInput, SphereLimitBeforeTheParse) {
