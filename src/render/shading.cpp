@@ -1,5 +1,6 @@
 #include "render/shading.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -15,28 +16,53 @@ void LightLanes::resize(size_t lights) {
   d.resize(n), lx.resize(n), ly.resize(n), lz.resize(n), nl.resize(n), state.resize(n);
 }
 
-void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, const Ray* rays,
+void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out) {
   assert(n <= kMaxShadePoints);
+  const bool lanes = s.offset == OffsetMethod::ErrorBound, shadows = s.shadows;
+  HitLanes L;
+  int single[kSurfaceLanes], singles = 0;  // lanes surfacePointInto fills (precise spheres)
+  const auto flush = [&](int k0) {         // L's lanes into out's lanes k0..k0 + 15
+    if (lanes) {
+      padHitLanes(L);
+      surfaceLanes(L);
+      std::copy_n(L.px, kSurfaceLanes, out.px + k0), std::copy_n(L.py, kSurfaceLanes, out.py + k0);
+      std::copy_n(L.pz, kSurfaceLanes, out.pz + k0), std::copy_n(L.nx, kSurfaceLanes, out.nx + k0);
+      std::copy_n(L.ny, kSurfaceLanes, out.ny + k0), std::copy_n(L.nz, kSurfaceLanes, out.nz + k0);
+      std::copy_n(L.lx, kSurfaceLanes, out.ox + k0), std::copy_n(L.ly, kSurfaceLanes, out.oy + k0);
+      std::copy_n(L.lz, kSurfaceLanes, out.oz + k0);
+    }
+    for (int j = 0; j < singles; ++j) {
+      const int k = k0 + single[j], i = out.index[k];
+      SurfacePoint sp;
+      surfacePointInto(scene, s.sphereMethod, s.offset, s.offsetEpsilon, rays[i], hits[i], sp);
+      out.px[k] = sp.p.x, out.py[k] = sp.p.y, out.pz[k] = sp.p.z;
+      out.nx[k] = sp.normal.x, out.ny[k] = sp.normal.y, out.nz[k] = sp.normal.z;
+      out.ox[k] = sp.leave.x, out.oy[k] = sp.leave.y, out.oz[k] = sp.leave.z;
+    }
+    L.n = singles = 0;
+  };
   int k = 0;
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
-    const SurfacePoint& sp = sps[i];
-    const Material& m = *sp.material;
+    const uint32_t object = hits[i].object;
+    const Material& m = scene.materials[scene.materialOf(object)];
     out.index[k] = i;
-    out.object[k] = sp.object;
-    out.receive[k] = shadows && receivesShadow(scene, sp.object);
-    out.px[k] = sp.p.x, out.py[k] = sp.p.y, out.pz[k] = sp.p.z;
-    out.nx[k] = sp.normal.x, out.ny[k] = sp.normal.y, out.nz[k] = sp.normal.z;
+    out.object[k] = object;
+    out.receive[k] = shadows && receivesShadow(scene, object);
     out.vx[k] = rays[i].dir.x, out.vy[k] = rays[i].dir.y, out.vz[k] = rays[i].dir.z;
     out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
     out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
     out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
-    out.ox[k] = sp.leave.x, out.oy[k] = sp.leave.y, out.oz[k] = sp.leave.z;
     out.shininess[k] = m.shininess;
     out.reflection[k] = m.reflection;
+    const int lane = L.n;
+    if (!addHitLane(scene, s.sphereMethod, L, rays[i], hits[i]) || !lanes) [[unlikely]]
+      single[singles++] = lane;
     ++k;
+    if (L.n == kSurfaceLanes) flush(k - kSurfaceLanes);
   }
+  if (L.n) flush(k - L.n);
   out.n = k;
   out.padded = (k + kShadeLanes - 1) / kShadeLanes * kShadeLanes;
   for (; k < out.padded; ++k) {  // finite inputs, results dropped

@@ -48,8 +48,10 @@ struct LightLanes {
 
 bool receivesShadow(const Scene& scene, uint32_t object);
 
-// The points sps[i] with found[i] (i < n <= kMaxShadePoints), hit by rays[i], into lanes.
-void loadShadePoints(const Scene& scene, bool shadows, const SurfacePoint* sps, const Ray* rays,
+// The points i < n <= kMaxShadePoints with found[i], hit by rays[i] at hits[i], into lanes: their
+// surface points as surfacePointInto computes them, in lanes of kSurfaceLanes with the
+// error-bound offset (surfaceLanes; precise spheres and the other offsets point by point).
+void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out);
 // Every light's case at every lane (Tracer::lights' range check, then lightCase).
 void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,

@@ -39,22 +39,7 @@ void surfacePointInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float
 
 namespace {
 
-constexpr int kLanes = 16;
-
-// One chunk of up to kLanes hits in SoA: the inputs gathered, the outputs scattered back.
-// Every line below is the scalar path's expression (surfaceAtInto, refineSpherePoint,
-// planeHitErrorBound, offsetRayOriginErrorBound) per lane, in its order of operations.
-struct Lanes {
-  alignas(64) float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes],
-      t[kLanes];
-  alignas(64) float cx[kLanes], cy[kLanes], cz[kLanes], r[kLanes];  // sphere centre, radius
-  alignas(64) float qx[kLanes], qy[kLanes], qz[kLanes];             // plane normal (planes)
-  alignas(64) float px[kLanes], py[kLanes], pz[kLanes], nx[kLanes], ny[kLanes], nz[kLanes];
-  alignas(64) float lx[kLanes], ly[kLanes], lz[kLanes];  // the offset origin
-  alignas(64) float ex[kLanes], ey[kLanes], ez[kLanes];  // its error bound
-  int index[kLanes];
-  int n = 0;
-};
+constexpr int kLanes = kSurfaceLanes;
 
 // offsetRayOriginErrorBound's last step on one component, without branches (so the lanes
 // vectorize): nextFloatUp(v) if the offset is > 0, nextFloatDown(v) if < 0, else v; the same
@@ -74,8 +59,16 @@ inline float stepAway(float v, float offset) {
   return std::bit_cast<float>(r);
 }
 
-// pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (px..) or the refined (lx..) point
-// (restrict parameters, so the loop vectorizes without alias checks).
+// c ? a : b in integer operations, which GCC does not turn back into a branch around the
+// arithmetic that feeds or follows it (a branch keeps a loop from vectorizing).
+inline float blend(bool c, float a, float b) {
+  const uint32_t m = 0u - uint32_t(c);
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
+}
+
+// pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (bx, by, bz), the refined sphere
+// point or the plane's hit point (restrict parameters, so the loop vectorizes without alias
+// checks).
 void offsetLanes(const float* __restrict nx, const float* __restrict ny, const float* __restrict nz,
                  const float* __restrict ex, const float* __restrict ey, const float* __restrict ez,
                  const float* __restrict bx, const float* __restrict by, const float* __restrict bz,
@@ -90,77 +83,7 @@ void offsetLanes(const float* __restrict nx, const float* __restrict ny, const f
   }
 }
 
-void offsetLanes(Lanes& L, const float* bx, const float* by, const float* bz) {
-  offsetLanes(L.nx, L.ny, L.nz, L.ex, L.ey, L.ez, bx, by, bz, L.lx, L.ly, L.lz);
-}
-
-void sphereLanes(Lanes& L) {
-  constexpr float g5 = errorGamma(5), g2 = errorGamma(2);
-  alignas(64) float rx[kLanes], ry[kLanes], rz[kLanes];
-  for (int k = 0; k < kLanes; ++k) {
-    // surfaceAtInto
-    const float px = L.ox[k] + L.t[k] * L.dx[k], py = L.oy[k] + L.t[k] * L.dy[k],
-                pz = L.oz[k] + L.t[k] * L.dz[k];
-    float nx = (px - L.cx[k]) / L.r[k], ny = (py - L.cy[k]) / L.r[k], nz = (pz - L.cz[k]) / L.r[k];
-    const bool flip = nx * L.dx[k] + ny * L.dy[k] + nz * L.dz[k] > 0.0f;
-    nx = flip ? -nx : nx, ny = flip ? -ny : ny, nz = flip ? -nz : nz;
-    L.px[k] = px, L.py[k] = py, L.pz[k] = pz, L.nx[k] = nx, L.ny[k] = ny, L.nz[k] = nz;
-    // refineSpherePoint
-    float qx = px - L.cx[k], qy = py - L.cy[k], qz = pz - L.cz[k];
-    const float len = std::sqrt(qx * qx + qy * qy + qz * qz);
-    const float s = len > 0.0f ? L.r[k] / len : 1.0f;
-    if (len > 0.0f) qx *= s, qy *= s, qz *= s;
-    rx[k] = L.cx[k] + qx, ry[k] = L.cy[k] + qy, rz[k] = L.cz[k] + qz;
-    L.ex[k] = g5 * std::fabs(qx) + g2 * (std::fabs(L.cx[k]) + std::fabs(qx));
-    L.ey[k] = g5 * std::fabs(qy) + g2 * (std::fabs(L.cy[k]) + std::fabs(qy));
-    L.ez[k] = g5 * std::fabs(qz) + g2 * (std::fabs(L.cz[k]) + std::fabs(qz));
-  }
-  offsetLanes(L, rx, ry, rz);
-}
-
-// Planes: (cx, cy, cz) is the plane's point, (qx, qy, qz) its normal.
-void planeLanes(Lanes& L) {
-  constexpr float g7 = errorGamma(7);
-  for (int k = 0; k < kLanes; ++k) {
-    const float px = L.ox[k] + L.t[k] * L.dx[k], py = L.oy[k] + L.t[k] * L.dy[k],
-                pz = L.oz[k] + L.t[k] * L.dz[k];
-    float nx = L.qx[k], ny = L.qy[k], nz = L.qz[k];
-    const bool flip = nx * L.dx[k] + ny * L.dy[k] + nz * L.dz[k] > 0.0f;
-    nx = flip ? -nx : nx, ny = flip ? -ny : ny, nz = flip ? -nz : nz;
-    L.px[k] = px, L.py[k] = py, L.pz[k] = pz, L.nx[k] = nx, L.ny[k] = ny, L.nz[k] = nz;
-    // offsetPlaneOrigin + planeHitErrorBound
-    const float ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
-    const float sum = ax + ay + az;
-    const float points = ax * ((std::fabs(L.cx[k]) + 2.0f * std::fabs(L.ox[k])) + std::fabs(px)) +
-                         ay * ((std::fabs(L.cy[k]) + 2.0f * std::fabs(L.oy[k])) + std::fabs(py)) +
-                         az * ((std::fabs(L.cz[k]) + 2.0f * std::fabs(L.oz[k])) + std::fabs(pz));
-    const float along =
-        2.0f * std::fabs(L.t[k]) *
-        (ax * std::fabs(L.dx[k]) + ay * std::fabs(L.dy[k]) + az * std::fabs(L.dz[k]));
-    const float e = (g7 * (points + along) + 1e-9f) / sum;
-    L.ex[k] = e, L.ey[k] = e, L.ez[k] = e;
-  }
-  offsetLanes(L, L.px, L.py, L.pz);
-}
-
-void addLane(Lanes& L, int i, const Ray& ray, const Hit& hit) {
-  const int k = L.n++;
-  L.index[k] = i;
-  L.ox[k] = ray.org.x, L.oy[k] = ray.org.y, L.oz[k] = ray.org.z;
-  L.dx[k] = ray.dir.x, L.dy[k] = ray.dir.y, L.dz[k] = ray.dir.z;
-  L.t[k] = hit.t;
-}
-
-// Unused lanes repeat lane 0 (finite inputs, results dropped).
-void padLanes(Lanes& L) {
-  for (int k = L.n; k < kLanes; ++k) {
-    L.ox[k] = L.ox[0], L.oy[k] = L.oy[0], L.oz[k] = L.oz[0], L.dx[k] = L.dx[0], L.dy[k] = L.dy[0];
-    L.dz[k] = L.dz[0], L.t[k] = L.t[0], L.cx[k] = L.cx[0], L.cy[k] = L.cy[0], L.cz[k] = L.cz[0];
-    L.r[k] = L.r[0], L.qx[k] = L.qx[0], L.qy[k] = L.qy[0], L.qz[k] = L.qz[0];
-  }
-}
-
-void scatterLanes(const Scene& scene, const Lanes& L, const Hit* hits, SurfacePoint* out) {
+void scatterLanes(const Scene& scene, const HitLanes& L, const Hit* hits, SurfacePoint* out) {
   for (int k = 0; k < L.n; ++k) {
     SurfacePoint& sp = out[L.index[k]];
     const uint32_t object = hits[L.index[k]].object;
@@ -174,6 +97,74 @@ void scatterLanes(const Scene& scene, const Lanes& L, const Hit* hits, SurfacePo
 
 }  // namespace
 
+// Every line below is the scalar path's expression (surfaceAtInto, refineSpherePoint,
+// planeHitErrorBound, offsetRayOriginErrorBound) per lane, in its order of operations. Both
+// shapes' formulas run in every lane and the lane's shape selects (the other's values, even
+// NaN, are dropped); each formula stores its results before a select reads them, so that no
+// division is sunk into a branch (which would keep the loops from vectorizing).
+void surfaceLanes(HitLanes& L) {
+  constexpr float g5 = errorGamma(5), g2 = errorGamma(2), g7 = errorGamma(7);
+  alignas(64) float bx[kLanes], by[kLanes], bz[kLanes], snx[kLanes], sny[kLanes], snz[kLanes];
+  alignas(64) float e[kLanes], len[kLanes], den[kLanes];
+  for (int k = 0; k < kLanes; ++k) {  // surfaceAtInto's point, a sphere's normal
+    const float px = L.ox[k] + L.t[k] * L.dx[k], py = L.oy[k] + L.t[k] * L.dy[k],
+                pz = L.oz[k] + L.t[k] * L.dz[k];
+    L.px[k] = px, L.py[k] = py, L.pz[k] = pz;
+    snx[k] = (px - L.cx[k]) / L.r[k], sny[k] = (py - L.cy[k]) / L.r[k];
+    snz[k] = (pz - L.cz[k]) / L.r[k];
+    const float qx = px - L.cx[k], qy = py - L.cy[k], qz = pz - L.cz[k];
+    len[k] = qx * qx + qy * qy + qz * qz;
+  }
+  // refineSpherePoint's length (its own loops, so that neither sqrt's errno path nor the
+  // division by it becomes a branch of the loops around: they stay vectorized).
+  for (int k = 0; k < kLanes; ++k) len[k] = std::sqrt(len[k]);  // (scalar: errno's branch)
+  for (int k = 0; k < kLanes; ++k) den[k] = L.r[k] / blend(len[k] > 0.0f, len[k], 1.0f);
+  for (int k = 0; k < kLanes; ++k) {  // refineSpherePoint: q scaled to the radius
+    float qx = L.px[k] - L.cx[k], qy = L.py[k] - L.cy[k], qz = L.pz[k] - L.cz[k];
+    const float s = blend(len[k] > 0.0f, den[k], 1.0f);
+    qx *= s, qy *= s, qz *= s;  // times 1 where len is not > 0: the same bits as not scaling
+    bx[k] = L.cx[k] + qx, by[k] = L.cy[k] + qy, bz[k] = L.cz[k] + qz;
+    L.ex[k] = g5 * std::fabs(qx) + g2 * (std::fabs(L.cx[k]) + std::fabs(qx));
+    L.ey[k] = g5 * std::fabs(qy) + g2 * (std::fabs(L.cy[k]) + std::fabs(qy));
+    L.ez[k] = g5 * std::fabs(qz) + g2 * (std::fabs(L.cz[k]) + std::fabs(qz));
+  }
+  for (int k = 0; k < kLanes; ++k) {  // the normal facing the ray; a plane's error bound
+    const bool plane = L.plane[k] != 0;
+    float nx = plane ? L.qx[k] : snx[k], ny = plane ? L.qy[k] : sny[k],
+          nz = plane ? L.qz[k] : snz[k];
+    const bool flip = nx * L.dx[k] + ny * L.dy[k] + nz * L.dz[k] > 0.0f;
+    nx = flip ? -nx : nx, ny = flip ? -ny : ny, nz = flip ? -nz : nz;
+    L.nx[k] = nx, L.ny[k] = ny, L.nz[k] = nz;
+    // offsetPlaneOrigin + planeHitErrorBound ((cx, cy, cz) is the plane's point)
+    const float px = L.px[k], py = L.py[k], pz = L.pz[k];
+    const float ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
+    const float sum = ax + ay + az;
+    const float points = ax * ((std::fabs(L.cx[k]) + 2.0f * std::fabs(L.ox[k])) + std::fabs(px)) +
+                         ay * ((std::fabs(L.cy[k]) + 2.0f * std::fabs(L.oy[k])) + std::fabs(py)) +
+                         az * ((std::fabs(L.cz[k]) + 2.0f * std::fabs(L.oz[k])) + std::fabs(pz));
+    const float along =
+        2.0f * std::fabs(L.t[k]) *
+        (ax * std::fabs(L.dx[k]) + ay * std::fabs(L.dy[k]) + az * std::fabs(L.dz[k]));
+    e[k] = (g7 * (points + along) + 1e-9f) / sum;
+  }
+  for (int k = 0; k < kLanes; ++k) {  // a plane's offset starts at its hit point
+    const bool plane = L.plane[k] != 0;
+    L.ex[k] = plane ? e[k] : L.ex[k], L.ey[k] = plane ? e[k] : L.ey[k];
+    L.ez[k] = plane ? e[k] : L.ez[k];
+    bx[k] = plane ? L.px[k] : bx[k], by[k] = plane ? L.py[k] : by[k];
+    bz[k] = plane ? L.pz[k] : bz[k];
+  }
+  offsetLanes(L.nx, L.ny, L.nz, L.ex, L.ey, L.ez, bx, by, bz, L.lx, L.ly, L.lz);
+}
+
+void padHitLanes(HitLanes& L) {
+  for (int k = L.n; k < kLanes; ++k) {
+    L.ox[k] = L.oy[k] = L.oz[k] = L.dx[k] = L.dy[k] = L.dz[k] = L.t[k] = 0.0f;
+    L.cx[k] = L.cy[k] = L.cz[k] = L.qx[k] = L.qy[k] = L.qz[k] = 0.0f;
+    L.r[k] = 1.0f, L.plane[k] = 0;
+  }
+}
+
 void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
                        const Ray* rays, const Hit* hits, const bool* found, int n,
                        SurfacePoint* out) {
@@ -182,46 +173,25 @@ void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, floa
       if (found[i]) surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
     return;
   }
-  Lanes spheres, planes;
-  const auto flushSpheres = [&] {
-    padLanes(spheres);
-    sphereLanes(spheres);
-    scatterLanes(scene, spheres, hits, out);
-    spheres.n = 0;
-  };
-  const auto flushPlanes = [&] {
-    padLanes(planes);
-    planeLanes(planes);
-    scatterLanes(scene, planes, hits, out);
-    planes.n = 0;
+  HitLanes lanes;
+  const auto flush = [&] {
+    padHitLanes(lanes);
+    surfaceLanes(lanes);
+    scatterLanes(scene, lanes, hits, out);
+    lanes.n = 0;
   };
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
-    const uint32_t object = hits[i].object;
-    if (scene.isPlane(object)) {
-      const Plane& pl = scene.plane(object);
-      const int k = planes.n;
-      addLane(planes, i, rays[i], hits[i]);
-      planes.cx[k] = pl.point.x, planes.cy[k] = pl.point.y, planes.cz[k] = pl.point.z;
-      planes.qx[k] = pl.normal.x, planes.qy[k] = pl.normal.y, planes.qz[k] = pl.normal.z;
-      planes.r[k] = 0.0f;
-      if (planes.n == kLanes) flushPlanes();
-    } else {
-      const Sphere& s = scene.spheres[object];
-      if (testedInDouble(s, sm)) [[unlikely]] {
-        surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
-        continue;
-      }
-      const int k = spheres.n;
-      addLane(spheres, i, rays[i], hits[i]);
-      spheres.cx[k] = s.center.x, spheres.cy[k] = s.center.y, spheres.cz[k] = s.center.z;
-      spheres.r[k] = s.radius;
-      spheres.qx[k] = spheres.qy[k] = spheres.qz[k] = 0.0f;
-      if (spheres.n == kLanes) flushSpheres();
+    const int k = lanes.n;
+    if (!addHitLane(scene, sm, lanes, rays[i], hits[i])) [[unlikely]] {
+      lanes.n = k;  // a precise sphere: one at a time
+      surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
+      continue;
     }
+    lanes.index[k] = i;
+    if (lanes.n == kLanes) flush();
   }
-  if (spheres.n) flushSpheres();
-  if (planes.n) flushPlanes();
+  if (lanes.n) flush();
 }
 
 }  // namespace tt

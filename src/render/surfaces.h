@@ -26,6 +26,48 @@ void surfaceAtInto(const Scene& scene, const Ray& ray, const Hit& hit, SurfacePo
 // precise sphere hit by the double test (sm robust), offsetPreciseSphereOrigin.
 void surfacePointInto(const Scene& scene, SphereMethod sm, OffsetMethod m, float epsilon,
                       const Ray& ray, const Hit& hit, SurfacePoint& sp);
+// Sixteen hits in SoA lanes: per lane its ray, t and shape (a sphere's centre c and radius r, or
+// with `plane` a plane's point c and normal q); surfaceLanes fills p, normal and the offset
+// origin l, with the pbrt error-bound offset (ex, ey, ez: its error bound).
+constexpr int kSurfaceLanes = 16;
+struct HitLanes {
+  alignas(64) float ox[kSurfaceLanes], oy[kSurfaceLanes], oz[kSurfaceLanes];
+  alignas(64) float dx[kSurfaceLanes], dy[kSurfaceLanes], dz[kSurfaceLanes], t[kSurfaceLanes];
+  alignas(64) float cx[kSurfaceLanes], cy[kSurfaceLanes], cz[kSurfaceLanes], r[kSurfaceLanes];
+  alignas(64) float qx[kSurfaceLanes], qy[kSurfaceLanes], qz[kSurfaceLanes];
+  alignas(64) int32_t plane[kSurfaceLanes];
+  alignas(64) float px[kSurfaceLanes], py[kSurfaceLanes], pz[kSurfaceLanes];
+  alignas(64) float nx[kSurfaceLanes], ny[kSurfaceLanes], nz[kSurfaceLanes];
+  alignas(64) float lx[kSurfaceLanes], ly[kSurfaceLanes], lz[kSurfaceLanes];
+  alignas(64) float ex[kSurfaceLanes], ey[kSurfaceLanes], ez[kSurfaceLanes];
+  int index[kSurfaceLanes];  // the caller's: which point each lane is
+  int n = 0;                 // lanes filled
+};
+// Appends lane n: the ray, t and the hit object's shape; false for a sphere tested in double
+// (surfacePointInto's precise offset, not the lanes').
+inline bool addHitLane(const Scene& scene, SphereMethod sm, HitLanes& L, const Ray& ray,
+                       const Hit& hit) {
+  const int k = L.n++;
+  L.ox[k] = ray.org.x, L.oy[k] = ray.org.y, L.oz[k] = ray.org.z;
+  L.dx[k] = ray.dir.x, L.dy[k] = ray.dir.y, L.dz[k] = ray.dir.z;
+  L.t[k] = hit.t;
+  if (scene.isPlane(hit.object)) {
+    const Plane& pl = scene.plane(hit.object);
+    L.cx[k] = pl.point.x, L.cy[k] = pl.point.y, L.cz[k] = pl.point.z, L.r[k] = 0.0f;
+    L.qx[k] = pl.normal.x, L.qy[k] = pl.normal.y, L.qz[k] = pl.normal.z, L.plane[k] = 1;
+    return true;
+  }
+  const Sphere& s = scene.spheres[hit.object];
+  L.cx[k] = s.center.x, L.cy[k] = s.center.y, L.cz[k] = s.center.z, L.r[k] = s.radius;
+  L.qx[k] = L.qy[k] = L.qz[k] = 0.0f, L.plane[k] = 0;
+  return !testedInDouble(s, sm);
+}
+
+// Lanes n.. as zeros (a unit sphere at the origin: finite results, dropped).
+void padHitLanes(HitLanes& L);
+// surfacePointInto's p, normal and leave (OffsetMethod::ErrorBound) in every lane, bit for bit.
+void surfaceLanes(HitLanes& L);
+
 // surfacePointInto for each i < n with found[i] (out[i] of the others is left alone): with the
 // pbrt error-bound offset, sixteen points at a time in SoA lanes (precise spheres one at a
 // time); bit for bit the same points.

@@ -279,11 +279,11 @@ Color Tracer::reflectBatched(const TileBatch& tile, int k, int depth, float trav
 }
 
 void Tracer::traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b) {
+  b.shaded = b.lanes && n <= kMaxShadePoints;
+  if (b.shaded) return shadeTileLanes(rays, hits, found, n, b);  // surface points in lanes
   b.sp.resize(size_t(n));
   surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
                     f_.settings.offsetEpsilon, rays, hits, found, n, b.sp.data());
-  b.shaded = b.lanes && n <= kMaxShadePoints;
-  if (b.shaded) return shadeTileLanes(rays, hits, found, n, b);
   if (b.shadows) {
     gatherShadowRays(b.sp.data(), found, n, b.shadow);
     traceShadows(b.shadow);
@@ -308,12 +308,19 @@ void Tracer::traceTileReflections(const Ray* rays, const Hit* hits, const bool* 
     r.tMin = 0.0f;
     r.tMax = kInf;
   }
-  traceReflectionBatch(b, reflectedShadows);
+  traceReflectionBatch(b);
+  b.reflSp.resize(b.reflRays.size());
+  surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
+                    f_.settings.offsetEpsilon, b.reflRays.data(), b.reflHits.data(),
+                    b.reflFound.data.get(), int(b.reflRays.size()), b.reflSp.data());
+  if (!reflectedShadows) return;
+  // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
+  gatherShadowRays(b.reflSp.data(), b.reflFound.data.get(), int(b.reflRays.size()), b.reflShadow);
+  traceShadows(b.reflShadow);
 }
 
-// The tile's reflection rays (b.reflRays) through one intersectMany, their surface points and,
-// with reflectedShadows, their points' shadow rays as one more batch.
-void Tracer::traceReflectionBatch(TileBatch& b, bool reflectedShadows) {
+// The tile's reflection rays (b.reflRays) through one intersectMany.
+void Tracer::traceReflectionBatch(TileBatch& b) {
   const size_t m = b.reflRays.size();
   bool* reflFound = b.reflFound.reserve(m);
   b.reflHits.resize(m);
@@ -324,14 +331,6 @@ void Tracer::traceReflectionBatch(TileBatch& b, bool reflectedShadows) {
     stats_.reflectionSeconds += secondsSince(t0);
   }
   takeCounters();
-  b.reflSp.resize(m);
-  surfacePointsInto(f_.scene, f_.settings.sphereMethod, f_.settings.offset,
-                    f_.settings.offsetEpsilon, b.reflRays.data(), b.reflHits.data(), reflFound,
-                    int(m), b.reflSp.data());
-  if (!reflectedShadows) return;
-  // The shadow rays lights() would trace at the reflected points (depth 1), as one more batch.
-  gatherShadowRays(b.reflSp.data(), reflFound, int(m), b.reflShadow);
-  traceShadows(b.reflShadow);
 }
 
 // The rays lights() would trace at the points sps[i] with found[i], in the same order of tests,
@@ -447,7 +446,7 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
                             TileBatch& b) {
   TileBatch::Lanes& L = *b.lane;
   const Scene& scene = f_.scene;
-  loadShadePoints(scene, f_.settings.shadows, b.sp.data(), rays, found, n, L.points);
+  loadShadePoints(scene, f_.settings, rays, hits, found, n, L.points);
   lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
   if (b.shadows) laneShadows(L.points, L.terms, b.shadow, true);
   size_t m = 0;
@@ -468,22 +467,25 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
       r.tMax = kInf;
     }
     b.reflRays.resize(m);
-    traceReflectionBatch(b, false);
+    traceReflectionBatch(b);
     stats_.reflectionRays += m;
-    const bool* reflFound = b.reflFound.data.get();
-    loadShadePoints(scene, f_.settings.shadows, b.reflSp.data(), b.reflRays.data(), reflFound,
-                    int(m), L.reflPoints);
+    loadShadePoints(scene, f_.settings, b.reflRays.data(), b.reflHits.data(),
+                    b.reflFound.data.get(), int(m), L.reflPoints);
     lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
     if (b.shadows) laneShadows(L.reflPoints, L.reflTerms, b.reflShadow, b.reflectedShadows);
     phongLanes(scene, L.reflTerms, L.reflPoints);
     L.reflColor.assign(m, scene.background);
     const ShadePoints& R = L.reflPoints;
-    for (int k = 0; k < R.n; ++k)
+    L.reflLane.assign(m, -1);
+    for (int k = 0; k < R.n; ++k) {
       L.reflColor[size_t(R.index[k])] = Color(R.cr[k], R.cg[k], R.cb[k]);
+      L.reflLane[size_t(R.index[k])] = k;
+    }
   }
   phongLanes(scene, L.terms, L.points);
   L.color.assign(size_t(n), scene.background);
   const ShadePoints& P = L.points;
+  const ShadePoints& R = L.reflPoints;
   const bool deeper = f_.settings.reflectionDepth > 1;
   for (int k = 0; k < P.n; ++k) {
     const size_t i = size_t(P.index[k]);
@@ -491,10 +493,14 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     const int j = b.reflections ? b.reflSlot[i] : -1;
     if (j >= 0) {  // reflectBatched: the reflected point's colour, and its own reflection
       Color& rc = L.reflColor[size_t(j)];
-      const SurfacePoint& rsp = b.reflSp[size_t(j)];
+      const int r = L.reflLane[size_t(j)];  // the reflected point's lane, -1: none
       const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
-      if (deeper && b.reflFound[size_t(j)] && reflects(rsp.material->reflection, 1, travelled))
-        rc += rsp.material->reflection * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
+      if (deeper && r >= 0 && reflects(R.reflection[r], 1, travelled)) {
+        SurfacePoint rsp;  // what traceReflection reads of it: the normal and the origin
+        rsp.normal = vec3(R.nx[r], R.ny[r], R.nz[r]);
+        rsp.leave = vec3(R.ox[r], R.oy[r], R.oz[r]);
+        rc += R.reflection[r] * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
+      }
       c += P.reflection[k] * rc;
     }
     L.color[i] = c;

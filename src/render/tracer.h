@@ -91,6 +91,7 @@ struct TileBatch {
     ShadePoints points, reflPoints;
     LightLanes terms, reflTerms;
     std::vector<Color> reflColor, color;
+    std::vector<int> reflLane;  // per reflection ray: its point's lane in reflPoints, -1 none
   };
   std::unique_ptr<Lanes> lane;
   bool shaded = false;
@@ -131,7 +132,7 @@ class Tracer {
   Color traceReflection(const Ray& ray, const SurfacePoint& sp, int depth, float travelled);
   void shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& b);
   void laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch& batch, bool batched);
-  void traceReflectionBatch(TileBatch& b, bool reflectedShadows);
+  void traceReflectionBatch(TileBatch& b);
   Color lights(const Ray& ray, const SurfacePoint& sp, const PointAnswers& answers, bool& blocked);
   Color lightContribution(size_t light, const Ray& ray, const SurfacePoint& sp,
                           const PointAnswers& answers, bool& blocked);
