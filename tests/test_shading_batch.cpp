@@ -1,7 +1,8 @@
 // Tile shading in SoA lanes (shading.batch, render/shading.h): the same image, bit for bit, and
 // the same ray counters as shading each pixel of the tile batches singly, for every backend, on
 // the thesis scenes, a point light among spheres (attenuation, range), a scene with a dark light
-// and objects that receive no shadow, and a random field; and the switch really turns the lane
+// and objects that receive no shadow, a random field, the stress scenes (a precise sphere) under
+// every offset method; and the switch really turns the lane
 // path on (and off where a batch it needs is off).
 #include <gtest/gtest.h>
 
@@ -65,6 +66,26 @@ TEST(ShadingBatch, SameImageOnThesisScenesAndALightAmongSpheres) {
                             "reflection.distance=20", "shadow.use=0"}) {
         std::vector<std::string> v = fast;
         v.push_back(s);
+        expectSame(scene, at + " " + s, v);
+      }
+    }
+  }
+}
+
+// The lanes' surface points (loadShadePoints): a precise sphere (stress_floor's floor, tested in
+// double) among lane points, the naive sphere formula, and the offsets the lanes leave to
+// surfacePointInto (ulp, epsilon, none), on spheres and planes at the float tests' edges.
+TEST(ShadingBatch, SameImageWithPreciseSpheresAndEveryOffset) {
+  for (const char* name : {"stress_floor.xml", "stress_grazing.xml", "stress_touching.xml",
+                           "stress_inside.xml", "scene2.xml"}) {
+    const Scene scene = load(name);
+    for (const auto& backend : kBackends) {
+      const std::string at = std::string(name) + " " + join(backend);
+      for (const char* s : {"offset.method=pbrt", "offset.method=ulp", "offset.method=epsilon",
+                            "offset.method=none", "intersect.method=naive"}) {
+        std::vector<std::string> v = small(backend);
+        v.push_back(s);
+        v.push_back("reflection.depth=2");
         expectSame(scene, at + " " + s, v);
       }
     }
