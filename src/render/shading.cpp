@@ -43,22 +43,36 @@ void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* ray
     L.n = singles = 0;
   };
   int k = 0;
+  uint32_t last = UINT32_MAX;  // neighbouring points mostly hit one object: its lookups once
+  struct {
+    Color ambient, diffuse, specular;
+    float shininess, reflection;
+  } m{};  // the material's terms copied, so that the stores into `out` cannot alias them
+  int32_t receive = 0;
+  HitShape shape{};
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
     const uint32_t object = hits[i].object;
-    const Material& m = scene.materials[scene.materialOf(object)];
+    if (object != last) {
+      last = object;
+      const Material& mat = scene.materials[scene.materialOf(object)];
+      m = {mat.ambient, mat.diffuse, mat.specular, mat.shininess, mat.reflection};
+      receive = shadows && receivesShadow(scene, object);
+      shape = hitShape(scene, s.sphereMethod, object);
+    }
+    const vec3 v = rays[i].dir;
     out.index[k] = i;
     out.object[k] = object;
-    out.receive[k] = shadows && receivesShadow(scene, object);
-    out.vx[k] = rays[i].dir.x, out.vy[k] = rays[i].dir.y, out.vz[k] = rays[i].dir.z;
+    out.receive[k] = receive;
+    out.vx[k] = v.x, out.vy[k] = v.y, out.vz[k] = v.z;
     out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
     out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
     out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
     out.shininess[k] = m.shininess;
     out.reflection[k] = m.reflection;
-    const int lane = L.n;
-    if (!addHitLane(scene, s.sphereMethod, L, rays[i], hits[i]) || !lanes) [[unlikely]]
-      single[singles++] = lane;
+    if (!shape.lanes || !lanes) [[unlikely]]
+      single[singles++] = L.n;
+    addHitLane(L, rays[i], hits[i], shape);
     ++k;
     if (L.n == kSurfaceLanes) flush(k - kSurfaceLanes);
   }

@@ -182,13 +182,13 @@ void surfacePointsInto(const Scene& scene, SphereMethod sm, OffsetMethod m, floa
   };
   for (int i = 0; i < n; ++i) {
     if (!found[i]) continue;
-    const int k = lanes.n;
-    if (!addHitLane(scene, sm, lanes, rays[i], hits[i])) [[unlikely]] {
-      lanes.n = k;  // a precise sphere: one at a time
+    const HitShape shape = hitShape(scene, sm, hits[i].object);
+    if (!shape.lanes) [[unlikely]] {  // a precise sphere: one at a time
       surfacePointInto(scene, sm, m, epsilon, rays[i], hits[i], out[i]);
       continue;
     }
-    lanes.index[k] = i;
+    lanes.index[lanes.n] = i;
+    addHitLane(lanes, rays[i], hits[i], shape);
     if (lanes.n == kLanes) flush();
   }
   if (lanes.n) flush();

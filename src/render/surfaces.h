@@ -43,24 +43,32 @@ struct HitLanes {
   int index[kSurfaceLanes];  // the caller's: which point each lane is
   int n = 0;                 // lanes filled
 };
-// Appends lane n: the ray, t and the hit object's shape; false for a sphere tested in double
-// (surfacePointInto's precise offset, not the lanes').
-inline bool addHitLane(const Scene& scene, SphereMethod sm, HitLanes& L, const Ray& ray,
-                       const Hit& hit) {
+// A hit object's shape as the lanes take it: a sphere's centre c and radius r, or a plane's
+// point c and normal q; `lanes` false for a sphere tested in double (surfacePointInto's precise
+// offset, not the lanes').
+struct HitShape {
+  float cx, cy, cz, r, qx, qy, qz;
+  int32_t plane;
+  bool lanes;
+};
+inline HitShape hitShape(const Scene& scene, SphereMethod sm, uint32_t object) {
+  if (scene.isPlane(object)) {
+    const Plane& pl = scene.plane(object);
+    return {pl.point.x,  pl.point.y,  pl.point.z, 0.0f, pl.normal.x,
+            pl.normal.y, pl.normal.z, 1,          true};
+  }
+  const Sphere& s = scene.spheres[object];
+  return {
+      s.center.x, s.center.y, s.center.z, s.radius, 0.0f, 0.0f, 0.0f, 0, !testedInDouble(s, sm)};
+}
+// Appends lane n: the ray, t and the hit object's shape.
+inline void addHitLane(HitLanes& L, const Ray& ray, const Hit& hit, const HitShape& s) {
   const int k = L.n++;
   L.ox[k] = ray.org.x, L.oy[k] = ray.org.y, L.oz[k] = ray.org.z;
   L.dx[k] = ray.dir.x, L.dy[k] = ray.dir.y, L.dz[k] = ray.dir.z;
   L.t[k] = hit.t;
-  if (scene.isPlane(hit.object)) {
-    const Plane& pl = scene.plane(hit.object);
-    L.cx[k] = pl.point.x, L.cy[k] = pl.point.y, L.cz[k] = pl.point.z, L.r[k] = 0.0f;
-    L.qx[k] = pl.normal.x, L.qy[k] = pl.normal.y, L.qz[k] = pl.normal.z, L.plane[k] = 1;
-    return true;
-  }
-  const Sphere& s = scene.spheres[hit.object];
-  L.cx[k] = s.center.x, L.cy[k] = s.center.y, L.cz[k] = s.center.z, L.r[k] = s.radius;
-  L.qx[k] = L.qy[k] = L.qz[k] = 0.0f, L.plane[k] = 0;
-  return !testedInDouble(s, sm);
+  L.cx[k] = s.cx, L.cy[k] = s.cy, L.cz[k] = s.cz, L.r[k] = s.r;
+  L.qx[k] = s.qx, L.qy[k] = s.qy, L.qz[k] = s.qz, L.plane[k] = s.plane;
 }
 
 // Lanes n.. as zeros (a unit sphere at the origin: finite results, dropped).
