@@ -29,8 +29,7 @@ void skipShadows(const Scene& s, RenderSettings& st, Analysis& a) {
   for (const Plane& p : s.planes) casts |= p.castShadow, receives |= p.receiveShadow;
   if (casts && receives) return;
   st.shadows = false;
-  a.skipped.push_back(std::string("shadow rays: no object ") + (casts ? "receives" : "casts") +
-                      " shadows");
+  a.skipped.push_back(std::string("shadow rays: no object ") + (casts ? "receives" : "casts") + " shadows");
 }
 
 void noteDarkLights(const Scene& s, RenderSettings& st, Analysis& a) {

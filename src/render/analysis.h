@@ -12,7 +12,7 @@
 namespace tt {
 
 struct Analysis {
-  std::vector<std::string> skipped;        // work turned off, and why
+  std::vector<std::string> skipped;       // work turned off, and why
   std::vector<std::string> notApplicable;  // switches that mean nothing for this backend
 };
 

@@ -26,8 +26,7 @@ Pipeline::Pipeline(const Scene& scene, Config config, const dvec3& origin)
 void Pipeline::build() {
   const auto t0 = std::chrono::steady_clock::now();
   backend_ = makeBackend(config_.str("backend.name"), scene_, config_);
-  buildMs_ =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Pipeline::rebase(const dvec3& origin) {
@@ -43,22 +42,18 @@ bool Pipeline::farFromOrigin(const Camera& camera) const {
   return glm::length(eye - origin_) > kRebaseFactor * view;
 }
 
-Image Pipeline::render(RenderStats* stats) const {
-  return renderLocal(scene_.camera, stats, nullptr);
-}
+Image Pipeline::render(RenderStats* stats) const { return renderLocal(scene_.camera, stats, nullptr); }
 
 Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return renderLocal(relativeTo(camera, origin_), stats, nullptr);
 }
 
-Image Pipeline::render(const Camera& camera, RenderStats* stats,
-                       const FrameControl& control) const {
+Image Pipeline::render(const Camera& camera, RenderStats* stats, const FrameControl& control) const {
   return renderLocal(relativeTo(camera, origin_), stats, &control);
 }
 
 // `camera` is eye-centred like scene_. The reference integrator renders whole frames (no cancel).
-Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats,
-                            const FrameControl* control) const {
+Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats, const FrameControl* control) const {
   if (backend_->name() == "reference") return renderReference(scene_, camera, settings_, stats);
   return tt::render(scene_, camera, *backend_, settings_, stats, control);
 }

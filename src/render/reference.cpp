@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+
 #include "backends/common/exact_scene.h"
 #include "render/parallel.h"
 
@@ -56,9 +57,8 @@ class ExactTracer {
  public:
   ExactTracer(const Scene& scene, const RenderSettings& s) : scene_(scene), s_(s), exact_(scene) {
     for (const Light& l : scene.lights)
-      lights_.push_back({exactPosition(l.position, l.positionExact), dcolor(l.ambient),
-                         dcolor(l.diffuse), dcolor(l.specular), l.attConstant, l.attLinear,
-                         l.attQuadric, l.range});
+      lights_.push_back({exactPosition(l.position, l.positionExact), dcolor(l.ambient), dcolor(l.diffuse),
+                         dcolor(l.specular), l.attConstant, l.attLinear, l.attQuadric, l.range});
     for (const Material& m : scene.materials)
       materials_.push_back(
           {dcolor(m.ambient), dcolor(m.diffuse), dcolor(m.specular), m.shininess, m.reflection});
@@ -101,8 +101,7 @@ class ExactTracer {
     if (s_.shadows && e.receives && exact_.occluded(e.p, l, 0.0, d, e.object)) return ambient;
     const double att = 1.0 / (light.c + light.l * d + light.q * d * d);
     const double rv = std::max(0.0, glm::dot(glm::reflect(-l, e.normal), -dir));
-    const dcolor spec =
-        rv > 0.0 ? light.specular * m.specular * std::pow(rv, m.shininess) : dcolor(0.0);
+    const dcolor spec = rv > 0.0 ? light.specular * m.specular * std::pow(rv, m.shininess) : dcolor(0.0);
     return ambient + att * (light.diffuse * m.diffuse * nl + spec);
   }
 
@@ -137,8 +136,7 @@ dcolor tracePixel(const ExactTracer& tracer, const ExactCamera& c, int x, int y)
 
 }  // namespace
 
-Image renderReference(const Scene& scene, const Camera& camera, const RenderSettings& s,
-                      RenderStats* stats) {
+Image renderReference(const Scene& scene, const Camera& camera, const RenderSettings& s, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   Image img(s.width, s.height);
   const ExactCamera cam = exactCamera(camera, s.width, s.height);
@@ -156,8 +154,7 @@ Image renderReference(const Scene& scene, const Camera& camera, const RenderSett
     *stats = {};
     stats->primaryRays = uint64_t(s.width) * uint64_t(s.height);
     stats->nonFinite = nonFinite;
-    stats->seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return img;
 }

@@ -12,16 +12,8 @@ namespace {
 class TileSamples {
  public:
   TileSamples(Tracer& tracer, const CameraFrame& cam, int x0, int y0, int size, int w, int h)
-      : tracer_(tracer),
-        cam_(cam),
-        x0_(x0),
-        y0_(y0),
-        side_(size + 1),
-        w_(w),
-        h_(h),
-        color_(size_t(side_) * side_),
-        object_(size_t(side_) * side_),
-        done_(size_t(side_) * side_) {}
+      : tracer_(tracer), cam_(cam), x0_(x0), y0_(y0), side_(size + 1), w_(w), h_(h),
+        color_(size_t(side_) * side_), object_(size_t(side_) * side_), done_(size_t(side_) * side_) {}
 
   const Color& color(int x, int y) { return get(x, y), color_[index(x, y)]; }
   uint32_t object(int x, int y) { return get(x, y), object_[index(x, y)]; }
@@ -101,8 +93,7 @@ void square(TileSamples& t, const SamplingSettings& s, int x0, int y0, int w, in
   if (x0 >= xEnd || y0 >= yEnd) return;
   const Square q{x0, y0, t.clampX(x0 + w), t.clampY(y0 + h)};
   if (w <= 1 && h <= 1) return traceAll(t, x0, y0, xEnd, yEnd, img);
-  if (corners_agree(t, q, s.threshold))
-    return fill(t, q, xEnd, yEnd, s.interpolate, s.show, img, stats);
+  if (corners_agree(t, q, s.threshold)) return fill(t, q, xEnd, yEnd, s.interpolate, s.show, img, stats);
   if (s.full) return traceAll(t, x0, y0, xEnd, yEnd, img);
   const int hw = (w + 1) / 2, hh = (h + 1) / 2;
   square(t, s, x0, y0, hw, hh, img, stats);
