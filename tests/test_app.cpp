@@ -229,6 +229,7 @@ TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
       "scene1.xml --width 96 --height 72",
       "scene2_config.xml --width 96 --height 72 --preset lossless",
       "scene3.xml --width 96 --height 72 --preset fast",
+      "scene1.xml --width 96 --height 72 --preset binned",
       "scene3.xml --width 64 --height 48 --backend embree",
       "scene3.xml --width 64 --height 48 --backend embree-native",
       "scene1.xml --width 48 --height 36 --backend reference",
