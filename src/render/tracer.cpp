@@ -424,9 +424,9 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
   }
   stats_.shadowRays += count;
   uint64_t blockedCount = 0;
-  size_t j = 0;  // the rays in the order they were gathered
+  size_t j = 0;  // the rays in the order they were gathered (a light without any: no lane left
+                 // NeedsShadowRay, nothing to fold; no second needs() scan)
   for (size_t li = 0; li < nl && j < count; ++li) {
-    if (!needs(li)) continue;
     int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
     for (int k = 0; k < pts.n; ++k) {
       if (state[k] != kLaneNeedsShadowRay) continue;
