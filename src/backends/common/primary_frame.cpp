@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "backends/common/lane_sphere.h"
 #include "backends/common/simd.h"
 #include "core/frustum.h"
 
@@ -122,7 +123,6 @@ bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
   uint32_t obj[16];
   std::fill(obj, obj + 16, UINT32_MAX);
   uint64_t tests = 0;
-  const bool robust = prims_.method == SphereMethod::Robust;
   for (uint32_t k = binStart_[bin]; k < binStart_[bin + 1]; ++k) {
     const BinSphere& s = bins_[k];
     const unsigned alive = lessEqualMask(splat16(s.depth), B) & all;  // lanes it may still improve
@@ -143,32 +143,12 @@ bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
       T = load16(t);
       valid = lessMask(T, inf) & alive;
     } else {
-      const f16 FX = splat16(s.fx), FY = splat16(s.fy), FZ = splat16(s.fz);
-      f16 lo, hi;
-      unsigned ok;
-      if (robust) {
-        const f16 b = -(FX * DX + FY * DY + FZ * DZ);  // intersectSphere's robust form
-        const f16 px = FX + b * DX, py = FY + b * DY, pz = FZ + b * DZ;
-        const f16 disc = splat16(s.r2) - (px * px + py * py + pz * pz);
-        ok = ~lessMask(disc, zero) & alive;
-        if (!ok) continue;
-        const f16 q = b + copySign(sqrt16(disc), b);
-        const unsigned qZero = equalMask(q, zero);
-        const f16 a0 = select(qZero, zero, splat16(s.c) / q), a1 = select(qZero, zero, q);
-        const unsigned swap = lessMask(a1, a0);
-        lo = select(swap, a1, a0), hi = select(swap, a0, a1);
-      } else {
-        const f16 a = -(DX * FX + DY * FY + DZ * FZ);  // the naive form
-        const f16 disc = a * a - splat16(s.c);
-        ok = ~lessMask(disc, zero) & alive;
-        if (!ok) continue;
-        const f16 sq = sqrt16(disc);
-        lo = a - sq, hi = a + sq;
-      }
-      const unsigned inLo = lessMask(TMIN, lo) & lessMask(lo, TMAX);
-      const unsigned inHi = lessMask(TMIN, hi) & lessMask(hi, TMAX);
-      T = select(inLo, lo, select(inHi, hi, inf));
-      valid = (inLo | inHi) & ok;
+      const f16 FX = splat16(s.fx), FY = splat16(s.fy), FZ = splat16(s.fz), C = splat16(s.c);
+      const lanes::SphereDisc sd = lanes::sphereDisc(prims_.method, FX, FY, FZ, C, s.r2, DX, DY, DZ);
+      const unsigned ok = lanes::realRoots(sd) & alive;
+      if (!ok) continue;  // no lane's ray meets the sphere: no roots to take
+      T = lanes::rootT(lanes::sphereRoots(prims_.method, sd, C), TMIN, TMAX);
+      valid = lessMask(T, inf) & ok;  // a root inside (tMin, tMax) is below tMax <= inf
     }
     // Nearer, or as near with a lower id (sorted bins visit spheres out of id order).
     unsigned win = lessMask(T, B) & valid;

@@ -10,8 +10,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "backends/thesis/bvh_build.h"
+#include "backends/common/lane_sphere.h"
 #include "backends/common/simd.h"
+#include "backends/thesis/bvh_build.h"
 #include "core/bounds.h"
 #include "core/intersect.h"
 #include "core/math.h"
@@ -93,46 +94,20 @@ struct Lanes16 {
 
 namespace lanes {
 
-using simd::f16;
-
-// The two roots of each lane's ray with sphere (c, r) as intersectSphere (robust) or
-// intersectSphereNaive computes them, before their check against (tMin, tMax). A lane whose
-// discriminant is negative gets NaN roots (sqrt of a negative), which fail every check as the
-// scalar test's early return does.
-struct Roots {
-  f16 near, far;  // robust: ordered as the scalar swap leaves them; naive: a - s, a + s
-};
-
+// The two roots of each lane's ray with sphere (c, r) (lane_sphere.h's stages on the lanes'
+// origins).
 inline Roots sphereRoots(SphereMethod method, const Lanes16& L, const vec3& c, float r) {
   using namespace simd;
   const f16 fx = L.ox - splat16(c.x), fy = L.oy - splat16(c.y), fz = L.oz - splat16(c.z);
   const float r2 = r * r;
   const f16 cc = ((fx * fx + fy * fy) + fz * fz) - splat16(r2);  // sphereTerms' c
-  if (method == SphereMethod::Naive) {
-    const f16 a = -((L.dx * fx + L.dy * fy) + L.dz * fz);
-    const f16 s = sqrt16(a * a - cc);
-    return {a - s, a + s};
-  }
-  const f16 b = -((fx * L.dx + fy * L.dy) + fz * L.dz);
-  const f16 px = fx + b * L.dx, py = fy + b * L.dy, pz = fz + b * L.dz;
-  const f16 disc = splat16(r2) - ((px * px + py * py) + pz * pz);
-  const f16 q = b + copySign(sqrt16(disc), b);
-  const unsigned zero = equalMask(q, splat16(0.0f));  // tangent ray through its origin
-  const f16 t0 = select(zero, splat16(0.0f), cc / q), t1 = select(zero, splat16(0.0f), q);
-  const unsigned swap = greaterMask(t0, t1);
-  return {select(swap, t1, t0), select(swap, t0, t1)};
-}
-
-inline unsigned inside(const f16& t, const f16& tmin, const f16& tmax) {
-  return simd::greaterMask(t, tmin) & simd::lessMask(t, tmax);
+  return sphereRoots(method, sphereDisc(method, fx, fy, fz, cc, r2, L.dx, L.dy, L.dz), cc);
 }
 
 // Per lane: intersectSphere(method, o, d, c, r, tMin, tMax), bit for bit.
 inline f16 sphereT(SphereMethod method, const Lanes16& L, const vec3& c, float r, const f16& tmin,
                    const f16& tmax) {
-  const Roots k = sphereRoots(method, L, c, r);
-  return simd::select(inside(k.near, tmin, tmax), k.near,
-                      simd::select(inside(k.far, tmin, tmax), k.far, simd::splat16(kInf)));
+  return rootT(sphereRoots(method, L, c, r), tmin, tmax);
 }
 
 // The lanes where intersectSphere(method, o, d, c, r, tMin, tMax) < kInf.
