@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Issue 13's speed targets, measured in one run and printed as one table (target, figure, met):
+#   1a thesis best lossless preset / Embree best, scenes 1-3 at 640x480 and 1280x720 (<= 0.8)
+#   1b the same at 1e5 and 1e6 random spheres, 160x120 (<= 1.0); 1c BVH build / embree-native (<= 1.5)
+#   2  scene 3 with preset fast on 2 threads (<= 16 ms at 640x480, <= 33 ms at 1280x720)
+#   3  render --profile's shading share of the frame (<= 30%), also given of the render alone
+#   4  start-up, whole process: render 16x16 (<= 40 ms), --help (<= 10 ms)
+#   5  view --benchmark along an orbit / static (<= 1.1)
+# Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
+#   tools/speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS]   (defaults 9 and 3; about 5 minutes)
+set -euo pipefail
+bin=$(realpath "${1:?usage: speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS]}")
+runs=${2:-9}
+rounds=${3:-3}
+root=$(cd "$(dirname "$0")/.." && pwd)
+tmp=$(mktemp -d /tmp/tt_targets.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+python3 - "$bin" "$root" "$tmp" "$runs" "$rounds" <<'PY'
+import json, re, statistics, subprocess, sys
+bin, root, tmp, runs, rounds = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5])
+med = statistics.median
+rows = []  # (target, figure, met)
+
+def run(args):
+    out = subprocess.run([bin, *args], capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(f"twintrace {' '.join(args)}: exit {out.returncode}\n{out.stderr}")
+    return out.stdout
+
+def note(target, figure, met):
+    rows.append((target, figure, "met" if met else "MISSED"))
+    print(f"  {target}: {figure}", file=sys.stderr, flush=True)
+
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+print(f"machine: {cpu}, {len(open('/proc/cpuinfo').read().split('processor')) - 1} logical CPUs; "
+      f"load {open('/proc/loadavg').read().split()[0]}; {', '.join(run(['--version']).splitlines()[:2])}")
+
+# 1a and 2: scenes 1-3, the lossless presets fast and binned against Embree's best.
+scenes = [f"{root}/scenes/scene{i}.xml" for i in (1, 2, 3)]
+for w, h in ((640, 480), (1280, 720)):
+    print(f"[1a/2] bench scenes 1-3 at {w}x{h} ...", file=sys.stderr, flush=True)
+    js = f"{tmp}/scenes_{w}.json"
+    run(["bench", *scenes, "--width", str(w), "--height", str(h), "--presets", "fast,binned",
+         "--backends", "thesis,embree,embree-native", "--runs", runs, "--threads", "2", "--no-flip",
+         "-q", "--json", js])
+    times = {}
+    for r in json.load(open(js))["results"]:
+        times.setdefault(r["scene"], {})[(r["backend"], r["preset"])] = med(r["runs_ms"])
+    for scene, t in times.items():
+        name = scene.split("/")[-1].removesuffix(".xml")
+        (tb, tp), th = min(((k, v) for k, v in t.items() if k[0] == "thesis"), key=lambda kv: kv[1])
+        (eb, ep), em = min(((k, v) for k, v in t.items() if k[0] != "thesis"), key=lambda kv: kv[1])
+        note(f"1a {name} {w}x{h} thesis/Embree", f"{th / em:.2f} ({tp} {th:.2f} ms / {eb} {ep} {em:.2f} ms)",
+             th / em <= 0.8)
+        if name == "scene3":
+            fast = t[("thesis", "fast")]
+            note(f"2 scene3 {w}x{h} fast", f"{fast:.2f} ms", fast <= (16 if w == 640 else 33))
+
+# 1b and 1c: random spheres, one child process per point, `rounds` rounds for the build times.
+frame, build = {}, {}
+for k in range(rounds):
+    print(f"[1b/1c] bench --scale round {k + 1}/{rounds} ...", file=sys.stderr, flush=True)
+    out = run(["bench", "--scale", "100000,1000000", "--backends", "thesis,embree,embree-native",
+               "--set", "hierarchy.type=bvh", "--width", "160", "--height", "120", "--runs", runs,
+               "--warmup", "2", "--threads", "2", "-q"])
+    for line in out.splitlines():
+        m = re.match(r"(thesis|embree|embree-native)\s+(\d+)\s+([\d.]+)\s+[\d.]+\s+[\d.]+\s+([\d.]+)", line)
+        if m:
+            key = (m[1], int(m[2]))
+            frame.setdefault(key, []).append(float(m[3]))
+            build.setdefault(key, []).append(float(m[4]))
+for n in (100000, 1000000):
+    th, em = med(frame[("thesis", n)]), min(med(frame[("embree", n)]), med(frame[("embree-native", n)]))
+    note(f"1b {n} spheres 160x120 thesis/Embree", f"{th / em:.2f} ({th:.2f} / {em:.2f} ms)", th / em <= 1.0)
+    tb, nb = med(build[("thesis", n)]), med(build[("embree-native", n)])
+    note(f"1c {n} spheres BVH build / embree-native", f"{tb / nb:.2f} ({tb:.1f} / {nb:.1f} ms)", tb / nb <= 1.5)
+
+# 3: the profile of scene 3's median frame.
+print("[3] render --profile ...", file=sys.stderr, flush=True)
+out = run(["render", scenes[2], "--width", "640", "--height", "480", "--preset", "fast", "--threads", "2",
+           "--repeat", "15", "--profile", "--json", "-o", f"{tmp}/p.png"])
+p = json.loads(out)["profile"]
+parts = ("setup", "primary", "shadow", "reflection", "shading", "output")
+total = sum(p[f"{x}_ms"] for x in parts)
+rendered = total - p["output_ms"]
+share = p["shading_ms"] / total
+note("3 scene3 shading share of the frame", f"{100 * share:.1f}% ({p['shading_ms']:.2f} of {total:.2f} ms; "
+     f"{100 * p['shading_ms'] / rendered:.1f}% of the {rendered:.2f} ms without output)", share <= 0.30)
+
+# 4: start-up (tools/startup_times.sh's cases, fewer of them).
+print("[4] start-up ...", file=sys.stderr, flush=True)
+out = subprocess.run(["bash", f"{root}/tools/startup_times.sh", bin, runs], capture_output=True, text=True).stdout
+for case, bound in (("render 16x16 png", 40), ("--help", 10)):
+    m = re.search(re.escape(case) + r"\s+median\s+([\d.]+) ms", out)
+    note(f"4 {case}", f"{m[1]} ms", float(m[1]) <= bound)
+
+# 5: a moving camera against a still one, interleaved.
+print("[5] view --benchmark static / orbit ...", file=sys.stderr, flush=True)
+fps = {"static": [], "orbit": []}
+for _ in range(3):
+    for path in fps:
+        out = run(["view", scenes[2], "--headless", "--width", "640", "--height", "480", "--preset", "fast",
+                   "--threads", "2", "--benchmark", "2", "30", "--path", path])
+        fps[path].append(float(re.search(r"median ([\d.]+) ms", out)[1]))
+ratio = med(fps["orbit"]) / med(fps["static"])
+note("5 orbit / static frame", f"{ratio:.2f} ({med(fps['orbit']):.2f} / {med(fps['static']):.2f} ms)", ratio <= 1.1)
+
+width = max(len(t) for t, _, _ in rows)
+print(f"{'target':{width}}  {'met':6}  figure")
+for t, f, m in rows:
+    print(f"{t:{width}}  {m:6}  {f}")
+PY
