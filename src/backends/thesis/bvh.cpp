@@ -11,8 +11,8 @@
 
 #include "backends/common/primary_frame.h"
 #include "backends/common/primitives.h"
-#include "backends/thesis/bvh_build.h"
 #include "backends/common/simd.h"
+#include "backends/thesis/bvh_build.h"
 #include "backends/thesis/lanes16.h"
 #include "core/bounds.h"
 
@@ -94,8 +94,7 @@ inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
 
 class BvhBackend final : public StructureBackend {
  public:
-  BvhBackend(const Scene& scene, const Config& config)
-      : StructureBackend(scene, config) {
+  BvhBackend(const Scene& scene, const Config& config) : StructureBackend(scene, config) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
     if (3 * tree.depth + 4 > kStackSize)
@@ -106,10 +105,8 @@ class BvhBackend final : public StructureBackend {
     ids_ = std::move(tree.order);
     spheres_.resize(ids_.size());
     casts_.resize(ids_.size());
-    for (size_t i = 0; i < ids_.size(); ++i) {
-      spheres_[i] = prims_.spheres[ids_[i]];
-      casts_[i] = prims_.casts[ids_[i]];
-    }
+    bvh::gather(ids_, prims_.spheres.data(), spheres_.data());
+    bvh::gather(ids_, prims_.casts.data(), casts_.data());
     stats_.buildSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats_.nodes = nodes_.size();
@@ -142,7 +139,8 @@ class BvhBackend final : public StructureBackend {
   // children ordered by their nearest entry; per-lane origins). A leaf's sphere and then the planes
   // are tested on all lanes at once (lanes16.h: the scalar tests' operations, so the same hits).
   // (A primary tile under a per-frame option goes through the frame's structures.)
-  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const override {
+  void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
+                      TraceCounters* counters) const override {
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters);
   }
@@ -265,8 +263,10 @@ class BvhBackend final : public StructureBackend {
     std::fill(obj, obj + 16, UINT32_MAX);
     const Lanes16 packet(r, m, best);
     if (!nodes_.empty()) {
-      if (packet.sameSigns) closest16<true>(packet, r, m, best, obj, counters);
-      else closest16<false>(packet, r, m, best, obj, counters);
+      if (packet.sameSigns)
+        closest16<true>(packet, r, m, best, obj, counters);
+      else
+        closest16<false>(packet, r, m, best, obj, counters);
     }
     finishClosest(packet, m, best, obj, hits, found, counters);
   }
@@ -384,8 +384,10 @@ class BvhBackend final : public StructureBackend {
     const Lanes16 packet(r, m, tmax);
     const f16 TMAX = load16(tmax);
     if (!nodes_.empty()) {
-      if (packet.sameSigns) done = blocked16<true>(packet, r, all, TMAX, boxTests, objectTests);
-      else done = blocked16<false>(packet, r, all, TMAX, boxTests, objectTests);
+      if (packet.sameSigns)
+        done = blocked16<true>(packet, r, all, TMAX, boxTests, objectTests);
+      else
+        done = blocked16<false>(packet, r, all, TMAX, boxTests, objectTests);
     }
     // The casting planes, in order, for the lanes still open (occludedByPlanes per lane).
     const uint32_t base = uint32_t(prims_.spheres.size());

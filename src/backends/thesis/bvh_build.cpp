@@ -23,15 +23,19 @@ namespace {
 
 struct BNode {  // every field is set by the builder (no zeroing of the 2n-node array)
   Aabb box;
-  uint32_t left, right;  // inner: children (node indices)
   uint32_t start, count;  // leaf when count > 0: range of the index array
+  uint32_t left;          // inner: the children are left and left + 1 (node indices)
+  uint32_t n4;            // inner: the Node4s its collapse makes (see Collapser), 0 for a leaf
+  float area;             // inner: box.halfArea() (the collapse compares the children's)
 };
 
 constexpr int kBins = 16;
 constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
-constexpr uint32_t kParallelBinning = 1u << 17;  // nodes this big bin their spheres in parallel
-constexpr uint32_t kGrain = 1u << 14;            // spheres per task of a parallel loop
+constexpr uint32_t kParallelBinning = 1u << 17;    // nodes this big bin their spheres in parallel
+constexpr uint32_t kGrain = 1u << 14;              // spheres per task of a parallel loop
+constexpr uint32_t kParallelPartition = 1u << 17;  // nodes this big partition in parallel
+constexpr uint32_t kParallelCollapse = 1024;       // collapsed subtrees this big (Node4s) fork
 
 // The build's parallelism, as render/parallel.h does it: TBB, and in the ThreadSanitizer build
 // (TT_TSAN; Debian's libtbb is not built with TSan) std::thread for the top forks and plain loops
@@ -45,6 +49,31 @@ void parallelRange(uint32_t begin, uint32_t end, Fn fn) {
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) { fn(r.begin(), r.end()); });
 #endif
+}
+
+// fn(i) for i in [0, n), each on any thread.
+template <class Fn>
+void parallelEach(uint32_t n, Fn fn) {
+#ifdef TT_TSAN
+  for (uint32_t i = 0; i < n; ++i) fn(i);
+#else
+  tbb::parallel_for(uint32_t(0), n, fn);
+#endif
+}
+
+// fn(i0, i1, acc) over chunks of kGrain from `init`, the chunks' results merged in chunk order:
+// the same result on any thread count even where merging is not associative (signed zeros and
+// NaNs under min/max).
+template <class T, class Fn, class Merge>
+T reduceChunks(uint32_t begin, uint32_t end, const T& init, Fn fn, Merge merge) {
+  const uint32_t chunks = (end - begin + kGrain - 1) / kGrain;
+  std::vector<T> part(chunks, init);
+  parallelEach(chunks, [&](uint32_t c) {
+    fn(begin + c * kGrain, std::min(end, begin + (c + 1) * kGrain), part[c]);
+  });
+  T acc = init;
+  for (const T& p : part) merge(acc, p);
+  return acc;
 }
 
 // a() and b() at once; `depth` (of the node that forks) bounds the threads of the TSan build.
@@ -96,6 +125,32 @@ struct Box4 {
   }
 };
 
+// Lanes of a where `take`, else those of b: a bitwise select, no floating-point operation.
+inline simd::f4 pick(bool take, simd::f4 a, simd::f4 b) {
+#if TT_SIMD_SSE
+  const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-int(take)));
+  return {_mm_or_ps(_mm_and_ps(m, a.v), _mm_andnot_ps(m, b.v))};
+#else
+  return take ? a : b;
+#endif
+}
+
+// The centroid boxes of a split's two sides, grown without a branch on the side (a partition's
+// side is a coin toss at the top levels). min(lo, lo) is lo: the side not taken is unchanged.
+struct SideBoxes {
+  Box4 left = Box4::empty(), right = Box4::empty();
+  void grow(bool l, simd::f4 c) {
+    left.lo = simd::min(left.lo, pick(l, c, left.lo));
+    left.hi = simd::max(left.hi, pick(l, c, left.hi));
+    right.lo = simd::min(right.lo, pick(l, right.lo, c));
+    right.hi = simd::max(right.hi, pick(l, right.hi, c));
+  }
+  void merge(const SideBoxes& o) {
+    left.grow(o.left);
+    right.grow(o.right);
+  }
+};
+
 // Per axis and bin: the spheres' boxes and their count. Child boxes are unions of bins, and the
 // children's centroid boxes are grown by the partition that visits every sphere anyway.
 // Only the first nb bins are set up: a small node uses fewer bins (the per-node cost of 16
@@ -138,6 +193,33 @@ struct PrimRef {
   }
 };
 
+// The children a binary node's Node4 gets: its two, then the inner child with the largest surface
+// opened (replaced by its first child, its second appended) until there are four or only leaves.
+// A root that is a leaf is its own one child. Returns the number of children.
+int kidsOf(const BNode* bin, uint32_t b, uint32_t kids[4]) {
+  if (bin[b].count > 0) {
+    kids[0] = b;
+    return 1;
+  }
+  int nk = 0;
+  kids[nk++] = bin[b].left;
+  kids[nk++] = bin[b].left + 1;
+  while (nk < 4) {
+    int best = -1;
+    float bestArea = -1.0f;
+    for (int i = 0; i < nk; ++i)
+      if (bin[kids[i]].count == 0 && bin[kids[i]].area > bestArea) {
+        best = i;
+        bestArea = bin[kids[i]].area;
+      }
+    if (best < 0) break;
+    const uint32_t open = kids[best];
+    kids[best] = bin[open].left;
+    kids[nk++] = bin[open].left + 1;
+  }
+  return nk;
+}
+
 class Builder {
  public:
   // (The arrays are left uninitialised: every record is written once, in parallel.)
@@ -145,28 +227,34 @@ class Builder {
       : index_(index),
         n_(uint32_t(spheres.size())),
         refs_(new PrimRef[spheres.size()]),
-        nodes_(new BNode[2 * spheres.size()]) {
-    parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
-      for (uint32_t i = i0; i < i1; ++i) {
-        const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
-        float w;
-        std::memcpy(&w, &i, sizeof w);
-        refs_[i].b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
-        refs_[i].b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
-      }
-    });
+        nodes_(new BNode[2 * spheres.size()]),
+        flags_(spheres.size() >= kParallelPartition ? new uint8_t[spheres.size()] : nullptr) {
+    bounds_ = reduceChunks(
+        0, n_, SideBoxes{},
+        [&](uint32_t i0, uint32_t i1, SideBoxes& acc) {  // left: the boxes, right: the centroids
+          for (uint32_t i = i0; i < i1; ++i) {
+            const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
+            float w;
+            std::memcpy(&w, &i, sizeof w);
+            PrimRef& r = refs_[i];
+            r.b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
+            r.b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
+            acc.left.grow(r.b);
+            acc.right.grow(r.centroid());
+          }
+        },
+        [](SideBoxes& acc, const SideBoxes& o) { acc.merge(o); });
   }
 
   // The binary nodes (root at 0), owned by the caller.
   std::unique_ptr<BNode[]> build() {
     next_ = 1;
-    Box4 box = Box4::empty(), cbox = Box4::empty();
-    boundsOf(0, n_, box, cbox);
-    build(0, 0, 0, n_, box, cbox);
+    build(0, 0, 0, n_, bounds_.left, bounds_.right);
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
       for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
     });
     refs_.reset();  // before the caller's collapse allocates the 4-wide nodes: a lower peak RSS
+    flags_.reset();
     nodeCount = next_.load();
     return std::move(nodes_);
   }
@@ -184,7 +272,18 @@ class Builder {
   void makeLeaf(BNode& n, uint32_t start, uint32_t count) {
     n.start = start;
     n.count = count;
-    n.left = n.right = 0;
+    n.left = 0;
+    n.n4 = 0;
+    n.area = 0.0f;
+  }
+
+  // An inner node whose children are built: the Node4s its collapse makes.
+  void setInner(uint32_t node) {
+    uint32_t kids[4];
+    const int nk = kidsOf(nodes_.get(), node, kids);
+    uint32_t n4 = 1;
+    for (int i = 0; i < nk; ++i) n4 += nodes_[kids[i]].n4;
+    nodes_[node].n4 = n4;
   }
 
   struct Binner {
@@ -200,6 +299,13 @@ class Builder {
     }
   };
 
+  // The chosen split: a sphere goes left when its centroid's bin on `axis` is <= `bin`.
+  struct Split {
+    const Binner* bn;
+    int axis, bin;
+    bool left(simd::f4 c) const { return bn->binOn(c, axis) <= bin; }
+  };
+
   void binRange(const Binner& bn, uint32_t i0, uint32_t i1, Bins& bins) const {
     for (uint32_t i = i0; i < i1; ++i) {
       const PrimRef& r = refs_[i];
@@ -212,6 +318,109 @@ class Builder {
         ++bins.count[a][b[a]];
       }
     }
+  }
+
+  // Moves the spheres of [start, start + count) that go left before the others, in the very
+  // order std::partition leaves them: it swaps the j-th sphere from the left that belongs right
+  // with the j-th from the right that belongs left, and the left side's size `mid` is known from
+  // the bins, so both sides' misplaced spheres are found in blocks without a branch on the side
+  // (BlockQuicksort's idea; a mispredicted branch per sphere was half of the partition) and
+  // swapped pairwise. Grows the sides' centroid boxes.
+  void partitionRange(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
+                      SideBoxes& sb) {
+    PrimRef* p = refs_.get() + start;
+    constexpr uint32_t kBlock = 64;
+    uint32_t lbuf[kBlock], rbuf[kBlock];
+    uint32_t ln = 0, lk = 0, rn = 0, rk = 0;  // misplaced found in each side's block, and swapped
+    uint32_t li = 0, ri = count;              // still to scan: [li, mid) upwards, [mid, ri) down
+    for (;;) {
+      while (lk == ln && li < mid) {
+        ln = lk = 0;
+        const uint32_t e = std::min(mid, li + kBlock);
+        for (uint32_t i = li; i < e; ++i) {
+          const simd::f4 c = p[i].centroid();
+          const bool l = sp.left(c);
+          sb.grow(l, c);
+          lbuf[ln] = i;
+          ln += !l;
+        }
+        li = e;
+      }
+      while (rk == rn && ri > mid) {
+        rn = rk = 0;
+        const uint32_t e = ri - mid > kBlock ? ri - kBlock : mid;
+        for (uint32_t j = ri; j-- > e;) {
+          const simd::f4 c = p[j].centroid();
+          const bool l = sp.left(c);
+          sb.grow(l, c);
+          rbuf[rn] = j;
+          rn += l;
+        }
+        ri = e;
+      }
+      const uint32_t m = std::min(ln - lk, rn - rk);
+      if (m == 0) break;  // a side is done, and so the other (as many misplaced on each)
+      for (uint32_t k = 0; k < m; ++k) std::swap(p[lbuf[lk + k]], p[rbuf[rk + k]]);
+      lk += m;
+      rk += m;
+    }
+  }
+
+  // The same pairs swapped in parallel: each chunk of a side marks its spheres' sides and counts
+  // its misplaced ones; from the counts' prefix sums every left chunk finds the right-side
+  // partner of its first misplaced sphere and swaps its pairs. Side boxes merged in chunk order.
+  void partitionParallel(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
+                         SideBoxes& sb) {
+    PrimRef* p = refs_.get() + start;
+    uint8_t* goesLeft = flags_.get() + start;
+    const uint32_t nl = (mid + kGrain - 1) / kGrain, nr = (count - mid + kGrain - 1) / kGrain;
+    // Left chunk c: [c * kGrain, ...) clipped at mid; right chunk r: down from count - r * kGrain.
+    auto lo = [&](uint32_t c) {
+      if (c < nl) return c * kGrain;
+      const uint32_t down = (c - nl + 1) * kGrain;
+      return count - mid > down ? count - down : mid;
+    };
+    auto hi = [&](uint32_t c) {
+      return c < nl ? std::min(mid, (c + 1) * kGrain) : count - (c - nl) * kGrain;
+    };
+    std::vector<uint32_t> misplaced(nl + nr);
+    std::vector<SideBoxes> boxes(nl + nr);
+    parallelEach(nl + nr, [&](uint32_t c) {
+      uint32_t m = 0;
+      SideBoxes b;
+      const bool leftSide = c < nl;
+      for (uint32_t i = lo(c); i < hi(c); ++i) {
+        const simd::f4 ct = p[i].centroid();
+        const bool l = sp.left(ct);
+        b.grow(l, ct);
+        goesLeft[i] = l;
+        m += l != leftSide;
+      }
+      misplaced[c] = m;
+      boxes[c] = b;
+    });
+    for (const SideBoxes& b : boxes) sb.merge(b);
+    std::vector<uint32_t> rankOfRight(nr + 1, 0);  // misplaced right of the chunks before
+    for (uint32_t r = 0; r < nr; ++r) rankOfRight[r + 1] = rankOfRight[r] + misplaced[nl + r];
+    std::vector<uint32_t> rankOfLeft(nl, 0);
+    for (uint32_t c = 1; c < nl; ++c) rankOfLeft[c] = rankOfLeft[c - 1] + misplaced[c - 1];
+    parallelEach(nl, [&](uint32_t c) {
+      uint32_t todo = misplaced[c];
+      if (todo == 0) return;
+      const uint32_t rank = rankOfLeft[c];
+      const uint32_t r = uint32_t(std::upper_bound(rankOfRight.begin(), rankOfRight.end(), rank) -
+                                  rankOfRight.begin()) -
+                         1;
+      uint32_t j = hi(nl + r);  // one past the next right-side candidate, downwards
+      for (uint32_t skip = rank - rankOfRight[r]; skip > 0; skip -= goesLeft[j]) --j;
+      for (uint32_t i = lo(c); todo > 0; ++i) {
+        if (goesLeft[i]) continue;
+        do --j;
+        while (!goesLeft[j]);
+        std::swap(p[i], p[j]);
+        --todo;
+      }
+    });
   }
 
   void build(int depth, uint32_t node, uint32_t start, uint32_t count, const Box4& box4,
@@ -236,21 +445,12 @@ class Builder {
     if (count == 2) return buildPair(depth, n, start, bn, any);
     Bins bins(nb);
     if (any) {
-#ifndef TT_TSAN
       if (count >= kParallelBinning) {
-        bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(start, start + count, kGrain), Bins(nb),
-            [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
-              binRange(bn, r.begin(), r.end(), acc);
-              return acc;
-            },
-            [](Bins x, const Bins& y) {
-              x.merge(y);
-              return x;
-            });
-      } else
-#endif
-      {
+        bins = reduceChunks(
+            start, start + count, Bins(nb),
+            [&](uint32_t i0, uint32_t i1, Bins& acc) { binRange(bn, i0, i1, acc); },
+            [](Bins& acc, const Bins& o) { acc.merge(o); });
+      } else {
         binRange(bn, start, start + count, bins);
       }
     }
@@ -290,21 +490,18 @@ class Builder {
 
     uint32_t mid = 0;
     Box4 lbox = Box4::empty(), lcbox = Box4::empty(), rbox = Box4::empty(), rcbox = Box4::empty();
-    if (bestAxis >= 0) {
-      PrimRef* first = refs_.get() + start;
-      // The predicate also grows the side's centroid box (growing twice by one centroid, should
-      // std::partition test an element twice, changes nothing).
-      mid = uint32_t(std::partition(first, first + count,
-                                    [&](const PrimRef& r) {
-                                      const simd::f4 c = r.centroid();
-                                      const bool left = bn.binOn(c, bestAxis) <= bestBin;
-                                      (left ? lcbox : rcbox).grow(c);
-                                      return left;
-                                    }) -
-                     first);
+    if (bestAxis >= 0) {  // both sides hold spheres (the sweep skips empty ones)
+      for (int b = 0; b <= bestBin; ++b) mid += bins.count[bestAxis][b];
+      const Split sp{&bn, bestAxis, bestBin};
+      SideBoxes sb;
+      if (count >= kParallelPartition)
+        partitionParallel(start, count, mid, sp, sb);
+      else
+        partitionRange(start, count, mid, sp, sb);
+      lcbox = sb.left;
+      rcbox = sb.right;
       for (int b = 0; b < nb; ++b) (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
-    }
-    if (mid == 0 || mid == count) {  // every centroid in one place: split the range in half
+    } else {  // every centroid in one place: split the range in half
       mid = count / 2;
       boundsOf(start, mid, lbox, lcbox);
       boundsOf(start + mid, count - mid, rbox, rcbox);
@@ -313,7 +510,7 @@ class Builder {
     n.count = 0;
     n.start = 0;
     n.left = left;
-    n.right = left + 1;
+    n.area = area;
     if (count >= kParallelBelow) {
       fork(
           depth, [=, this] { build(depth + 1, left, start, mid, lbox, lcbox); },
@@ -322,6 +519,7 @@ class Builder {
       build(depth + 1, left, start, mid, lbox, lcbox);
       build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox);
     }
+    setInner(node);
   }
 
   // Two spheres (a third of the nodes: most leaves hold one sphere) get the answer of the bins and
@@ -351,7 +549,8 @@ class Builder {
     n.count = 0;
     n.start = 0;
     n.left = left;
-    n.right = left + 1;
+    n.area = area;
+    n.n4 = 1;  // two leaves
     build(depth + 1, left, start, 1, lbox, Box4{c[low], c[low]});
     build(depth + 1, left + 1, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
   }
@@ -360,47 +559,44 @@ class Builder {
   uint32_t n_;
   std::unique_ptr<PrimRef[]> refs_;
   std::unique_ptr<BNode[]> nodes_;
+  std::unique_ptr<uint8_t[]> flags_;  // partitionParallel's sides, by position
+  SideBoxes bounds_;                  // the root's box (left) and centroid box (right)
  public:
   uint32_t nodeCount = 0;
+
  private:
   std::atomic<uint32_t> next_{0};
 };
 
+// The 4-wide nodes, in the depth-first order (a node, then its children's subtrees in turn) of
+// a sequential collapse: the binary nodes' Node4 counts (n4) place every subtree before it is
+// made, so subtrees are made in parallel.
 class Collapser {
  public:
-  Collapser(const BNode* bin, std::vector<Node4>& out) : bin_(bin), out_(out) {}
+  Collapser(const BNode* bin, Node4* out) : bin_(bin), out_(out) {}
 
-  // Returns the index of the Node4 made from binary node b, and the depth below it.
-  uint32_t collapse(uint32_t b, int depth) {
-    maxDepth_ = std::max(maxDepth_, depth);
+  struct Result {
+    int depth = 0;      // Node4 levels, this one included
+    size_t leaves = 0;  // leaf codes below
+  };
+
+  // Makes the Node4 of binary node b at out[self] and its subtrees after it; `level` counts
+  // the forks above (it bounds the TSan build's threads).
+  Result collapse(uint32_t b, uint32_t self, int level) const {
     uint32_t kids[4];
-    int nk = 0;
-    if (bin_[b].count > 0) {
-      kids[nk++] = b;  // a root that is a leaf
-    } else {
-      kids[nk++] = bin_[b].left;
-      kids[nk++] = bin_[b].right;
-      while (nk < 4) {  // open the inner child with the largest surface
-        int best = -1;
-        float bestArea = -1.0f;
-        for (int i = 0; i < nk; ++i)
-          if (bin_[kids[i]].count == 0 && bin_[kids[i]].box.halfArea() > bestArea) {
-            best = i;
-            bestArea = bin_[kids[i]].box.halfArea();
-          }
-        if (best < 0) break;
-        const uint32_t open = kids[best];
-        kids[best] = bin_[open].left;
-        kids[nk++] = bin_[open].right;
-      }
-    }
-    const uint32_t self = uint32_t(out_.size());
-    out_.emplace_back();
+    const int nk = kidsOf(bin_, b, kids);
     uint32_t codes[4];
+    Result r;
+    uint32_t next = self + 1;
     for (int i = 0; i < nk; ++i) {
       const BNode& k = bin_[kids[i]];
-      codes[i] = k.count > 0 ? leafCode(k.start, k.count) : collapse(kids[i], depth + 1);
-      if (k.count > 0) ++leaves_;
+      if (k.count > 0) {
+        codes[i] = leafCode(k.start, k.count);
+        ++r.leaves;
+      } else {
+        codes[i] = next;
+        next += k.n4;
+      }
     }
     Node4& n = out_[self];
     for (int i = 0; i < 4; ++i) {
@@ -413,19 +609,49 @@ class Collapser {
       n.b[5][i] = box.hi.z;
       n.child[i] = i < nk ? codes[i] : kEmpty;
     }
-    return self;
+    Result below[4];
+    auto kid = [&](int i) {
+      if (!isLeaf(codes[i])) below[i] = collapse(kids[i], codes[i], level + 1);
+    };
+    if (next - self >= kParallelCollapse && nk > 1) {
+      fork(
+          level,
+          [&] {
+            for (int i = 0; i < nk / 2; ++i) kid(i);
+          },
+          [&] {
+            for (int i = nk / 2; i < nk; ++i) kid(i);
+          });
+    } else {
+      for (int i = 0; i < nk; ++i) kid(i);
+    }
+    int deepest = 0;
+    for (int i = 0; i < nk; ++i) {
+      deepest = std::max(deepest, below[i].depth);
+      r.leaves += below[i].leaves;
+    }
+    r.depth = 1 + deepest;
+    return r;
   }
-  int maxDepth() const { return maxDepth_; }
-  size_t leaves() const { return leaves_; }
 
  private:
   const BNode* bin_;
-  std::vector<Node4>& out_;
-  int maxDepth_ = 0;
-  size_t leaves_ = 0;
+  Node4* out_;
 };
 
 }  // namespace
+
+void gather(const std::vector<uint32_t>& order, const SphereData* in, SphereData* out) {
+  parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
+    for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
+  });
+}
+
+void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out) {
+  parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
+    for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
+  });
+}
 
 Tree buildTree(const std::vector<SphereData>& spheres) {
   Tree tree;
@@ -436,11 +662,12 @@ Tree buildTree(const std::vector<SphereData>& spheres) {
   tree.order.resize(n);
   Builder builder(spheres, tree.order);
   const std::unique_ptr<BNode[]> bin = builder.build();
-  tree.nodes.reserve(builder.nodeCount / 2 + 1);
-  Collapser c(bin.get(), tree.nodes);
-  c.collapse(0, 1);
-  tree.depth = c.maxDepth();
-  tree.leaves = c.leaves();
+  const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
+  tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
+  Collapser c(bin.get(), tree.nodes.data());
+  const Collapser::Result r = c.collapse(0, 0, 0);
+  tree.depth = r.depth;
+  tree.leaves = r.leaves;
   return tree;
 }
 

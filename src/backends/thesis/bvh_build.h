@@ -13,6 +13,7 @@ namespace tt::bvh {
 // 4-wide node: the boxes of four children as rows lo.x, lo.y, lo.z, hi.x, hi.y, hi.z (an unused
 // child has lo = +inf, hi = -inf and code kEmpty).
 struct alignas(64) Node4 {
+  Node4() {}  // fields unset: the build writes every one (no zeroing of a big array first)
   float b[6][4];
   uint32_t child[4];
 };
@@ -23,17 +24,29 @@ constexpr uint32_t kEmpty = 0xFFFFFFFFu;
 constexpr uint32_t kLeafBit = 0x80000000u;
 constexpr uint32_t kCountBits = 3;  // count 1..kMaxLeaf in the low bits of a leaf code
 constexpr uint32_t kMaxLeaf = 4;    // a leaf holds at most this many spheres (1, 2: no faster)
-inline bool isLeaf(uint32_t c) { return (c & kLeafBit) != 0; }
-inline uint32_t leafCode(uint32_t start, uint32_t count) { return kLeafBit | (start << kCountBits) | count; }
-inline uint32_t leafStart(uint32_t c) { return (c & ~kLeafBit) >> kCountBits; }
-inline uint32_t leafCount(uint32_t c) { return c & ((1u << kCountBits) - 1); }
+inline bool isLeaf(uint32_t c) {
+  return (c & kLeafBit) != 0;
+}
+inline uint32_t leafCode(uint32_t start, uint32_t count) {
+  return kLeafBit | (start << kCountBits) | count;
+}
+inline uint32_t leafStart(uint32_t c) {
+  return (c & ~kLeafBit) >> kCountBits;
+}
+inline uint32_t leafCount(uint32_t c) {
+  return c & ((1u << kCountBits) - 1);
+}
 
 struct Tree {
-  std::vector<Node4> nodes;    // root at 0; empty when there are no spheres
+  std::vector<Node4> nodes;     // root at 0; empty when there are no spheres
   std::vector<uint32_t> order;  // leaf order -> sphere index
   int depth = 0;                // Node4 levels
   size_t leaves = 0;
 };
+
+// out[i] = in[order[i]] for every i of order, in parallel (the backend's leaf-ordered copies).
+void gather(const std::vector<uint32_t>& order, const SphereData* in, SphereData* out);
+void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out);
 
 // Builds the tree over `spheres`. Throws std::runtime_error when there are too many spheres for
 // the leaf encoding.
