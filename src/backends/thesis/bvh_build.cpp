@@ -2,10 +2,17 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #ifndef TT_TSAN
 #include <tbb/blocked_range.h>
@@ -21,12 +28,21 @@ namespace tt::bvh {
 
 namespace {
 
-struct BNode {  // every field is set by the builder (no zeroing of the 2n-node array)
-  Aabb box;
+// A binary node. Plain floats, not an Aabb (whose members start empty): `new BNode[2n]` then
+// writes nothing, where the Aabbs' initialisation was a serial pass over 2n nodes (88 MB at 1M
+// spheres) before the build. Every field is set by the builder.
+struct BNode {
+  float lo[3], hi[3];
   uint32_t start, count;  // leaf when count > 0: range of the index array
   uint32_t left;          // inner: the children are left and left + 1 (node indices)
   uint32_t n4;            // inner: the Node4s its collapse makes (see Collapser), 0 for a leaf
-  float area;             // inner: box.halfArea() (the collapse compares the children's)
+  float area;             // inner: the box's halfArea() (the collapse compares the children's)
+  void setBox(const Aabb& b) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = b.lo[a];
+      hi[a] = b.hi[a];
+    }
+  }
 };
 
 constexpr int kBins = 16;
@@ -95,6 +111,30 @@ void fork(int depth, A a, B b) {
   b();
   tg.wait();
 #endif
+}
+
+// Uninitialised storage for n records of a trivial type, for the build's big arrays: 2 MB
+// aligned and advised as transparent huge pages (Linux; Embree's allocator does the same), so
+// that first touches fault 2 MB at a time rather than 4 KB (the faults were ~15% of the
+// 1M-sphere build).
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+template <class T>
+using BigArray = std::unique_ptr<T[], FreeDeleter>;
+
+template <class T>
+BigArray<T> bigArray(size_t n) {
+  static_assert(std::is_trivially_default_constructible_v<T>);
+  constexpr size_t kHuge = size_t(2) << 20;
+  const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
+  const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  void* p = bytes < kHuge ? std::malloc(bytes) : std::aligned_alloc(kHuge, rounded);
+  if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  if (bytes >= kHuge) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: the array is the same without
+#endif
+  return BigArray<T>(static_cast<T*>(p));
 }
 
 // A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
@@ -226,9 +266,9 @@ class Builder {
   Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
       : index_(index),
         n_(uint32_t(spheres.size())),
-        refs_(new PrimRef[spheres.size()]),
-        nodes_(new BNode[2 * spheres.size()]),
-        flags_(spheres.size() >= kParallelPartition ? new uint8_t[spheres.size()] : nullptr) {
+        refs_(bigArray<PrimRef>(spheres.size())),
+        nodes_(bigArray<BNode>(2 * spheres.size())),
+        flags_(spheres.size() >= kParallelPartition ? bigArray<uint8_t>(spheres.size()) : nullptr) {
     bounds_ = reduceChunks(
         0, n_, SideBoxes{},
         [&](uint32_t i0, uint32_t i1, SideBoxes& acc) {  // left: the boxes, right: the centroids
@@ -247,7 +287,7 @@ class Builder {
   }
 
   // The binary nodes (root at 0), owned by the caller.
-  std::unique_ptr<BNode[]> build() {
+  BigArray<BNode> build() {
     next_ = 1;
     build(0, 0, 0, n_, bounds_.left, bounds_.right);
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
@@ -426,7 +466,8 @@ class Builder {
   void build(int depth, uint32_t node, uint32_t start, uint32_t count, const Box4& box4,
              const Box4& cbox4) {
     BNode& n = nodes_[node];
-    n.box = box4.box();
+    const Aabb nbox = box4.box();
+    n.setBox(nbox);
     if (count <= 1) return makeLeaf(n, start, count);
     const Aabb cbox = cbox4.box();
 
@@ -442,7 +483,7 @@ class Builder {
       any |= bn.scale[a] != 0.0f;
     }
     bn.lo[3] = bn.scale[3] = 0.0f;
-    if (count == 2) return buildPair(depth, n, start, bn, any);
+    if (count == 2) return buildPair(depth, n, nbox, start, bn, any);
     Bins bins(nb);
     if (any) {
       if (count >= kParallelBinning) {
@@ -483,7 +524,7 @@ class Builder {
         }
       }
     }
-    const float area = n.box.halfArea();
+    const float area = nbox.halfArea();
     const float splitCost = kTraversalCost + (area > 0.0f ? bestCost / area : 0.0f);
     if (count <= kMaxLeaf && (bestAxis < 0 || splitCost >= float(count)))
       return makeLeaf(n, start, count);
@@ -527,7 +568,8 @@ class Builder {
   // them costs area(p) * 1 + area(q) * 1, the same float on every axis (a sum commutes), so the
   // sweep keeps the first such axis and the lower sphere's bin; the partition puts that sphere
   // first. Same tree (the build's hash is unchanged).
-  void buildPair(int depth, BNode& n, uint32_t start, const Binner& bn, bool any) {
+  void buildPair(int depth, BNode& n, const Aabb& nbox, uint32_t start, const Binner& bn,
+                 bool any) {
     PrimRef* p = refs_.get() + start;
     const simd::f4 c[2] = {p[0].centroid(), p[1].centroid()};
     int bin[2][4];
@@ -541,7 +583,7 @@ class Builder {
     const Box4 rbox{simd::zeroW(p[1 - low].b.lo), p[1 - low].b.hi};
     const float cost = axis >= 0 ? lbox.halfArea() * 1.0f + rbox.halfArea() * 1.0f : kInf;
     if (!(cost < kInf)) axis = -1;  // the sweep's `cost < bestCost` fails for inf and NaN
-    const float area = n.box.halfArea();
+    const float area = nbox.halfArea();
     const float splitCost = kTraversalCost + (area > 0.0f ? cost / area : 0.0f);
     if (axis < 0 || splitCost >= 2.0f) return makeLeaf(n, start, 2);
     if (low == 1) std::swap(p[0], p[1]);
@@ -557,9 +599,9 @@ class Builder {
 
   std::vector<uint32_t>& index_;
   uint32_t n_;
-  std::unique_ptr<PrimRef[]> refs_;
-  std::unique_ptr<BNode[]> nodes_;
-  std::unique_ptr<uint8_t[]> flags_;  // partitionParallel's sides, by position
+  BigArray<PrimRef> refs_;
+  BigArray<BNode> nodes_;
+  BigArray<uint8_t> flags_;  // partitionParallel's sides, by position
   SideBoxes bounds_;                  // the root's box (left) and centroid box (right)
  public:
   uint32_t nodeCount = 0;
@@ -600,13 +642,10 @@ class Collapser {
     }
     Node4& n = out_[self];
     for (int i = 0; i < 4; ++i) {
-      const Aabb box = i < nk ? bin_[kids[i]].box : Aabb{};  // empty: lo = +inf, hi = -inf
-      n.b[0][i] = box.lo.x;
-      n.b[1][i] = box.lo.y;
-      n.b[2][i] = box.lo.z;
-      n.b[3][i] = box.hi.x;
-      n.b[4][i] = box.hi.y;
-      n.b[5][i] = box.hi.z;
+      for (int a = 0; a < 3; ++a) {  // an empty child: lo = +inf, hi = -inf
+        n.b[a][i] = i < nk ? bin_[kids[i]].lo[a] : kInf;
+        n.b[3 + a][i] = i < nk ? bin_[kids[i]].hi[a] : -kInf;
+      }
       n.child[i] = i < nk ? codes[i] : kEmpty;
     }
     Result below[4];
@@ -661,7 +700,7 @@ Tree buildTree(const std::vector<SphereData>& spheres) {
   if (n == 0) return tree;
   tree.order.resize(n);
   Builder builder(spheres, tree.order);
-  const std::unique_ptr<BNode[]> bin = builder.build();
+  const BigArray<BNode> bin = builder.build();
   const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
   tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
   Collapser c(bin.get(), tree.nodes.data());
