@@ -1,7 +1,6 @@
 #include "backends/thesis/bvh_build.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
@@ -288,14 +287,12 @@ class Builder {
 
   // The binary nodes (root at 0), owned by the caller.
   BigArray<BNode> build() {
-    next_ = 1;
-    build(0, 0, 0, n_, bounds_.left, bounds_.right);
+    build(0, 0, 1, 0, n_, bounds_.left, bounds_.right);
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
       for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
     });
     refs_.reset();  // before the caller's collapse allocates the 4-wide nodes: a lower peak RSS
     flags_.reset();
-    nodeCount = next_.load();
     return std::move(nodes_);
   }
 
@@ -463,8 +460,13 @@ class Builder {
     });
   }
 
-  void build(int depth, uint32_t node, uint32_t start, uint32_t count, const Box4& box4,
-             const Box4& cbox4) {
+  // Builds node `node` over [start, start + count). A subtree of c spheres has at most 2c - 1
+  // nodes: the node's descendants get the indices from `free` on (its children at free and
+  // free + 1, then the left child's descendants, then the right's), so the numbering needs no
+  // shared counter (an atomic both threads bumped per node, on the cache line of the builder's
+  // pointers) and is the same on any thread count.
+  void build(int depth, uint32_t node, uint32_t free, uint32_t start, uint32_t count,
+             const Box4& box4, const Box4& cbox4) {
     BNode& n = nodes_[node];
     const Aabb nbox = box4.box();
     n.setBox(nbox);
@@ -483,7 +485,7 @@ class Builder {
       any |= bn.scale[a] != 0.0f;
     }
     bn.lo[3] = bn.scale[3] = 0.0f;
-    if (count == 2) return buildPair(depth, n, nbox, start, bn, any);
+    if (count == 2) return buildPair(depth, n, nbox, free, start, bn, any);
     Bins bins(nb);
     if (any) {
       if (count >= kParallelBinning) {
@@ -547,18 +549,20 @@ class Builder {
       boundsOf(start, mid, lbox, lcbox);
       boundsOf(start + mid, count - mid, rbox, rcbox);
     }
-    const uint32_t left = next_.fetch_add(2);
+    const uint32_t left = free, lfree = free + 2, rfree = free + 2 * mid;
     n.count = 0;
     n.start = 0;
     n.left = left;
     n.area = area;
     if (count >= kParallelBelow) {
       fork(
-          depth, [=, this] { build(depth + 1, left, start, mid, lbox, lcbox); },
-          [=, this] { build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox); });
+          depth, [=, this] { build(depth + 1, left, lfree, start, mid, lbox, lcbox); },
+          [=, this] {
+            build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox);
+          });
     } else {
-      build(depth + 1, left, start, mid, lbox, lcbox);
-      build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox);
+      build(depth + 1, left, lfree, start, mid, lbox, lcbox);
+      build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox);
     }
     setInner(node);
   }
@@ -568,8 +572,8 @@ class Builder {
   // them costs area(p) * 1 + area(q) * 1, the same float on every axis (a sum commutes), so the
   // sweep keeps the first such axis and the lower sphere's bin; the partition puts that sphere
   // first. Same tree (the build's hash is unchanged).
-  void buildPair(int depth, BNode& n, const Aabb& nbox, uint32_t start, const Binner& bn,
-                 bool any) {
+  void buildPair(int depth, BNode& n, const Aabb& nbox, uint32_t free, uint32_t start,
+                 const Binner& bn, bool any) {
     PrimRef* p = refs_.get() + start;
     const simd::f4 c[2] = {p[0].centroid(), p[1].centroid()};
     int bin[2][4];
@@ -587,14 +591,14 @@ class Builder {
     const float splitCost = kTraversalCost + (area > 0.0f ? cost / area : 0.0f);
     if (axis < 0 || splitCost >= 2.0f) return makeLeaf(n, start, 2);
     if (low == 1) std::swap(p[0], p[1]);
-    const uint32_t left = next_.fetch_add(2);
+    const uint32_t left = free;
     n.count = 0;
     n.start = 0;
     n.left = left;
     n.area = area;
     n.n4 = 1;  // two leaves
-    build(depth + 1, left, start, 1, lbox, Box4{c[low], c[low]});
-    build(depth + 1, left + 1, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
+    build(depth + 1, left, free + 2, start, 1, lbox, Box4{c[low], c[low]});
+    build(depth + 1, left + 1, free + 2, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
   }
 
   std::vector<uint32_t>& index_;
@@ -602,12 +606,7 @@ class Builder {
   BigArray<PrimRef> refs_;
   BigArray<BNode> nodes_;
   BigArray<uint8_t> flags_;  // partitionParallel's sides, by position
-  SideBoxes bounds_;                  // the root's box (left) and centroid box (right)
- public:
-  uint32_t nodeCount = 0;
-
- private:
-  std::atomic<uint32_t> next_{0};
+  SideBoxes bounds_;         // the root's box (left) and centroid box (right)
 };
 
 // The 4-wide nodes, in the depth-first order (a node, then its children's subtrees in turn) of
