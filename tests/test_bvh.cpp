@@ -191,24 +191,64 @@ TEST(Bvh, TreeIsValid) {
   EXPECT_TRUE(bvh::buildTree({}).nodes.empty());
 }
 
+namespace {
+
+// n random spheres, all but every 16th pulled into a cluster 1000 times smaller: the top nodes
+// split unevenly (one side far smaller than the other, in the parallel partition too).
+std::vector<SphereData> clusteredSpheres(int n, uint64_t seed) {
+  std::vector<SphereData> s = spheresOf(randomScene(n, seed, false));
+  const vec3 c0 = s[0].center;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (i % 16 != 0) {
+      s[i].center = c0 + (s[i].center - c0) * 1e-3f;
+      s[i].radius *= 1e-3f;
+    }
+  return s;
+}
+
+}  // namespace
+
 // The tree (nodes, boxes, leaf order) is the same whatever the number of threads builds it: the
-// image then cannot depend on it either. Above both parallel thresholds.
+// image then cannot depend on it either. Above every parallel threshold (binning, partition: 2^17
+// spheres; collapse), on random and on clustered spheres.
 TEST(Bvh, BuildIsTheSameOnAnyThreadCount) {
-  const std::vector<SphereData> spheres = spheresOf(randomScene(150000, 21, false));
-  auto buildOn = [&](int threads) {
-    bvh::Tree t;
+  for (const std::vector<SphereData>& spheres :
+       {spheresOf(randomScene(150000, 21, false)), clusteredSpheres(200000, 22)}) {
+    SCOPED_TRACE("n = " + std::to_string(spheres.size()));
+    auto buildOn = [&](int threads) {
+      bvh::Tree t;
 #ifdef TT_TSAN
-    (void)threads;  // the TSan build forks on std::thread, whatever the count
-    t = bvh::buildTree(spheres);
+      (void)threads;  // the TSan build forks on std::thread, whatever the count
+      t = bvh::buildTree(spheres);
 #else
-    const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);  // > cores
-    tbb::task_arena(threads).execute([&] { t = bvh::buildTree(spheres); });
+      const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 8);  // > cores
+      tbb::task_arena(threads).execute([&] { t = bvh::buildTree(spheres); });
 #endif
-    return t;
-  };
-  const bvh::Tree one = buildOn(1);
-  EXPECT_EQ(checkTree(one, spheres), 0);
-  for (int threads : {2, 8}) EXPECT_TRUE(sameTree(one, buildOn(threads))) << threads << " threads";
+      return t;
+    };
+    const bvh::Tree one = buildOn(1);
+    EXPECT_EQ(checkTree(one, spheres), 0);
+    for (int threads : {2, 8})
+      EXPECT_TRUE(sameTree(one, buildOn(threads))) << threads << " threads";
+  }
+}
+
+// The partitions the build may use (the block partition, the parallel one at every node size, the
+// build's own choice) leave the tree std::partition leaves (Partition::Reference, the build as it
+// was first written): every node, box and the leaf order the same, so the same images. Random,
+// clustered and coincident spheres, small and above the parallel thresholds.
+TEST(Bvh, EveryPartitionBuildsTheReferenceTree) {
+  std::vector<SphereData> same(20000, SphereData{vec3(1.0f, 2.0f, 3.0f), 1.0f});
+  for (size_t i = 0; i < same.size(); i += 3) same[i].center.x += float(i % 2);
+  for (const std::vector<SphereData>& spheres :
+       {spheresOf(randomScene(1000, 31, false)), spheresOf(randomScene(150000, 32, false)),
+        clusteredSpheres(200000, 33), same}) {
+    SCOPED_TRACE("n = " + std::to_string(spheres.size()));
+    const bvh::Tree reference = bvh::buildTree(spheres, bvh::Partition::Reference);
+    EXPECT_EQ(checkTree(reference, spheres), 0);
+    for (bvh::Partition p : {bvh::Partition::Block, bvh::Partition::Parallel, bvh::Partition::Auto})
+      EXPECT_TRUE(sameTree(reference, bvh::buildTree(spheres, p))) << "partition " << int(p);
+  }
 }
 
 namespace {

@@ -262,12 +262,16 @@ int kidsOf(const BNode* bin, uint32_t b, uint32_t kids[4]) {
 class Builder {
  public:
   // (The arrays are left uninitialised: every record is written once, in parallel.)
-  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
+  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index, Partition partition)
       : index_(index),
         n_(uint32_t(spheres.size())),
+        partition_(partition),
         refs_(bigArray<PrimRef>(spheres.size())),
         nodes_(bigArray<BNode>(2 * spheres.size())),
-        flags_(spheres.size() >= kParallelPartition ? bigArray<uint8_t>(spheres.size()) : nullptr) {
+        flags_(bigArray<uint8_t>(partition == Partition::Parallel ||
+                                         spheres.size() >= kParallelPartition
+                                     ? spheres.size()
+                                     : 0)) {
     bounds_ = reduceChunks(
         0, n_, SideBoxes{},
         [&](uint32_t i0, uint32_t i1, SideBoxes& acc) {  // left: the boxes, right: the centroids
@@ -401,6 +405,18 @@ class Builder {
       lk += m;
       rk += m;
     }
+  }
+
+  // The partition as it was first written (Partition::Reference): std::partition, its predicate
+  // growing the side's centroid box, a branch per sphere.
+  void partitionReference(uint32_t start, uint32_t count, const Split& sp, SideBoxes& sb) {
+    PrimRef* first = refs_.get() + start;
+    std::partition(first, first + count, [&](const PrimRef& r) {
+      const simd::f4 c = r.centroid();
+      const bool left = sp.left(c);
+      (left ? sb.left : sb.right).grow(c);
+      return left;
+    });
   }
 
   // The same pairs swapped in parallel: each chunk of a side marks its spheres' sides and counts
@@ -537,10 +553,23 @@ class Builder {
       for (int b = 0; b <= bestBin; ++b) mid += bins.count[bestAxis][b];
       const Split sp{&bn, bestAxis, bestBin};
       SideBoxes sb;
-      if (count >= kParallelPartition)
-        partitionParallel(start, count, mid, sp, sb);
-      else
-        partitionRange(start, count, mid, sp, sb);
+      switch (partition_) {
+        case Partition::Reference:
+          partitionReference(start, count, sp, sb);
+          break;
+        case Partition::Block:
+          partitionRange(start, count, mid, sp, sb);
+          break;
+        case Partition::Parallel:
+          partitionParallel(start, count, mid, sp, sb);
+          break;
+        case Partition::Auto:
+          if (count >= kParallelPartition)
+            partitionParallel(start, count, mid, sp, sb);
+          else
+            partitionRange(start, count, mid, sp, sb);
+          break;
+      }
       lcbox = sb.left;
       rcbox = sb.right;
       for (int b = 0; b < nb; ++b) (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
@@ -557,9 +586,7 @@ class Builder {
     if (count >= kParallelBelow) {
       fork(
           depth, [=, this] { build(depth + 1, left, lfree, start, mid, lbox, lcbox); },
-          [=, this] {
-            build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox);
-          });
+          [=, this] { build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox); });
     } else {
       build(depth + 1, left, lfree, start, mid, lbox, lcbox);
       build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox);
@@ -603,6 +630,7 @@ class Builder {
 
   std::vector<uint32_t>& index_;
   uint32_t n_;
+  Partition partition_;
   BigArray<PrimRef> refs_;
   BigArray<BNode> nodes_;
   BigArray<uint8_t> flags_;  // partitionParallel's sides, by position
@@ -691,14 +719,14 @@ void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out)
   });
 }
 
-Tree buildTree(const std::vector<SphereData>& spheres) {
+Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
   Tree tree;
   const size_t n = spheres.size();
   if (n >= (size_t(1) << (31 - kCountBits)))
     throw std::runtime_error("bvh: too many spheres for the leaf encoding");
   if (n == 0) return tree;
   tree.order.resize(n);
-  Builder builder(spheres, tree.order);
+  Builder builder(spheres, tree.order, partition);
   const BigArray<BNode> bin = builder.build();
   const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
   tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them

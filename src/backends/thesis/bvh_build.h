@@ -48,8 +48,14 @@ struct Tree {
 void gather(const std::vector<uint32_t>& order, const SphereData* in, SphereData* out);
 void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out);
 
+// How a node moves its spheres to its two sides. Every way leaves the spheres in the same order,
+// so the tree is the same (tested): Reference is std::partition, as the build was first written;
+// Block finds the spheres to swap in blocks, without a branch per sphere; Parallel swaps them in
+// parallel; Auto (the build's choice) is Parallel for nodes of 2^17 spheres and more, else Block.
+enum class Partition { Auto, Reference, Block, Parallel };
+
 // Builds the tree over `spheres`. Throws std::runtime_error when there are too many spheres for
 // the leaf encoding.
-Tree buildTree(const std::vector<SphereData>& spheres);
+Tree buildTree(const std::vector<SphereData>& spheres, Partition partition = Partition::Auto);
 
 }  // namespace tt::bvh
