@@ -9,10 +9,6 @@
 #include <thread>
 #include <type_traits>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #ifndef TT_TSAN
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -112,10 +108,10 @@ void fork(int depth, A a, B b) {
 #endif
 }
 
-// Uninitialised storage for n records of a trivial type, for the build's big arrays: 2 MB
-// aligned and advised as transparent huge pages (Linux; Embree's allocator does the same), so
-// that first touches fault 2 MB at a time rather than 4 KB (the faults were ~15% of the
-// 1M-sphere build).
+// Uninitialised storage for n records of a trivial type, for the build's big arrays (each is
+// written in parallel before it is read). (Advising them as transparent huge pages, as Embree's
+// allocator does, made the 1M-sphere build 5-10% faster in most runs but up to 6x slower in some
+// on this virtual machine, the kernel clearing fresh 2 MB pages: dropped.)
 struct FreeDeleter {
   void operator()(void* p) const { std::free(p); }
 };
@@ -125,14 +121,8 @@ using BigArray = std::unique_ptr<T[], FreeDeleter>;
 template <class T>
 BigArray<T> bigArray(size_t n) {
   static_assert(std::is_trivially_default_constructible_v<T>);
-  constexpr size_t kHuge = size_t(2) << 20;
-  const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
-  const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-  void* p = bytes < kHuge ? std::malloc(bytes) : std::aligned_alloc(kHuge, rounded);
+  void* p = std::malloc(std::max<size_t>(n * sizeof(T), 1));
   if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  if (bytes >= kHuge) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: the array is the same without
-#endif
   return BigArray<T>(static_cast<T*>(p));
 }
 
