@@ -73,7 +73,7 @@ constexpr int kStackSize = 256;
 // Asks for both cache lines of the node a child code names (nothing for a leaf): pushed children
 // are fetched while the nearer ones are traversed (at 1M spheres the node loads were over half of
 // the packet traversal's time). A hint only: the traversal and its answers are unchanged.
-inline void prefetchNode(const std::vector<Node4>& nodes, uint32_t code) {
+inline void prefetchNode(const bvh::Array<Node4>& nodes, uint32_t code) {
   if (isLeaf(code)) return;
   const char* p = reinterpret_cast<const char*>(&nodes[code]);
   __builtin_prefetch(p);
@@ -457,10 +457,10 @@ class BvhBackend final : public StructureBackend {
     return hit;
   }
 
-  std::vector<Node4> nodes_;
-  std::vector<SphereData> spheres_;  // in leaf order
-  std::vector<uint32_t> ids_;        // leaf order -> object id
-  std::vector<uint8_t> casts_;       // leaf order -> casts shadows
+  bvh::Array<Node4> nodes_;
+  bvh::Array<SphereData> spheres_;  // in leaf order
+  bvh::Array<uint32_t> ids_;        // leaf order -> object id
+  bvh::Array<uint8_t> casts_;       // leaf order -> casts shadows
   BvhStats stats_;
 };
 

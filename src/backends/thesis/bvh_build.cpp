@@ -252,7 +252,7 @@ int kidsOf(const BNode* bin, uint32_t b, uint32_t kids[4]) {
 class Builder {
  public:
   // (The arrays are left uninitialised: every record is written once, in parallel.)
-  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index, Partition partition)
+  Builder(const std::vector<SphereData>& spheres, Array<uint32_t>& index, Partition partition)
       : index_(index),
         n_(uint32_t(spheres.size())),
         partition_(partition),
@@ -618,7 +618,7 @@ class Builder {
     build(depth + 1, left + 1, free + 2, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
   }
 
-  std::vector<uint32_t>& index_;
+  Array<uint32_t>& index_;
   uint32_t n_;
   Partition partition_;
   BigArray<PrimRef> refs_;
@@ -697,13 +697,13 @@ class Collapser {
 
 }  // namespace
 
-void gather(const std::vector<uint32_t>& order, const SphereData* in, SphereData* out) {
+void gather(const Array<uint32_t>& order, const SphereData* in, SphereData* out) {
   parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
     for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
   });
 }
 
-void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out) {
+void gather(const Array<uint32_t>& order, const uint8_t* in, uint8_t* out) {
   parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
     for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
   });

@@ -4,16 +4,42 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include "backends/common/primitives.h"
 
 namespace tt::bvh {
 
+// A vector whose resize leaves new elements of a trivial type unset (default-, not
+// value-initialised): the build's and the backend's big arrays are written in parallel once sized,
+// where a resize first zeroed them serially (and took their page faults on one thread).
+template <class T>
+struct UninitAllocator : std::allocator<T> {
+  UninitAllocator() = default;
+  template <class U>
+  UninitAllocator(const UninitAllocator<U>&) noexcept {}
+  template <class U>
+  struct rebind {
+    using other = UninitAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+template <class T>
+using Array = std::vector<T, UninitAllocator<T>>;
+
 // 4-wide node: the boxes of four children as rows lo.x, lo.y, lo.z, hi.x, hi.y, hi.z (an unused
 // child has lo = +inf, hi = -inf and code kEmpty).
 struct alignas(64) Node4 {
-  Node4() {}  // fields unset: the build writes every one (no zeroing of a big array first)
   float b[6][4];
   uint32_t child[4];
 };
@@ -38,15 +64,15 @@ inline uint32_t leafCount(uint32_t c) {
 }
 
 struct Tree {
-  std::vector<Node4> nodes;     // root at 0; empty when there are no spheres
-  std::vector<uint32_t> order;  // leaf order -> sphere index
-  int depth = 0;                // Node4 levels
+  Array<Node4> nodes;     // root at 0; empty when there are no spheres
+  Array<uint32_t> order;  // leaf order -> sphere index
+  int depth = 0;          // Node4 levels
   size_t leaves = 0;
 };
 
 // out[i] = in[order[i]] for every i of order, in parallel (the backend's leaf-ordered copies).
-void gather(const std::vector<uint32_t>& order, const SphereData* in, SphereData* out);
-void gather(const std::vector<uint32_t>& order, const uint8_t* in, uint8_t* out);
+void gather(const Array<uint32_t>& order, const SphereData* in, SphereData* out);
+void gather(const Array<uint32_t>& order, const uint8_t* in, uint8_t* out);
 
 // How a node moves its spheres to its two sides. Every way leaves the spheres in the same order,
 // so the tree is the same (tested): Reference is std::partition, as the build was first written;
