@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 #endif
 
@@ -256,6 +257,11 @@ class Builder {
       : index_(index),
         n_(uint32_t(spheres.size())),
         partition_(partition),
+#ifdef TT_TSAN
+        threads_(1),
+#else
+        threads_(uint32_t(std::max(1, tbb::this_task_arena::max_concurrency()))),
+#endif
         refs_(bigArray<PrimRef>(spheres.size())),
         nodes_(bigArray<BNode>(2 * spheres.size())),
         flags_(bigArray<uint8_t>(partition == Partition::Parallel ||
@@ -553,8 +559,8 @@ class Builder {
         case Partition::Parallel:
           partitionParallel(start, count, mid, sp, sb);
           break;
-        case Partition::Auto:
-          if (count >= kParallelPartition)
+        case Partition::Auto:  // in parallel while fewer nodes this big than threads run at once
+          if (count >= kParallelPartition && uint64_t(count) * threads_ > n_)
             partitionParallel(start, count, mid, sp, sb);
           else
             partitionRange(start, count, mid, sp, sb);
@@ -621,6 +627,7 @@ class Builder {
   Array<uint32_t>& index_;
   uint32_t n_;
   Partition partition_;
+  uint32_t threads_;  // Auto's parallel partition: the tree is the same either way (tested)
   BigArray<PrimRef> refs_;
   BigArray<BNode> nodes_;
   BigArray<uint8_t> flags_;  // partitionParallel's sides, by position

@@ -77,7 +77,8 @@ void gather(const Array<uint32_t>& order, const uint8_t* in, uint8_t* out);
 // How a node moves its spheres to its two sides. Every way leaves the spheres in the same order,
 // so the tree is the same (tested): Reference is std::partition, as the build was first written;
 // Block finds the spheres to swap in blocks, without a branch per sphere; Parallel swaps them in
-// parallel; Auto (the build's choice) is Parallel for nodes of 2^17 spheres and more, else Block.
+// parallel; Auto (the build's choice) is Parallel for nodes of 2^17 spheres and more while fewer
+// nodes that big than threads are built at once (the root alone on 2 threads), else Block.
 enum class Partition { Auto, Reference, Block, Parallel };
 
 // Builds the tree over `spheres`. Throws std::runtime_error when there are too many spheres for
