@@ -1,16 +1,19 @@
 #include "backends/thesis/bvh_build.h"
 
 #include <algorithm>
-#include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #ifndef TT_TSAN
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 #endif
 
@@ -21,17 +24,30 @@ namespace tt::bvh {
 
 namespace {
 
-struct BNode {  // every field is set by the builder (no zeroing of the 2n-node array)
-  Aabb box;
-  uint32_t left, right;  // inner: children (node indices)
+// A binary node. Plain floats, not an Aabb (whose members start empty): `new BNode[2n]` then
+// writes nothing, where the Aabbs' initialisation was a serial pass over 2n nodes (88 MB at 1M
+// spheres) before the build. Every field is set by the builder.
+struct BNode {
+  float lo[3], hi[3];
   uint32_t start, count;  // leaf when count > 0: range of the index array
+  uint32_t left;          // inner: the children are left and left + 1 (node indices)
+  uint32_t n4;            // inner: the Node4s its collapse makes (see Collapser), 0 for a leaf
+  float area;             // inner: the box's halfArea() (the collapse compares the children's)
+  void setBox(const Aabb& b) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = b.lo[a];
+      hi[a] = b.hi[a];
+    }
+  }
 };
 
 constexpr int kBins = 16;
 constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
-constexpr uint32_t kParallelBinning = 1u << 17;  // nodes this big bin their spheres in parallel
-constexpr uint32_t kGrain = 1u << 14;            // spheres per task of a parallel loop
+constexpr uint32_t kParallelBinning = 1u << 17;    // nodes this big bin their spheres in parallel
+constexpr uint32_t kGrain = 1u << 14;              // spheres per task of a parallel loop
+constexpr uint32_t kParallelPartition = 1u << 17;  // nodes this big partition in parallel
+constexpr uint32_t kParallelCollapse = 1024;       // collapsed subtrees this big (Node4s) fork
 
 // The build's parallelism, as render/parallel.h does it: TBB, and in the ThreadSanitizer build
 // (TT_TSAN; Debian's libtbb is not built with TSan) std::thread for the top forks and plain loops
@@ -45,6 +61,31 @@ void parallelRange(uint32_t begin, uint32_t end, Fn fn) {
   tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain),
                     [&](const tbb::blocked_range<uint32_t>& r) { fn(r.begin(), r.end()); });
 #endif
+}
+
+// fn(i) for i in [0, n), each on any thread.
+template <class Fn>
+void parallelEach(uint32_t n, Fn fn) {
+#ifdef TT_TSAN
+  for (uint32_t i = 0; i < n; ++i) fn(i);
+#else
+  tbb::parallel_for(uint32_t(0), n, fn);
+#endif
+}
+
+// fn(i0, i1, acc) over chunks of kGrain from `init`, the chunks' results merged in chunk order:
+// the same result on any thread count even where merging is not associative (signed zeros and
+// NaNs under min/max).
+template <class T, class Fn, class Merge>
+T reduceChunks(uint32_t begin, uint32_t end, const T& init, Fn fn, Merge merge) {
+  const uint32_t chunks = (end - begin + kGrain - 1) / kGrain;
+  std::vector<T> part(chunks, init);
+  parallelEach(chunks, [&](uint32_t c) {
+    fn(begin + c * kGrain, std::min(end, begin + (c + 1) * kGrain), part[c]);
+  });
+  T acc = init;
+  for (const T& p : part) merge(acc, p);
+  return acc;
 }
 
 // a() and b() at once; `depth` (of the node that forks) bounds the threads of the TSan build.
@@ -66,6 +107,24 @@ void fork(int depth, A a, B b) {
   b();
   tg.wait();
 #endif
+}
+
+// Uninitialised storage for n records of a trivial type, for the build's big arrays (each is
+// written in parallel before it is read). (Advising them as transparent huge pages, as Embree's
+// allocator does, made the 1M-sphere build 5-10% faster in most runs but up to 6x slower in some
+// on this virtual machine, the kernel clearing fresh 2 MB pages: dropped.)
+struct FreeDeleter {
+  void operator()(void* p) const { std::free(p); }
+};
+template <class T>
+using BigArray = std::unique_ptr<T[], FreeDeleter>;
+
+template <class T>
+BigArray<T> bigArray(size_t n) {
+  static_assert(std::is_trivially_default_constructible_v<T>);
+  void* p = std::malloc(std::max<size_t>(n * sizeof(T), 1));
+  if (!p) throw std::bad_alloc();
+  return BigArray<T>(static_cast<T*>(p));
 }
 
 // A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
@@ -93,6 +152,32 @@ struct Box4 {
     simd::store(l, lo);
     simd::store(h, hi);
     return {vec3(l[0], l[1], l[2]), vec3(h[0], h[1], h[2])};
+  }
+};
+
+// Lanes of a where `take`, else those of b: a bitwise select, no floating-point operation.
+inline simd::f4 pick(bool take, simd::f4 a, simd::f4 b) {
+#if TT_SIMD_SSE
+  const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-int(take)));
+  return {_mm_or_ps(_mm_and_ps(m, a.v), _mm_andnot_ps(m, b.v))};
+#else
+  return take ? a : b;
+#endif
+}
+
+// The centroid boxes of a split's two sides, grown without a branch on the side (a partition's
+// side is a coin toss at the top levels). min(lo, lo) is lo: the side not taken is unchanged.
+struct SideBoxes {
+  Box4 left = Box4::empty(), right = Box4::empty();
+  void grow(bool l, simd::f4 c) {
+    left.lo = simd::min(left.lo, pick(l, c, left.lo));
+    left.hi = simd::max(left.hi, pick(l, c, left.hi));
+    right.lo = simd::min(right.lo, pick(l, right.lo, c));
+    right.hi = simd::max(right.hi, pick(l, right.hi, c));
+  }
+  void merge(const SideBoxes& o) {
+    left.grow(o.left);
+    right.grow(o.right);
   }
 };
 
@@ -138,36 +223,76 @@ struct PrimRef {
   }
 };
 
+// The children a binary node's Node4 gets: its two, then the inner child with the largest surface
+// opened (replaced by its first child, its second appended) until there are four or only leaves.
+// A root that is a leaf is its own one child. Returns the number of children.
+int kidsOf(const BNode* bin, uint32_t b, uint32_t kids[4]) {
+  if (bin[b].count > 0) {
+    kids[0] = b;
+    return 1;
+  }
+  int nk = 0;
+  kids[nk++] = bin[b].left;
+  kids[nk++] = bin[b].left + 1;
+  while (nk < 4) {
+    int best = -1;
+    float bestArea = -1.0f;
+    for (int i = 0; i < nk; ++i)
+      if (bin[kids[i]].count == 0 && bin[kids[i]].area > bestArea) {
+        best = i;
+        bestArea = bin[kids[i]].area;
+      }
+    if (best < 0) break;
+    const uint32_t open = kids[best];
+    kids[best] = bin[open].left;
+    kids[nk++] = bin[open].left + 1;
+  }
+  return nk;
+}
+
 class Builder {
  public:
   // (The arrays are left uninitialised: every record is written once, in parallel.)
-  Builder(const std::vector<SphereData>& spheres, std::vector<uint32_t>& index)
+  Builder(const std::vector<SphereData>& spheres, Array<uint32_t>& index, Partition partition)
       : index_(index),
         n_(uint32_t(spheres.size())),
-        refs_(new PrimRef[spheres.size()]),
-        nodes_(new BNode[2 * spheres.size()]) {
-    parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
-      for (uint32_t i = i0; i < i1; ++i) {
-        const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
-        float w;
-        std::memcpy(&w, &i, sizeof w);
-        refs_[i].b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
-        refs_[i].b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
-      }
-    });
+        partition_(partition),
+#ifdef TT_TSAN
+        threads_(1),
+#else
+        threads_(uint32_t(std::max(1, tbb::this_task_arena::max_concurrency()))),
+#endif
+        refs_(bigArray<PrimRef>(spheres.size())),
+        nodes_(bigArray<BNode>(2 * spheres.size())),
+        flags_(bigArray<uint8_t>(partition == Partition::Parallel ||
+                                         spheres.size() >= kParallelPartition
+                                     ? spheres.size()
+                                     : 0)) {
+    bounds_ = reduceChunks(
+        0, n_, SideBoxes{},
+        [&](uint32_t i0, uint32_t i1, SideBoxes& acc) {  // left: the boxes, right: the centroids
+          for (uint32_t i = i0; i < i1; ++i) {
+            const Aabb b = sphereBox(spheres[i].center, spheres[i].radius);
+            float w;
+            std::memcpy(&w, &i, sizeof w);
+            PrimRef& r = refs_[i];
+            r.b.lo = simd::set(b.lo.x, b.lo.y, b.lo.z, w);
+            r.b.hi = simd::set(b.hi.x, b.hi.y, b.hi.z);
+            acc.left.grow(r.b);
+            acc.right.grow(r.centroid());
+          }
+        },
+        [](SideBoxes& acc, const SideBoxes& o) { acc.merge(o); });
   }
 
   // The binary nodes (root at 0), owned by the caller.
-  std::unique_ptr<BNode[]> build() {
-    next_ = 1;
-    Box4 box = Box4::empty(), cbox = Box4::empty();
-    boundsOf(0, n_, box, cbox);
-    build(0, 0, 0, n_, box, cbox);
+  BigArray<BNode> build() {
+    build(0, 0, 1, 0, n_, bounds_.left, bounds_.right);
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
       for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
     });
     refs_.reset();  // before the caller's collapse allocates the 4-wide nodes: a lower peak RSS
-    nodeCount = next_.load();
+    flags_.reset();
     return std::move(nodes_);
   }
 
@@ -184,7 +309,18 @@ class Builder {
   void makeLeaf(BNode& n, uint32_t start, uint32_t count) {
     n.start = start;
     n.count = count;
-    n.left = n.right = 0;
+    n.left = 0;
+    n.n4 = 0;
+    n.area = 0.0f;
+  }
+
+  // An inner node whose children are built: the Node4s its collapse makes.
+  void setInner(uint32_t node) {
+    uint32_t kids[4];
+    const int nk = kidsOf(nodes_.get(), node, kids);
+    uint32_t n4 = 1;
+    for (int i = 0; i < nk; ++i) n4 += nodes_[kids[i]].n4;
+    nodes_[node].n4 = n4;
   }
 
   struct Binner {
@@ -198,6 +334,13 @@ class Builder {
       bin(c, b);
       return b[axis];
     }
+  };
+
+  // The chosen split: a sphere goes left when its centroid's bin on `axis` is <= `bin`.
+  struct Split {
+    const Binner* bn;
+    int axis, bin;
+    bool left(simd::f4 c) const { return bn->binOn(c, axis) <= bin; }
   };
 
   void binRange(const Binner& bn, uint32_t i0, uint32_t i1, Bins& bins) const {
@@ -214,10 +357,131 @@ class Builder {
     }
   }
 
-  void build(int depth, uint32_t node, uint32_t start, uint32_t count, const Box4& box4,
-             const Box4& cbox4) {
+  // Moves the spheres of [start, start + count) that go left before the others, in the very
+  // order std::partition leaves them: it swaps the j-th sphere from the left that belongs right
+  // with the j-th from the right that belongs left, and the left side's size `mid` is known from
+  // the bins, so both sides' misplaced spheres are found in blocks without a branch on the side
+  // (BlockQuicksort's idea; a mispredicted branch per sphere was half of the partition) and
+  // swapped pairwise. Grows the sides' centroid boxes.
+  void partitionRange(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
+                      SideBoxes& sb) {
+    PrimRef* p = refs_.get() + start;
+    constexpr uint32_t kBlock = 64;
+    uint32_t lbuf[kBlock], rbuf[kBlock];
+    uint32_t ln = 0, lk = 0, rn = 0, rk = 0;  // misplaced found in each side's block, and swapped
+    uint32_t li = 0, ri = count;              // still to scan: [li, mid) upwards, [mid, ri) down
+    for (;;) {
+      while (lk == ln && li < mid) {
+        ln = lk = 0;
+        const uint32_t e = std::min(mid, li + kBlock);
+        for (uint32_t i = li; i < e; ++i) {
+          const simd::f4 c = p[i].centroid();
+          const bool l = sp.left(c);
+          sb.grow(l, c);
+          lbuf[ln] = i;
+          ln += !l;
+        }
+        li = e;
+      }
+      while (rk == rn && ri > mid) {
+        rn = rk = 0;
+        const uint32_t e = ri - mid > kBlock ? ri - kBlock : mid;
+        for (uint32_t j = ri; j-- > e;) {
+          const simd::f4 c = p[j].centroid();
+          const bool l = sp.left(c);
+          sb.grow(l, c);
+          rbuf[rn] = j;
+          rn += l;
+        }
+        ri = e;
+      }
+      const uint32_t m = std::min(ln - lk, rn - rk);
+      if (m == 0) break;  // a side is done, and so the other (as many misplaced on each)
+      for (uint32_t k = 0; k < m; ++k) std::swap(p[lbuf[lk + k]], p[rbuf[rk + k]]);
+      lk += m;
+      rk += m;
+    }
+  }
+
+  // The partition as it was first written (Partition::Reference): std::partition, its predicate
+  // growing the side's centroid box, a branch per sphere.
+  void partitionReference(uint32_t start, uint32_t count, const Split& sp, SideBoxes& sb) {
+    PrimRef* first = refs_.get() + start;
+    std::partition(first, first + count, [&](const PrimRef& r) {
+      const simd::f4 c = r.centroid();
+      const bool left = sp.left(c);
+      (left ? sb.left : sb.right).grow(c);
+      return left;
+    });
+  }
+
+  // The same pairs swapped in parallel: each chunk of a side marks its spheres' sides and counts
+  // its misplaced ones; from the counts' prefix sums every left chunk finds the right-side
+  // partner of its first misplaced sphere and swaps its pairs. Side boxes merged in chunk order.
+  void partitionParallel(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
+                         SideBoxes& sb) {
+    PrimRef* p = refs_.get() + start;
+    uint8_t* goesLeft = flags_.get() + start;
+    const uint32_t nl = (mid + kGrain - 1) / kGrain, nr = (count - mid + kGrain - 1) / kGrain;
+    // Left chunk c: [c * kGrain, ...) clipped at mid; right chunk r: down from count - r * kGrain.
+    auto lo = [&](uint32_t c) {
+      if (c < nl) return c * kGrain;
+      const uint32_t down = (c - nl + 1) * kGrain;
+      return count - mid > down ? count - down : mid;
+    };
+    auto hi = [&](uint32_t c) {
+      return c < nl ? std::min(mid, (c + 1) * kGrain) : count - (c - nl) * kGrain;
+    };
+    std::vector<uint32_t> misplaced(nl + nr);
+    std::vector<SideBoxes> boxes(nl + nr);
+    parallelEach(nl + nr, [&](uint32_t c) {
+      uint32_t m = 0;
+      SideBoxes b;
+      const bool leftSide = c < nl;
+      for (uint32_t i = lo(c); i < hi(c); ++i) {
+        const simd::f4 ct = p[i].centroid();
+        const bool l = sp.left(ct);
+        b.grow(l, ct);
+        goesLeft[i] = l;
+        m += l != leftSide;
+      }
+      misplaced[c] = m;
+      boxes[c] = b;
+    });
+    for (const SideBoxes& b : boxes) sb.merge(b);
+    std::vector<uint32_t> rankOfRight(nr + 1, 0);  // misplaced right of the chunks before
+    for (uint32_t r = 0; r < nr; ++r) rankOfRight[r + 1] = rankOfRight[r] + misplaced[nl + r];
+    std::vector<uint32_t> rankOfLeft(nl, 0);
+    for (uint32_t c = 1; c < nl; ++c) rankOfLeft[c] = rankOfLeft[c - 1] + misplaced[c - 1];
+    parallelEach(nl, [&](uint32_t c) {
+      uint32_t todo = misplaced[c];
+      if (todo == 0) return;
+      const uint32_t rank = rankOfLeft[c];
+      const uint32_t r = uint32_t(std::upper_bound(rankOfRight.begin(), rankOfRight.end(), rank) -
+                                  rankOfRight.begin()) -
+                         1;
+      uint32_t j = hi(nl + r);  // one past the next right-side candidate, downwards
+      for (uint32_t skip = rank - rankOfRight[r]; skip > 0; skip -= goesLeft[j]) --j;
+      for (uint32_t i = lo(c); todo > 0; ++i) {
+        if (goesLeft[i]) continue;
+        do --j;
+        while (!goesLeft[j]);
+        std::swap(p[i], p[j]);
+        --todo;
+      }
+    });
+  }
+
+  // Builds node `node` over [start, start + count). A subtree of c spheres has at most 2c - 1
+  // nodes: the node's descendants get the indices from `free` on (its children at free and
+  // free + 1, then the left child's descendants, then the right's), so the numbering needs no
+  // shared counter (an atomic both threads bumped per node, on the cache line of the builder's
+  // pointers) and is the same on any thread count.
+  void build(int depth, uint32_t node, uint32_t free, uint32_t start, uint32_t count,
+             const Box4& box4, const Box4& cbox4) {
     BNode& n = nodes_[node];
-    n.box = box4.box();
+    const Aabb nbox = box4.box();
+    n.setBox(nbox);
     if (count <= 1) return makeLeaf(n, start, count);
     const Aabb cbox = cbox4.box();
 
@@ -233,24 +497,15 @@ class Builder {
       any |= bn.scale[a] != 0.0f;
     }
     bn.lo[3] = bn.scale[3] = 0.0f;
-    if (count == 2) return buildPair(depth, n, start, bn, any);
+    if (count == 2) return buildPair(depth, n, nbox, free, start, bn, any);
     Bins bins(nb);
     if (any) {
-#ifndef TT_TSAN
       if (count >= kParallelBinning) {
-        bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(start, start + count, kGrain), Bins(nb),
-            [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
-              binRange(bn, r.begin(), r.end(), acc);
-              return acc;
-            },
-            [](Bins x, const Bins& y) {
-              x.merge(y);
-              return x;
-            });
-      } else
-#endif
-      {
+        bins = reduceChunks(
+            start, start + count, Bins(nb),
+            [&](uint32_t i0, uint32_t i1, Bins& acc) { binRange(bn, i0, i1, acc); },
+            [](Bins& acc, const Bins& o) { acc.merge(o); });
+      } else {
         binRange(bn, start, start + count, bins);
       }
     }
@@ -283,45 +538,56 @@ class Builder {
         }
       }
     }
-    const float area = n.box.halfArea();
+    const float area = nbox.halfArea();
     const float splitCost = kTraversalCost + (area > 0.0f ? bestCost / area : 0.0f);
     if (count <= kMaxLeaf && (bestAxis < 0 || splitCost >= float(count)))
       return makeLeaf(n, start, count);
 
     uint32_t mid = 0;
     Box4 lbox = Box4::empty(), lcbox = Box4::empty(), rbox = Box4::empty(), rcbox = Box4::empty();
-    if (bestAxis >= 0) {
-      PrimRef* first = refs_.get() + start;
-      // The predicate also grows the side's centroid box (growing twice by one centroid, should
-      // std::partition test an element twice, changes nothing).
-      mid = uint32_t(std::partition(first, first + count,
-                                    [&](const PrimRef& r) {
-                                      const simd::f4 c = r.centroid();
-                                      const bool left = bn.binOn(c, bestAxis) <= bestBin;
-                                      (left ? lcbox : rcbox).grow(c);
-                                      return left;
-                                    }) -
-                     first);
+    if (bestAxis >= 0) {  // both sides hold spheres (the sweep skips empty ones)
+      for (int b = 0; b <= bestBin; ++b) mid += bins.count[bestAxis][b];
+      const Split sp{&bn, bestAxis, bestBin};
+      SideBoxes sb;
+      switch (partition_) {
+        case Partition::Reference:
+          partitionReference(start, count, sp, sb);
+          break;
+        case Partition::Block:
+          partitionRange(start, count, mid, sp, sb);
+          break;
+        case Partition::Parallel:
+          partitionParallel(start, count, mid, sp, sb);
+          break;
+        case Partition::Auto:  // in parallel while fewer nodes this big than threads run at once
+          if (count >= kParallelPartition && uint64_t(count) * threads_ > n_)
+            partitionParallel(start, count, mid, sp, sb);
+          else
+            partitionRange(start, count, mid, sp, sb);
+          break;
+      }
+      lcbox = sb.left;
+      rcbox = sb.right;
       for (int b = 0; b < nb; ++b) (b <= bestBin ? lbox : rbox).grow(bins.box[bestAxis][b]);
-    }
-    if (mid == 0 || mid == count) {  // every centroid in one place: split the range in half
+    } else {  // every centroid in one place: split the range in half
       mid = count / 2;
       boundsOf(start, mid, lbox, lcbox);
       boundsOf(start + mid, count - mid, rbox, rcbox);
     }
-    const uint32_t left = next_.fetch_add(2);
+    const uint32_t left = free, lfree = free + 2, rfree = free + 2 * mid;
     n.count = 0;
     n.start = 0;
     n.left = left;
-    n.right = left + 1;
+    n.area = area;
     if (count >= kParallelBelow) {
       fork(
-          depth, [=, this] { build(depth + 1, left, start, mid, lbox, lcbox); },
-          [=, this] { build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox); });
+          depth, [=, this] { build(depth + 1, left, lfree, start, mid, lbox, lcbox); },
+          [=, this] { build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox); });
     } else {
-      build(depth + 1, left, start, mid, lbox, lcbox);
-      build(depth + 1, left + 1, start + mid, count - mid, rbox, rcbox);
+      build(depth + 1, left, lfree, start, mid, lbox, lcbox);
+      build(depth + 1, left + 1, rfree, start + mid, count - mid, rbox, rcbox);
     }
+    setInner(node);
   }
 
   // Two spheres (a third of the nodes: most leaves hold one sphere) get the answer of the bins and
@@ -329,7 +595,8 @@ class Builder {
   // them costs area(p) * 1 + area(q) * 1, the same float on every axis (a sum commutes), so the
   // sweep keeps the first such axis and the lower sphere's bin; the partition puts that sphere
   // first. Same tree (the build's hash is unchanged).
-  void buildPair(int depth, BNode& n, uint32_t start, const Binner& bn, bool any) {
+  void buildPair(int depth, BNode& n, const Aabb& nbox, uint32_t free, uint32_t start,
+                 const Binner& bn, bool any) {
     PrimRef* p = refs_.get() + start;
     const simd::f4 c[2] = {p[0].centroid(), p[1].centroid()};
     int bin[2][4];
@@ -343,104 +610,127 @@ class Builder {
     const Box4 rbox{simd::zeroW(p[1 - low].b.lo), p[1 - low].b.hi};
     const float cost = axis >= 0 ? lbox.halfArea() * 1.0f + rbox.halfArea() * 1.0f : kInf;
     if (!(cost < kInf)) axis = -1;  // the sweep's `cost < bestCost` fails for inf and NaN
-    const float area = n.box.halfArea();
+    const float area = nbox.halfArea();
     const float splitCost = kTraversalCost + (area > 0.0f ? cost / area : 0.0f);
     if (axis < 0 || splitCost >= 2.0f) return makeLeaf(n, start, 2);
     if (low == 1) std::swap(p[0], p[1]);
-    const uint32_t left = next_.fetch_add(2);
+    const uint32_t left = free;
     n.count = 0;
     n.start = 0;
     n.left = left;
-    n.right = left + 1;
-    build(depth + 1, left, start, 1, lbox, Box4{c[low], c[low]});
-    build(depth + 1, left + 1, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
+    n.area = area;
+    n.n4 = 1;  // two leaves
+    build(depth + 1, left, free + 2, start, 1, lbox, Box4{c[low], c[low]});
+    build(depth + 1, left + 1, free + 2, start + 1, 1, rbox, Box4{c[1 - low], c[1 - low]});
   }
 
-  std::vector<uint32_t>& index_;
+  Array<uint32_t>& index_;
   uint32_t n_;
-  std::unique_ptr<PrimRef[]> refs_;
-  std::unique_ptr<BNode[]> nodes_;
- public:
-  uint32_t nodeCount = 0;
- private:
-  std::atomic<uint32_t> next_{0};
+  Partition partition_;
+  uint32_t threads_;  // Auto's parallel partition: the tree is the same either way (tested)
+  BigArray<PrimRef> refs_;
+  BigArray<BNode> nodes_;
+  BigArray<uint8_t> flags_;  // partitionParallel's sides, by position
+  SideBoxes bounds_;         // the root's box (left) and centroid box (right)
 };
 
+// The 4-wide nodes, in the depth-first order (a node, then its children's subtrees in turn) of
+// a sequential collapse: the binary nodes' Node4 counts (n4) place every subtree before it is
+// made, so subtrees are made in parallel.
 class Collapser {
  public:
-  Collapser(const BNode* bin, std::vector<Node4>& out) : bin_(bin), out_(out) {}
+  Collapser(const BNode* bin, Node4* out) : bin_(bin), out_(out) {}
 
-  // Returns the index of the Node4 made from binary node b, and the depth below it.
-  uint32_t collapse(uint32_t b, int depth) {
-    maxDepth_ = std::max(maxDepth_, depth);
+  struct Result {
+    int depth = 0;      // Node4 levels, this one included
+    size_t leaves = 0;  // leaf codes below
+  };
+
+  // Makes the Node4 of binary node b at out[self] and its subtrees after it; `level` counts
+  // the forks above (it bounds the TSan build's threads).
+  Result collapse(uint32_t b, uint32_t self, int level) const {
     uint32_t kids[4];
-    int nk = 0;
-    if (bin_[b].count > 0) {
-      kids[nk++] = b;  // a root that is a leaf
-    } else {
-      kids[nk++] = bin_[b].left;
-      kids[nk++] = bin_[b].right;
-      while (nk < 4) {  // open the inner child with the largest surface
-        int best = -1;
-        float bestArea = -1.0f;
-        for (int i = 0; i < nk; ++i)
-          if (bin_[kids[i]].count == 0 && bin_[kids[i]].box.halfArea() > bestArea) {
-            best = i;
-            bestArea = bin_[kids[i]].box.halfArea();
-          }
-        if (best < 0) break;
-        const uint32_t open = kids[best];
-        kids[best] = bin_[open].left;
-        kids[nk++] = bin_[open].right;
-      }
-    }
-    const uint32_t self = uint32_t(out_.size());
-    out_.emplace_back();
+    const int nk = kidsOf(bin_, b, kids);
     uint32_t codes[4];
+    Result r;
+    uint32_t next = self + 1;
     for (int i = 0; i < nk; ++i) {
       const BNode& k = bin_[kids[i]];
-      codes[i] = k.count > 0 ? leafCode(k.start, k.count) : collapse(kids[i], depth + 1);
-      if (k.count > 0) ++leaves_;
+      if (k.count > 0) {
+        codes[i] = leafCode(k.start, k.count);
+        ++r.leaves;
+      } else {
+        codes[i] = next;
+        next += k.n4;
+      }
     }
     Node4& n = out_[self];
     for (int i = 0; i < 4; ++i) {
-      const Aabb box = i < nk ? bin_[kids[i]].box : Aabb{};  // empty: lo = +inf, hi = -inf
-      n.b[0][i] = box.lo.x;
-      n.b[1][i] = box.lo.y;
-      n.b[2][i] = box.lo.z;
-      n.b[3][i] = box.hi.x;
-      n.b[4][i] = box.hi.y;
-      n.b[5][i] = box.hi.z;
+      for (int a = 0; a < 3; ++a) {  // an empty child: lo = +inf, hi = -inf
+        n.b[a][i] = i < nk ? bin_[kids[i]].lo[a] : kInf;
+        n.b[3 + a][i] = i < nk ? bin_[kids[i]].hi[a] : -kInf;
+      }
       n.child[i] = i < nk ? codes[i] : kEmpty;
     }
-    return self;
+    Result below[4];
+    auto kid = [&](int i) {
+      if (!isLeaf(codes[i])) below[i] = collapse(kids[i], codes[i], level + 1);
+    };
+    if (next - self >= kParallelCollapse && nk > 1) {
+      fork(
+          level,
+          [&] {
+            for (int i = 0; i < nk / 2; ++i) kid(i);
+          },
+          [&] {
+            for (int i = nk / 2; i < nk; ++i) kid(i);
+          });
+    } else {
+      for (int i = 0; i < nk; ++i) kid(i);
+    }
+    int deepest = 0;
+    for (int i = 0; i < nk; ++i) {
+      deepest = std::max(deepest, below[i].depth);
+      r.leaves += below[i].leaves;
+    }
+    r.depth = 1 + deepest;
+    return r;
   }
-  int maxDepth() const { return maxDepth_; }
-  size_t leaves() const { return leaves_; }
 
  private:
   const BNode* bin_;
-  std::vector<Node4>& out_;
-  int maxDepth_ = 0;
-  size_t leaves_ = 0;
+  Node4* out_;
 };
 
 }  // namespace
 
-Tree buildTree(const std::vector<SphereData>& spheres) {
+void gather(const Array<uint32_t>& order, const SphereData* in, SphereData* out) {
+  parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
+    for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
+  });
+}
+
+void gather(const Array<uint32_t>& order, const uint8_t* in, uint8_t* out) {
+  parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
+    for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
+  });
+}
+
+Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
   Tree tree;
   const size_t n = spheres.size();
   if (n >= (size_t(1) << (31 - kCountBits)))
     throw std::runtime_error("bvh: too many spheres for the leaf encoding");
   if (n == 0) return tree;
   tree.order.resize(n);
-  Builder builder(spheres, tree.order);
-  const std::unique_ptr<BNode[]> bin = builder.build();
-  tree.nodes.reserve(builder.nodeCount / 2 + 1);
-  Collapser c(bin.get(), tree.nodes);
-  c.collapse(0, 1);
-  tree.depth = c.maxDepth();
-  tree.leaves = c.leaves();
+  Builder builder(spheres, tree.order, partition);
+  const BigArray<BNode> bin = builder.build();
+  const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
+  tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
+  Collapser c(bin.get(), tree.nodes.data());
+  const Collapser::Result r = c.collapse(0, 0, 0);
+  tree.depth = r.depth;
+  tree.leaves = r.leaves;
   return tree;
 }
 
