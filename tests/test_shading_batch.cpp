@@ -6,6 +6,7 @@
 // path on (and off where a batch it needs is off).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "conformance_support.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
+#include "render/shading.h"
 #include "render/tracer.h"
 #include "render_support.h"
 #include "scene/loader.h"
@@ -128,6 +130,111 @@ TEST(ShadingBatch, SameImageOnARandomField) {
     if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;  // slow here
     expectSame(scene, "random " + join(backend), small(backend));
   }
+}
+
+// loadShadePoints against the scalar path point by point: every tile of a frame's primary hits,
+// each lane's row, object, material terms and receive flag, and its surface point, normal and
+// offset origin bit for bit as surfacePointInto gives them; the padding lanes as zeros. The
+// scenes give both kinds of sixteen-lane group (one object in all lanes: whole-lane stores;
+// several: lane by lane), precise spheres and an offset the lanes leave to surfacePointInto.
+TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
+  const auto bits = [](float v) { return std::bit_cast<uint32_t>(v); };
+  struct Case {
+    Scene scene;
+    std::vector<std::string> sets;
+  };
+  std::vector<Case> cases;
+  for (const char* name : {"scene1.xml", "scene3.xml", "stress_floor.xml"})
+    cases.push_back({load(name), {}});
+  cases.push_back({load("scene2.xml"), {"offset.method=ulp"}});
+  cases.push_back({bench::makeRandomScene(2000, 4, 11), {"hierarchy.type=bvh"}});
+  int uniform = 0, mixed = 0;
+  for (const Case& c : cases) {
+    Config config;
+    for (const std::string& s : c.sets) {
+      const auto kv = util::splitKeyValue(s);
+      config.set(kv->key, kv->value);
+    }
+    const Pipeline p(c.scene, config);
+    const Scene& scene = p.scene();
+    const RenderSettings& s = p.settings();
+    const CameraFrame cam(scene.camera, 160, 120);
+    ShadePoints pts;
+    for (int y0 = 0; y0 < 120; y0 += 16)
+      for (int x0 = 0; x0 < 160; x0 += 16) {
+        std::vector<Ray> rays;
+        for (int y = y0; y < std::min(y0 + 16, 120); ++y)
+          for (int x = x0; x < x0 + 16; ++x) rays.push_back(cam.primary(x, y));
+        const int n = int(rays.size());
+        std::vector<Hit> hits(rays.size());
+        bool found[kMaxShadePoints];
+        for (int i = 0; i < n; ++i)
+          found[i] = p.backend().intersect(rays[size_t(i)], hits[size_t(i)]);
+        loadShadePoints(scene, s, rays.data(), hits.data(), found, n, pts);
+        const std::string at =
+            join(c.sets) + " tile " + std::to_string(x0) + "," + std::to_string(y0);
+        int k = 0;
+        for (int i = 0; i < n; ++i) {
+          if (!found[i]) continue;
+          ASSERT_LT(k, pts.n) << at;
+          ASSERT_EQ(pts.index[k], i) << at;
+          const uint32_t object = hits[size_t(i)].object;
+          SurfacePoint sp;
+          surfacePointInto(scene, s.sphereMethod, s.offset, s.offsetEpsilon, rays[size_t(i)],
+                           hits[size_t(i)], sp);
+          const Material& m = *sp.material;
+          EXPECT_EQ(pts.object[k], object) << at;
+          EXPECT_EQ(pts.receive[k], int32_t(s.shadows && receivesShadow(scene, object))) << at;
+          const float want[] = {sp.p.x,
+                                sp.p.y,
+                                sp.p.z,
+                                sp.normal.x,
+                                sp.normal.y,
+                                sp.normal.z,
+                                sp.leave.x,
+                                sp.leave.y,
+                                sp.leave.z,
+                                rays[size_t(i)].dir.x,
+                                rays[size_t(i)].dir.y,
+                                rays[size_t(i)].dir.z,
+                                m.ambient.r,
+                                m.ambient.g,
+                                m.ambient.b,
+                                m.diffuse.r,
+                                m.diffuse.g,
+                                m.diffuse.b,
+                                m.specular.r,
+                                m.specular.g,
+                                m.specular.b,
+                                m.shininess,
+                                m.reflection};
+          const float got[] = {pts.px[k], pts.py[k],        pts.pz[k],        pts.nx[k], pts.ny[k],
+                               pts.nz[k], pts.ox[k],        pts.oy[k],        pts.oz[k], pts.vx[k],
+                               pts.vy[k], pts.vz[k],        pts.ar[k],        pts.ag[k], pts.ab[k],
+                               pts.dr[k], pts.dg[k],        pts.db[k],        pts.sr[k], pts.sg[k],
+                               pts.sb[k], pts.shininess[k], pts.reflection[k]};
+          for (size_t f = 0; f < std::size(want); ++f)
+            EXPECT_EQ(bits(got[f]), bits(want[f])) << at << " lane " << k << " field " << f;
+          ++k;
+        }
+        EXPECT_EQ(pts.n, k) << at;
+        EXPECT_EQ(pts.padded, (k + kShadeLanes - 1) / kShadeLanes * kShadeLanes) << at;
+        for (int j = k; j < pts.padded; ++j) {
+          EXPECT_EQ(pts.index[j], -1) << at;
+          EXPECT_EQ(pts.receive[j], 0) << at;
+          EXPECT_EQ(pts.reflection[j], 0.0f) << at;
+          EXPECT_EQ(pts.px[j], 0.0f) << at;
+        }
+        for (int k0 = 0; k0 < pts.n; k0 += kSurfaceLanes) {
+          bool same = true;
+          for (int j = k0; j < std::min(k0 + kSurfaceLanes, pts.n); ++j)
+            same = same && pts.object[j] == pts.object[k0];
+          ++(same ? uniform : mixed);
+        }
+      }
+  }
+  EXPECT_GT(uniform, 0);  // both kinds of group were loaded
+  EXPECT_GT(mixed, 0);
 }
 
 TEST(ShadingBatch, TheSwitchTurnsTheLanePathOnWhereItsBatchesAreOn) {

@@ -20,9 +20,72 @@ void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* ray
                      const bool* found, int n, ShadePoints& out) {
   assert(n <= kMaxShadePoints);
   const bool lanes = s.offset == OffsetMethod::ErrorBound, shadows = s.shadows;
-  HitLanes L;
+  int count = 0;  // the found points' rows, in order (without a branch per point)
+  for (int i = 0; i < n; ++i) out.index[count] = i, count += int(found[i]);
+  HitLanes L{};
   int single[kSurfaceLanes], singles = 0;  // lanes surfacePointInto fills (precise spheres)
-  const auto flush = [&](int k0) {         // L's lanes into out's lanes k0..k0 + 15
+  uint32_t last = UINT32_MAX;  // neighbouring points mostly hit one object: its lookups once
+  struct {
+    Color ambient, diffuse, specular;
+    float shininess, reflection;
+  } m{};  // the material's terms copied, so that the stores into `out` cannot alias them
+  int32_t receive = 0;
+  HitShape shape{};
+  const auto lookup = [&](uint32_t object) {
+    if (object == last) return;
+    last = object;
+    const Material& mat = scene.materials[scene.materialOf(object)];
+    m = {mat.ambient, mat.diffuse, mat.specular, mat.shininess, mat.reflection};
+    receive = shadows && receivesShadow(scene, object);
+    shape = hitShape(scene, s.sphereMethod, object);
+  };
+  // Sixteen points at a time (lanes k0..k0 + 15; those past count are padding, rewritten below).
+  for (int k0 = 0; k0 < count; k0 += kSurfaceLanes) {
+    const int nk = std::min(kSurfaceLanes, count - k0);
+    int32_t same = 1;
+    for (int j = 0; j < nk; ++j) {  // the rays and t: addHitLane's values
+      const int i = out.index[k0 + j];
+      const Ray& r = rays[i];
+      L.ox[j] = r.org.x, L.oy[j] = r.org.y, L.oz[j] = r.org.z;
+      L.dx[j] = r.dir.x, L.dy[j] = r.dir.y, L.dz[j] = r.dir.z;
+      L.t[j] = hits[i].t;
+      out.object[k0 + j] = hits[i].object;
+      same &= int32_t(hits[i].object == out.object[k0]);
+    }
+    L.n = nk;
+    singles = 0;
+    if (same) {  // one object in every lane (the common case): its terms as whole-lane stores
+      lookup(out.object[k0]);
+      const auto fill = [](auto* a, auto v) { std::fill_n(a, kSurfaceLanes, v); };
+      fill(out.receive + k0, receive);
+      fill(out.ar + k0, m.ambient.r), fill(out.ag + k0, m.ambient.g),
+          fill(out.ab + k0, m.ambient.b);
+      fill(out.dr + k0, m.diffuse.r), fill(out.dg + k0, m.diffuse.g),
+          fill(out.db + k0, m.diffuse.b);
+      fill(out.sr + k0, m.specular.r), fill(out.sg + k0, m.specular.g);
+      fill(out.sb + k0, m.specular.b);
+      fill(out.shininess + k0, m.shininess), fill(out.reflection + k0, m.reflection);
+      fill(L.cx, shape.cx), fill(L.cy, shape.cy), fill(L.cz, shape.cz), fill(L.r, shape.r);
+      fill(L.qx, shape.qx), fill(L.qy, shape.qy), fill(L.qz, shape.qz);
+      fill(L.plane, shape.plane);
+      if (!shape.lanes || !lanes) [[unlikely]]
+        for (int j = 0; j < nk; ++j) single[singles++] = j;
+    } else {
+      for (int j = 0; j < nk; ++j) {
+        const int k = k0 + j;
+        lookup(out.object[k]);
+        out.receive[k] = receive;
+        out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
+        out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
+        out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
+        out.shininess[k] = m.shininess;
+        out.reflection[k] = m.reflection;
+        L.cx[j] = shape.cx, L.cy[j] = shape.cy, L.cz[j] = shape.cz, L.r[j] = shape.r;
+        L.qx[j] = shape.qx, L.qy[j] = shape.qy, L.qz[j] = shape.qz, L.plane[j] = shape.plane;
+        if (!shape.lanes || !lanes) [[unlikely]]
+          single[singles++] = j;
+      }
+    }
     if (lanes) {
       padHitLanes(L);
       surfaceLanes(L);
@@ -32,53 +95,20 @@ void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* ray
       std::copy_n(L.lx, kSurfaceLanes, out.ox + k0), std::copy_n(L.ly, kSurfaceLanes, out.oy + k0);
       std::copy_n(L.lz, kSurfaceLanes, out.oz + k0);
     }
-    for (int j = 0; j < singles; ++j) {
-      const int k = k0 + single[j], i = out.index[k];
+    std::copy_n(L.dx, kSurfaceLanes, out.vx + k0), std::copy_n(L.dy, kSurfaceLanes, out.vy + k0);
+    std::copy_n(L.dz, kSurfaceLanes, out.vz + k0);  // the ray directions (lanes past nk: padding)
+    for (int jj = 0; jj < singles; ++jj) {
+      const int k = k0 + single[jj], i = out.index[k];
       SurfacePoint sp;
       surfacePointInto(scene, s.sphereMethod, s.offset, s.offsetEpsilon, rays[i], hits[i], sp);
       out.px[k] = sp.p.x, out.py[k] = sp.p.y, out.pz[k] = sp.p.z;
       out.nx[k] = sp.normal.x, out.ny[k] = sp.normal.y, out.nz[k] = sp.normal.z;
       out.ox[k] = sp.leave.x, out.oy[k] = sp.leave.y, out.oz[k] = sp.leave.z;
     }
-    L.n = singles = 0;
-  };
-  int k = 0;
-  uint32_t last = UINT32_MAX;  // neighbouring points mostly hit one object: its lookups once
-  struct {
-    Color ambient, diffuse, specular;
-    float shininess, reflection;
-  } m{};  // the material's terms copied, so that the stores into `out` cannot alias them
-  int32_t receive = 0;
-  HitShape shape{};
-  for (int i = 0; i < n; ++i) {
-    if (!found[i]) continue;
-    const uint32_t object = hits[i].object;
-    if (object != last) {
-      last = object;
-      const Material& mat = scene.materials[scene.materialOf(object)];
-      m = {mat.ambient, mat.diffuse, mat.specular, mat.shininess, mat.reflection};
-      receive = shadows && receivesShadow(scene, object);
-      shape = hitShape(scene, s.sphereMethod, object);
-    }
-    const vec3 v = rays[i].dir;
-    out.index[k] = i;
-    out.object[k] = object;
-    out.receive[k] = receive;
-    out.vx[k] = v.x, out.vy[k] = v.y, out.vz[k] = v.z;
-    out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
-    out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
-    out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
-    out.shininess[k] = m.shininess;
-    out.reflection[k] = m.reflection;
-    if (!shape.lanes || !lanes) [[unlikely]]
-      single[singles++] = L.n;
-    addHitLane(L, rays[i], hits[i], shape);
-    ++k;
-    if (L.n == kSurfaceLanes) flush(k - kSurfaceLanes);
   }
-  if (L.n) flush(k - L.n);
-  out.n = k;
-  out.padded = (k + kShadeLanes - 1) / kShadeLanes * kShadeLanes;
+  int k = count;
+  out.n = count;
+  out.padded = (count + kShadeLanes - 1) / kShadeLanes * kShadeLanes;
   for (; k < out.padded; ++k) {  // finite inputs, results dropped
     out.index[k] = -1, out.object[k] = 0, out.receive[k] = 0;
     out.px[k] = out.py[k] = out.pz[k] = out.nx[k] = out.ny[k] = out.nz[k] = 0.0f;
