@@ -153,9 +153,11 @@ static bool allFinite(const Color* c, int n) {
 static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& s, Image& img,
                        int x0, int y0) {
   const int x1 = std::min(x0 + kTile, img.width()), y1 = std::min(y0 + kTile, img.height());
-  Ray rays[kTile * kTile];
-  Hit hits[kTile * kTile];
-  bool found[kTile * kTile];
+  static_assert(kTile * kTile <= kMaxShadePoints);
+  Tracer::TileRays& buffers = tracer.tileRays();
+  Ray* rays = buffers.rays;
+  Hit* hits = buffers.hits;
+  bool* found = buffers.found;
   const int n = tileRays(cam, s.cameraSteps, x0, y0, x1, y1, rays);
   tracer.tracePrimary(rays, hits, found, n);
   TileBatch& batch = tracer.tileBatch();

@@ -450,16 +450,24 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
   lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
   if (b.shadows) laneShadows(L.points, L.terms, b.shadow, true);
   size_t m = 0;
+  const ShadePoints& P = L.points;
+  // Per primary lane: whether it has a reflection ray and the colour that ray brings back
+  // (reflectBatched's: the background where it hits nothing).
+  int32_t* __restrict has = L.hasReflection;
+  float* __restrict rcr = L.rr;
+  float* __restrict rcg = L.rg;
+  float* __restrict rcb = L.rb;
+  std::fill_n(has, P.padded, 0);
   if (b.reflections) {  // traceTileReflections' rays, their directions in lanes
-    const ShadePoints& P = L.points;
     alignas(64) float rx[kMaxShadePoints], ry[kMaxShadePoints], rz[kMaxShadePoints];
+    alignas(64) int lane[kMaxShadePoints];  // per reflection ray: its primary lane
     reflectLanes(P, rx, ry, rz);
-    b.reflSlot.assign(size_t(n), -1);
     b.reflRays.resize(size_t(P.n));  // at most
     for (int k = 0; k < P.n; ++k) {
       const int i = P.index[k];
       if (!reflects(P.reflection[k], 0, hits[i].t)) continue;
-      b.reflSlot[size_t(i)] = int(m);
+      has[k] = 1;
+      lane[m] = k;
       Ray& r = b.reflRays[m++];
       r.org = vec3(P.ox[k], P.oy[k], P.oz[k]);
       r.dir = vec3(rx[k], ry[k], rz[k]);
@@ -474,37 +482,42 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
     if (b.shadows) laneShadows(L.reflPoints, L.reflTerms, b.reflShadow, b.reflectedShadows);
     phongLanes(scene, L.reflTerms, L.reflPoints);
-    L.reflColor.assign(m, scene.background);
+    std::fill_n(rcr, P.padded, scene.background.r);
+    std::fill_n(rcg, P.padded, scene.background.g);
+    std::fill_n(rcb, P.padded, scene.background.b);
     const ShadePoints& R = L.reflPoints;
-    L.reflLane.assign(m, -1);
-    for (int k = 0; k < R.n; ++k) {
-      L.reflColor[size_t(R.index[k])] = Color(R.cr[k], R.cg[k], R.cb[k]);
-      L.reflLane[size_t(R.index[k])] = k;
-    }
-  }
-  phongLanes(scene, L.terms, L.points);
-  L.color.assign(size_t(n), scene.background);
-  const ShadePoints& P = L.points;
-  const ShadePoints& R = L.reflPoints;
-  const bool deeper = f_.settings.reflectionDepth > 1;
-  for (int k = 0; k < P.n; ++k) {
-    const size_t i = size_t(P.index[k]);
-    Color c(P.cr[k], P.cg[k], P.cb[k]);
-    const int j = b.reflections ? b.reflSlot[i] : -1;
-    if (j >= 0) {  // reflectBatched: the reflected point's colour, and its own reflection
-      Color& rc = L.reflColor[size_t(j)];
-      const int r = L.reflLane[size_t(j)];  // the reflected point's lane, -1: none
-      const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
-      if (deeper && r >= 0 && reflects(R.reflection[r], 1, travelled)) {
+    const bool deeper = f_.settings.reflectionDepth > 1;
+    for (int r = 0; r < R.n; ++r) {  // the reflected points' colours into their primary lanes
+      const int j = R.index[r], k = lane[j];
+      Color rc(R.cr[r], R.cg[r], R.cb[r]);
+      const float travelled = hits[P.index[k]].t + b.reflHits[size_t(j)].t;
+      if (deeper && reflects(R.reflection[r], 1, travelled)) {  // its own reflection, singly
         SurfacePoint rsp;  // what traceReflection reads of it: the normal and the origin
         rsp.normal = vec3(R.nx[r], R.ny[r], R.nz[r]);
         rsp.leave = vec3(R.ox[r], R.oy[r], R.oz[r]);
         rc += R.reflection[r] * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
       }
-      c += P.reflection[k] * rc;
+      rcr[k] = rc.r, rcg[k] = rc.g, rcb[k] = rc.b;
     }
-    L.color[i] = c;
   }
+  phongLanes(scene, L.terms, L.points);
+  // shade(): the lights' sum plus reflection * the reflected colour, in lanes (the same float
+  // operations as Color's: c + (reflection * rc) per channel)
+  alignas(64) float fr[kMaxShadePoints], fg[kMaxShadePoints], fb[kMaxShadePoints];
+  for (int k = 0; k < P.padded; ++k) {
+    const bool h = has[k] != 0;
+    fr[k] = h ? P.cr[k] + P.reflection[k] * rcr[k] : P.cr[k];
+    fg[k] = h ? P.cg[k] + P.reflection[k] * rcg[k] : P.cg[k];
+    fb[k] = h ? P.cb[k] + P.reflection[k] * rcb[k] : P.cb[k];
+  }
+  L.color.resize(size_t(n));
+  Color* color = L.color.data();
+  if (P.n == n) {  // every ray hit: lane k is pixel k
+    for (int k = 0; k < n; ++k) color[k] = Color(fr[k], fg[k], fb[k]);
+    return;
+  }
+  std::fill_n(color, n, scene.background);
+  for (int k = 0; k < P.n; ++k) color[P.index[k]] = Color(fr[k], fg[k], fb[k]);
 }
 
 }  // namespace tt

@@ -90,8 +90,10 @@ struct TileBatch {
   struct Lanes {
     ShadePoints points, reflPoints;
     LightLanes terms, reflTerms;
-    std::vector<Color> reflColor, color;
-    std::vector<int> reflLane;  // per reflection ray: its point's lane in reflPoints, -1 none
+    std::vector<Color> color;
+    // per primary lane: whether it has a reflection ray, and the colour that ray brings back
+    alignas(64) int32_t hasReflection[kMaxShadePoints];
+    alignas(64) float rr[kMaxShadePoints], rg[kMaxShadePoints], rb[kMaxShadePoints];
   };
   std::unique_ptr<Lanes> lane;
   bool shaded = false;
@@ -123,6 +125,14 @@ class Tracer {
   // Pixel i of a traced tile batch.
   Color shadeTile(const TileBatch& batch, int i, const Ray& ray, const Hit& hit, bool found);
   RenderStats& stats() { return stats_; }
+  // A tile's primary rays, hits and flags (renderTile), kept from tile to tile: every entry is
+  // written before it is read (tileRays, intersectMany), so no tile pays their initialisation.
+  struct TileRays {
+    Ray rays[kMaxShadePoints];
+    Hit hits[kMaxShadePoints];
+    bool found[kMaxShadePoints];
+  };
+  TileRays& tileRays() { return *tileRays_; }
 
  private:
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
@@ -153,6 +163,7 @@ class Tracer {
   TraceCounters counters_;
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
   TileBatch batch_;
+  std::unique_ptr<TileRays> tileRays_ = std::make_unique<TileRays>();
 };
 
 }  // namespace tt
