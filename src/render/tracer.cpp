@@ -365,10 +365,14 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
 }
 
 void Tracer::traceShadows(ShadowBatch& batch) {
-  bool* blocked = batch.blocked.reserve(batch.rays.size());
-  if (!batch.rays.empty()) {
+  traceShadows(batch, batch.rays.size());
+}
+
+void Tracer::traceShadows(ShadowBatch& batch, size_t count) {
+  bool* blocked = batch.blocked.reserve(count);
+  if (count > 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    f_.backend.occludedMany(batch.rays.data(), blocked, int(batch.rays.size()), &counters_);
+    f_.backend.occludedMany(batch.rays.data(), blocked, int(count), &counters_);
     stats_.shadowSeconds += secondsSince(t0);
   }
   takeCounters();
@@ -397,28 +401,32 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
     for (int k = 0; k < pts.padded; ++k) any |= int32_t(state[k] == kLaneNeedsShadowRay);
     return any != 0;
   };
-  batch.rays.clear();
+  // The rays in batch.rays[0, count): each lane's ray is written and kept only if the lane needs
+  // it (no branch per lane); the vector is sized once for every light's lanes.
+  if (batch.rays.size() < nl * size_t(kMaxShadePoints))
+    batch.rays.resize(nl * size_t(kMaxShadePoints));
+  Ray* __restrict rays = batch.rays.data();
+  size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
     if (!needs(li)) continue;
     const size_t base = li * size_t(kMaxShadePoints);
     const int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
-      if (state[k] != kLaneNeedsShadowRay) continue;
-      Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
+      Ray& r = rays[count];
       r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
       r.dir =
           vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
       r.tMin = 0.0f;
       r.tMax = terms.d[base + size_t(k)];
+      count += size_t(state[k] == kLaneNeedsShadowRay);
     }
   }
-  const size_t count = batch.rays.size();
   if (batched) {
-    traceShadows(batch);
+    traceShadows(batch, count);
   } else {
     bool* blocked = batch.blocked.reserve(count);
     const auto t0 = profileStart(f_.settings.profile);
-    for (size_t j = 0; j < count; ++j) blocked[j] = f_.backend.occluded(batch.rays[j], &counters_);
+    for (size_t j = 0; j < count; ++j) blocked[j] = f_.backend.occluded(rays[j], &counters_);
     if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
     takeCounters();
   }
@@ -426,13 +434,15 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
   uint64_t blockedCount = 0;
   size_t j = 0;  // the rays in the order they were gathered (a light without any: no lane left
                  // NeedsShadowRay, nothing to fold; no second needs() scan)
+  const bool* blocked = batch.blocked.data.get();
   for (size_t li = 0; li < nl && j < count; ++li) {
     int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
-    for (int k = 0; k < pts.n; ++k) {
-      if (state[k] != kLaneNeedsShadowRay) continue;
-      const bool blocked = batch.blocked[j++];
-      blockedCount += blocked;
-      state[k] = blocked ? kLaneAmbientOnly : kLaneLit;
+    for (int k = 0; k < pts.n; ++k) {  // without a branch per lane (j stays in [0, count))
+      const bool need = state[k] == kLaneNeedsShadowRay;
+      const bool b = blocked[std::min(j, count - 1)];
+      blockedCount += uint64_t(need & b);
+      state[k] = need ? (b ? kLaneAmbientOnly : kLaneLit) : state[k];
+      j += size_t(need);
     }
   }
   stats_.shadowBlocked += blockedCount;

@@ -154,6 +154,7 @@ class Tracer {
   void takeCounters();
   void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const;
   void traceShadows(ShadowBatch& batch);
+  void traceShadows(ShadowBatch& batch, size_t count);  // its rays [0, count)
   void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
                             TileBatch& b, bool reflectedShadows);
   void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
