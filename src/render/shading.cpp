@@ -176,6 +176,7 @@ void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& r
 
 void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
   alignas(64) float rvs[kMaxShadePoints], pw[kMaxShadePoints];
+  alignas(64) int at[kMaxShadePoints];
   const int n = pts.n, np = pts.padded;
   for (int k = 0; k < np; ++k) pts.cr[k] = pts.cg[k] = pts.cb[k] = 0.0f;  // Color c(0.0f)
   for (size_t li = 0; li < scene.lights.size(); ++li) {
@@ -205,9 +206,16 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
       const float rv = rx * -pts.vx[k] + ry * -pts.vy[k] + rz * -pts.vz[k];
       rvs[k] = 0.0f < rv ? rv : 0.0f;  // std::max(0.0f, rv)
     }
-    for (int k = 0; k < n; ++k)  // the scalar libm call where lightContribution makes it
-      pw[k] = state[k] == kLaneLit && rvs[k] > 0.0f ? std::pow(rvs[k], pts.shininess[k]) : 0.0f;
+    // The scalar libm call where lightContribution makes it: those lanes listed first (without a
+    // branch per lane), then called in a row.
+    int calls = 0;
+    for (int k = 0; k < n; ++k) {
+      pw[k] = 0.0f;
+      at[calls] = k;
+      calls += int(state[k] == kLaneLit && rvs[k] > 0.0f);
+    }
     for (int k = n; k < np; ++k) pw[k] = 0.0f;
+    for (int c = 0; c < calls; ++c) pw[at[c]] = std::pow(rvs[at[c]], pts.shininess[at[c]]);
     const float Ldr = light.diffuse.r, Ldg = light.diffuse.g, Ldb = light.diffuse.b;
     const float Lsr = light.specular.r, Lsg = light.specular.g, Lsb = light.specular.b;
     const float ac = light.attConstant, al = light.attLinear, aq = light.attQuadric;
@@ -216,15 +224,29 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
       const float cr = Lar * pts.ar[k], cg = Lag * pts.ag[k], cb = Lab * pts.ab[k];
       const float d = D[k], nl = NL[k];
       const float att = 1.0f / (ac + al * d + aq * d * d);
+      // Both sides of each choice computed, then selected without a branch (blend), so the
+      // loop vectorizes; a lane's dropped side may be anything, even NaN.
       const bool spec = rvs[k] > 0.0f;
-      const float specr = spec ? Lsr * pts.sr[k] * pw[k] : 0.0f;
-      const float specg = spec ? Lsg * pts.sg[k] * pw[k] : 0.0f;
-      const float specb = spec ? Lsb * pts.sb[k] * pw[k] : 0.0f;
+      const float specr = blend(spec, Lsr * pts.sr[k] * pw[k], 0.0f);
+      const float specg = blend(spec, Lsg * pts.sg[k] * pw[k], 0.0f);
+      const float specb = blend(spec, Lsb * pts.sb[k] * pw[k], 0.0f);
       const bool lit = state[k] == kLaneLit;
-      pts.cr[k] += lit ? cr + att * (Ldr * pts.dr[k] * nl + specr) : cr;
-      pts.cg[k] += lit ? cg + att * (Ldg * pts.dg[k] * nl + specg) : cg;
-      pts.cb[k] += lit ? cb + att * (Ldb * pts.db[k] * nl + specb) : cb;
+      pts.cr[k] += blend(lit, cr + att * (Ldr * pts.dr[k] * nl + specr), cr);
+      pts.cg[k] += blend(lit, cg + att * (Ldg * pts.dg[k] * nl + specg), cg);
+      pts.cb[k] += blend(lit, cb + att * (Ldb * pts.db[k] * nl + specb), cb);
     }
+  }
+}
+
+void addReflectionLanes(const int32_t* __restrict has, const float* __restrict rr,
+                        const float* __restrict rg, const float* __restrict rb, ShadePoints& pts) {
+  for (int k = 0; k < pts.padded; ++k) {  // both sides computed, then selected (blend: no branch)
+    const bool h = has[k] != 0;
+    const float xr = pts.cr[k] + pts.reflection[k] * rr[k];
+    const float xg = pts.cg[k] + pts.reflection[k] * rg[k];
+    const float xb = pts.cb[k] + pts.reflection[k] * rb[k];
+    pts.cr[k] = blend(h, xr, pts.cr[k]), pts.cg[k] = blend(h, xg, pts.cg[k]);
+    pts.cb[k] = blend(h, xb, pts.cb[k]);
   }
 }
 

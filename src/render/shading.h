@@ -58,6 +58,10 @@ void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& r
                 const ShadePoints& pts, LightLanes& out);
 // The lights' sum into pts.cr/cg/cb (no lane may be left NeedsShadowRay).
 void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts);
+// shade()'s reflection term: at each lane k with has[k], c += reflection * (rr, rg, rb)[k] (the
+// same float operations as Color's), where (rr, rg, rb) is the colour its reflection ray brought.
+void addReflectionLanes(const int32_t* has, const float* rr, const float* rg, const float* rb,
+                        ShadePoints& pts);
 // The direction of each lane's reflection ray (Tracer::traceReflection's
 // normalize(reflect(v, N))) into rx, ry, rz.
 void reflectLanes(const ShadePoints& pts, float* rx, float* ry, float* rz);

@@ -59,13 +59,6 @@ inline float stepAway(float v, float offset) {
   return std::bit_cast<float>(r);
 }
 
-// c ? a : b in integer operations, which GCC does not turn back into a branch around the
-// arithmetic that feeds or follows it (a branch keeps a loop from vectorizing).
-inline float blend(bool c, float a, float b) {
-  const uint32_t m = 0u - uint32_t(c);
-  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
-}
-
 // pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (bx, by, bz), the refined sphere
 // point or the plane's hit point (restrict parameters, so the loop vectorizes without alias
 // checks).

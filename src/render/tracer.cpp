@@ -511,23 +511,15 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     }
   }
   phongLanes(scene, L.terms, L.points);
-  // shade(): the lights' sum plus reflection * the reflected colour, in lanes (the same float
-  // operations as Color's: c + (reflection * rc) per channel)
-  alignas(64) float fr[kMaxShadePoints], fg[kMaxShadePoints], fb[kMaxShadePoints];
-  for (int k = 0; k < P.padded; ++k) {
-    const bool h = has[k] != 0;
-    fr[k] = h ? P.cr[k] + P.reflection[k] * rcr[k] : P.cr[k];
-    fg[k] = h ? P.cg[k] + P.reflection[k] * rcg[k] : P.cg[k];
-    fb[k] = h ? P.cb[k] + P.reflection[k] * rcb[k] : P.cb[k];
-  }
+  addReflectionLanes(L.hasReflection, L.rr, L.rg, L.rb, L.points);  // shade()'s c += r * rc
   L.color.resize(size_t(n));
   Color* color = L.color.data();
   if (P.n == n) {  // every ray hit: lane k is pixel k
-    for (int k = 0; k < n; ++k) color[k] = Color(fr[k], fg[k], fb[k]);
+    for (int k = 0; k < n; ++k) color[k] = Color(P.cr[k], P.cg[k], P.cb[k]);
     return;
   }
   std::fill_n(color, n, scene.background);
-  for (int k = 0; k < P.n; ++k) color[P.index[k]] = Color(fr[k], fg[k], fb[k]);
+  for (int k = 0; k < P.n; ++k) color[P.index[k]] = Color(P.cr[k], P.cg[k], P.cb[k]);
 }
 
 }  // namespace tt
