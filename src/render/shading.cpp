@@ -42,15 +42,22 @@ void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* ray
   // Sixteen points at a time (lanes k0..k0 + 15; those past count are padding, rewritten below).
   for (int k0 = 0; k0 < count; k0 += kSurfaceLanes) {
     const int nk = std::min(kSurfaceLanes, count - k0);
+    // the rows of lanes k0.., those past nk repeating the last (padding, rewritten below)
+    alignas(64) int index[kSurfaceLanes];
+    for (int j = 0; j < kSurfaceLanes; ++j) index[j] = out.index[k0 + std::min(j, nk - 1)];
+    uint32_t* __restrict object = out.object + k0;
+    const uint32_t first = hits[index[0]].object;
     int32_t same = 1;
-    for (int j = 0; j < nk; ++j) {  // the rays and t: addHitLane's values
-      const int i = out.index[k0 + j];
-      const Ray& r = rays[i];
+    for (int j = 0; j < kSurfaceLanes; ++j) {  // the rays and t: addHitLane's values
+      const Ray& r = rays[index[j]];
       L.ox[j] = r.org.x, L.oy[j] = r.org.y, L.oz[j] = r.org.z;
       L.dx[j] = r.dir.x, L.dy[j] = r.dir.y, L.dz[j] = r.dir.z;
-      L.t[j] = hits[i].t;
-      out.object[k0 + j] = hits[i].object;
-      same &= int32_t(hits[i].object == out.object[k0]);
+    }
+    for (int j = 0; j < kSurfaceLanes; ++j) {
+      const Hit& h = hits[index[j]];
+      L.t[j] = h.t;
+      object[j] = h.object;
+      same &= int32_t(h.object == first);
     }
     L.n = nk;
     singles = 0;

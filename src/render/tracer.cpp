@@ -403,9 +403,12 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
   };
   // The rays in batch.rays[0, count): each lane's ray is written and kept only if the lane needs
   // it (no branch per lane); the vector is sized once for every light's lanes.
-  if (batch.rays.size() < nl * size_t(kMaxShadePoints))
+  if (batch.rays.size() < nl * size_t(kMaxShadePoints)) {
     batch.rays.resize(nl * size_t(kMaxShadePoints));
+    batch.lane.resize(nl * size_t(kMaxShadePoints));
+  }
   Ray* __restrict rays = batch.rays.data();
+  int* __restrict lane = batch.lane.data();
   size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
     if (!needs(li)) continue;
@@ -418,6 +421,7 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
           vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
       r.tMin = 0.0f;
       r.tMax = terms.d[base + size_t(k)];
+      lane[count] = int(base) + k;
       count += size_t(state[k] == kLaneNeedsShadowRay);
     }
   }
@@ -431,19 +435,13 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
     takeCounters();
   }
   stats_.shadowRays += count;
-  uint64_t blockedCount = 0;
-  size_t j = 0;  // the rays in the order they were gathered (a light without any: no lane left
-                 // NeedsShadowRay, nothing to fold; no second needs() scan)
+  uint64_t blockedCount = 0;  // each ray's answer into its lane's state
   const bool* blocked = batch.blocked.data.get();
-  for (size_t li = 0; li < nl && j < count; ++li) {
-    int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
-    for (int k = 0; k < pts.n; ++k) {  // without a branch per lane (j stays in [0, count))
-      const bool need = state[k] == kLaneNeedsShadowRay;
-      const bool b = blocked[std::min(j, count - 1)];
-      blockedCount += uint64_t(need & b);
-      state[k] = need ? (b ? kLaneAmbientOnly : kLaneLit) : state[k];
-      j += size_t(need);
-    }
+  int32_t* __restrict states = terms.state.data();
+  for (size_t j = 0; j < count; ++j) {
+    const bool b = blocked[j];
+    blockedCount += uint64_t(b);
+    states[lane[j]] = b ? kLaneAmbientOnly : kLaneLit;
   }
   stats_.shadowBlocked += blockedCount;
 }

@@ -59,6 +59,7 @@ struct ShadowBatch {
   std::vector<int> slot;
   std::vector<Ray> rays;
   Flags blocked;
+  std::vector<int> lane;  // shading.batch (laneShadows): per ray, its light's and lane's state
 };
 
 // What a tile batch already knows about one point being shaded: its lights' terms and shadow
