@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 
 namespace tt {
 
@@ -21,7 +22,18 @@ void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* ray
   assert(n <= kMaxShadePoints);
   const bool lanes = s.offset == OffsetMethod::ErrorBound, shadows = s.shadows;
   int count = 0;  // the found points' rows, in order (without a branch per point)
-  for (int i = 0; i < n; ++i) out.index[count] = i, count += int(found[i]);
+  int i0 = 0;
+  for (; i0 + 8 <= n; i0 += 8) {  // eight at a time where all eight were found (the common case)
+    uint64_t eight;
+    std::memcpy(&eight, found + i0, sizeof eight);
+    if (eight == 0x0101010101010101ull) {
+      for (int j = 0; j < 8; ++j) out.index[count + j] = i0 + j;
+      count += 8;
+      continue;
+    }
+    for (int i = i0; i < i0 + 8; ++i) out.index[count] = i, count += int(found[i]);
+  }
+  for (int i = i0; i < n; ++i) out.index[count] = i, count += int(found[i]);
   HitLanes L{};
   int single[kSurfaceLanes], singles = 0;  // lanes surfacePointInto fills (precise spheres)
   uint32_t last = UINT32_MAX;  // neighbouring points mostly hit one object: its lookups once
