@@ -1,6 +1,7 @@
 // Whole images: thesis vs embree on the three thesis scenes, and thread-count independence.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -106,11 +107,13 @@ TEST_P(SurfaceLanes, EqualOnePointAtATime) {
             pipeline.backend().intersect(current[size_t(i)], hits[size_t(i)]);
       ASSERT_GT(hitCount, 0);
       std::vector<SurfacePoint> lanes(count), single(count);
-      surfacePointsInto(scene, SphereMethod::Robust, m, 1e-3f, current.data(), hits.data(), found.get(), n, lanes.data());
+      surfacePointsInto(scene, SphereMethod::Robust, m, 1e-3f, current.data(), hits.data(),
+                        found.get(), n, lanes.data());
       std::vector<Ray> next;
       for (int i = 0; i < n; ++i) {
         if (!found[size_t(i)]) continue;
-        surfacePointInto(scene, SphereMethod::Robust, m, 1e-3f, current[size_t(i)], hits[size_t(i)], single[size_t(i)]);
+        surfacePointInto(scene, SphereMethod::Robust, m, 1e-3f, current[size_t(i)], hits[size_t(i)],
+                         single[size_t(i)]);
         const SurfacePoint &a = lanes[size_t(i)], &b = single[size_t(i)];
         ASSERT_TRUE(same(a.p, b.p) && same(a.normal, b.normal) && same(a.leave, b.leave))
             << GetParam() << " point " << i << " bounce " << bounce;
@@ -131,3 +134,39 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SurfaceLanes,
                                            "stress_far.xml", "stress_grazing.xml",
                                            "stress_inside.xml", "stress_touching.xml",
                                            "stress_floor.xml"));
+
+// camera.steps' tile rays (four rows side by side) against the rows added one after another:
+// the same additions in double per row, so the same rays bit for bit, on tiles of every height
+// from 1 to 16 and widths that are not a multiple of the lanes.
+TEST(Render, SteppedTileRaysAreTheRowByRowSums) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
+  const CameraFrame cam(scene.camera, 163, 117);
+  const auto bits = [](const Ray& r) {
+    return std::vector<uint32_t>{std::bit_cast<uint32_t>(r.org.x), std::bit_cast<uint32_t>(r.org.y),
+                                 std::bit_cast<uint32_t>(r.org.z), std::bit_cast<uint32_t>(r.dir.x),
+                                 std::bit_cast<uint32_t>(r.dir.y), std::bit_cast<uint32_t>(r.dir.z),
+                                 std::bit_cast<uint32_t>(r.tMin),  std::bit_cast<uint32_t>(r.tMax)};
+  };
+  for (int h = 1; h <= 16; ++h)
+    for (const int x0 : {0, 147}) {
+      const int y0 = 100, x1 = std::min(x0 + 16, 163), y1 = std::min(y0 + h, 117);
+      alignas(64) float rx[256], ry[256], rz[256];
+      int n = 0;
+      const dvec3 right = cam.rightStep(), down = cam.downStep();
+      for (int y = y0; y < y1; ++y) {
+        dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
+        for (int x = x0; x < x1; ++x, raw += right, ++n)
+          rx[n] = float(raw.x), ry[n] = float(raw.y), rz[n] = float(raw.z);
+      }
+      for (int k = n; k < 256; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;
+      std::vector<Ray> want(256), got(256);
+      cam.raysAlong(rx, ry, rz, n, want.data());
+      ASSERT_EQ(tileRays(cam, true, x0, y0, x1, y1, got.data()), n);
+      for (int k = 0; k < n; ++k)
+        EXPECT_EQ(bits(got[size_t(k)]), bits(want[size_t(k)]))
+            << "h " << h << " x0 " << x0 << " ray " << k;
+      ASSERT_EQ(tileRays(cam, false, x0, y0, x1, y1, got.data()), n);  // the per-pixel formula
+      for (int k = 0; k < n; ++k)
+        EXPECT_EQ(bits(got[size_t(k)]), bits(cam.primary(x0 + k % (x1 - x0), y0 + k / (x1 - x0))));
+    }
+}

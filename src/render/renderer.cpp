@@ -115,7 +115,7 @@ static constexpr int kTile = 16;
 // within ~1e-16 of a rounding boundary).
 // With steps, the raw directions come first (the double additions in their order) and the
 // rays are made from them in lanes (CameraFrame::raysAlong).
-static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
+int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
   int n = 0;
   if (!steps) {
     for (int y = y0; y < y1; ++y)
@@ -124,11 +124,27 @@ static int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, 
   }
   alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
   const dvec3 right = cam.rightStep(), down = cam.downStep();
-  for (int y = y0; y < y1; ++y) {
-    dvec3 raw = cam.topLeft() + double(y) * down + double(x0) * right;
-    for (int x = x0; x < x1; ++x, raw += right, ++n)
-      rx[n] = float(raw.x), ry[n] = float(raw.y), rz[n] = float(raw.z);  // vec3(raw)
+  // Four rows side by side, so that their chains of additions overlap (a row past y1 repeats the
+  // last one: the same values into the same places).
+  constexpr int kRows = 4;
+  const int w = x1 - x0;
+  for (int y = y0; y < y1; y += kRows) {
+    double bx[kRows], by[kRows], bz[kRows];
+    int at[kRows];
+    for (int q = 0; q < kRows; ++q) {
+      const int row = std::min(y + q, y1 - 1);
+      const dvec3 raw = cam.topLeft() + double(row) * down + double(x0) * right;
+      bx[q] = raw.x, by[q] = raw.y, bz[q] = raw.z;
+      at[q] = (row - y0) * w;
+    }
+    for (int x = 0; x < w; ++x)
+      for (int q = 0; q < kRows; ++q) {
+        const int k = at[q] + x;
+        rx[k] = float(bx[q]), ry[k] = float(by[q]), rz[k] = float(bz[q]);  // vec3(raw)
+        bx[q] += right.x, by[q] += right.y, bz[q] += right.z;
+      }
   }
+  n = (y1 - y0) * w;
   for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // lane padding
   cam.raysAlong(rx, ry, rz, n, rays);
   return n;

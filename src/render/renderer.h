@@ -95,6 +95,12 @@ struct FrameProfile {
 };
 FrameProfile frameProfile(const RenderStats& s, double writeSeconds = 0.0);
 
+class CameraFrame;
+// The primary rays of the pixels [x0, x1) x [y0, y1) (at most 256), row by row, into rays; their
+// count. With `steps` (camera.steps, thesis §3.2) each row adds the right step in double, four
+// rows side by side; else the per-pixel formula (CameraFrame::primary).
+int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays);
+
 // The viewer's hold on a frame in flight. When `cancel` becomes true, tiles not yet started are
 // skipped (checked once per tile): the frame returns early and is incomplete. `tileDone` is called
 // after each tile, on the render thread that drew it, with the image and the tile's pixels
