@@ -173,7 +173,10 @@ void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& r
   const size_t nl = scene.lights.size();
   const bool masks = nl <= 32;
   if (masks) {
-    for (int k = 0; k < n; ++k) reaches[k] = ranged ? reach.mask(pts.object[k]) : ~0u;
+    if (ranged)
+      for (int k = 0; k < n; ++k) reaches[k] = reach.mask(pts.object[k]);
+    else
+      std::fill_n(reaches, n, ~0u);
     for (int k = n; k < np; ++k) reaches[k] = 0;
   }
   for (size_t li = 0; li < nl; ++li) {
