@@ -365,10 +365,14 @@ void Tracer::gatherShadowRays(const SurfacePoint* sps, const bool* found, int n,
 }
 
 void Tracer::traceShadows(ShadowBatch& batch) {
-  bool* blocked = batch.blocked.reserve(batch.rays.size());
-  if (!batch.rays.empty()) {
+  traceShadows(batch, batch.rays.size());
+}
+
+void Tracer::traceShadows(ShadowBatch& batch, size_t count) {
+  bool* blocked = batch.blocked.reserve(count);
+  if (count > 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    f_.backend.occludedMany(batch.rays.data(), blocked, int(batch.rays.size()), &counters_);
+    f_.backend.occludedMany(batch.rays.data(), blocked, int(count), &counters_);
     stats_.shadowSeconds += secondsSince(t0);
   }
   takeCounters();
@@ -397,43 +401,47 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
     for (int k = 0; k < pts.padded; ++k) any |= int32_t(state[k] == kLaneNeedsShadowRay);
     return any != 0;
   };
-  batch.rays.clear();
+  // The rays in batch.rays[0, count): each lane's ray is written and kept only if the lane needs
+  // it (no branch per lane); the vector is sized once for every light's lanes.
+  if (batch.rays.size() < nl * size_t(kMaxShadePoints)) {
+    batch.rays.resize(nl * size_t(kMaxShadePoints));
+    batch.lane.resize(nl * size_t(kMaxShadePoints));
+  }
+  Ray* __restrict rays = batch.rays.data();
+  int* __restrict lane = batch.lane.data();
+  size_t count = 0;
   for (size_t li = 0; li < nl; ++li) {
     if (!needs(li)) continue;
     const size_t base = li * size_t(kMaxShadePoints);
     const int32_t* state = terms.state.data() + base;
     for (int k = 0; k < pts.n; ++k) {
-      if (state[k] != kLaneNeedsShadowRay) continue;
-      Ray& r = batch.rays.emplace_back();  // in place: no stack copy (store-forwarding stall)
+      Ray& r = rays[count];
       r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
       r.dir =
           vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
       r.tMin = 0.0f;
       r.tMax = terms.d[base + size_t(k)];
+      lane[count] = int(base) + k;
+      count += size_t(state[k] == kLaneNeedsShadowRay);
     }
   }
-  const size_t count = batch.rays.size();
   if (batched) {
-    traceShadows(batch);
+    traceShadows(batch, count);
   } else {
     bool* blocked = batch.blocked.reserve(count);
     const auto t0 = profileStart(f_.settings.profile);
-    for (size_t j = 0; j < count; ++j) blocked[j] = f_.backend.occluded(batch.rays[j], &counters_);
+    for (size_t j = 0; j < count; ++j) blocked[j] = f_.backend.occluded(rays[j], &counters_);
     if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
     takeCounters();
   }
   stats_.shadowRays += count;
-  uint64_t blockedCount = 0;
-  size_t j = 0;  // the rays in the order they were gathered (a light without any: no lane left
-                 // NeedsShadowRay, nothing to fold; no second needs() scan)
-  for (size_t li = 0; li < nl && j < count; ++li) {
-    int32_t* state = terms.state.data() + li * size_t(kMaxShadePoints);
-    for (int k = 0; k < pts.n; ++k) {
-      if (state[k] != kLaneNeedsShadowRay) continue;
-      const bool blocked = batch.blocked[j++];
-      blockedCount += blocked;
-      state[k] = blocked ? kLaneAmbientOnly : kLaneLit;
-    }
+  uint64_t blockedCount = 0;  // each ray's answer into its lane's state
+  const bool* blocked = batch.blocked.data.get();
+  int32_t* __restrict states = terms.state.data();
+  for (size_t j = 0; j < count; ++j) {
+    const bool b = blocked[j];
+    blockedCount += uint64_t(b);
+    states[lane[j]] = b ? kLaneAmbientOnly : kLaneLit;
   }
   stats_.shadowBlocked += blockedCount;
 }
@@ -450,16 +458,24 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
   lightLanes(scene, f_.settings, f_.reach, L.points, L.terms);
   if (b.shadows) laneShadows(L.points, L.terms, b.shadow, true);
   size_t m = 0;
+  const ShadePoints& P = L.points;
+  // Per primary lane: whether it has a reflection ray and the colour that ray brings back
+  // (reflectBatched's: the background where it hits nothing).
+  int32_t* __restrict has = L.hasReflection;
+  float* __restrict rcr = L.rr;
+  float* __restrict rcg = L.rg;
+  float* __restrict rcb = L.rb;
+  std::fill_n(has, P.padded, 0);
   if (b.reflections) {  // traceTileReflections' rays, their directions in lanes
-    const ShadePoints& P = L.points;
     alignas(64) float rx[kMaxShadePoints], ry[kMaxShadePoints], rz[kMaxShadePoints];
+    alignas(64) int lane[kMaxShadePoints];  // per reflection ray: its primary lane
     reflectLanes(P, rx, ry, rz);
-    b.reflSlot.assign(size_t(n), -1);
     b.reflRays.resize(size_t(P.n));  // at most
     for (int k = 0; k < P.n; ++k) {
       const int i = P.index[k];
       if (!reflects(P.reflection[k], 0, hits[i].t)) continue;
-      b.reflSlot[size_t(i)] = int(m);
+      has[k] = 1;
+      lane[m] = k;
       Ray& r = b.reflRays[m++];
       r.org = vec3(P.ox[k], P.oy[k], P.oz[k]);
       r.dir = vec3(rx[k], ry[k], rz[k]);
@@ -474,37 +490,34 @@ void Tracer::shadeTileLanes(const Ray* rays, const Hit* hits, const bool* found,
     lightLanes(scene, f_.settings, f_.reach, L.reflPoints, L.reflTerms);
     if (b.shadows) laneShadows(L.reflPoints, L.reflTerms, b.reflShadow, b.reflectedShadows);
     phongLanes(scene, L.reflTerms, L.reflPoints);
-    L.reflColor.assign(m, scene.background);
+    std::fill_n(rcr, P.padded, scene.background.r);
+    std::fill_n(rcg, P.padded, scene.background.g);
+    std::fill_n(rcb, P.padded, scene.background.b);
     const ShadePoints& R = L.reflPoints;
-    L.reflLane.assign(m, -1);
-    for (int k = 0; k < R.n; ++k) {
-      L.reflColor[size_t(R.index[k])] = Color(R.cr[k], R.cg[k], R.cb[k]);
-      L.reflLane[size_t(R.index[k])] = k;
-    }
-  }
-  phongLanes(scene, L.terms, L.points);
-  L.color.assign(size_t(n), scene.background);
-  const ShadePoints& P = L.points;
-  const ShadePoints& R = L.reflPoints;
-  const bool deeper = f_.settings.reflectionDepth > 1;
-  for (int k = 0; k < P.n; ++k) {
-    const size_t i = size_t(P.index[k]);
-    Color c(P.cr[k], P.cg[k], P.cb[k]);
-    const int j = b.reflections ? b.reflSlot[i] : -1;
-    if (j >= 0) {  // reflectBatched: the reflected point's colour, and its own reflection
-      Color& rc = L.reflColor[size_t(j)];
-      const int r = L.reflLane[size_t(j)];  // the reflected point's lane, -1: none
-      const float travelled = hits[i].t + b.reflHits[size_t(j)].t;
-      if (deeper && r >= 0 && reflects(R.reflection[r], 1, travelled)) {
+    const bool deeper = f_.settings.reflectionDepth > 1;
+    for (int r = 0; r < R.n; ++r) {  // the reflected points' colours into their primary lanes
+      const int j = R.index[r], k = lane[j];
+      Color rc(R.cr[r], R.cg[r], R.cb[r]);
+      const float travelled = hits[P.index[k]].t + b.reflHits[size_t(j)].t;
+      if (deeper && reflects(R.reflection[r], 1, travelled)) {  // its own reflection, singly
         SurfacePoint rsp;  // what traceReflection reads of it: the normal and the origin
         rsp.normal = vec3(R.nx[r], R.ny[r], R.nz[r]);
         rsp.leave = vec3(R.ox[r], R.oy[r], R.oz[r]);
         rc += R.reflection[r] * traceReflection(b.reflRays[size_t(j)], rsp, 1, travelled);
       }
-      c += P.reflection[k] * rc;
+      rcr[k] = rc.r, rcg[k] = rc.g, rcb[k] = rc.b;
     }
-    L.color[i] = c;
   }
+  phongLanes(scene, L.terms, L.points);
+  addReflectionLanes(L.hasReflection, L.rr, L.rg, L.rb, L.points);  // shade()'s c += r * rc
+  L.color.resize(size_t(n));
+  Color* color = L.color.data();
+  if (P.n == n) {  // every ray hit: lane k is pixel k
+    for (int k = 0; k < n; ++k) color[k] = Color(P.cr[k], P.cg[k], P.cb[k]);
+    return;
+  }
+  std::fill_n(color, n, scene.background);
+  for (int k = 0; k < P.n; ++k) color[P.index[k]] = Color(P.cr[k], P.cg[k], P.cb[k]);
 }
 
 }  // namespace tt

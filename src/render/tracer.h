@@ -59,6 +59,7 @@ struct ShadowBatch {
   std::vector<int> slot;
   std::vector<Ray> rays;
   Flags blocked;
+  std::vector<int> lane;  // shading.batch (laneShadows): per ray, its light's and lane's state
 };
 
 // What a tile batch already knows about one point being shaded: its lights' terms and shadow
@@ -90,8 +91,10 @@ struct TileBatch {
   struct Lanes {
     ShadePoints points, reflPoints;
     LightLanes terms, reflTerms;
-    std::vector<Color> reflColor, color;
-    std::vector<int> reflLane;  // per reflection ray: its point's lane in reflPoints, -1 none
+    std::vector<Color> color;
+    // per primary lane: whether it has a reflection ray, and the colour that ray brings back
+    alignas(64) int32_t hasReflection[kMaxShadePoints];
+    alignas(64) float rr[kMaxShadePoints], rg[kMaxShadePoints], rb[kMaxShadePoints];
   };
   std::unique_ptr<Lanes> lane;
   bool shaded = false;
@@ -123,6 +126,14 @@ class Tracer {
   // Pixel i of a traced tile batch.
   Color shadeTile(const TileBatch& batch, int i, const Ray& ray, const Hit& hit, bool found);
   RenderStats& stats() { return stats_; }
+  // A tile's primary rays, hits and flags (renderTile), kept from tile to tile: every entry is
+  // written before it is read (tileRays, intersectMany), so no tile pays their initialisation.
+  struct TileRays {
+    Ray rays[kMaxShadePoints];
+    Hit hits[kMaxShadePoints];
+    bool found[kMaxShadePoints];
+  };
+  TileRays& tileRays() { return *tileRays_; }
 
  private:
   Color shade(const Ray& ray, const SurfacePoint& sp, int depth, float travelled,
@@ -144,6 +155,7 @@ class Tracer {
   void takeCounters();
   void gatherShadowRays(const SurfacePoint* sps, const bool* found, int n, ShadowBatch& out) const;
   void traceShadows(ShadowBatch& batch);
+  void traceShadows(ShadowBatch& batch, size_t count);  // its rays [0, count)
   void traceTileReflections(const Ray* rays, const Hit* hits, const bool* found, int n,
                             TileBatch& b, bool reflectedShadows);
   void surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const;
@@ -153,6 +165,7 @@ class Tracer {
   TraceCounters counters_;
   std::vector<std::vector<uint32_t>> cache_;  // per light: recent occluders, most recent first
   TileBatch batch_;
+  std::unique_ptr<TileRays> tileRays_ = std::make_unique<TileRays>();
 };
 
 }  // namespace tt
