@@ -8,6 +8,7 @@ namespace tt {
 
 Primitives::Primitives(const Scene& scene, const Config& config) : method(sphereMethodOf(config)) {
   spheres.reserve(scene.spheres.size());
+  casts.reserve(scene.spheres.size() + scene.planes.size());
   for (const Sphere& s : scene.spheres) {
     spheres.push_back({s.center, s.radius});
     casts.push_back(s.castShadow);
