@@ -6,18 +6,22 @@
 #   3  render --profile's shading share of the frame (<= 30%), also given of the render alone
 #   4  start-up, whole process: render 16x16 (<= 40 ms), --help (<= 10 ms)
 #   5  view --benchmark along an orbit / static (<= 1.1)
+#   6  with a dispatch build's binary: each ISA path's frame time against BINARY's (tools/isa_cost.sh;
+#      a cost to state, no bound)
 # Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
-#   tools/speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS]   (defaults 9 and 3; about 5 minutes)
+#   tools/speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]
+#   (defaults 9 and 3; about 6 minutes, 8 with DISPATCH_BINARY)
 set -euo pipefail
-bin=$(realpath "${1:?usage: speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS]}")
+bin=$(realpath "${1:?usage: speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]}")
 runs=${2:-9}
 rounds=${3:-3}
+dispatch=${4:+$(realpath "$4")}
 root=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d /tmp/tt_targets.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
-python3 - "$bin" "$root" "$tmp" "$runs" "$rounds" <<'PY'
+python3 - "$bin" "$root" "$tmp" "$runs" "$rounds" "$dispatch" <<'PY'
 import json, re, statistics, subprocess, sys
-bin, root, tmp, runs, rounds = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], int(sys.argv[5])
+bin, root, tmp, runs, rounds, dispatch = sys.argv[1:4] + [sys.argv[4], int(sys.argv[5]), sys.argv[6]]
 med = statistics.median
 rows = []  # (target, figure, met)
 
@@ -104,6 +108,16 @@ for _ in range(3):
         fps[path].append(float(re.search(r"median ([\d.]+) ms", out)[1]))
 ratio = med(fps["orbit"]) / med(fps["static"])
 note("5 orbit / static frame", f"{ratio:.2f} ({med(fps['orbit']):.2f} / {med(fps['static']):.2f} ms)", ratio <= 1.1)
+
+# 6: the portable build's ISA paths against this binary (tools/isa_cost.sh, 3 rounds).
+if dispatch:
+    print("[6] ISA paths ...", file=sys.stderr, flush=True)
+    out = subprocess.run(["bash", f"{root}/tools/isa_cost.sh", bin, dispatch, "3"], capture_output=True,
+                         text=True)
+    if out.returncode != 0:
+        sys.exit(f"isa_cost.sh: exit {out.returncode}\n{out.stderr}")
+    paths = re.findall(r"^\s+(avx512|avx2|sse4\.2|sse2)\s+[\d.]+ ms\s+ratio to native ([\d.]+)", out.stdout, re.M)
+    note("6 ISA path / native (scene 3 640x480 fast)", ", ".join(f"{p} {r}" for p, r in paths), bool(paths))
 
 width = max(len(t) for t, _, _ in rows)
 print(f"{'target':{width}}  {'met':6}  figure")
