@@ -149,6 +149,7 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
   cases.push_back({load("scene2.xml"), {"offset.method=ulp"}});
   cases.push_back({bench::makeRandomScene(2000, 4, 11), {"hierarchy.type=bvh"}});
   int uniform = 0, mixed = 0;
+  int planes = 0, spheres = 0, shapes = 0;  // groups surfaceLanes takes as which shapes
   for (const Case& c : cases) {
     Config config;
     for (const std::string& s : c.sets) {
@@ -230,11 +231,18 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
           for (int j = k0; j < std::min(k0 + kSurfaceLanes, pts.n); ++j)
             same = same && pts.object[j] == pts.object[k0];
           ++(same ? uniform : mixed);
+          int plane = 0;  // the padding lanes are spheres
+          for (int j = k0; j < std::min(k0 + kSurfaceLanes, pts.n); ++j)
+            plane += int(scene.isPlane(pts.object[j]));
+          ++(plane == kSurfaceLanes ? planes : plane == 0 ? spheres : shapes);
         }
       }
   }
   EXPECT_GT(uniform, 0);  // both kinds of group were loaded
   EXPECT_GT(mixed, 0);
+  EXPECT_GT(planes, 0);  // surfaceLanes' three paths: only planes, only spheres, both
+  EXPECT_GT(spheres, 0);
+  EXPECT_GT(shapes, 0);
 }
 
 TEST(ShadingBatch, TheSwitchTurnsTheLanePathOnWhereItsBatchesAreOn) {

@@ -92,60 +92,86 @@ void scatterLanes(const Scene& scene, const HitLanes& L, const Hit* hits, Surfac
 
 // Every line below is the scalar path's expression (surfaceAtInto, refineSpherePoint,
 // planeHitErrorBound, offsetRayOriginErrorBound) per lane, in its order of operations. Both
-// shapes' formulas run in every lane and the lane's shape selects (the other's values, even
-// NaN, are dropped); each formula stores its results before a select reads them, so that no
-// division is sunk into a branch (which would keep the loops from vectorizing).
+// shapes' formulas run where the lanes mix shapes and the lane's shape selects (the other's
+// values, even NaN, are dropped); lanes of one shape (the common case: neighbouring hits are
+// mostly one object) run only that shape's formulas, which are the same selected values. Each
+// formula stores its results before a select reads them, so that no division is sunk into a
+// branch (which would keep the loops from vectorizing).
 void surfaceLanes(HitLanes& L) {
   constexpr float g5 = errorGamma(5), g2 = errorGamma(2), g7 = errorGamma(7);
   alignas(64) float bx[kLanes], by[kLanes], bz[kLanes], snx[kLanes], sny[kLanes], snz[kLanes];
   alignas(64) float e[kLanes], len[kLanes], den[kLanes];
-  for (int k = 0; k < kLanes; ++k) {  // surfaceAtInto's point, a sphere's normal
-    const float px = L.ox[k] + L.t[k] * L.dx[k], py = L.oy[k] + L.t[k] * L.dy[k],
-                pz = L.oz[k] + L.t[k] * L.dz[k];
-    L.px[k] = px, L.py[k] = py, L.pz[k] = pz;
-    snx[k] = (px - L.cx[k]) / L.r[k], sny[k] = (py - L.cy[k]) / L.r[k];
-    snz[k] = (pz - L.cz[k]) / L.r[k];
-    const float qx = px - L.cx[k], qy = py - L.cy[k], qz = pz - L.cz[k];
-    len[k] = qx * qx + qy * qy + qz * qz;
+  int32_t anyPlane = 0, allPlane = 1;  // plane is 0 or 1 (the padding lanes are spheres)
+  for (int k = 0; k < kLanes; ++k) anyPlane |= L.plane[k], allPlane &= L.plane[k];
+  for (int k = 0; k < kLanes; ++k) {  // surfaceAtInto's point
+    L.px[k] = L.ox[k] + L.t[k] * L.dx[k], L.py[k] = L.oy[k] + L.t[k] * L.dy[k];
+    L.pz[k] = L.oz[k] + L.t[k] * L.dz[k];
   }
-  // refineSpherePoint's length (its own loops, so that neither sqrt's errno path nor the
-  // division by it becomes a branch of the loops around: they stay vectorized).
-  for (int k = 0; k < kLanes; ++k) len[k] = std::sqrt(len[k]);  // (scalar: errno's branch)
-  for (int k = 0; k < kLanes; ++k) den[k] = L.r[k] / blend(len[k] > 0.0f, len[k], 1.0f);
-  for (int k = 0; k < kLanes; ++k) {  // refineSpherePoint: q scaled to the radius
-    float qx = L.px[k] - L.cx[k], qy = L.py[k] - L.cy[k], qz = L.pz[k] - L.cz[k];
-    const float s = blend(len[k] > 0.0f, den[k], 1.0f);
-    qx *= s, qy *= s, qz *= s;  // times 1 where len is not > 0: the same bits as not scaling
-    bx[k] = L.cx[k] + qx, by[k] = L.cy[k] + qy, bz[k] = L.cz[k] + qz;
-    L.ex[k] = g5 * std::fabs(qx) + g2 * (std::fabs(L.cx[k]) + std::fabs(qx));
-    L.ey[k] = g5 * std::fabs(qy) + g2 * (std::fabs(L.cy[k]) + std::fabs(qy));
-    L.ez[k] = g5 * std::fabs(qz) + g2 * (std::fabs(L.cz[k]) + std::fabs(qz));
+  if (allPlane) {  // a plane's normal
+    for (int k = 0; k < kLanes; ++k) snx[k] = L.qx[k], sny[k] = L.qy[k], snz[k] = L.qz[k];
+  } else {
+    for (int k = 0; k < kLanes; ++k) {  // a sphere's normal
+      const float px = L.px[k], py = L.py[k], pz = L.pz[k];
+      snx[k] = (px - L.cx[k]) / L.r[k], sny[k] = (py - L.cy[k]) / L.r[k];
+      snz[k] = (pz - L.cz[k]) / L.r[k];
+      const float qx = px - L.cx[k], qy = py - L.cy[k], qz = pz - L.cz[k];
+      len[k] = qx * qx + qy * qy + qz * qz;
+    }
+    // refineSpherePoint's length (its own loops, so that neither sqrt's errno path nor the
+    // division by it becomes a branch of the loops around: they stay vectorized).
+    for (int k = 0; k < kLanes; ++k) len[k] = std::sqrt(len[k]);  // (scalar: errno's branch)
+    for (int k = 0; k < kLanes; ++k) den[k] = L.r[k] / blend(len[k] > 0.0f, len[k], 1.0f);
+    for (int k = 0; k < kLanes; ++k) {  // refineSpherePoint: q scaled to the radius
+      float qx = L.px[k] - L.cx[k], qy = L.py[k] - L.cy[k], qz = L.pz[k] - L.cz[k];
+      const float s = blend(len[k] > 0.0f, den[k], 1.0f);
+      qx *= s, qy *= s, qz *= s;  // times 1 where len is not > 0: the same bits as not scaling
+      bx[k] = L.cx[k] + qx, by[k] = L.cy[k] + qy, bz[k] = L.cz[k] + qz;
+      L.ex[k] = g5 * std::fabs(qx) + g2 * (std::fabs(L.cx[k]) + std::fabs(qx));
+      L.ey[k] = g5 * std::fabs(qy) + g2 * (std::fabs(L.cy[k]) + std::fabs(qy));
+      L.ez[k] = g5 * std::fabs(qz) + g2 * (std::fabs(L.cz[k]) + std::fabs(qz));
+    }
+    if (anyPlane)
+      for (int k = 0; k < kLanes; ++k) {  // the lane's shape selects its normal
+        const bool plane = L.plane[k] != 0;
+        snx[k] = plane ? L.qx[k] : snx[k], sny[k] = plane ? L.qy[k] : sny[k];
+        snz[k] = plane ? L.qz[k] : snz[k];
+      }
   }
-  for (int k = 0; k < kLanes; ++k) {  // the normal facing the ray; a plane's error bound
-    const bool plane = L.plane[k] != 0;
-    float nx = plane ? L.qx[k] : snx[k], ny = plane ? L.qy[k] : sny[k],
-          nz = plane ? L.qz[k] : snz[k];
+  for (int k = 0; k < kLanes; ++k) {  // the normal facing the ray
+    float nx = snx[k], ny = sny[k], nz = snz[k];
     const bool flip = nx * L.dx[k] + ny * L.dy[k] + nz * L.dz[k] > 0.0f;
     nx = flip ? -nx : nx, ny = flip ? -ny : ny, nz = flip ? -nz : nz;
     L.nx[k] = nx, L.ny[k] = ny, L.nz[k] = nz;
-    // offsetPlaneOrigin + planeHitErrorBound ((cx, cy, cz) is the plane's point)
-    const float px = L.px[k], py = L.py[k], pz = L.pz[k];
-    const float ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
-    const float sum = ax + ay + az;
-    const float points = ax * ((std::fabs(L.cx[k]) + 2.0f * std::fabs(L.ox[k])) + std::fabs(px)) +
-                         ay * ((std::fabs(L.cy[k]) + 2.0f * std::fabs(L.oy[k])) + std::fabs(py)) +
-                         az * ((std::fabs(L.cz[k]) + 2.0f * std::fabs(L.oz[k])) + std::fabs(pz));
-    const float along =
-        2.0f * std::fabs(L.t[k]) *
-        (ax * std::fabs(L.dx[k]) + ay * std::fabs(L.dy[k]) + az * std::fabs(L.dz[k]));
-    e[k] = (g7 * (points + along) + 1e-9f) / sum;
   }
-  for (int k = 0; k < kLanes; ++k) {  // a plane's offset starts at its hit point
-    const bool plane = L.plane[k] != 0;
-    L.ex[k] = plane ? e[k] : L.ex[k], L.ey[k] = plane ? e[k] : L.ey[k];
-    L.ez[k] = plane ? e[k] : L.ez[k];
-    bx[k] = plane ? L.px[k] : bx[k], by[k] = plane ? L.py[k] : by[k];
-    bz[k] = plane ? L.pz[k] : bz[k];
+  if (anyPlane) {
+    for (int k = 0; k < kLanes; ++k) {  // offsetPlaneOrigin + planeHitErrorBound
+      // ((cx, cy, cz) is the plane's point)
+      const float nx = L.nx[k], ny = L.ny[k], nz = L.nz[k];
+      const float px = L.px[k], py = L.py[k], pz = L.pz[k];
+      const float ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
+      const float sum = ax + ay + az;
+      const float points = ax * ((std::fabs(L.cx[k]) + 2.0f * std::fabs(L.ox[k])) + std::fabs(px)) +
+                           ay * ((std::fabs(L.cy[k]) + 2.0f * std::fabs(L.oy[k])) + std::fabs(py)) +
+                           az * ((std::fabs(L.cz[k]) + 2.0f * std::fabs(L.oz[k])) + std::fabs(pz));
+      const float along =
+          2.0f * std::fabs(L.t[k]) *
+          (ax * std::fabs(L.dx[k]) + ay * std::fabs(L.dy[k]) + az * std::fabs(L.dz[k]));
+      e[k] = (g7 * (points + along) + 1e-9f) / sum;
+    }
+    if (allPlane) {
+      for (int k = 0; k < kLanes; ++k) {  // a plane's offset starts at its hit point
+        L.ex[k] = L.ey[k] = L.ez[k] = e[k];
+        bx[k] = L.px[k], by[k] = L.py[k], bz[k] = L.pz[k];
+      }
+    } else {
+      for (int k = 0; k < kLanes; ++k) {  // a plane's offset starts at its hit point
+        const bool plane = L.plane[k] != 0;
+        L.ex[k] = plane ? e[k] : L.ex[k], L.ey[k] = plane ? e[k] : L.ey[k];
+        L.ez[k] = plane ? e[k] : L.ez[k];
+        bx[k] = plane ? L.px[k] : bx[k], by[k] = plane ? L.py[k] : by[k];
+        bz[k] = plane ? L.pz[k] : bz[k];
+      }
+    }
   }
   offsetLanes(L.nx, L.ny, L.nz, L.ex, L.ey, L.ez, bx, by, bz, L.lx, L.ly, L.lz);
 }
