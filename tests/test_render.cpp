@@ -170,3 +170,39 @@ TEST(Render, SteppedTileRaysAreTheRowByRowSums) {
         EXPECT_EQ(bits(got[size_t(k)]), bits(cam.primary(x0 + k % (x1 - x0), y0 + k / (x1 - x0))));
     }
 }
+
+// The time split (tile, primary, shadow, reflection seconds): a frame reads those clocks only
+// with RenderSettings::timeSplit (the viewer) or profile (render --profile); without, the seconds
+// stay 0. The image is the same bit for bit either way, and so are the ray counts.
+TEST(Render, TheTimeSplitIsTimedOnlyWhenAsked) {
+  const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
+  Config config;
+  config.set("resolution.width", "96");
+  config.set("resolution.height", "72");
+  Pipeline p(scene, config);
+  RenderStats off, split, profiled;
+  const Image a = p.render(&off);
+  p.setTimeSplit(true);
+  const Image b = p.render(&split);
+  p.setTimeSplit(false);
+  p.setProfiling(true);
+  const Image c = p.render(&profiled);
+  EXPECT_EQ(off.tileSeconds, 0.0);
+  EXPECT_EQ(off.primarySeconds, 0.0);
+  EXPECT_EQ(off.shadowSeconds, 0.0);
+  EXPECT_EQ(off.reflectionSeconds, 0.0);
+  for (const RenderStats* s : {&split, &profiled}) {
+    EXPECT_GT(s->tileSeconds, 0.0);
+    EXPECT_GT(s->primarySeconds, 0.0);
+    EXPECT_GT(s->shadowSeconds, 0.0);
+    EXPECT_GT(s->reflectionSeconds, 0.0);  // scene 3's spheres reflect
+    EXPECT_LE(s->primarySeconds + s->shadowSeconds + s->reflectionSeconds, s->tileSeconds);
+    EXPECT_EQ(s->primaryRays, off.primaryRays);
+    EXPECT_EQ(s->shadowRays, off.shadowRays);
+  }
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color)),
+            0);
+  EXPECT_EQ(std::memcmp(a.pixels().data(), c.pixels().data(), a.pixels().size() * sizeof(Color)),
+            0);
+}

@@ -40,6 +40,8 @@ class Pipeline {
   void rebase(const dvec3& origin);
   // render --profile: time the rays traced one at a time too (RenderSettings::profile).
   void setProfiling(bool on) { settings_.profile = on; }
+  // The viewer's time split: time the tiles and batched calls (RenderSettings::timeSplit).
+  void setTimeSplit(bool on) { settings_.timeSplit = on; }
   const dvec3& origin() const { return origin_; }
   // True when `camera` (file coordinates) has moved so far from origin() that float positions
   // near it lose more than 2^-14 of its view distance |target - eye|: farther than

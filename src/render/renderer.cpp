@@ -256,6 +256,8 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend,
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
   const std::atomic<bool>* cancel = control ? control->cancel : nullptr;
   const auto tilesStart = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock::time_point;
+  const bool split = timesSplit(settings);  // a clock read per tile only for the split
   const auto tileDone = [&](int x0, int y0, int size) {
     if (control && control->tileDone)
       control->tileDone(img, x0, y0, std::min(x0 + size, img.width()),
@@ -265,17 +267,17 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend,
     const int square = settings.sampling.size * std::max(1, 32 / settings.sampling.size);
     forEachTile(settings, square, cancel, [&](int x0, int y0) {
       Tracer& t = tracers.local();
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = split ? std::chrono::steady_clock::now() : Clock{};
       subsampleTile(t, cam, settings, img, x0, y0, square);
-      t.stats().tileSeconds += secondsSince(t0);
+      if (split) t.stats().tileSeconds += secondsSince(t0);
       tileDone(x0, y0, square);
     });
   } else {
     forEachTile(settings, kTile, cancel, [&](int x0, int y0) {
       Tracer& t = tracers.local();
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = split ? std::chrono::steady_clock::now() : Clock{};
       renderTile(t, cam, settings, img, x0, y0);
-      t.stats().tileSeconds += secondsSince(t0);
+      if (split) t.stats().tileSeconds += secondsSince(t0);
       tileDone(x0, y0, kTile);
     });
   }

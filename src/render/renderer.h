@@ -50,6 +50,10 @@ struct RenderSettings {
   bool skipDarkLights = false;  // no shadow ray for a light with zero diffuse and specular
   bool showExtents = false;     // §6.1: draw the projective extents
   bool profile = false;         // time rays traced one at a time too (render --profile)
+  // Time the tiles and the batched traversal calls (RenderStats' tile, primary, shadow and
+  // reflection seconds: the viewer's split); on with profile too. Off, a frame reads no clock
+  // per tile and those seconds stay 0.
+  bool timeSplit = false;
   SamplingSettings sampling;
 };
 

@@ -87,9 +87,10 @@ Color Tracer::trace(const Ray& ray, int depth, float travelled) {
 
 void Tracer::tracePrimary(const Ray* rays, Hit* hits, bool* found, int n) {
   const RayBatch batch{RayBatch::Kind::PrimaryTile, &f_.frame};
-  const auto t0 = std::chrono::steady_clock::now();
+  const bool split = timesSplit(f_.settings);
+  const auto t0 = profileStart(split);
   f_.backend.intersectMany(rays, hits, found, n, batch, &counters_);
-  stats_.primarySeconds += secondsSince(t0);
+  if (split) stats_.primarySeconds += secondsSince(t0);
   takeCounters();
   stats_.primaryRays += uint64_t(n);
 }
@@ -325,10 +326,11 @@ void Tracer::traceReflectionBatch(TileBatch& b) {
   bool* reflFound = b.reflFound.reserve(m);
   b.reflHits.resize(m);
   if (m > 0) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const bool split = timesSplit(f_.settings);
+    const auto t0 = profileStart(split);
     f_.backend.intersectMany(b.reflRays.data(), b.reflHits.data(), reflFound, int(m), RayBatch{},
                              &counters_);
-    stats_.reflectionSeconds += secondsSince(t0);
+    if (split) stats_.reflectionSeconds += secondsSince(t0);
   }
   takeCounters();
 }
@@ -371,9 +373,10 @@ void Tracer::traceShadows(ShadowBatch& batch) {
 void Tracer::traceShadows(ShadowBatch& batch, size_t count) {
   bool* blocked = batch.blocked.reserve(count);
   if (count > 0) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const bool split = timesSplit(f_.settings);
+    const auto t0 = profileStart(split);
     f_.backend.occludedMany(batch.rays.data(), blocked, int(count), &counters_);
-    stats_.shadowSeconds += secondsSince(t0);
+    if (split) stats_.shadowSeconds += secondsSince(t0);
   }
   takeCounters();
 }

@@ -36,11 +36,13 @@ static void applySets(Config& config, const std::vector<std::string>& sets) {
 // A (and B when comparing) on the model's scene and switches, centred on `origin`.
 static void buildPipelines(Model& model, const ModelSpec& spec, const dvec3& origin) {
   model.a = std::make_unique<Pipeline>(model.scene, model.config, origin);
+  model.a->setTimeSplit(true);  // the panel's and --benchmark's split of the frame time
   if (!spec.comparing()) return;
   Config b = model.config;
   if (!spec.compareBackend.empty()) b.set("backend.name", spec.compareBackend, "--compare");
   if (!spec.comparePreset.empty()) applyPresetByName(b, spec.comparePreset);
   model.b = std::make_unique<Pipeline>(model.scene, b, origin);
+  model.b->setTimeSplit(true);
 }
 
 std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
