@@ -10,7 +10,7 @@
 #      a cost to state, no bound)
 # Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
 #   tools/speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]
-#   (defaults 9 and 3; about 6 minutes, 8 with DISPATCH_BINARY)
+#   (defaults 9 and 3; with RUNS 15 and 5 rounds, DISPATCH_BINARY included, about 75 s on 2 cores)
 set -euo pipefail
 bin=$(realpath "${1:?usage: speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]}")
 runs=${2:-9}
