@@ -67,7 +67,8 @@ void Tracer::takeCounters() {
   counters_ = {};
 }
 
-// A clock read only when profiling (render --profile): rays traced one at a time are timed too.
+// A clock read only when `on`: the time split (timesSplit) for the batched calls, render
+// --profile (RenderSettings::profile) for the rays traced one at a time.
 static std::chrono::steady_clock::time_point profileStart(bool on) {
   return on ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
 }

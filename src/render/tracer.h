@@ -14,11 +14,11 @@
 
 namespace tt {
 
-// Seconds from t0 to now (the frame-time split of RenderStats).
 // Whether a frame times its tiles and batched calls (the split of render --profile and the viewer).
 inline bool timesSplit(const RenderSettings& s) {
   return s.timeSplit || s.profile;
 }
+// Seconds from t0 to now (the frame-time split of RenderStats).
 inline double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

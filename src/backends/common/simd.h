@@ -63,6 +63,11 @@ inline f4 min(f4 a, f4 b) { return {_mm_min_ps(a.v, b.v)}; }
 inline f4 max(f4 a, f4 b) { return {_mm_max_ps(a.v, b.v)}; }
 // Lanes x, y, z of a and +0 in w, by a bitwise and (no floating-point operation on w).
 inline f4 zeroW(f4 a) { return {_mm_and_ps(a.v, _mm_castsi128_ps(_mm_setr_epi32(-1, -1, -1, 0)))}; }
+// a where `take`, else b: a bitwise select (no floating-point operation, no branch).
+inline f4 select(bool take, f4 a, f4 b) {
+  const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-int(take)));
+  return {_mm_or_ps(_mm_and_ps(m, a.v), _mm_andnot_ps(m, b.v))};
+}
 
 #else
 
@@ -108,6 +113,7 @@ inline f4 zeroW(f4 a) {
   a.v[3] = 0.0f;
   return a;
 }
+inline f4 select(bool take, f4 a, f4 b) { return take ? a : b; }
 
 #endif
 

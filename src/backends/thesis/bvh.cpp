@@ -276,39 +276,37 @@ class BvhBackend final : public StructureBackend {
                  TraceCounters* counters) const {
     using namespace simd;
     uint64_t boxTests = 0, objectTests = 0;
-    {
-      struct Entry {
-        uint32_t code;
-        unsigned mask;
-        float t;
-      };
-      Entry stack[kStackSize];
-      int sp = 0;
-      stack[sp++] = {0, m == 16 ? 0xFFFFu : (1u << m) - 1, -kInf};
-      while (sp > 0) {
-        Entry e = stack[--sp];
-        const f16 B = load16(best);
-        e.mask &= lessEqualMask(splat16(e.t), B);  // lanes that may still find a closer hit
-        if (!e.mask) continue;
-        if (isLeaf(e.code)) {
-          objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
-          leafClosest(packet, r, e.code, e.mask, best, obj);
-          continue;
-        }
-        const Node4& n = nodes_[e.code];
-        Entry kids[4];
-        int nk = 0;
-        for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
-          f16 entry;
-          const unsigned hit = packet.template slab<kSameSigns>(n, c, B, entry) & e.mask;
-          if (!hit) continue;
-          insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
-        }
-        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-        for (int i = 0; i < nk; ++i) {
-          prefetchNode(nodes_, kids[i].code);
-          stack[sp++] = kids[i];
-        }
+    struct Entry {
+      uint32_t code;
+      unsigned mask;
+      float t;
+    };
+    Entry stack[kStackSize];
+    int sp = 0;
+    stack[sp++] = {0, m == 16 ? 0xFFFFu : (1u << m) - 1, -kInf};
+    while (sp > 0) {
+      Entry e = stack[--sp];
+      const f16 B = load16(best);
+      e.mask &= lessEqualMask(splat16(e.t), B);  // lanes that may still find a closer hit
+      if (!e.mask) continue;
+      if (isLeaf(e.code)) {
+        objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
+        leafClosest(packet, r, e.code, e.mask, best, obj);
+        continue;
+      }
+      const Node4& n = nodes_[e.code];
+      Entry kids[4];
+      int nk = 0;
+      for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
+        f16 entry;
+        const unsigned hit = packet.template slab<kSameSigns>(n, c, B, entry) & e.mask;
+        if (!hit) continue;
+        insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
+      }
+      boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+      for (int i = 0; i < nk; ++i) {
+        prefetchNode(nodes_, kids[i].code);
+        stack[sp++] = kids[i];
       }
     }
     if (counters) {

@@ -1,10 +1,7 @@
 #include "backends/thesis/bvh_build.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstring>
-#include <memory>
-#include <new>
 #include <stdexcept>
 #include <thread>
 #include <type_traits>
@@ -109,22 +106,16 @@ void fork(int depth, A a, B b) {
 #endif
 }
 
-// Uninitialised storage for n records of a trivial type, for the build's big arrays (each is
-// written in parallel before it is read). (Advising them as transparent huge pages, as Embree's
-// allocator does, made the 1M-sphere build 5-10% faster in most runs but up to 6x slower in some
-// on this virtual machine, the kernel clearing fresh 2 MB pages: dropped.)
-struct FreeDeleter {
-  void operator()(void* p) const { std::free(p); }
-};
+// The build's big arrays are Arrays of n records left unset (each is written in parallel before it
+// is read). (Advising them as transparent huge pages, as Embree's allocator does, made the
+// 1M-sphere build 5-10% faster in most runs but up to 6x slower in some on this virtual machine,
+// the kernel clearing fresh 2 MB pages: dropped.)
 template <class T>
-using BigArray = std::unique_ptr<T[], FreeDeleter>;
-
-template <class T>
-BigArray<T> bigArray(size_t n) {
+Array<T> unsetArray(size_t n) {
   static_assert(std::is_trivially_default_constructible_v<T>);
-  void* p = std::malloc(std::max<size_t>(n * sizeof(T), 1));
-  if (!p) throw std::bad_alloc();
-  return BigArray<T>(static_cast<T*>(p));
+  Array<T> a;
+  a.resize(n);
+  return a;
 }
 
 // A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
@@ -155,25 +146,15 @@ struct Box4 {
   }
 };
 
-// Lanes of a where `take`, else those of b: a bitwise select, no floating-point operation.
-inline simd::f4 pick(bool take, simd::f4 a, simd::f4 b) {
-#if TT_SIMD_SSE
-  const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-int(take)));
-  return {_mm_or_ps(_mm_and_ps(m, a.v), _mm_andnot_ps(m, b.v))};
-#else
-  return take ? a : b;
-#endif
-}
-
 // The centroid boxes of a split's two sides, grown without a branch on the side (a partition's
 // side is a coin toss at the top levels). min(lo, lo) is lo: the side not taken is unchanged.
 struct SideBoxes {
   Box4 left = Box4::empty(), right = Box4::empty();
   void grow(bool l, simd::f4 c) {
-    left.lo = simd::min(left.lo, pick(l, c, left.lo));
-    left.hi = simd::max(left.hi, pick(l, c, left.hi));
-    right.lo = simd::min(right.lo, pick(l, right.lo, c));
-    right.hi = simd::max(right.hi, pick(l, right.hi, c));
+    left.lo = simd::min(left.lo, simd::select(l, c, left.lo));
+    left.hi = simd::max(left.hi, simd::select(l, c, left.hi));
+    right.lo = simd::min(right.lo, simd::select(l, right.lo, c));
+    right.hi = simd::max(right.hi, simd::select(l, right.hi, c));
   }
   void merge(const SideBoxes& o) {
     left.grow(o.left);
@@ -262,12 +243,12 @@ class Builder {
 #else
         threads_(uint32_t(std::max(1, tbb::this_task_arena::max_concurrency()))),
 #endif
-        refs_(bigArray<PrimRef>(spheres.size())),
-        nodes_(bigArray<BNode>(2 * spheres.size())),
-        flags_(bigArray<uint8_t>(partition == Partition::Parallel ||
-                                         spheres.size() >= kParallelPartition
-                                     ? spheres.size()
-                                     : 0)) {
+        refs_(unsetArray<PrimRef>(spheres.size())),
+        nodes_(unsetArray<BNode>(2 * spheres.size())),
+        flags_(unsetArray<uint8_t>(partition == Partition::Parallel ||
+                                           spheres.size() >= kParallelPartition
+                                       ? spheres.size()
+                                       : 0)) {
     bounds_ = reduceChunks(
         0, n_, SideBoxes{},
         [&](uint32_t i0, uint32_t i1, SideBoxes& acc) {  // left: the boxes, right: the centroids
@@ -286,13 +267,14 @@ class Builder {
   }
 
   // The binary nodes (root at 0), owned by the caller.
-  BigArray<BNode> build() {
+  Array<BNode> build() {
     build(0, 0, 1, 0, n_, bounds_.left, bounds_.right);
     parallelRange(0, n_, [&](uint32_t i0, uint32_t i1) {
       for (uint32_t i = i0; i < i1; ++i) index_[i] = refs_[i].id();
     });
-    refs_.reset();  // before the caller's collapse allocates the 4-wide nodes: a lower peak RSS
-    flags_.reset();
+    // Freed before the caller's collapse allocates the 4-wide nodes: a lower peak RSS.
+    Array<PrimRef>().swap(refs_);
+    Array<uint8_t>().swap(flags_);
     return std::move(nodes_);
   }
 
@@ -317,7 +299,7 @@ class Builder {
   // An inner node whose children are built: the Node4s its collapse makes.
   void setInner(uint32_t node) {
     uint32_t kids[4];
-    const int nk = kidsOf(nodes_.get(), node, kids);
+    const int nk = kidsOf(nodes_.data(), node, kids);
     uint32_t n4 = 1;
     for (int i = 0; i < nk; ++i) n4 += nodes_[kids[i]].n4;
     nodes_[node].n4 = n4;
@@ -365,7 +347,7 @@ class Builder {
   // swapped pairwise. Grows the sides' centroid boxes.
   void partitionRange(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
                       SideBoxes& sb) {
-    PrimRef* p = refs_.get() + start;
+    PrimRef* p = refs_.data() + start;
     constexpr uint32_t kBlock = 64;
     uint32_t lbuf[kBlock], rbuf[kBlock];
     uint32_t ln = 0, lk = 0, rn = 0, rk = 0;  // misplaced found in each side's block, and swapped
@@ -406,7 +388,7 @@ class Builder {
   // The partition as it was first written (Partition::Reference): std::partition, its predicate
   // growing the side's centroid box, a branch per sphere.
   void partitionReference(uint32_t start, uint32_t count, const Split& sp, SideBoxes& sb) {
-    PrimRef* first = refs_.get() + start;
+    PrimRef* first = refs_.data() + start;
     std::partition(first, first + count, [&](const PrimRef& r) {
       const simd::f4 c = r.centroid();
       const bool left = sp.left(c);
@@ -420,8 +402,8 @@ class Builder {
   // partner of its first misplaced sphere and swaps its pairs. Side boxes merged in chunk order.
   void partitionParallel(uint32_t start, uint32_t count, uint32_t mid, const Split& sp,
                          SideBoxes& sb) {
-    PrimRef* p = refs_.get() + start;
-    uint8_t* goesLeft = flags_.get() + start;
+    PrimRef* p = refs_.data() + start;
+    uint8_t* goesLeft = flags_.data() + start;
     const uint32_t nl = (mid + kGrain - 1) / kGrain, nr = (count - mid + kGrain - 1) / kGrain;
     // Left chunk c: [c * kGrain, ...) clipped at mid; right chunk r: down from count - r * kGrain.
     auto lo = [&](uint32_t c) {
@@ -597,7 +579,7 @@ class Builder {
   // first. Same tree (the build's hash is unchanged).
   void buildPair(int depth, BNode& n, const Aabb& nbox, uint32_t free, uint32_t start,
                  const Binner& bn, bool any) {
-    PrimRef* p = refs_.get() + start;
+    PrimRef* p = refs_.data() + start;
     const simd::f4 c[2] = {p[0].centroid(), p[1].centroid()};
     int bin[2][4];
     bn.bin(c[0], bin[0]);
@@ -628,10 +610,10 @@ class Builder {
   uint32_t n_;
   Partition partition_;
   uint32_t threads_;  // Auto's parallel partition: the tree is the same either way (tested)
-  BigArray<PrimRef> refs_;
-  BigArray<BNode> nodes_;
-  BigArray<uint8_t> flags_;  // partitionParallel's sides, by position
-  SideBoxes bounds_;         // the root's box (left) and centroid box (right)
+  Array<PrimRef> refs_;
+  Array<BNode> nodes_;
+  Array<uint8_t> flags_;  // partitionParallel's sides, by position
+  SideBoxes bounds_;      // the root's box (left) and centroid box (right)
 };
 
 // The 4-wide nodes, in the depth-first order (a node, then its children's subtrees in turn) of
@@ -704,16 +686,19 @@ class Collapser {
 
 }  // namespace
 
-void gather(const Array<uint32_t>& order, const SphereData* in, SphereData* out) {
+template <class T>
+static void gatherAll(const Array<uint32_t>& order, const T* in, T* out) {
   parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
     for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
   });
 }
 
+void gather(const Array<uint32_t>& order, const SphereData* in, SphereData* out) {
+  gatherAll(order, in, out);
+}
+
 void gather(const Array<uint32_t>& order, const uint8_t* in, uint8_t* out) {
-  parallelRange(0, uint32_t(order.size()), [&](uint32_t i0, uint32_t i1) {
-    for (uint32_t i = i0; i < i1; ++i) out[i] = in[order[i]];
-  });
+  gatherAll(order, in, out);
 }
 
 Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
@@ -724,10 +709,10 @@ Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
   if (n == 0) return tree;
   tree.order.resize(n);
   Builder builder(spheres, tree.order, partition);
-  const BigArray<BNode> bin = builder.build();
+  const Array<BNode> bin = builder.build();
   const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
   tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
-  Collapser c(bin.get(), tree.nodes.data());
+  Collapser c(bin.data(), tree.nodes.data());
   const Collapser::Result r = c.collapse(0, 0, 0);
   tree.depth = r.depth;
   tree.leaves = r.leaves;
