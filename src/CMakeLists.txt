@@ -67,8 +67,10 @@ macro(tt_engine)
   tt_library(tt_reference backends/reference)
   target_link_libraries(tt_reference${TT_SFX} PUBLIC tt_backend_common${TT_SFX})
 
+  # The backend table (table.cpp: one line per built-in) and the plugin loader (plugin.cpp).
   tt_library(tt_backends backends)
-  target_link_libraries(tt_backends${TT_SFX} PUBLIC tt_backend_common${TT_SFX}
+  target_include_directories(tt_backends${TT_SFX} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/sdk)
+  target_link_libraries(tt_backends${TT_SFX} PUBLIC tt_backend_common${TT_SFX} ${CMAKE_DL_LIBS}
                         PRIVATE tt_thesis${TT_SFX} tt_embree${TT_SFX} tt_reference${TT_SFX})
 
   tt_library(tt_render render)

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/intersect.h"
 #include "scene/config.h"
 #include "scene/scene.h"

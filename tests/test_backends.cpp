@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "conformance_support.h"
 #include "scene/settings.h"
 

@@ -11,7 +11,7 @@
 #include <tuple>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "backends/common/primary_frame.h"
 #include "compare/bench.h"
 #include "render/camera.h"

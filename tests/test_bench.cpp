@@ -643,9 +643,12 @@ TEST(BenchPlan, NotesPresetSwitchesThatDoNotApply) {
   const auto presets = tt::bench::parsePresets(
       "bvh: hierarchy.type=bvh  # lossless\noct: hierarchy.type=octree octree.depth=5 camera.steps=1  # lossless\n",
       "p.txt");
-  EXPECT_EQ(tt::bench::notApplicableKeys(presets[0], tt::kEmbree), std::vector<std::string>{"hierarchy.type"});
-  EXPECT_TRUE(tt::bench::notApplicableKeys(presets[0], tt::kBvh).empty());
-  EXPECT_EQ(tt::bench::notApplicableKeys(presets[1], tt::kBvh), std::vector<std::string>{"octree.depth"});
+  tt::Config embree, bvh;
+  embree.setBackend("embree");
+  bvh.setStructure(tt::Structure::Bvh, "test");
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[0], embree), std::vector<std::string>{"hierarchy.type"});
+  EXPECT_TRUE(tt::bench::notApplicableKeys(presets[0], bvh).empty());
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[1], bvh), std::vector<std::string>{"octree.depth"});
 }
 
 // ---- the baseline gate -------------------------------------------------------------------------

@@ -20,7 +20,7 @@
 #include <tbb/task_arena.h>
 #endif
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "backends/thesis/bvh.h"
 #include "backends/thesis/bvh_build.h"
 #include "conformance_support.h"

@@ -10,7 +10,7 @@
 #include <random>
 #include <string>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "conformance_support.h"
 #include "core/bounds.h"
 #include "render/renderer.h"
@@ -156,8 +156,8 @@ TEST_P(HierarchyScene, ImageEqualsNoHierarchy) {
   RenderStats s0, s1;
   const auto b0 = makeBackend("thesis", scene, none);
   const auto b1 = makeBackend("thesis", scene, with);
-  const Image a = render(scene, *b0, renderSettings(none), &s0);
-  const Image b = render(scene, *b1, renderSettings(with), &s1);
+  const Image a = render(scene, *b0, none.options().render, &s0);
+  const Image b = render(scene, *b1, with.options().render, &s1);
   ASSERT_EQ(a.pixels().size(), b.pixels().size());
   int differ = 0;
   for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
@@ -398,8 +398,8 @@ TEST(Hierarchy, StressScenesAreLossless) {
       const Config none;
       const auto b0 = makeBackend("thesis", scene, none);
       const auto b1 = makeBackend("thesis", scene, with);
-      const Image i0 = render(scene, *b0, renderSettings(none));
-      const Image i1 = render(scene, *b1, renderSettings(with));
+      const Image i0 = render(scene, *b0, none.options().render);
+      const Image i1 = render(scene, *b1, with.options().render);
       EXPECT_TRUE(i0.pixels() == i1.pixels()) << file << " " << type;
     }
   }

@@ -93,17 +93,17 @@ TEST(Loader, ThesisConfigLoadsWithoutWarnings) {
   Config config;
   loadConfig(scenePath("thesis_example_config.xml"), config, warnings.sink());
   EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
-  EXPECT_EQ(config.integer("resolution.width"), 400);
-  EXPECT_EQ(config.integer("resolution.height"), 300);
+  EXPECT_EQ(config.options().render.width, 400);
+  EXPECT_EQ(config.options().render.height, 300);
   EXPECT_EQ(config.str("system.name"), "Rayman Engine");
   EXPECT_EQ(config.str("path.data"), "data/");
-  EXPECT_EQ(config.integer("sampling.type"), 1);
-  EXPECT_EQ(config.integer("sampling.size"), 4);
-  EXPECT_EQ(config.integer("sampling.numbers"), 3);
-  EXPECT_TRUE(config.flag("shadow.caching"));
-  EXPECT_FALSE(config.flag("shadow.skipnext"));
-  EXPECT_EQ(config.integer("reflection.depth"), 1);
-  EXPECT_EQ(config.integer("projectionextents.value"), 1);
+  EXPECT_TRUE(config.options().render.sampling.adaptive);
+  EXPECT_EQ(config.options().render.sampling.size, 4);
+  EXPECT_EQ(std::stoi(config.str("sampling.numbers")), 3);
+  EXPECT_TRUE(config.options().render.shadowCaching);
+  EXPECT_FALSE(config.options().render.skipPixels);
+  EXPECT_EQ(config.options().render.reflectionDepth, 1);
+  EXPECT_TRUE(config.options().frame.extents);
   EXPECT_EQ(config.str("scene.name"), scenePath("thesis_example.xml"));
   EXPECT_EQ(config.path, scenePath("thesis_example_config.xml"));
   // The scene it names loads too.
@@ -231,8 +231,8 @@ TEST(Loader, ConfigUnknownSettingsWarn) {
   Collector warnings;
   Config config;
   loadConfig(dataPath("good/config_unknown.xml"), config, warnings.sink());
-  EXPECT_EQ(config.integer("resolution.width"), 64);
-  EXPECT_FALSE(config.flag("shadow.use"));
+  EXPECT_EQ(config.options().render.width, 64);
+  EXPECT_FALSE(config.options().render.shadows);
   ASSERT_EQ(warnings.messages.size(), 3u);
   EXPECT_HAS(warnings.messages[0],
              "config_unknown.xml:3: unknown setting 'resolution.depth' ignored");
@@ -468,7 +468,7 @@ TEST(ConfigSet, NotANumberIsAnError) {
   EXPECT_THROW(config.set("resolution.width", "wide"), InputError);
   EXPECT_THROW(config.set("sampling.threshold", "nan"), InputError);
   config.set("resolution.width", "640");
-  EXPECT_EQ(config.integer("resolution.width"), 640);
+  EXPECT_EQ(config.options().render.width, 640);
   config.set("backend.name", "embree");  // a text key takes any text
   EXPECT_EQ(config.str("backend.name"), "embree");
 }
@@ -562,7 +562,7 @@ TEST(LoadInput, ConfigFileLoadsItsSceneAndWarnsOnce) {
   const SceneInput in = loadSceneOrConfig(path, warnings.sink());
   EXPECT_TRUE(in.isConfig);
   EXPECT_EQ(in.config.path, path);
-  EXPECT_EQ(in.config.integer("resolution.width"), 64);
+  EXPECT_EQ(in.config.options().render.width, 64);
   EXPECT_EQ(in.scene.spheres.size(), 1u);
   EXPECT_EQ(in.scene.path, (dir.path() / "s.xml").lexically_normal().string());
   ASSERT_EQ(warnings.messages.size(), 1u);  // the unknown <mystery>, once

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/error.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"

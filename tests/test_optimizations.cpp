@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "render/analysis.h"
 #include "render/renderer.h"
 #include "conformance_support.h"
@@ -280,8 +280,8 @@ TEST(Analysis, SkipsWhatTheSceneCannotShow) {
   dark.ambient = Color(0.2f);
   s.lights.push_back(dark);
   Config config;
-  RenderSettings st = renderSettings(config);
-  const Analysis a = analyseScene(s, config, st);
+  RenderOptions st = config.options().render;
+  const Analysis a = analyseScene(s, findBackend(config.options().backend), config, st);
   EXPECT_EQ(st.reflectionDepth, 0);
   EXPECT_FALSE(st.shadows);
   EXPECT_TRUE(st.skipDarkLights);

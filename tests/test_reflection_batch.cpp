@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "render/analysis.h"
 #include "compare/bench.h"
 #include "render/renderer.h"

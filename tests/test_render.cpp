@@ -172,7 +172,7 @@ TEST(Render, SteppedTileRaysAreTheRowByRowSums) {
 }
 
 // The time split (tile, primary, shadow, reflection seconds): a frame reads those clocks only
-// with RenderSettings::timeSplit (the viewer) or profile (render --profile); without, the seconds
+// with RenderOptions::timeSplit (the viewer) or profile (render --profile); without, the seconds
 // stay 0. The image is the same bit for bit either way, and so are the ray counts.
 TEST(Render, TheTimeSplitIsTimedOnlyWhenAsked) {
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "render/pipeline.h"
+#include "backends/table.h"
 #include "scene/config.h"
 #include "scene/loader.h"
 #include "scene/settings.h"
@@ -80,11 +81,55 @@ TEST(Settings, AssignTakesWhatSetTakes) {
 }
 
 TEST(Settings, TargetsNameTheStructure) {
-  EXPECT_EQ(targetOf("thesis", "none"), uint32_t(kFlat));
-  EXPECT_EQ(targetOf("thesis", "bvh"), uint32_t(kBvh));
-  EXPECT_EQ(targetOf("embree-native", "bvh"), uint32_t(kEmbreeNative));
-  EXPECT_EQ(targetName(kOctree), "thesis (octree)");
-  EXPECT_EQ(describeTargets(kThesis), "thesis (any structure)");
+  EXPECT_EQ(targetName(findBackend("thesis"), Structure::None), "thesis (flat)");
+  EXPECT_EQ(targetName(findBackend("thesis"), Structure::Octree), "thesis (octree)");
+  EXPECT_EQ(targetName(findBackend("embree-native"), Structure::Bvh), "embree-native");
+  EXPECT_EQ(describeAppliesTo(*findSetting("octree.depth")), "thesis (octree)");
+  EXPECT_EQ(describeAppliesTo(*findSetting("embree.quality")), "embree, embree-native");
+  EXPECT_EQ(describeAppliesTo(*findSetting("primary.precompute")), "thesis");
+  EXPECT_EQ(describeAppliesTo(*findSetting("shadow.use")), "every backend");
+}
+
+// Every setting lands in its typed field when it is set (the registry's bindings).
+TEST(Settings, EverySetValueReachesItsTypedField) {
+  Config c;
+  c.set("resolution.width", "640");
+  c.set("shadow.caching", "1");
+  c.set("shadow.cachesize", "5");
+  c.set("hierarchy.type", "octree");
+  c.set("octree.depth", "6");
+  c.set("embree.quality", "high");
+  c.set("embree.flags", "robust");
+  c.set("embree.packet", "8");
+  c.set("projectionextents.binned", "auto");
+  c.set("offset.method", "ulp");
+  c.set("sampling.type", "1");
+  c.set("sampling.threshold", "0.25");
+  c.set("misc.doloop", "1");
+  c.set("backend.name", "embree");
+  const Options& o = c.options();
+  EXPECT_EQ(o.render.width, 640);
+  EXPECT_EQ(o.render.shadowCache(), 5);
+  EXPECT_EQ(o.structure.type, Structure::Octree);
+  EXPECT_EQ(o.structure.octreeDepth, 6);
+  EXPECT_EQ(o.embree.quality, EmbreeQuality::High);
+  EXPECT_TRUE(o.embree.robust);
+  EXPECT_FALSE(o.embree.compact);
+  EXPECT_EQ(o.embree.packet, 8);
+  EXPECT_EQ(o.frame.binned, BinnedExtents::Auto);
+  EXPECT_EQ(o.render.offset, OffsetMethod::IntegerUlp);
+  EXPECT_TRUE(o.render.sampling.adaptive);
+  EXPECT_FLOAT_EQ(o.render.sampling.threshold, 0.25f);
+  EXPECT_TRUE(o.view.loop);
+  EXPECT_EQ(o.backend, "embree");
+  // Defaults land too, and every setting but the thesis's unread display ones has a field.
+  const Options d = Config().options();
+  EXPECT_EQ(d.render.width, 320);
+  EXPECT_EQ(d.embree.packet, 16);
+  EXPECT_TRUE(d.frame.cone);
+  for (const Setting& s : settingsRegistry()) {
+    EXPECT_TRUE(s.kind == SettingKind::Thesis || bool(s.store)) << s.key;
+  }
 }
 
 TEST(Settings, ExplainNotesWhatDoesNotApplyFromTheRegistry) {
@@ -96,7 +141,7 @@ TEST(Settings, ExplainNotesWhatDoesNotApplyFromTheRegistry) {
   c.set("embree.quality", "high");
   const auto notes = Pipeline(scene, c).analysis().notApplicable;
   ASSERT_EQ(notes.size(), 2u);
-  EXPECT_EQ(notes[0], "hierarchy.type=bvh: applies to thesis (any structure), not to embree");
+  EXPECT_EQ(notes[0], "hierarchy.type=bvh: applies to thesis, not to embree");
   EXPECT_EQ(notes[1], "octree.depth=5: applies to thesis (octree), not to embree");
   Config bvh;
   bvh.set("hierarchy.type", "bvh");

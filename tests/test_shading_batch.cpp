@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/bench.h"
 #include "conformance_support.h"
 #include "render/camera.h"
@@ -158,7 +158,7 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
     }
     const Pipeline p(c.scene, config);
     const Scene& scene = p.scene();
-    const RenderSettings& s = p.settings();
+    const RenderOptions& s = p.settings();
     const CameraFrame cam(scene.camera, 160, 120);
     ShadePoints pts;
     for (int y0 = 0; y0 < 120; y0 += 16)

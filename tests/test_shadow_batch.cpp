@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "render/analysis.h"
 #include "compare/bench.h"
 #include "render/renderer.h"

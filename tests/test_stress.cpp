@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/stress.h"
 #include "core/error.h"
 #include "core/image.h"
@@ -204,7 +204,7 @@ TEST_P(StressScene, NoOffsetShowsAcne) {
   config.set("resolution.width", "80");
   config.set("resolution.height", "60");
   config.set("offset.method", "none");
-  const RenderSettings settings = renderSettings(config);
+  const RenderOptions settings = config.options().render;
   const auto backend = makeBackend(backendNames().front(), scene, config);
   EXPECT_GT(countSelfHits(scene, *backend, settings).selfHits, 0u);
 }
@@ -342,7 +342,7 @@ TEST(Hostile, ConfigSetFuzzCorpusLoadsOrFailsCleanly) {
     }
     for (const Setting& s : settingsRegistry())
       EXPECT_NO_THROW(checkSetting(s.key, c.str(s.key), "check")) << e.path() << " " << s.key;
-    EXPECT_NE(c.target(), 0u) << e.path();
+    EXPECT_NO_THROW(findBackend(c.options().backend)) << e.path();
     ++n;
   }
   EXPECT_GE(n, 10u);

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/bench.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"

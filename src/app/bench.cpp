@@ -15,7 +15,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/bench_json.h"
 #include "compare/bench_thesis.h"
 #include "compare/budget.h"
@@ -291,7 +291,7 @@ int runBench(int argc, char** argv) {
   if (fb.budgets.empty() && !(fb.resolutions + fb.spheres + fb.maxMinutes).empty())
     throw UsageError("--resolutions, --spheres and --max-minutes need --budget");
   if (!fb.budgets.empty()) return runFrameBudget(o, argc, argv);
-  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{"thesis"} : floatBackendNames();
+  if (o.backends.empty()) o.backends = o.thesis ? std::vector<std::string>{defaultBackend().name} : floatBackendNames();
 
   if (o.scalePoint >= 0) {  // child side of --scale
     Config c;

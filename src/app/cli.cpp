@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <map>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/error.h"
 #include "scene/loader.h"
 #include "scene/settings.h"
@@ -32,7 +32,7 @@ CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
 
 std::string registryHelp(const Setting& s) {
   std::string help = s.help + " (" + s.key + ", default " + (s.defaultValue.empty() ? "\"\"" : s.defaultValue);
-  if (s.appliesTo != kAllTargets) help += "; " + describeTargets(s.appliesTo);
+  if (s.needs || s.backendOwn) help += "; " + describeAppliesTo(s);
   return help + ")";
 }
 

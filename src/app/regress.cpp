@@ -12,7 +12,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/bench.h"
 #include "compare/regression.h"
 #include "util/files.h"

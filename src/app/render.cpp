@@ -8,7 +8,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/autopreset.h"
 #include "compare/bench.h"
 #include "core/image.h"
@@ -23,7 +23,7 @@ static void listSettings() {
               "help (applies to)");
   for (const Setting& k : settingsRegistry()) {
     std::string help = k.help;
-    if (k.appliesTo != kAllTargets) help += " (" + describeTargets(k.appliesTo) + ")";
+    if (k.needs || k.backendOwn) help += " (" + describeAppliesTo(k) + ")";
     if (k.kind == SettingKind::Thesis) help += " (accepted, no effect in render)";
     std::printf("  %-26s %-10s %-9s %-34s %s\n", k.key.c_str(),
                 k.defaultValue.empty() ? "\"\"" : k.defaultValue.c_str(), kindName(k.kind),
@@ -76,14 +76,14 @@ static void applyNamedPreset(Job& job, const std::string& name) {
 
 namespace {
 
-struct RenderOptions {
+struct RenderArgs {
   std::string input, output, preset;
   std::vector<std::string> sets;
   bool stats = false, explain = false, json = false, listSettings = false, profile = false;
   int repeat = 1;
 };
 
-void addRenderOptions(CLI::App& app, RenderOptions& o, SwitchOptions& switches) {
+void addRenderOptions(CLI::App& app, RenderArgs& o, SwitchOptions& switches) {
   app.add_option("input", o.input, "scene file, or config file (<rayman>) naming its scene")
       ->type_name("SCENE|CONFIG");
   app.add_option("-o,--output", o.output,
@@ -145,9 +145,9 @@ void printProfile(const FrameProfile& p) {
                 part == kProfileParts.back().second ? "\n" : " +");
 }
 
-void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st,
+void printJson(const RenderArgs& o, const Pipeline& pipeline, const RenderStats& st,
                const std::vector<double>& ms, const FrameProfile* profile) {
-  const RenderSettings& settings = pipeline.settings();
+  const RenderOptions& settings = pipeline.settings();
   nlohmann::json j = {{"input", o.input},
                       {"output", o.output},
                       {"width", settings.width},
@@ -163,9 +163,9 @@ void printJson(const RenderOptions& o, const Pipeline& pipeline, const RenderSta
   std::printf("%s\n", j.dump(2).c_str());
 }
 
-void printSummary(const RenderOptions& o, const Pipeline& pipeline, const RenderStats& st,
+void printSummary(const RenderArgs& o, const Pipeline& pipeline, const RenderStats& st,
                   const std::vector<double>& ms) {
-  const RenderSettings& settings = pipeline.settings();
+  const RenderOptions& settings = pipeline.settings();
   const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
   std::printf("%s: %dx%d, backend %s, %.2f ms", o.input.c_str(), settings.width, settings.height,
               pipeline.backend().name().c_str(), bench::median(ms));
@@ -174,7 +174,7 @@ void printSummary(const RenderOptions& o, const Pipeline& pipeline, const Render
   if (o.stats) printStats(st, settings.width, settings.height);
 }
 
-int renderJob(const Job& job, const RenderOptions& o) {
+int renderJob(const Job& job, const RenderArgs& o) {
   Pipeline pipeline(job.scene, job.config);
   pipeline.setProfiling(o.profile);
   if (o.explain && !o.json) printExplain(pipeline.analysis());
@@ -224,7 +224,7 @@ int runRender(int argc, char** argv) {
       "leaves no file.",
       "twintrace render");
   describeExits(app, "0 ok, 3 NaN/Inf pixels, 4 unreadable input");
-  RenderOptions o;
+  RenderArgs o;
   SwitchOptions switches;
   addRenderOptions(app, o, switches);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;

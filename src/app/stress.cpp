@@ -104,7 +104,8 @@ int runStress(int argc, char** argv) {
   }
   const Config defaults;
   const std::string wf = winningFormula(report), wo = winningOffset(report);
-  const std::string df = defaults.str("intersect.method"), dofs = defaults.str("offset.method");
+  const std::string df = sphereMethodName(defaults.options().render.sphereMethod),
+                    dofs = offsetMethodName(defaults.options().render.offset);
   const bool same = wf == df && (wo == dofs || (wo == "pbrt" && dofs == "pbrt"));
   std::printf("defaults: intersect.method=%s, offset.method=%s -> %s\n", df.c_str(), dofs.c_str(),
               same ? "the defaults win" : "the defaults do NOT win");

@@ -93,13 +93,4 @@ class Backend {
   }
 };
 
-// The backends the factory knows, in the order --help prints them.
-const std::vector<std::string>& backendNames();
-// The same without "reference" (double precision, brute force: too slow to time by default).
-std::vector<std::string> floatBackendNames();
-
-// Builds a backend for `scene`. Throws InputError on an unknown name.
-std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene,
-                                     const Config& config);
-
 }  // namespace tt

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/camera.h"
@@ -93,7 +93,7 @@ FrameRays* frameRays(const std::string& scenePath, const std::string& backend) {
   slot = std::make_unique<FrameRays>();
   FrameRays& f = *slot;
   f.scene = loadScene(scenePath);
-  f.config.set("backend.name", backend);
+  f.config.setBackend(backend, "micro_bench");
   f.backend = makeBackend(backend, f.scene, f.config);
   const CameraFrame cam(f.scene.camera, 320, 240);
   f.view = cam.view();

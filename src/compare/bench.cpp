@@ -190,12 +190,14 @@ static bool sameImage(const Image& a, const Image& b) {
   return a.width() == b.width() && a.height() == b.height() && a.pixels() == b.pixels();
 }
 
-std::vector<std::string> notApplicableKeys(const Preset& preset, uint32_t target) {
+std::vector<std::string> notApplicableKeys(const Preset& preset, const Config& config) {
+  const BackendEntry& backend = findBackend(config.options().backend);
   std::vector<std::string> keys;
   for (const auto& [key, value] : preset.sets) {
     const Setting* s = findSetting(key);
     const bool isDefault = s && s->defaultValue == value;
-    if (s && !isDefault && !(s->appliesTo & target)) keys.push_back(key);
+    if (s && !isDefault && !settingApplies(*s, backend, config.options().structure.type))
+      keys.push_back(key);
   }
   return keys;
 }
@@ -212,7 +214,7 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
         c.scene = &bs.scene;
         c.config = bs.config;
         applyPreset(c.config, *p);
-        c.config.set("backend.name", b, "--backends");
+        c.config.setBackend(b, "--backends");
         cells.push_back(std::move(c));
         keys.emplace_back(b, p);
       }
@@ -221,24 +223,25 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       if (!cells[i].setupError.empty())
         throw InputError(cells[i].setupError + " (preset '" + keys[i].second->name + "', backend " +
                          keys[i].first + ")");
-    // The lossless reference: preset none on the thesis backend.
+    // The lossless reference: preset none on the default (hand-written) backend.
+    const std::string baseline = defaultBackend().name;
     auto find = [&](const std::string& b, const std::string& p) -> const Cell* {
       for (size_t i = 0; i < cells.size(); ++i)
         if (keys[i].first == b && keys[i].second->name == p) return &cells[i];
       return nullptr;
     };
     Image reference;
-    if (const Cell* r = find("thesis", "none")) {
+    if (const Cell* r = find(baseline, "none")) {
       reference = r->image;
     } else {
       Config rc = bs.config;
-      rc.set("backend.name", "thesis");
+      rc.setBackend(baseline, "bench reference");
       for (const Preset* p : plan.presets)
         if (p->name == "none") applyPreset(rc, *p);
       reference = Pipeline(bs.scene, rc).render();
     }
     Config tc = bs.config;  // the truth: the reference backend ignores the presets' switches
-    tc.set("backend.name", "reference");
+    tc.setBackend(referenceBackend().name, "bench truth");
     const Image truth = Pipeline(bs.scene, tc).render();
     for (size_t i = 0; i < cells.size(); ++i) {
       const Cell& c = cells[i];
@@ -255,14 +258,14 @@ std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress) {
       r.maxMs = *std::max_element(c.ms.begin(), c.ms.end());
       r.stats = c.stats;
       const Cell* none = find(r.backend, "none");
-      const Cell* thesis = find("thesis", r.preset);
+      const Cell* thesis = find(baseline, r.preset);
       r.speedupVsNone = none && none != &c ? pairedSpeedup(c.ms, none->ms) : kNaN;
       r.speedupVsThesis = thesis && thesis != &c ? pairedSpeedup(c.ms, thesis->ms) : kNaN;
       r.noEffect = none && none != &c && sameWork(c.stats, none->stats) && sameImage(c.image, none->image);
       r.error = errorMetrics(reference, c.image, plan.flip);
       r.truth = errorMetrics(truth, c.image, plan.flip);
       if (r.lossy && plan.flip) r.flipMap = flipMapImage(truth, c.image);
-      r.notApplicable = notApplicableKeys(*keys[i].second, c.config.target());
+      r.notApplicable = notApplicableKeys(*keys[i].second, c.config);
       r.image = c.image;
       results.push_back(std::move(r));
     }
@@ -299,8 +302,8 @@ void printTable(const BenchPlan& plan, const std::vector<Result>& results, std::
       std::fprintf(out, "\n%s  (%dx%d, %d runs after %d warm-up, threads %s, camera %s; "
                         "speed-up = 1 - t/t_base, median of paired runs; error vs thesis/none, ref: pixels "
                         "over 1/255 vs the reference)\n",
-                   r.scene.c_str(), c.integer("resolution.width"), c.integer("resolution.height"),
-                   plan.runs, plan.warmup, c.str("threads.value") == "0" ? "all" : c.str("threads.value").c_str(),
+                   r.scene.c_str(), c.options().render.width, c.options().render.height, plan.runs, plan.warmup,
+                   c.options().render.threads == 0 ? "all" : std::to_string(c.options().render.threads).c_str(),
                    plan.orbit ? "orbit" : "static");
       std::fprintf(out, "%-13s %-18s %-5s %9s %8s %8s %7s %9s %9s %8s %8s %8s %7s %7s %7s %8s\n", "backend",
                    "preset", "kind", "median ms", "min", "max", "Mray/s", "prim", "shadow", "refl",
@@ -573,7 +576,7 @@ ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string
   cells[0].label = std::to_string(n) + " spheres " + backend;
   cells[0].scene = &scene;
   cells[0].config = config;
-  cells[0].config.set("backend.name", backend, "--backends");
+  cells[0].config.setBackend(backend, "--backends");
   runInterleaved(cells, runs, warmup, nullptr);
   if (!cells[0].setupError.empty()) throw InputError(cells[0].setupError);
   p.medianMs = median(cells[0].ms);

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/image.h"
 #include "compare/bench_metrics.h"
 #include "render/pipeline.h"
@@ -116,8 +116,8 @@ struct BenchPlan {
 };
 
 // The switches of `preset`, set away from their defaults, that the settings registry says mean
-// nothing for `target` (Config::target()): the bench table notes them beside the row.
-std::vector<std::string> notApplicableKeys(const Preset& preset, uint32_t target);
+// nothing for the backend and structure `config` names: the bench table notes them beside the row.
+std::vector<std::string> notApplicableKeys(const Preset& preset, const Config& config);
 
 // Runs the plan scene by scene; results in scene, backend, preset order.
 std::vector<Result> runBench(const BenchPlan& plan, const Progress* progress);

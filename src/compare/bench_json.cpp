@@ -125,11 +125,11 @@ json benchJson(const BenchPlan& plan, const std::vector<Result>& results) {
           {"runs", plan.runs},
           {"warmup", plan.warmup},
           {"camera", plan.orbit ? "orbit" : "static"},
-          {"width", c.integer("resolution.width")},
-          {"height", c.integer("resolution.height")},
-          {"threads", c.integer("threads.value")},
-          {"error_reference", "backend thesis, preset none"},
-          {"truth_reference", "backend reference (double precision)"},
+          {"width", c.options().render.width},
+          {"height", c.options().render.height},
+          {"threads", c.options().render.threads},
+          {"error_reference", "backend " + defaultBackend().name + ", preset none"},
+          {"truth_reference", "backend " + referenceBackend().name + " (double precision)"},
           {"results", rs}};
 }
 

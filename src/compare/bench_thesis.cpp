@@ -131,7 +131,7 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
         if (!kv) throw InputError("--set needs key=value, got '" + s + "'");
         r.config.set(kv->key, kv->value, "--set");
       }
-      r.config.set("backend.name", backend, "--backends");
+      r.config.setBackend(backend, "--backends");
     } catch (const InputError& e) {
       r.missing = e.what();
     }

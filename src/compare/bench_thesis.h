@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/table.h"
 #include "compare/bench.h"
 
 namespace tt::bench {
@@ -27,7 +28,7 @@ std::vector<ThesisTable> loadThesisTables(const std::string& path);
 
 struct ThesisOptions {
   std::vector<std::string> tables;  // ids to run; empty: all
-  std::vector<std::string> backends{"thesis"};
+  std::vector<std::string> backends{defaultBackend().name};
   std::vector<std::string> commonSets;  // --set/--threads/... applied after each cell's settings
   int runs = 15, warmup = 2;
   std::string json;  // optional: every cell's raw runs

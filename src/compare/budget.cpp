@@ -333,10 +333,10 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
 
 Config configFor(const Config& cellBase, const Preset& none, const Rung& r) {
   Config c = cellBase;
-  const std::string backend = c.str("backend.name");
+  const std::string backend = c.options().backend;
   applyPreset(c, none);
   for (const auto& [k, v] : r.sets) c.set(k, v, "budget rung '" + r.name + "'");
-  c.set("backend.name", backend, "--backends");
+  c.setBackend(backend, "--backends");
   return c;
 }
 
@@ -350,7 +350,8 @@ std::vector<Rung> distinctFor(const std::vector<Rung>& rungs, const Config& cell
     Config c = configFor(cellBase, none, r);
     for (const auto& kv : r.sets) {
       const Setting* s = findSetting(kv.first);
-      if (s && !(s->appliesTo & c.target())) c.set(kv.first, plain.str(kv.first), "budget");
+      if (s && !settingApplies(*s, findBackend(c.options().backend), c.options().structure.type))
+        c.set(kv.first, plain.str(kv.first), "budget");
     }
     if (std::find(seen.begin(), seen.end(), c.values()) != seen.end()) continue;
     seen.push_back(c.values());
@@ -464,7 +465,7 @@ class CellMeasurer {
   // The lower of the extrapolations from smaller resolutions (same scene) and smaller N (same
   // resolution): NaN when neither has enough points.
   double predict(const Rung& r) const {
-    const std::string& b = base_.str("backend.name");
+    const std::string b = backendName(base_.options());
     double p = predictFrom(ctx_.byPixels, key3(b, sc_.label, r.name), double(res_.width) * res_.height, 1);
     if (sc_.generated) {
       const double q = predictFrom(ctx_.byN, key3(b, res_.label(), r.name), sc_.spheres, 2);
@@ -474,7 +475,7 @@ class CellMeasurer {
   }
 
   void addToHistory(const Rung& r, double ms) {
-    const std::string& b = base_.str("backend.name");
+    const std::string b = backendName(base_.options());
     ctx_.byPixels[key3(b, sc_.label, r.name)].push_back({double(res_.width) * res_.height, ms});
     if (sc_.generated) ctx_.byN[key3(b, res_.label(), r.name)].push_back({double(sc_.spheres), ms});
   }
@@ -495,7 +496,7 @@ class CellMeasurer {
     for (const Rung& r : lossy_) {
       ctx_.checkTime();
       Config c = configFor(referenceBase(), ctx_.none, r);
-      if (sc_.spheres > 200) c.set("hierarchy.type", "bvh", "budget reference");
+      if (sc_.spheres > 200) c.setStructure(Structure::Bvh, "budget reference");
       const Image img = Pipeline(sc_.scene, c).render();
       images_.errors.errors.push_back({r.name, errorMetrics(images_.reference, img, ctx_.o.flip)});
       ctx_.tick();  // a frame and its FLIP: counted as one frame of progress
@@ -504,7 +505,7 @@ class CellMeasurer {
 
   Config referenceBase() const {
     Config c = base_;
-    c.set("backend.name", "thesis", "budget reference");
+    c.setBackend(defaultBackend().name, "budget reference");
     return c;
   }
 
@@ -664,7 +665,7 @@ Machine machine(const BudgetOptions& o) {
   Config c;
   for (const std::string& s : o.sets)
     if (const auto kv = util::splitKeyValue(s)) c.set(kv->key, kv->value, "--set");
-  m.threads = c.integer("threads.value") > 0 ? c.integer("threads.value") : m.cores;
+  m.threads = c.options().render.threads > 0 ? c.options().render.threads : m.cores;
   std::ifstream f("/proc/loadavg");
   std::getline(f, m.loadBefore);
   return m;
@@ -707,8 +708,8 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
 Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none) {
   Config c = cellConfig;
   applyPreset(c, none);
-  c.set("backend.name", "thesis", "budget reference");
-  if (scene.spheres.size() > 200) c.set("hierarchy.type", "bvh", "budget reference");
+  c.setBackend(defaultBackend().name, "budget reference");
+  if (scene.spheres.size() > 200) c.setStructure(Structure::Bvh, "budget reference");
   return Pipeline(scene, c).render();
 }
 

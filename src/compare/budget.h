@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "backends/table.h"
 #include "compare/bench.h"
 #include "compare/bench_metrics.h"
 
@@ -95,7 +96,7 @@ struct BudgetOptions {
   std::vector<Resolution> resolutions{{320, 240}, {640, 480}, {1280, 720}, {1920, 1080}};
   std::vector<int> spheres{10, 100, 1000, 10000, 100000, 1000000};
   std::vector<std::string> thesisScenes;  // config files of the thesis scenes (may be empty)
-  std::vector<std::string> backends{"thesis", "embree"};
+  std::vector<std::string> backends = defaultPair();
   std::vector<std::string> sets;          // --set/--threads ... applied to every cell
   int runs = 5, warmup = 1, lights = 3;
   uint64_t seed = 1;

@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "compare/bench_metrics.h"
 #include "core/error.h"
 #include "render/pipeline.h"
@@ -59,7 +59,7 @@ void applyKey(Case& c, const std::string& key, const std::string& value, const s
         throw InputError(where + ": unknown backend '" + b + "' (known: " + list + ")");
       }
     }
-  } else if (key == "reference") {
+  } else if (key == "reference") {  // the manifest key, not a backend name
     c.referenceBackend = value;
   } else if (key == "image") {
     // A lossless switch is checked against the image it must not change: the other case's
@@ -232,8 +232,7 @@ Image renderCase(const Case& c, const std::string& backend, const std::vector<st
   SceneInput input = loadSceneOrConfig(c.input);
   Config& config = input.config;
   const Scene& scene = input.scene;
-  config.set("resolution.width", std::to_string(c.width), c.where);
-  config.set("resolution.height", std::to_string(c.height), c.where);
+  config.setResolution(c.width, c.height, c.where);
   auto apply = [&](const std::string& kv, const std::string& where) {
     const auto set = util::splitKeyValue(kv);
     if (!set) throw InputError(where + ": --set needs element.attribute=value, got '" + kv + "'");
@@ -241,8 +240,8 @@ Image renderCase(const Case& c, const std::string& backend, const std::vector<st
   };
   for (const std::string& s : c.sets) apply(s, c.where);
   for (const std::string& s : extraSets) apply(s, "--set");
-  config.set("backend.name", backend, c.where);
-  if (threads >= 0) config.set("threads.value", std::to_string(threads), "--threads");
+  config.setBackend(backend, c.where);
+  if (threads >= 0) config.setThreads(threads, "--threads");
   RenderStats st;
   const Image img = Pipeline(scene, config).render(&st);
   if (st.nonFinite)

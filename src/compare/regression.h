@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "backends/table.h"
 #include "core/image.h"
 
 namespace tt::regress {
@@ -39,8 +40,8 @@ struct Case {
   std::string input;      // scene or config file, resolved against the manifest's folder
   std::string reference;  // the reference PNG, resolved
   bool sharedReference = false;  // image=OTHER: another case's reference; --update never writes it
-  std::string referenceBackend = "thesis";
-  std::vector<std::string> backends = {"thesis", "embree"};
+  std::string referenceBackend = defaultBackend().name;
+  std::vector<std::string> backends = defaultPair();
   std::vector<std::string> sets;  // "element.attribute=value", applied in order
   int width = 320, height = 240;
   Thresholds thresholds;

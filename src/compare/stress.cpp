@@ -284,7 +284,7 @@ struct OffsetAcc {
   }
 };
 
-const char* const kFormulas[] = {"naive", "robust", "embree"};
+const char* const kFormulas[] = {"naive", "robust", "embree"};  // formulas, not backend names
 const char* const kOffsets[] = {"none", "epsilon", "ulp", "pbrt"};
 constexpr int kNumFormulas = 3, kNumOffsets = 4;
 constexpr float kEpsilon = 1e-3f;  // offset.epsilon's default
@@ -670,9 +670,8 @@ std::string formatStressReport(const StressReport& report) {
 
 Image renderDefault8(const Scene& scene, const std::string& backend, int width, int height) {
   Config c;
-  c.set("resolution.width", std::to_string(width));
-  c.set("resolution.height", std::to_string(height));
-  c.set("backend.name", backend);
+  c.setResolution(width, height, "stress");
+  c.setBackend(backend, "stress");
   return regress::quantize8(Pipeline(scene, c).render());
 }
 
@@ -689,10 +688,11 @@ std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& sceneP
   std::vector<SceneError> rows;
   for (const std::string& path : scenePaths) {
     const Scene scene = loadScene(path);
-    const Image truth = renderDefault8(scene, "reference", width, height);
-    const Image thesis = renderDefault8(scene, "thesis", width, height);
+    const std::string baseline = defaultBackend().name;
+    const Image truth = renderDefault8(scene, referenceBackend().name, width, height);
+    const Image thesis = renderDefault8(scene, baseline, width, height);
     for (const std::string& b : floatBackendNames()) {
-      const Image img = b == "thesis" ? thesis : renderDefault8(scene, b, width, height);
+      const Image img = b == baseline ? thesis : renderDefault8(scene, b, width, height);
       const std::string name = std::filesystem::path(path).stem().string();
       rows.push_back({name, b, img.pixels().size(), pixelsOverTwoSteps(img, truth), pixelsOverTwoSteps(img, thesis)});
     }
@@ -709,7 +709,7 @@ std::string formatSceneErrors(const std::vector<SceneError>& rows) {
   return out;
 }
 
-SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const RenderSettings& settings) {
+SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const RenderOptions& settings) {
   SelfHitStats st;
   const CameraFrame cam(scene.camera, settings.width, settings.height);
   auto isSelf = [&](uint32_t object, const vec3& n, bool insideSphere, const vec3& dir, const Ray& r) {

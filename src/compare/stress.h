@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -88,7 +88,7 @@ struct SelfHitStats {
   uint64_t selfHits = 0;
 };
 SelfHitStats countSelfHits(const Scene& scene, const Backend& backend,
-                           const RenderSettings& settings);
+                           const RenderOptions& settings);
 
 // Pixels wrong in the stress scenes (issue 12): each scene rendered with the defaults by every
 // float backend, counted against the reference backend's image (the truth) and against the

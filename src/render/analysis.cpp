@@ -16,13 +16,13 @@ bool anyReflective(const Scene& s) {
   return false;
 }
 
-void skipReflections(const Scene& s, RenderSettings& st, Analysis& a) {
+void skipReflections(const Scene& s, RenderOptions& st, Analysis& a) {
   if (st.reflectionDepth == 0 || anyReflective(s)) return;
   st.reflectionDepth = 0;
   a.skipped.push_back("reflection rays: no object has a reflective material");
 }
 
-void skipShadows(const Scene& s, RenderSettings& st, Analysis& a) {
+void skipShadows(const Scene& s, RenderOptions& st, Analysis& a) {
   if (!st.shadows) return;
   bool casts = false, receives = false;
   for (const Sphere& sp : s.spheres) casts |= sp.castShadow, receives |= sp.receiveShadow;
@@ -32,7 +32,7 @@ void skipShadows(const Scene& s, RenderSettings& st, Analysis& a) {
   a.skipped.push_back(std::string("shadow rays: no object ") + (casts ? "receives" : "casts") + " shadows");
 }
 
-void noteDarkLights(const Scene& s, RenderSettings& st, Analysis& a) {
+void noteDarkLights(const Scene& s, RenderOptions& st, Analysis& a) {
   // Skip pixels (§4.1.3) keys on "this pixel was shadowed", which a dark light's shadow ray
   // decides too: with it on, skipping that ray would change which pixels are reused.
   if (st.shadows && st.skipPixels) return;
@@ -45,7 +45,7 @@ void noteDarkLights(const Scene& s, RenderSettings& st, Analysis& a) {
   }
 }
 
-void rangeCheckUnlit(const Scene& s, RenderSettings& st, Analysis& a) {
+void rangeCheckUnlit(const Scene& s, RenderOptions& st, Analysis& a) {
   if (st.lightRangeChecking) return;
   const uint64_t unlit = LightReach(s).unlitCount();
   if (unlit == 0) return;
@@ -55,44 +55,45 @@ void rangeCheckUnlit(const Scene& s, RenderSettings& st, Analysis& a) {
 }
 
 // Only under the flat structure: a hierarchy answers primary rays faster than the visible set.
-void cullInvisible(const Scene& s, Config& c, const RenderSettings& st, Analysis& a) {
-  if (c.flag("viewfrustumculling.use") || c.target() != kFlat) return;
+void cullInvisible(const Scene& s, const BackendEntry& b, Config& c, const RenderOptions& st, Analysis& a) {
+  const Options& o = c.options();
+  if (o.frame.cull || !b.has(kCapFrameData) || o.structure.type != Structure::None) return;
   const CameraFrame cam(s.camera, st.width, st.height);
   const Frustum f(cam.view());
   size_t culled = 0;
   for (const Sphere& sp : s.spheres) culled += f.planesCull(sp.center, sp.radius);
   if (culled == 0) return;
-  c.set("viewfrustumculling.use", "1", "analysis");
+  c.setFrustumCulling(true, "analysis");
   a.skipped.push_back("primary-ray tests of " + std::to_string(culled) +
                       " spheres outside the view frustum (kept for secondary rays)");
 }
 
 // From the registry: a switch set away from its default that means nothing for this backend
 // and structure, or that only the thesis's display loop used.
-void notApplicable(const Config& c, Analysis& a) {
-  const uint32_t target = c.target();
+void notApplicable(const BackendEntry& b, const Config& c, Analysis& a) {
+  const Structure structure = c.options().structure.type;
   for (const Setting& s : settingsRegistry()) {
     if (c.isDefault(s.key)) continue;
     const std::string set = s.key + "=" + c.str(s.key);
     if (s.kind == SettingKind::Thesis)
       a.notApplicable.push_back(set + ": accepted for the thesis's config files, no effect here");
-    else if (!(s.appliesTo & target))
-      a.notApplicable.push_back(set + ": applies to " + describeTargets(s.appliesTo) + ", not to " +
-                                targetName(target));
+    else if (!settingApplies(s, b, structure))
+      a.notApplicable.push_back(set + ": applies to " + describeAppliesTo(s) + ", not to " +
+                                targetName(b, structure));
   }
 }
 
 }  // namespace
 
-Analysis analyseScene(const Scene& scene, Config& config, RenderSettings& settings) {
+Analysis analyseScene(const Scene& scene, const BackendEntry& backend, Config& config, RenderOptions& settings) {
   Analysis a;
-  notApplicable(config, a);
-  if (!config.flag("analysis.use")) return a;
+  notApplicable(backend, config, a);
+  if (!config.options().render.analysis) return a;
   skipReflections(scene, settings, a);
   skipShadows(scene, settings, a);
   noteDarkLights(scene, settings, a);
   rangeCheckUnlit(scene, settings, a);
-  cullInvisible(scene, config, settings, a);
+  cullInvisible(scene, backend, config, settings, a);
   return a;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/table.h"
 #include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/scene.h"
@@ -16,8 +17,8 @@ struct Analysis {
   std::vector<std::string> notApplicable;  // switches that mean nothing for this backend
 };
 
-// Applies the lossless skips to `settings` and `config` (config.analysis.use=0 turns them off)
-// and lists switches that do not apply to the configured backend.
-Analysis analyseScene(const Scene& scene, Config& config, RenderSettings& settings);
+// Applies the lossless skips to `settings` and `config` (config analysis.use=0 turns them off)
+// and lists switches that do not apply to `backend`.
+Analysis analyseScene(const Scene& scene, const BackendEntry& backend, Config& config, RenderOptions& settings);
 
 }  // namespace tt

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/math.h"
 #include "scene/scene.h"
 

@@ -1,7 +1,7 @@
 // Debug drawings over a rendered image (the thesis's figures 6.3.1): projective extents.
 #pragma once
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/image.h"
 #include "scene/scene.h"
 

@@ -2,12 +2,11 @@
 
 #include <chrono>
 
-#include "render/reference.h"
 
 namespace tt {
 
 dvec3 Pipeline::originFor(const Scene& scene, const Config& config) {
-  if (!config.flag("coordinates.eyerelative")) return dvec3(0.0);
+  if (!config.options().render.eyeRelative) return dvec3(0.0);
   return exactPosition(scene.camera.eye, scene.camera.eyeExact);
 }
 
@@ -18,14 +17,16 @@ Pipeline::Pipeline(const Scene& scene, Config config, const dvec3& origin)
     : origin_(origin),
       scene_(relativeTo(scene, origin_)),
       config_(std::move(config)),
-      settings_(renderSettings(config_)) {
-  analysis_ = analyseScene(scene_, config_, settings_);
+      settings_(config_.options().render),
+      entry_(&findBackend(config_.options().backend)) {
+  analysis_ = analyseScene(scene_, *entry_, config_, settings_);
+  integrator_ = makeIntegrator(settings_.integrator, *entry_);
   build();
 }
 
 void Pipeline::build() {
   const auto t0 = std::chrono::steady_clock::now();
-  backend_ = makeBackend(config_.str("backend.name"), scene_, config_);
+  backend_ = entry_->make(scene_, config_.options());
   buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -36,7 +37,7 @@ void Pipeline::rebase(const dvec3& origin) {
 }
 
 bool Pipeline::farFromOrigin(const Camera& camera) const {
-  if (!config_.flag("coordinates.eyerelative")) return false;
+  if (!settings_.eyeRelative) return false;
   const dvec3 eye = exactPosition(camera.eye, camera.eyeExact);
   const double view = glm::length(exactPosition(camera.target, camera.targetExact) - eye);
   return glm::length(eye - origin_) > kRebaseFactor * view;
@@ -52,10 +53,9 @@ Image Pipeline::render(const Camera& camera, RenderStats* stats, const FrameCont
   return renderLocal(relativeTo(camera, origin_), stats, &control);
 }
 
-// `camera` is eye-centred like scene_. The reference integrator renders whole frames (no cancel).
+// `camera` is eye-centred like scene_.
 Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats, const FrameControl* control) const {
-  if (backend_->name() == "reference") return renderReference(scene_, camera, settings_, stats);
-  return tt::render(scene_, camera, *backend_, settings_, stats, control);
+  return integrator_->render(scene_, camera, *backend_, settings_, stats, control);
 }
 
 }  // namespace tt

@@ -5,9 +5,11 @@
 
 #include <memory>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/image.h"
+#include "backends/table.h"
 #include "render/analysis.h"
+#include "render/integrator.h"
 #include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/scene.h"
@@ -38,9 +40,9 @@ class Pipeline {
   // Re-centres the scene on `origin` (a camera that moved far from the one the pipeline was
   // built for) and rebuilds the backend.
   void rebase(const dvec3& origin);
-  // render --profile: time the rays traced one at a time too (RenderSettings::profile).
+  // render --profile: time the rays traced one at a time too (RenderOptions::profile).
   void setProfiling(bool on) { settings_.profile = on; }
-  // The viewer's time split: time the tiles and batched calls (RenderSettings::timeSplit).
+  // The viewer's time split: time the tiles and batched calls (RenderOptions::timeSplit).
   void setTimeSplit(bool on) { settings_.timeSplit = on; }
   const dvec3& origin() const { return origin_; }
   // True when `camera` (file coordinates) has moved so far from origin() that float positions
@@ -55,7 +57,9 @@ class Pipeline {
   // The eye-centred scene the backend was built on (what its hits refer to).
   const Scene& scene() const { return scene_; }
   const Config& config() const { return config_; }  // with the analysis's changes
-  const RenderSettings& settings() const { return settings_; }
+  const RenderOptions& settings() const { return settings_; }
+  const BackendEntry& entry() const { return *entry_; }
+  const Integrator& integrator() const { return *integrator_; }
   const Analysis& analysis() const { return analysis_; }
   const Backend& backend() const { return *backend_; }
   double buildMs() const { return buildMs_; }  // backend construction
@@ -66,8 +70,10 @@ class Pipeline {
   dvec3 origin_;
   Scene scene_;
   Config config_;
-  RenderSettings settings_;
+  RenderOptions settings_;
+  const BackendEntry* entry_ = nullptr;
   Analysis analysis_;
+  std::unique_ptr<Integrator> integrator_;
   std::unique_ptr<Backend> backend_;
   double buildMs_ = 0.0;
 };

@@ -55,7 +55,7 @@ struct ExactPoint {
 
 class ExactTracer {
  public:
-  ExactTracer(const Scene& scene, const RenderSettings& s) : scene_(scene), s_(s), exact_(scene) {
+  ExactTracer(const Scene& scene, const RenderOptions& s) : scene_(scene), s_(s), exact_(scene) {
     for (const Light& l : scene.lights)
       lights_.push_back({exactPosition(l.position, l.positionExact), dcolor(l.ambient), dcolor(l.diffuse),
                          dcolor(l.specular), l.attConstant, l.attLinear, l.attQuadric, l.range});
@@ -119,7 +119,7 @@ class ExactTracer {
   }
 
   const Scene& scene_;
-  const RenderSettings& s_;
+  const RenderOptions& s_;
   ExactScene exact_;
   std::vector<ExactLight> lights_;
   std::vector<ExactMaterial> materials_;
@@ -136,7 +136,7 @@ dcolor tracePixel(const ExactTracer& tracer, const ExactCamera& c, int x, int y)
 
 }  // namespace
 
-Image renderReference(const Scene& scene, const Camera& camera, const RenderSettings& s, RenderStats* stats) {
+Image renderReference(const Scene& scene, const Camera& camera, const RenderOptions& s, RenderStats* stats) {
   const auto start = std::chrono::steady_clock::now();
   Image img(s.width, s.height);
   const ExactCamera cam = exactCamera(camera, s.width, s.height);

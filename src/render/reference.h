@@ -12,7 +12,7 @@
 
 namespace tt {
 
-Image renderReference(const Scene& scene, const Camera& camera, const RenderSettings& settings,
+Image renderReference(const Scene& scene, const Camera& camera, const RenderOptions& settings,
                       RenderStats* stats = nullptr);
 
 }  // namespace tt

@@ -25,50 +25,6 @@
 
 namespace tt {
 
-// Choices are checked by the settings registry when they are set.
-static OffsetMethod offsetMethodOf(const std::string& name) {
-  if (name == "ulp") return OffsetMethod::IntegerUlp;
-  if (name == "epsilon") return OffsetMethod::Epsilon;
-  if (name == "none") return OffsetMethod::None;
-  return OffsetMethod::ErrorBound;  // pbrt
-}
-
-static SamplingSettings samplingSettings(const Config& config) {
-  SamplingSettings s;
-  s.adaptive = config.integer("sampling.type") == 1;
-  s.size = config.integer("sampling.size");
-  s.threshold = float(config.number("sampling.threshold"));
-  s.interpolate = config.flag("sampling.interpolate");
-  s.full = config.flag("sampling.full");
-  s.show = config.flag("sampling.show");
-  return s;
-}
-
-RenderSettings renderSettings(const Config& config) {
-  RenderSettings s;
-  s.width = config.integer("resolution.width");
-  s.height = config.integer("resolution.height");
-  s.shading = config.flag("shading.use");
-  s.shadows = config.flag("shadow.use");
-  s.reflectionDepth = config.integer("reflection.depth");
-  s.reflectionDistance = float(config.number("reflection.distance"));
-  s.threads = config.integer("threads.value");
-  s.offset = offsetMethodOf(config.str("offset.method"));
-  s.offsetEpsilon = float(config.number("offset.epsilon"));
-  s.sphereMethod = sphereMethodOf(config);
-  s.cameraSteps = config.flag("camera.steps");
-  s.lightRangeChecking = config.flag("light.rangechecking");
-  s.shadowCache = config.flag("shadow.caching") ? config.integer("shadow.cachesize") : 0;
-  s.skipPixels = config.flag("shadow.skipnext");
-  s.shadowBatch = config.flag("shadow.batch");
-  s.reflectionBatch = config.flag("reflection.batch");
-  s.reflectedShadowBatch = config.flag("reflection.shadowbatch");
-  s.shadingBatch = config.flag("shading.batch");
-  s.showExtents = config.flag("projectionextents.show");
-  s.sampling = samplingSettings(config);
-  return s;
-}
-
 void RenderStats::add(const RenderStats& o) {
   primaryRays += o.primaryRays;
   shadowRays += o.shadowRays;
@@ -166,7 +122,7 @@ static bool allFinite(const Color* c, int n) {
   return bad == 0;
 }
 
-static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& s, Image& img,
+static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderOptions& s, Image& img,
                        int x0, int y0) {
   const int x1 = std::min(x0 + kTile, img.width()), y1 = std::min(y0 + kTile, img.height());
   static_assert(kTile * kTile <= kMaxShadePoints);
@@ -211,7 +167,7 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderSetti
 template <class TileFn>
 #ifdef TT_TSAN
 // The ThreadSanitizer build: the tiles through render/parallel.h's std::thread loop.
-static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
+static void forEachTile(const RenderOptions& settings, int tile, const std::atomic<bool>* cancel,
                         TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
@@ -223,7 +179,7 @@ static void forEachTile(const RenderSettings& settings, int tile, const std::ato
   });
 }
 #else
-static void forEachTile(const RenderSettings& settings, int tile, const std::atomic<bool>* cancel,
+static void forEachTile(const RenderOptions& settings, int tile, const std::atomic<bool>* cancel,
                         TileFn fn) {
   const int tilesX = (settings.width + tile - 1) / tile;
   const int tilesY = (settings.height + tile - 1) / tile;
@@ -246,7 +202,7 @@ static void forEachTile(const RenderSettings& settings, int tile, const std::ato
 #endif
 
 Image render(const Scene& scene, const Camera& camera, const Backend& backend,
-             const RenderSettings& settings, RenderStats* stats, const FrameControl* control) {
+             const RenderOptions& settings, RenderStats* stats, const FrameControl* control) {
   const auto start = std::chrono::steady_clock::now();
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);

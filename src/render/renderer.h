@@ -9,56 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "core/image.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "scene/config.h"
+#include "scene/options.h"
 #include "scene/scene.h"
 
 namespace tt {
-
-struct SamplingSettings {
-  bool adaptive = false;    // §6.2 adaptive sub-sampling (sampling.type=1)
-  int size = 4;             // grid size N
-  float threshold = 0.1f;   // max channel difference from the corners' mean
-  bool interpolate = true;  // bilinear fill (else flat fill with the corners' mean)
-  bool full = false;        // Ludwig's variant: trace the whole square once over threshold
-  bool show = false;        // mark traced sample points (thesis fig. 6.3.2)
-};
-
-struct RenderSettings {
-  int width = 320;
-  int height = 240;
-  bool shading = true;
-  bool shadows = true;
-  int reflectionDepth = 1;
-  float reflectionDistance = 0.0f;                 // §4.2 cut-off on distance travelled; 0: none
-  int threads = 0;                                 // 0: all cores
-  OffsetMethod offset = OffsetMethod::ErrorBound;  // pbrt: the stress study's winner
-  float offsetEpsilon = 1e-3f;
-  SphereMethod sphereMethod = SphereMethod::Robust;
-  bool cameraSteps = false;         // §3.2
-  bool lightRangeChecking = false;  // §3.3
-  int shadowCache = 0;              // §4.1.2: occluders remembered per light (0: off)
-  bool skipPixels = false;          // §4.1.3 (lossy)
-  bool shadowBatch = true;          // primary hits' shadow rays per tile through occludedMany
-  bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
-  bool reflectedShadowBatch =
-      false;                    // with both: the reflected hits' shadow rays through occludedMany
-  bool shadingBatch = true;     // with every batch that applies: Phong of a tile in SoA lanes
-  bool skipDarkLights = false;  // no shadow ray for a light with zero diffuse and specular
-  bool showExtents = false;     // §6.1: draw the projective extents
-  bool profile = false;         // time rays traced one at a time too (render --profile)
-  // Time the tiles and the batched traversal calls (RenderStats' tile, primary, shadow and
-  // reflection seconds: the viewer's split); on with profile too. Off, a frame reads no clock
-  // per tile and those seconds stay 0.
-  bool timeSplit = false;
-  SamplingSettings sampling;
-};
-
-// Reads the render settings out of a config. Throws InputError on an unknown enum value.
-RenderSettings renderSettings(const Config& config);
 
 struct RenderStats {
   uint64_t primaryRays = 0;
@@ -79,7 +38,7 @@ struct RenderStats {
   // the batched traversal calls in them (a tile's primary rays, its shadow batches, its reflection
   // batch). Rays traced one at a time (shadow caching, sub-sampling, deeper reflections) are not
   // timed apart: they count in tile time with the shading.
-  // With RenderSettings::profile, the rays traced one at a time are timed too (into shadow and
+  // With RenderOptions::profile, the rays traced one at a time are timed too (into shadow and
   // reflection seconds).
   double tileSeconds = 0.0, primarySeconds = 0.0, shadowSeconds = 0.0, reflectionSeconds = 0.0;
   // Wall-clock parts of the frame (seconds = setup + tiles + finish): the per-frame setup (image,
@@ -117,9 +76,9 @@ struct FrameControl {
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
 // builds the backend once).
 Image render(const Scene& scene, const Camera& camera, const Backend& backend,
-             const RenderSettings& settings, RenderStats* stats = nullptr,
+             const RenderOptions& settings, RenderStats* stats = nullptr,
              const FrameControl* control = nullptr);
-inline Image render(const Scene& scene, const Backend& backend, const RenderSettings& settings,
+inline Image render(const Scene& scene, const Backend& backend, const RenderOptions& settings,
                     RenderStats* stats = nullptr) {
   return render(scene, scene.camera, backend, settings, stats);
 }

@@ -17,7 +17,7 @@ void LightLanes::resize(size_t lights) {
   d.resize(n), lx.resize(n), ly.resize(n), lz.resize(n), nl.resize(n), state.resize(n);
 }
 
-void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* rays, const Hit* hits,
+void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out) {
   assert(n <= kMaxShadePoints);
   const bool lanes = s.offset == OffsetMethod::ErrorBound, shadows = s.shadows;
@@ -162,7 +162,7 @@ void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz
 
 }  // namespace
 
-void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,
+void lightLanes(const Scene& scene, const RenderOptions& s, const LightReach& reach,
                 const ShadePoints& pts, LightLanes& out) {
   const bool ranged = s.lightRangeChecking && reach.enabled();
   // Tracer::lights: out of range (or no light reaches the object) adds the ambient term only,

@@ -51,10 +51,10 @@ bool receivesShadow(const Scene& scene, uint32_t object);
 // The points i < n <= kMaxShadePoints with found[i], hit by rays[i] at hits[i], into lanes: their
 // surface points as surfacePointInto computes them, in lanes of kSurfaceLanes with the
 // error-bound offset (surfaceLanes; precise spheres and the other offsets point by point).
-void loadShadePoints(const Scene& scene, const RenderSettings& s, const Ray* rays, const Hit* hits,
+void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out);
 // Every light's case at every lane (Tracer::lights' range check, then lightCase).
-void lightLanes(const Scene& scene, const RenderSettings& s, const LightReach& reach,
+void lightLanes(const Scene& scene, const RenderOptions& s, const LightReach& reach,
                 const ShadePoints& pts, LightLanes& out);
 // The lights' sum into pts.cr/cg/cb (no lane may be left NeedsShadowRay).
 void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts);

@@ -87,7 +87,7 @@ void traceAll(TileSamples& t, int x0, int y0, int xEnd, int yEnd, Image& img) {
 
 // The square [x0, x0+w) x [y0, y0+h) with corners at x0+w, y0+h (clamped to the image).
 // Odd sizes split into unequal halves, so width and height are kept apart.
-void square(TileSamples& t, const SamplingSettings& s, int x0, int y0, int w, int h, Image& img,
+void square(TileSamples& t, const SamplingOptions& s, int x0, int y0, int w, int h, Image& img,
             RenderStats& stats) {
   const int xEnd = std::min(x0 + w, img.width()), yEnd = std::min(y0 + h, img.height());
   if (x0 >= xEnd || y0 >= yEnd) return;
@@ -104,7 +104,7 @@ void square(TileSamples& t, const SamplingSettings& s, int x0, int y0, int w, in
 
 }  // namespace
 
-void subsampleTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& settings,
+void subsampleTile(Tracer& tracer, const CameraFrame& cam, const RenderOptions& settings,
                    Image& img, int x0, int y0, int size) {
   TileSamples t(tracer, cam, x0, y0, size, img.width(), img.height());
   const int n = settings.sampling.size;

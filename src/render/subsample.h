@@ -12,7 +12,7 @@ namespace tt {
 
 // Renders the square tile [x0, x0+size) x [y0, y0+size) (clipped to the image); size is a
 // multiple of settings.sampling.size. Deterministic: depends only on the tile.
-void subsampleTile(Tracer& tracer, const CameraFrame& cam, const RenderSettings& settings,
+void subsampleTile(Tracer& tracer, const CameraFrame& cam, const RenderOptions& settings,
                    Image& img, int x0, int y0, int size);
 
 }  // namespace tt

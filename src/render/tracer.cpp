@@ -39,15 +39,15 @@ void Tracer::surfaceInto(const Ray& ray, const Hit& hit, SurfacePoint& sp) const
                    f_.settings.offsetEpsilon, ray, hit, sp);
 }
 
-static TileBatch batchFor(const Scene& scene, const RenderSettings& s) {
+static TileBatch batchFor(const Scene& scene, const RenderOptions& s) {
   TileBatch b;
-  b.shadows = s.shadowBatch && s.shading && s.shadows && s.shadowCache == 0 && !s.skipPixels &&
+  b.shadows = s.shadowBatch && s.shading && s.shadows && s.shadowCache() == 0 && !s.skipPixels &&
               !scene.lights.empty();
   b.reflections = s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
   b.reflectedShadows = s.reflectedShadowBatch && b.shadows && b.reflections;
   // shading.batch: when every batch that applies is on (no ray of depth 0 or 1's lights traced
   // one point at a time, where shadow caching's or skip pixels' order would matter).
-  b.lanes = s.shadingBatch && s.shading && s.shadowCache == 0 && !s.skipPixels &&
+  b.lanes = s.shadingBatch && s.shading && s.shadowCache() == 0 && !s.skipPixels &&
             (b.shadows || !s.shadows || scene.lights.empty()) &&
             (b.reflections || s.reflectionDepth == 0);
   if (b.lanes) {
@@ -68,7 +68,7 @@ void Tracer::takeCounters() {
 }
 
 // A clock read only when `on`: the time split (timesSplit) for the batched calls, render
-// --profile (RenderSettings::profile) for the rays traced one at a time.
+// --profile (RenderOptions::profile) for the rays traced one at a time.
 static std::chrono::steady_clock::time_point profileStart(bool on) {
   return on ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
 }
@@ -127,7 +127,7 @@ bool Tracer::cachedOccluder(size_t light, const Ray& ray) {
 void Tracer::remember(size_t light, uint32_t object) {
   std::vector<uint32_t>& c = cache_[light];
   c.insert(c.begin(), object);
-  if (c.size() > size_t(f_.settings.shadowCache)) c.pop_back();
+  if (c.size() > size_t(f_.settings.shadowCache())) c.pop_back();
 }
 
 // The blocking object, found by closest hits that step past objects casting no shadow.
@@ -148,14 +148,14 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   r.tMax = distance;
   ++stats_.shadowRays;
   const auto t0 = profileStart(f_.settings.profile);
-  if (f_.settings.shadowCache > 0 && cachedOccluder(light, r)) {
+  if (f_.settings.shadowCache() > 0 && cachedOccluder(light, r)) {
     if (f_.settings.profile) stats_.shadowSeconds += secondsSince(t0);
     return ++stats_.shadowBlocked, true;
   }
   uint32_t object = UINT32_MAX;
-  const bool blocked = f_.settings.shadowCache > 0 ? f_.backend.occluder(r, object, &counters_)
+  const bool blocked = f_.settings.shadowCache() > 0 ? f_.backend.occluder(r, object, &counters_)
                                                    : f_.backend.occluded(r, &counters_);
-  if (blocked && f_.settings.shadowCache > 0) {
+  if (blocked && f_.settings.shadowCache() > 0) {
     if (object == UINT32_MAX) object = findOccluder(f_, r, &counters_);
     if (object != UINT32_MAX) remember(light, object);
   }

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "backends/backend.h"
+#include "backends/table.h"
 #include "render/lighting.h"
 #include "render/renderer.h"
 #include "render/shading.h"
@@ -15,7 +15,7 @@
 namespace tt {
 
 // Whether a frame times its tiles and batched calls (the split of render --profile and the viewer).
-inline bool timesSplit(const RenderSettings& s) {
+inline bool timesSplit(const RenderOptions& s) {
   return s.timeSplit || s.profile;
 }
 // Seconds from t0 to now (the frame-time split of RenderStats).
@@ -30,7 +30,7 @@ struct FrameShared {
   const Scene& scene;
   const Backend& backend;
   const FrameData& frame;  // the backend's per-frame data (beginFrame)
-  const RenderSettings& settings;
+  const RenderOptions& settings;
   const LightReach& reach;
 };
 

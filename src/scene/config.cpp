@@ -1,7 +1,5 @@
 #include "scene/config.h"
 
-#include <cmath>
-#include <cstdlib>
 
 #include "core/error.h"
 #include "util/strings.h"
@@ -9,12 +7,17 @@
 namespace tt {
 
 Config::Config() {
-  for (const Setting& s : settingsRegistry()) values_[s.key] = s.defaultValue;
+  for (const Setting& s : settingsRegistry()) {
+    values_[s.key] = s.defaultValue;
+    if (s.store) s.store(options_, s.defaultValue);
+  }
 }
 
 void Config::set(const std::string& key, const std::string& value, const std::string& where) {
-  checkSetting(key, value, where);
+  const Setting& s = checkSetting(key, value, where);
   values_[key] = value;
+  origins_[key] = where;
+  if (s.store) s.store(options_, value);
 }
 
 bool Config::assign(const std::string& assignment, const std::string& where) {
@@ -32,15 +35,32 @@ const std::string& Config::str(const std::string& key) const {
   return it->second;
 }
 
-int Config::integer(const std::string& key) const { return static_cast<int>(std::lround(number(key))); }
-
-double Config::number(const std::string& key) const { return std::strtod(str(key).c_str(), nullptr); }
-
 bool Config::isDefault(const std::string& key) const {
   const Setting* s = findSetting(key);
   return s && str(key) == s->defaultValue;
 }
 
-uint32_t Config::target() const { return targetOf(str("backend.name"), str("hierarchy.type")); }
+const std::string& Config::origin(const std::string& key) const {
+  static const std::string none;
+  auto it = origins_.find(key);
+  return it == origins_.end() ? none : it->second;
+}
+
+void Config::setBackend(const std::string& name, const std::string& where) { set("backend.name", name, where); }
+
+void Config::setResolution(int width, int height, const std::string& where) {
+  set("resolution.width", std::to_string(width), where);
+  set("resolution.height", std::to_string(height), where);
+}
+
+void Config::setThreads(int threads, const std::string& where) {
+  set("threads.value", std::to_string(threads), where);
+}
+
+void Config::setStructure(Structure s, const std::string& where) { set("hierarchy.type", structureName(s), where); }
+
+void Config::setFrustumCulling(bool on, const std::string& where) {
+  set("viewfrustumculling.use", on ? "1" : "0", where);
+}
 
 }  // namespace tt

@@ -39,7 +39,7 @@ static void buildPipelines(Model& model, const ModelSpec& spec, const dvec3& ori
   model.a->setTimeSplit(true);  // the panel's and --benchmark's split of the frame time
   if (!spec.comparing()) return;
   Config b = model.config;
-  if (!spec.compareBackend.empty()) b.set("backend.name", spec.compareBackend, "--compare");
+  if (!spec.compareBackend.empty()) b.setBackend(spec.compareBackend, "--compare");
   if (!spec.comparePreset.empty()) applyPresetByName(b, spec.comparePreset);
   model.b = std::make_unique<Pipeline>(model.scene, b, origin);
   model.b->setTimeSplit(true);

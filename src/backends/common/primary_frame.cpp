@@ -9,14 +9,6 @@
 
 namespace tt {
 
-PrimaryOptions::PrimaryOptions(const Config& config)
-    : precompute(config.flag("primary.precompute")),
-      cull(config.flag("viewfrustumculling.use")),
-      cone(config.flag("viewfrustumculling.cone")),
-      extents(config.flag("projectionextents.value")),
-      sorted(config.flag("projectionextents.sorted")),
-      binned(config.str("projectionextents.binned") != "0"),
-      binnedAuto(config.str("projectionextents.binned") == "auto") {}
 
 PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const PrimaryOptions& opt,
                            const FrameView& view)
@@ -42,11 +34,11 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
                  rects_.end());
   // Binned, each bin is sorted by itself (smaller sorts than the whole list: at 1e5 spheres the
   // whole list's sort was a sixth of the frame's set-up); rects_ then stays in index order.
-  rectsSorted_ = opt.sorted && !opt.binned;
+  rectsSorted_ = opt.sorted && !opt.binnedOn();
   if (rectsSorted_)
     std::stable_sort(rects_.begin(), rects_.end(),
                      [](const ScreenRect& a, const ScreenRect& b) { return a.depth < b.depth; });
-  if (opt.binned) binExtents();
+  if (opt.binnedOn()) binExtents();
 }
 
 // A bin is kBin x kBin pixels, the renderer's tile, so a row of a tile is one bin's; a packet
@@ -216,7 +208,7 @@ bool PrimaryFrame::visibleLoop(const Ray& ray, Hit& hit, TraceCounters* counters
 
 void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
                                  TraceCounters* counters) const {
-  if (opt_.extents && opt_.binned) {
+  if (opt_.extents && opt_.binnedOn()) {
     for (int base = 0; base < n; base += 16) {
       const int m = std::min(16, n - base);
       if (!binnedPacket(rays + base, hits + base, found + base, m, counters))
@@ -267,12 +259,12 @@ void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hit
   }
 }
 
-StructureBackend::StructureBackend(const Scene& scene, const Config& config)
-    : scene_(scene), prims_(scene, config), primary_(config) {}
+StructureBackend::StructureBackend(const Scene& scene, const Options& options)
+    : scene_(scene), prims_(scene, options), primary_(options) {}
 
 std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) const {
   if (!primary_.any()) return std::make_unique<FrameData>();
-  if (primary_.extents && primary_.binnedAuto &&
+  if (primary_.extents && primary_.binned == BinnedExtents::Auto &&
       !PrimaryOptions::binsPay(prims_.spheres.size(), size_t(view.width) * size_t(view.height)))
     return std::make_unique<FrameData>();  // the structure's own batches answer primary tiles
   return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);

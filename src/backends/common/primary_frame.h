@@ -19,15 +19,11 @@
 
 namespace tt {
 
-struct PrimaryOptions {
-  bool precompute = false;  // §3.1 primary.precompute
-  bool cull = false;        // §5.3 viewfrustumculling.use
-  bool cone = true;         // Bloom's cone pre-test (viewfrustumculling.cone)
-  bool extents = false;     // §6.1 projectionextents.value
-  bool sorted = false;      // §6.1 projectionextents.sorted
-  bool binned = false;      // projectionextents.binned 1 or auto: per screen tile, 16 rays in lanes
-  bool binnedAuto = false;  // projectionextents.binned=auto: only while it pays (binsPay)
-  explicit PrimaryOptions(const Config& config);
+// The frame options (scene/options.h) with what primary_frame asks of them.
+struct PrimaryOptions : FrameOptions {
+  explicit PrimaryOptions(const Options& options) : FrameOptions(options.frame) {}
+  // projectionextents.binned 1 or auto: per screen tile, 16 rays in lanes.
+  bool binnedOn() const { return binned != BinnedExtents::Off; }
   bool any() const { return precompute || cull || extents; }
   // projectionextents.binned=auto: the binned extents for a frame of `pixels` when the scene has
   // at most a sixteenth as many spheres, else the structure's own packets answer the primary
@@ -90,7 +86,7 @@ class PrimaryFrame final : public FrameData {
 // own intersectBatch (by default one intersect per ray).
 class StructureBackend : public Backend {
  public:
-  StructureBackend(const Scene& scene, const Config& config);
+  StructureBackend(const Scene& scene, const Options& options);
   std::unique_ptr<FrameData> beginFrame(const FrameView& view) const final;
   void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
                      TraceCounters* counters) const final;

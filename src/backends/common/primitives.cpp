@@ -6,7 +6,7 @@
 
 namespace tt {
 
-Primitives::Primitives(const Scene& scene, const Config& config) : method(sphereMethodOf(config)) {
+Primitives::Primitives(const Scene& scene, const Options& options) : method(options.render.sphereMethod) {
   spheres.reserve(scene.spheres.size());
   casts.reserve(scene.spheres.size() + scene.planes.size());
   for (const Sphere& s : scene.spheres) {

@@ -6,14 +6,11 @@
 
 #include "backends/backend.h"
 #include "core/intersect.h"
+#include "scene/options.h"
 #include "scene/scene.h"
 
 namespace tt {
 
-// intersect.method (robust | naive, checked by the settings registry).
-inline SphereMethod sphereMethodOf(const Config& config) {
-  return config.str("intersect.method") == "naive" ? SphereMethod::Naive : SphereMethod::Robust;
-}
 
 struct SphereData {
   vec3 center;
@@ -36,7 +33,7 @@ struct Primitives {
   std::vector<uint8_t> precise;
   std::vector<dvec3> exactCenters;
 
-  Primitives(const Scene& scene, const Config& config);
+  Primitives(const Scene& scene, const Options& options);
 
   bool isPrecise(uint32_t id) const { return anyPrecise && precise[id]; }
   // The sphere test every structure calls for sphere `id` (s = spheres[id], possibly a copy in

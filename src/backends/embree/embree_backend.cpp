@@ -104,23 +104,18 @@ RTCRay toEmbree(const Ray& r) {
 constexpr unsigned kMaskSeen = 1u, kMaskCasts = 2u;
 
 // The values are checked by the settings registry when they are set.
-RTCBuildQuality qualityOf(const Config& config) {
-  const std::string& q = config.str("embree.quality");
-  if (q == "low") return RTC_BUILD_QUALITY_LOW;
-  if (q == "high") return RTC_BUILD_QUALITY_HIGH;
+RTCBuildQuality qualityOf(const EmbreeOptions& o) {
+  if (o.quality == EmbreeQuality::Low) return RTC_BUILD_QUALITY_LOW;
+  if (o.quality == EmbreeQuality::High) return RTC_BUILD_QUALITY_HIGH;
   return RTC_BUILD_QUALITY_MEDIUM;
 }
 
-RTCSceneFlags sceneFlagsOf(const Config& config) {
-  const std::string& f = config.str("embree.flags");
+RTCSceneFlags sceneFlagsOf(const EmbreeOptions& o) {
   int flags = RTC_SCENE_FLAG_NONE;
-  if (f.find("compact") != std::string::npos) flags |= RTC_SCENE_FLAG_COMPACT;
-  if (f.find("robust") != std::string::npos) flags |= RTC_SCENE_FLAG_ROBUST;
+  if (o.compact) flags |= RTC_SCENE_FLAG_COMPACT;
+  if (o.robust) flags |= RTC_SCENE_FLAG_ROBUST;
   return RTCSceneFlags(flags);
 }
-
-int packetOf(const Config& config) { return config.integer("embree.packet"); }
-int shadowPacketOf(const Config& config) { return config.integer("embree.shadowpacket"); }
 
 // Lane i of an Embree ray packet (RTCRayN layout: one array per field) from our ray.
 template <class Packet>
@@ -183,16 +178,16 @@ inline void rtcIntersectN(const int* valid, RTCScene scene, RTCIntersectContext*
 // but precise spheres (Primitives::isPrecise) are user geometry calling the shared double test.
 class EmbreeBackend final : public Backend {
  public:
-  EmbreeBackend(const Scene& scene, const Config& config, bool native)
-      : prims_(scene, config), native_(native), packet_(packetOf(config)),
-        shadowPacket_(shadowPacketOf(config)) {
+  EmbreeBackend(const Scene& scene, const Options& options, bool native)
+      : prims_(scene, options), native_(native), packet_(options.embree.packet),
+        shadowPacket_(options.embree.shadowPacket) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("embree: cannot create device");
     rtcSetDeviceErrorFunction(device_, onDeviceError, nullptr);
     scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, qualityOf(config));
-    rtcSetSceneFlags(scene_, sceneFlagsOf(config));
-    quality_ = qualityOf(config);
+    rtcSetSceneBuildQuality(scene_, qualityOf(options.embree));
+    rtcSetSceneFlags(scene_, sceneFlagsOf(options.embree));
+    quality_ = qualityOf(options.embree);
     if (!prims_.spheres.empty()) {
       if (native_) {
         attachPoints(true);
@@ -432,12 +427,12 @@ class EmbreeBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeEmbreeBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<EmbreeBackend>(scene, config, false);
+std::unique_ptr<Backend> makeEmbreeBackend(const Scene& scene, const Options& options) {
+  return std::make_unique<EmbreeBackend>(scene, options, false);
 }
 
-std::unique_ptr<Backend> makeEmbreeNativeBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<EmbreeBackend>(scene, config, true);
+std::unique_ptr<Backend> makeEmbreeNativeBackend(const Scene& scene, const Options& options) {
+  return std::make_unique<EmbreeBackend>(scene, options, true);
 }
 
 }  // namespace tt

@@ -39,8 +39,8 @@ class ReferenceBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeReferenceBackend(const Scene& scene, const Config& config) {
-  (void)config;
+std::unique_ptr<Backend> makeReferenceBackend(const Scene& scene, const Options& options) {
+  (void)options;
   return std::make_unique<ReferenceBackend>(scene);
 }
 

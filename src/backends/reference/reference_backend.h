@@ -10,6 +10,6 @@
 
 namespace tt {
 
-std::unique_ptr<Backend> makeReferenceBackend(const Scene& scene, const Config& config);
+std::unique_ptr<Backend> makeReferenceBackend(const Scene& scene, const Options& options);
 
 }  // namespace tt

@@ -94,7 +94,7 @@ inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
 
 class BvhBackend final : public StructureBackend {
  public:
-  BvhBackend(const Scene& scene, const Config& config) : StructureBackend(scene, config) {
+  BvhBackend(const Scene& scene, const Options& options) : StructureBackend(scene, options) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
     if (3 * tree.depth + 4 > kStackSize)
@@ -464,8 +464,8 @@ class BvhBackend final : public StructureBackend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeBvhBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<BvhBackend>(scene, config);
+std::unique_ptr<Backend> makeBvhBackend(const Scene& scene, const Options& options) {
+  return std::make_unique<BvhBackend>(scene, options);
 }
 
 const BvhStats* bvhStatsOf(const Backend& backend) {

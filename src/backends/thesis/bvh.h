@@ -20,7 +20,7 @@ struct BvhStats {
   int depth = 0;
 };
 
-std::unique_ptr<Backend> makeBvhBackend(const Scene& scene, const Config& config);
+std::unique_ptr<Backend> makeBvhBackend(const Scene& scene, const Options& options);
 
 // Build statistics when `backend` is a BVH backend, nullptr otherwise.
 const BvhStats* bvhStatsOf(const Backend& backend);

@@ -9,8 +9,8 @@ namespace {
 
 class FlatBackend final : public StructureBackend {
  public:
-  FlatBackend(const Scene& scene, const Config& config)
-      : StructureBackend(scene, config) {}
+  FlatBackend(const Scene& scene, const Options& options)
+      : StructureBackend(scene, options) {}
 
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
     return prims_.anyPrecise ? closest<true>(ray, hit, counters) : closest<false>(ray, hit, counters);
@@ -69,8 +69,8 @@ class FlatBackend final : public StructureBackend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeFlatBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<FlatBackend>(scene, config);
+std::unique_ptr<Backend> makeFlatBackend(const Scene& scene, const Options& options) {
+  return std::make_unique<FlatBackend>(scene, options);
 }
 
 }  // namespace tt

@@ -9,6 +9,6 @@
 
 namespace tt {
 
-std::unique_ptr<Backend> makeFlatBackend(const Scene& scene, const Config& config);
+std::unique_ptr<Backend> makeFlatBackend(const Scene& scene, const Options& options);
 
 }  // namespace tt

@@ -106,8 +106,8 @@ BuildNode splitMedian(const std::vector<SphereData>& spheres, std::vector<uint32
 
 class HierarchyBackend final : public StructureBackend {
  public:
-  HierarchyBackend(const Scene& scene, const Config& config, std::string_view type)
-      : StructureBackend(scene, config), type_(type) {
+  HierarchyBackend(const Scene& scene, const Options& options, std::string_view type)
+      : StructureBackend(scene, options), type_(type) {
     BuildNode root;
     root.bounded = false;
     if (type == "scene") {
@@ -123,7 +123,7 @@ class HierarchyBackend final : public StructureBackend {
         if (!below.empty()) root.children.push_back(std::move(child));
       }
     } else if (type == "spheres" || type == "aabb") {
-      const int leaf = config.integer("hierarchy.leaf");
+      const int leaf = options.structure.leaf;
       std::vector<uint32_t> all(scene.spheres.size());
       for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
       if (!all.empty())
@@ -252,9 +252,9 @@ class HierarchyBackend final : public StructureBackend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeHierarchyBackend(const Scene& scene, const Config& config,
+std::unique_ptr<Backend> makeHierarchyBackend(const Scene& scene, const Options& options,
                                               std::string_view type) {
-  return std::make_unique<HierarchyBackend>(scene, config, type);
+  return std::make_unique<HierarchyBackend>(scene, options, type);
 }
 
 }  // namespace tt

@@ -42,7 +42,7 @@ inline void closestSphereTest(const Primitives& prims, uint32_t i, const Ray& ra
 }
 
 // type: "scene", "spheres" or "aabb". Throws InputError on anything else.
-std::unique_ptr<Backend> makeHierarchyBackend(const Scene& scene, const Config& config,
+std::unique_ptr<Backend> makeHierarchyBackend(const Scene& scene, const Options& options,
                                               std::string_view type);
 
 }  // namespace tt

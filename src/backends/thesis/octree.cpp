@@ -39,10 +39,10 @@ struct Mailbox {
 
 class OctreeBackend final : public StructureBackend {
  public:
-  OctreeBackend(const Scene& scene, const Config& config)
-      : StructureBackend(scene, config) {
-    maxDepth_ = config.integer("octree.depth");
-    leafSize_ = config.integer("octree.leaf");
+  OctreeBackend(const Scene& scene, const Options& options)
+      : StructureBackend(scene, options) {
+    maxDepth_ = options.structure.octreeDepth;
+    leafSize_ = options.structure.octreeLeaf;
     if (prims_.spheres.empty()) return;
     Aabb root;
     for (const SphereData& s : prims_.spheres) root.extend(sphereBox(s.center, s.radius));
@@ -216,8 +216,8 @@ class OctreeBackend final : public StructureBackend {
 
 }  // namespace
 
-std::unique_ptr<Backend> makeOctreeBackend(const Scene& scene, const Config& config) {
-  return std::make_unique<OctreeBackend>(scene, config);
+std::unique_ptr<Backend> makeOctreeBackend(const Scene& scene, const Options& options) {
+  return std::make_unique<OctreeBackend>(scene, options);
 }
 
 }  // namespace tt

@@ -20,6 +20,6 @@
 
 namespace tt {
 
-std::unique_ptr<Backend> makeOctreeBackend(const Scene& scene, const Config& config);
+std::unique_ptr<Backend> makeOctreeBackend(const Scene& scene, const Options& options);
 
 }  // namespace tt

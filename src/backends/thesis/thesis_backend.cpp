@@ -7,13 +7,16 @@
 
 namespace tt {
 
-std::unique_ptr<Backend> makeThesisBackend(const Scene& scene, const Config& config) {
-  const std::string& hierarchy = config.str("hierarchy.type");
-  if (hierarchy == "bvh") return makeBvhBackend(scene, config);
-  if (hierarchy == "scene" || hierarchy == "spheres" || hierarchy == "aabb")
-    return makeHierarchyBackend(scene, config, hierarchy);
-  if (hierarchy == "octree") return makeOctreeBackend(scene, config);
-  return makeFlatBackend(scene, config);
+std::unique_ptr<Backend> makeThesisBackend(const Scene& scene, const Options& options) {
+  switch (options.structure.type) {
+    case Structure::Bvh: return makeBvhBackend(scene, options);
+    case Structure::Scene:
+    case Structure::Spheres:
+    case Structure::Aabb: return makeHierarchyBackend(scene, options, structureName(options.structure.type));
+    case Structure::Octree: return makeOctreeBackend(scene, options);
+    case Structure::None: break;
+  }
+  return makeFlatBackend(scene, options);
 }
 
 }  // namespace tt

@@ -160,7 +160,7 @@ static void takeFrame(WindowState& s, Frame f) {
   s.differing = differingPixels(f.a, f.b);
   s.frame = std::move(f);
   ++s.framesShown;
-  if (s.framesShown == 1 && s.frame->model->config.flag("misc.screenshot"))
+  if (s.framesShown == 1 && s.frame->model->config.options().view.screenshot)
     s.pendingScreenshot = numberedScreenshotName(++s.screenshots);
 }
 
@@ -172,7 +172,7 @@ static void stepLoop(WindowState& s, float dt) {
     s.lastReloadCheck = now;
     if (s.loop.checkReload()) s.loop.request();
   }
-  const bool continuous = s.options.doloop || s.frame->model->config.flag("misc.doloop");
+  const bool continuous = s.options.doloop || s.frame->model->config.options().view.loop;
   if (continuous && !s.loop.rendering()) s.loop.request();
   else s.loop.requestIfChanged();
   if (std::optional<Frame> f = s.loop.poll()) takeFrame(s, std::move(*f));
@@ -324,7 +324,7 @@ static void updateTitle(WindowState& s, double& lastTitle) {
 }
 
 int runWindow(FrameLoop& loop, const WindowOptions& options) {
-  const bool fullscreen = options.fullscreen || loop.model()->config.flag("resolution.fullscreen");
+  const bool fullscreen = options.fullscreen || loop.model()->config.options().view.fullscreen;
   WindowState s(loop, options);
   s.window = openWindow(*loop.model()->a, fullscreen);
   s.fullscreen = fullscreen;
