@@ -2,8 +2,13 @@
 // include that reaches up a layer, into a backend's internals, or to Embree outside its backend.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
+#include <vector>
+
+#include "backends/table.h"
 
 #include "support.h"
 
@@ -43,4 +48,72 @@ TEST(Layers, CompareMayNotIncludeEmbree) {
 TEST(Layers, DownwardIncludesPass) {
   TempDir dir("layers_down");
   EXPECT_EQ(checkOneFile(dir, "compare/x.cpp", "#include \"render/renderer.h\"\n#include \"backends/backend.h\""), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The seams the greps of issue 21 guard: no backend is named outside src/backends (the table
+// names them), and no setting is read by its key string outside src/scene (options() is typed).
+
+namespace {
+
+struct Spelling {
+  std::string where;  // src/file:line
+  std::string line;
+};
+
+// Lines of src/ files outside `skip` (a folder of src) that match `re`, less those marked
+// `exempt`.
+std::vector<Spelling> grepSrc(const std::regex& re, const std::string& skip, const std::string& exempt) {
+  std::vector<Spelling> out;
+  const std::filesystem::path src = std::filesystem::path(TT_SOURCE_DIR) / "src";
+  for (const auto& e : std::filesystem::recursive_directory_iterator(src)) {
+    const std::string rel = std::filesystem::relative(e.path(), src).generic_string();
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".cpp" && ext != ".h") || rel.rfind(skip + "/", 0) == 0) continue;
+    std::ifstream f(e.path());
+    std::string line;
+    for (int no = 1; std::getline(f, line); ++no)
+      if (std::regex_search(line, re) && line.find(exempt) == std::string::npos)
+        out.push_back({"src/" + rel + ":" + std::to_string(no), line});
+  }
+  return out;
+}
+
+std::string listed(const std::vector<Spelling>& found) {
+  std::string s;
+  for (const Spelling& f : found) s += "\n  " + f.where + ": " + f.line;
+  return s;
+}
+
+}  // namespace
+
+TEST(Seams, NoBackendIsNamedOutsideSrcBackends) {
+  std::string names;
+  for (const tt::BackendEntry& e : tt::builtinBackends()) names += (names.empty() ? "" : "|") + e.name;
+  const std::regex quoted("\"(" + names + ")\"");
+  const auto found = grepSrc(quoted, "backends", "not a backend name");
+  EXPECT_TRUE(found.empty()) << "backend names spelt outside src/backends:" << listed(found);
+  // The grep itself finds what it looks for.
+  EXPECT_FALSE(grepSrc(quoted, "none", "not a backend name").empty());
+}
+
+TEST(Seams, NoSettingIsReadByItsKeyOutsideSrcScene) {
+  const std::regex read(R"(\.(flag|str|integer|number|choice|isDefault|set|origin)\(\s*"[a-z]+\.[a-z]+")");
+  const auto found = grepSrc(read, "scene", "\x01");
+  EXPECT_TRUE(found.empty()) << "string-literal key reads outside src/scene:" << listed(found);
+  EXPECT_FALSE(grepSrc(read, "none", "\x01").empty());  // src/scene's own set("backend.name", ...)
+}
+
+// A misspelt setting is a build error: options are struct fields, not keys.
+TEST(Seams, AMisspeltSettingDoesNotCompile) {
+  TempDir dir("seams_compile");
+  auto compiles = [&](const std::string& field) {
+    std::ofstream(dir / "t.cpp") << "#include \"scene/options.h\"\nint f(const tt::Options& o) { return o." << field
+                                 << "; }\n";
+    return runShell("c++ -std=c++20 -fsyntax-only -I" + std::string(TT_SOURCE_DIR) + "/src " + (dir / "t.cpp") +
+                    " 2>/dev/null")
+               .code == 0;
+  };
+  EXPECT_TRUE(compiles("render.width"));
+  EXPECT_FALSE(compiles("render.widht"));
 }

@@ -549,9 +549,8 @@ Config cellBase(const BudgetOptions& o, const SceneCase& sc, const Resolution& r
     const auto kv = util::splitKeyValue(s);
     if (kv) c.set(kv->key, kv->value, "--set");
   }
-  c.set("resolution.width", std::to_string(r.width), "--resolutions");
-  c.set("resolution.height", std::to_string(r.height), "--resolutions");
-  c.set("backend.name", backend, "--backends");
+  c.setResolution(r.width, r.height, "--resolutions");
+  c.setBackend(backend, "--backends");
   return c;
 }
 

@@ -284,7 +284,7 @@ struct OffsetAcc {
   }
 };
 
-const char* const kFormulas[] = {"naive", "robust", "embree"};  // formulas, not backend names
+const char* const kFormulas[] = {"naive", "robust", "embree"};  // not a backend name: formulas
 const char* const kOffsets[] = {"none", "epsilon", "ulp", "pbrt"};
 constexpr int kNumFormulas = 3, kNumOffsets = 4;
 constexpr float kEpsilon = 1e-3f;  // offset.epsilon's default

@@ -17,7 +17,7 @@ class WhittedIntegrator final : public Integrator {
 
 class ReferenceIntegrator final : public Integrator {
  public:
-  const char* name() const override { return "reference"; }
+  const char* name() const override { return "reference"; }  // not a backend name
   Image render(const Scene& scene, const Camera& camera, const Backend&, const RenderOptions& options,
                RenderStats* stats, const FrameControl*) const override {
     return renderReference(scene, camera, options, stats);

@@ -132,7 +132,7 @@ std::vector<Setting> makeRegistry() {
       pick<IntegratorType>("integrator.type", "auto",
                            {{"auto", IntegratorType::Auto},
                             {"whitted", IntegratorType::Whitted},
-                            {"reference", IntegratorType::Reference}},
+                            {"reference", IntegratorType::Reference}},  // not a backend name: the integrator
                            "whitted: float, the shared shading; reference: double, brute force; auto: "
                            "reference for a backend of double precision, else whitted",
                            K::Image, at(&O::render, &R::integrator)),
@@ -386,7 +386,7 @@ const char* kindName(SettingKind kind) {
     case K::Lossy: return "lossy";
     case K::Image: return "image";
     case K::Run: return "run";
-    case K::Thesis: return "thesis";
+    case K::Thesis: return "thesis";  // not a backend name: the kind
   }
   return "";
 }
