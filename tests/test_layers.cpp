@@ -40,6 +40,15 @@ TEST(Layers, RenderMayNotSeeBackendInternals) {
   EXPECT_EQ(checkOneFile(dir, "render/x.cpp", "#include \"backends/thesis/bvh.h\""), 1);
 }
 
+// A new backend is a folder of src/backends: its internals are hidden without editing the checker.
+TEST(Layers, ANewBackendFolderIsInternals) {
+  TempDir dir("layers_newbackend");
+  std::filesystem::create_directories(dir / "src/backends/grid");
+  std::ofstream(dir / "src/backends/grid/grid.h") << "#include \"backends/backend.h\"\n";
+  EXPECT_EQ(checkOneFile(dir, "backends/table.cpp", "#include \"backends/grid/grid.h\""), 0);
+  EXPECT_EQ(checkOneFile(dir, "render/x.cpp", "#include \"backends/grid/grid.h\""), 1);
+}
+
 TEST(Layers, CompareMayNotIncludeEmbree) {
   TempDir dir("layers_embree");
   EXPECT_EQ(checkOneFile(dir, "compare/x.cpp", "#include <embree3/rtcore.h>"), 1);

@@ -2,8 +2,8 @@
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
 Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
-backends/thesis, backends/embree and backends/reference (internals: only the factory sees
-them), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
+every other folder of backends/ (one backend's internals, e.g. thesis, embree, reference: only
+the backend table in backends/ sees them; backends/sdk is the plugin ABI, plain C), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """
@@ -12,15 +12,16 @@ import re
 import sys
 
 SEAM = {"util", "core", "scene", "backends", "backends/common"}
+# Every other folder of src/backends is one backend's internals (a new backend is a folder there,
+# a line of backends/table.cpp and its CMake target): it sees the seam and itself, and only
+# backends/ (the table) sees it.
+INTERNALS = set()
 ALLOWED = {
     "util": {"util"},
     "core": {"util", "core"},
     "scene": {"util", "core", "scene"},
     "backends/common": SEAM,
-    "backends/thesis": SEAM | {"backends/thesis"},
-    "backends/embree": SEAM | {"backends/embree"},
-    "backends/reference": SEAM | {"backends/reference"},
-    "backends": SEAM | {"backends/thesis", "backends/embree", "backends/reference"},
+    "backends": SEAM,
     "render": SEAM | {"render"},
     "compare": SEAM | {"render", "compare"},
     "view": SEAM | {"render", "compare", "view"},
@@ -36,8 +37,19 @@ def layer_of(rel):
     return parts[0]
 
 
+def add_backend_folders(src):
+    for d in sorted((src / "backends").iterdir()):
+        name = "backends/" + d.name
+        if d.is_dir() and name not in ALLOWED and d.name != "sdk":
+            INTERNALS.add(name)
+            ALLOWED[name] = SEAM | {name}
+            ALLOWED["backends"] = ALLOWED["backends"] | {name}
+
+
 def main():
     src = pathlib.Path(sys.argv[1]) / "src"
+    if (src / "backends").is_dir():
+        add_backend_folders(src)
     bad = []
     for path in sorted(src.rglob("*")):
         if path.suffix not in (".h", ".cpp"):
@@ -56,6 +68,9 @@ def main():
                     bad.append(f"src/{rel}:{no}: <{name}>: only src/backends/embree includes Embree")
                 continue
             target = layer_of(name)
+            if target.startswith("backends/") and target not in ALLOWED and target != "backends/sdk":
+                ALLOWED[target] = SEAM | {target}  # a backend folder not in this tree: internals too
+                ALLOWED["backends"] = ALLOWED["backends"] | {target}
             if target not in ALLOWED:
                 continue
             if target not in ALLOWED[layer]:
