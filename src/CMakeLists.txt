@@ -40,9 +40,18 @@ function(tt_library name dir)
   add_dependencies(${name}${TT_SFX} tt_layer_check)
 endfunction()
 
+# One built-in backend: the library tt_NAME from src/backends/NAME, on the seam, linking the extra
+# libraries given; tt_backends (the table) links every one (TT_BUILTIN_BACKENDS).
+macro(tt_backend name)
+  tt_library(tt_${name} backends/${name})
+  target_link_libraries(tt_${name}${TT_SFX} PUBLIC tt_backend_common${TT_SFX} PRIVATE ${ARGN})
+  list(APPEND TT_BUILTIN_BACKENDS tt_${name}${TT_SFX})
+endmacro()
+
 # The engine: every layer, one static library per folder, names suffixed by TT_SFX, each compiled
 # with the extra options TT_OPTS and definitions TT_DEFS (a dispatch build's ISA path).
 macro(tt_engine)
+  set(TT_BUILTIN_BACKENDS "")
   # String, file and module helpers (standard library + dlfcn): the bottom layer, beneath core.
   tt_library(tt_util util)
   target_link_libraries(tt_util${TT_SFX} PUBLIC ${CMAKE_DL_LIBS})
@@ -58,20 +67,16 @@ macro(tt_engine)
   tt_library(tt_backend_common backends/common)
   target_link_libraries(tt_backend_common${TT_SFX} PUBLIC tt_scene${TT_SFX})
 
-  tt_library(tt_thesis backends/thesis)
-  target_link_libraries(tt_thesis${TT_SFX} PUBLIC tt_backend_common${TT_SFX} PRIVATE TBB::tbb)
-
-  tt_library(tt_embree backends/embree)
-  target_link_libraries(tt_embree${TT_SFX} PUBLIC tt_backend_common${TT_SFX} PRIVATE embree)
-
-  tt_library(tt_reference backends/reference)
-  target_link_libraries(tt_reference${TT_SFX} PUBLIC tt_backend_common${TT_SFX})
+  # The built-in backends: a folder each, a line each of backends/table.cpp, and these targets.
+  tt_backend(thesis TBB::tbb)
+  tt_backend(embree embree)
+  tt_backend(reference)
 
   # The backend table (table.cpp: one line per built-in) and the plugin loader (plugin.cpp).
   tt_library(tt_backends backends)
   target_include_directories(tt_backends${TT_SFX} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/sdk)
   target_link_libraries(tt_backends${TT_SFX} PUBLIC tt_backend_common${TT_SFX} ${CMAKE_DL_LIBS}
-                        PRIVATE tt_thesis${TT_SFX} tt_embree${TT_SFX} tt_reference${TT_SFX})
+                        PRIVATE ${TT_BUILTIN_BACKENDS})
 
   tt_library(tt_render render)
   # sqrt without errno (same results), so the SoA lanes (surface points, Phong, camera rays) vectorize.
