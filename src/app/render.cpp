@@ -15,8 +15,25 @@
 #include "render/analysis.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
+#include "util/strings.h"
 
 namespace tt {
+
+// The backend table: name, capabilities, structures, own settings, help.
+static void listBackends() {
+
+  for (const BackendEntry& e : builtinBackends()) {
+    std::string caps = describeCapabilities(e.capabilities);
+    if (!e.structures.empty()) {
+      std::vector<std::string> names;
+      for (Structure s : e.structures) names.push_back(structureName(s));
+      caps += " (" + util::join(names, " | ") + ")";
+    }
+    if (!e.reads.empty()) caps += "; " + util::join(e.reads, ", ");
+    std::printf("  %-14s %s\n  %-14s capabilities: %s\n", e.name.c_str(), e.help.c_str(), "", caps.c_str());
+  }
+  std::printf("  plugin:PATH.so, or NAME found as libtwintrace_backend_NAME.so in $TWINTRACE_PLUGIN_PATH\n");
+}
 
 static void listSettings() {
   std::printf("  %-26s %-10s %-9s %-34s %s\n", "key", "default", "kind", "values",
@@ -79,7 +96,7 @@ namespace {
 struct RenderArgs {
   std::string input, output, preset;
   std::vector<std::string> sets;
-  bool stats = false, explain = false, json = false, listSettings = false, profile = false;
+  bool stats = false, explain = false, json = false, listSettings = false, listBackends = false, profile = false;
   int repeat = 1;
 };
 
@@ -106,6 +123,7 @@ void addRenderOptions(CLI::App& app, RenderArgs& o, SwitchOptions& switches) {
       "apply a preset of tools/presets.txt; 'auto' times every lossless preset for a few "
       "frames and renders with the fastest");
   app.add_flag("--list-settings", o.listSettings, "print every config switch with its default");
+  app.add_flag("--list-backends", o.listBackends, "print the backend table: capabilities, structures, settings");
   app.add_flag(
       "-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
 }
@@ -229,6 +247,7 @@ int runRender(int argc, char** argv) {
   addRenderOptions(app, o, switches);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
   if (o.listSettings) return listSettings(), 0;
+  if (o.listBackends) return listBackends(), 0;
   if (o.input.empty()) throw UsageError("no scene or config file given");
   if (o.output.empty()) throw UsageError("no output file given (-o OUT.png)");
   Job job = loadJob(o.input);

@@ -39,9 +39,11 @@ std::string knownNames() {
   return known;
 }
 
-// backend.name is checked where it is set (config file:line, --set, --backend).
+// backend.name is checked where it is set (config file:line, --set, --backend). A plugin:PATH is
+// loaded when a pipeline first builds it, where a bad file is an input error naming it (exit 4).
 const bool kBackendNameChecked = [] {
   setValueCheck("backend.name", [](const std::string& name) -> std::string {
+    if (name.rfind("plugin:", 0) == 0) return "";
     try {
       findBackend(name);
       return "";

@@ -126,8 +126,8 @@ std::vector<Setting> makeRegistry() {
              storeFlag(at(&O::view, &V::loop))),
       thesis("misc.blackandwhite", T::Bool, "0", "thesis display setting"),
       text("backend.name", "",
-           "traversal backend: a name of 'twintrace backends' or plugin:PATH.so; empty: the first "
-           "of the table",
+           "traversal backend: a name of 'twintrace render --list-backends' or plugin:PATH.so; "
+           "empty: the first of the table",
            K::Run, at(&O::backend)),
       pick<IntegratorType>("integrator.type", "auto",
                            {{"auto", IntegratorType::Auto},
