@@ -1,7 +1,9 @@
 // Scene and config loaders: the thesis's own files load unchanged, bad input names file:line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -771,6 +773,139 @@ TEST(LoaderLimits, FileSizeOnePastTheLimit) {
   } catch (const InputError& e) {
     EXPECT_HAS(std::string(e.what()), "past.xml: file too large (512 MiB; the limit is 512 MiB)");
   }
+}
+
+}  // namespace tt
+
+namespace tt {
+
+// ---------------------------------------------------------------------------------------------
+// Required children, as a class: a scene with every element and every child of each, then each
+// child left out in turn. Leaving out a required one is refused naming its parent's line; any
+// other leaves a loadable scene (so the list below is the loader's whole contract both ways).
+
+namespace {
+
+// One element per line; a child's line starts with two spaces (its parent is the last line
+// before it without them). Parents and children are closed on their own lines.
+const std::vector<std::string> kFullScene = {
+    "<scene>",
+    "<camera>",
+    "  <eye x=\"0\" y=\"1\" z=\"-10\"/>",
+    "  <target x=\"0\" y=\"0\" z=\"0\"/>",
+    "  <up x=\"0\" y=\"1\" z=\"0\"/>",
+    "  <plane near=\"1\" far=\"1000\"/>",
+    "  <fov value=\"60\"/>",
+    "</camera>",
+    "<background r=\"0.1\" g=\"0.1\" b=\"0.1\"/>",
+    "<material name=\"mine\">",
+    "  <ambient r=\"0.1\" g=\"0.1\" b=\"0.1\"/>",
+    "  <diffuse r=\"0.5\" g=\"0.5\" b=\"0.5\"/>",
+    "  <specular r=\"0.5\" g=\"0.5\" b=\"0.5\"/>",
+    "  <shininess value=\"20\"/>",
+    "  <reflection value=\"0.3\"/>",
+    "</material>",
+    "<light>",
+    "  <position x=\"0\" y=\"10\" z=\"-10\"/>",
+    "  <ambient r=\"0.1\" g=\"0.1\" b=\"0.1\"/>",
+    "  <diffuse r=\"1\" g=\"1\" b=\"1\"/>",
+    "  <specular r=\"1\" g=\"1\" b=\"1\"/>",
+    "  <attenuation constant=\"1\" linear=\"0\" quadric=\"0\"/>",
+    "  <range value=\"100\"/>",
+    "</light>",
+    "<sphere>",
+    "  <position x=\"0\" y=\"0\" z=\"0\"/>",
+    "  <radius value=\"1\"/>",
+    "  <material name=\"mine\"/>",
+    "  <shadow cast=\"1\" receive=\"1\"/>",
+    "</sphere>",
+    "<plane>",
+    "  <position x=\"0\" y=\"-1\" z=\"0\"/>",
+    "  <normal a=\"0\" b=\"1\" c=\"0\"/>",
+    "  <material name=\"mine\"/>",
+    "  <shadow cast=\"1\" receive=\"1\"/>",
+    "</plane>",
+    "</scene>",
+};
+
+// What the loader must refuse to go without: parent -> its required children.
+const std::map<std::string, std::vector<std::string>> kRequired = {
+    {"camera", {"eye", "target"}},
+    {"light", {"position"}},
+    {"sphere", {"position", "radius"}},
+    {"plane", {"position", "normal"}},
+};
+
+std::string tagOf(const std::string& line) {
+  const size_t open = line.find('<') + 1;
+  return line.substr(open, line.find_first_of(" />", open) - open);
+}
+
+std::string without(size_t skip) {
+  std::string xml;
+  for (size_t i = 0; i < kFullScene.size(); ++i)
+    if (i != skip) xml += kFullScene[i] + "\n";
+  return xml;
+}
+
+}  // namespace
+
+TEST(LoaderClass, EveryRequiredChildIsRequiredAndNoOtherIs) {
+  Collector warnings;
+  ASSERT_NO_THROW(parseScene(without(kFullScene.size()), "full.xml", warnings.sink()));
+  std::string parent;
+  int parentLine = 0, children = 0;
+  for (size_t i = 0; i < kFullScene.size(); ++i) {
+    const std::string& line = kFullScene[i];
+    if (line.rfind("  ", 0) != 0) {
+      parent = tagOf(line);
+      parentLine = int(i) + 1;
+      continue;
+    }
+    ++children;
+    const std::string child = tagOf(line);
+    const auto req = kRequired.find(parent);
+    const bool required = req != kRequired.end() &&
+                          std::find(req->second.begin(), req->second.end(), child) != req->second.end();
+    const std::string what = "<" + parent + "> without <" + child + ">";
+    if (required) {
+      try {
+        parseScene(without(i), "cut.xml", warnings.sink());
+        ADD_FAILURE() << what << " loaded";
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.xml:" + std::to_string(parentLine)), std::string::npos)
+            << what << ": " << e.what();
+        EXPECT_NE(std::string(e.what()).find("<" + child + ">"), std::string::npos) << what << ": " << e.what();
+      }
+    } else {
+      EXPECT_NO_THROW(parseScene(without(i), "cut.xml", warnings.sink())) << what;
+    }
+  }
+  EXPECT_EQ(children, 24);
+}
+
+// Every attribute of a leaf child is required: each left out in turn is refused.
+TEST(LoaderClass, EveryAttributeOfAPositionColourOrValueIsRequired) {
+  Collector warnings;
+  int cases = 0;
+  for (size_t i = 0; i < kFullScene.size(); ++i) {
+    const std::string& line = kFullScene[i];
+    const std::string tag = tagOf(line);
+    if (line.rfind("  ", 0) != 0 || tag == "shadow" || tag == "attenuation" || tag == "material" || tag == "plane")
+      continue;  // optional attributes with defaults (shadow, attenuation, clip plane) or a name
+    size_t at = line.find('"');
+    while (at != std::string::npos) {
+      const size_t nameStart = line.rfind(' ', at) + 1, close = line.find('"', at + 1);
+      std::vector<std::string> doc = kFullScene;
+      doc[i] = line.substr(0, nameStart - 1) + line.substr(close + 1);
+      std::string xml;
+      for (const std::string& l : doc) xml += l + "\n";
+      EXPECT_THROW(parseScene(xml, "attr.xml", warnings.sink()), InputError) << doc[i];
+      ++cases;
+      at = line.find('"', close + 1);
+    }
+  }
+  EXPECT_GE(cases, 40);
 }
 
 }  // namespace tt

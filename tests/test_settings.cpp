@@ -2,6 +2,8 @@
 // where the value came from; --explain's "does not apply" notes are read from it.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/error.h"
@@ -155,4 +157,53 @@ TEST(Settings, ListSettingsPrintsEveryKeyWithItsValues) {
   for (const Setting& s : settingsRegistry()) EXPECT_NE(r.out.find(s.key), std::string::npos) << s.key;
   EXPECT_NE(r.out.find("none | scene | spheres | aabb | octree | bvh"), std::string::npos);
   EXPECT_NE(r.out.find("int [1, 16]"), std::string::npos);
+}
+
+// Every range and choice of the registry, as a class: each bound accepted (what --list-settings
+// shows is what set() takes), one step past each refused; every choice accepted, a near miss
+// refused. Generated from the registry, so a new setting is covered when it is declared.
+TEST(SettingsClass, EveryBoundIsAcceptedAndOneStepPastRefused) {
+  auto text = [](double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  int cases = 0;
+  for (const Setting& s : settingsRegistry()) {
+    Config c;
+    const std::string& k = s.key;
+    switch (s.type) {
+      case SettingType::Bool:
+        EXPECT_NO_THROW(c.set(k, "0")) << k;
+        EXPECT_NO_THROW(c.set(k, "1")) << k;
+        EXPECT_THROW(c.set(k, "2"), InputError) << k;
+        break;
+      case SettingType::Int:
+        EXPECT_NO_THROW(c.set(k, text(s.lo))) << k << "=" << s.lo;
+        EXPECT_NO_THROW(c.set(k, text(s.hi))) << k << "=" << s.hi;
+        EXPECT_THROW(c.set(k, text(s.lo - 1)), InputError) << k << "=" << s.lo - 1;
+        EXPECT_THROW(c.set(k, text(s.hi + 1)), InputError) << k << "=" << s.hi + 1;
+        EXPECT_THROW(c.set(k, text(s.lo + 0.5)), InputError) << k << ": not an integer";
+        break;
+      case SettingType::Float:
+        EXPECT_NO_THROW(c.set(k, text(s.lo))) << k << "=" << s.lo;
+        EXPECT_NO_THROW(c.set(k, text(s.hi))) << k << "=" << s.hi;
+        EXPECT_THROW(c.set(k, text(std::nextafter(s.lo, -1e300))), InputError) << k;
+        EXPECT_THROW(c.set(k, text(std::nextafter(s.hi, 1e300))), InputError) << k;
+        EXPECT_THROW(c.set(k, "nan"), InputError) << k;
+        break;
+      case SettingType::Choice:
+      case SettingType::List:
+        for (const std::string& choice : s.choices) EXPECT_NO_THROW(c.set(k, choice)) << k << "=" << choice;
+        EXPECT_THROW(c.set(k, s.choices.front() + "x"), InputError) << k;
+        break;
+      case SettingType::Text:
+        EXPECT_NO_THROW(c.set(k, s.defaultValue)) << k;
+        break;
+    }
+    // The default itself is a value of the setting.
+    EXPECT_NO_THROW(checkSetting(k, s.defaultValue, "default")) << k;
+    ++cases;
+  }
+  EXPECT_EQ(cases, int(settingsRegistry().size()));
 }

@@ -2,7 +2,7 @@
 # Mutation check, run on demand (not in CI): applies each source mutation below, one at a time,
 # rebuilds the test that claims to catch it and expects that test to FAIL; the source is restored
 # after each. Exit 1 if any mutant survives. Uses the ci preset's build folder.
-#   tools/mutants.sh
+#   tools/mutants.sh            (ONLY=TEXT tools/mutants.sh: the mutants whose test filter has TEXT)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-2}
@@ -24,6 +24,9 @@ MUTANTS=(
   "src/scene/loader.cpp|size > kMaxFileBytes|size > kMaxFileBytes + 1|test_loader|LoaderLimits.FileSizeOnePastTheLimit"
   "src/compare/plot.cpp|for (const Box& b : placed) free = free && !overlaps(b, c);|for (const Box& b : placed) (void)b;|test_bench|BenchReport.TimeVsErrorLabelsNeverOverlap"
   "src/compare/plot.cpp|f.r2 = sbb > 0 ? 1.0 - ssRes / sbb : kNaN;|f.r2 = sbb > 0 ? 1.0 - ssRes / (sbb + ssRes) : kNaN;|test_plot|PowerFit.HandComputedExponentAndR2"
+  "src/scene/loader.cpp|require(ctx, el, seen, \"normal\");|(void)seen;|test_loader|LoaderClass.EveryRequiredChildIsRequiredAndNoOtherIs"
+  "src/scene/loader.cpp|require(ctx, el, seen, \"eye\");|(void)seen;|test_loader|LoaderClass.EveryRequiredChildIsRequiredAndNoOtherIs"
+  "src/scene/settings.cpp|v > s.hi)|v >= s.hi)|test_settings|SettingsClass.EveryBoundIsAcceptedAndOneStepPastRefused"
   "src/compare/bench.cpp|return flip ? r->truth.flip : r->truth.meanAbs;|return flip ? r->error.flip : r->error.meanAbs;|test_bench|BenchReport.TimeVsErrorPlotsTheErrorAgainstTheReference"
 )
 
@@ -42,8 +45,11 @@ PY
 cmake --preset ci >/dev/null
 survivors=0
 broken=0
+tried=0
 for m in "${MUTANTS[@]}"; do
   IFS='|' read -r file old new binary filter <<<"$m"
+  [[ -n "${ONLY:-}" && "$filter" != *"$ONLY"* ]] && continue  # ONLY=Class: just the mutants of those tests
+  tried=$((tried + 1))
   cp "$file" "$file.orig"
   trap 'mv -f "$file.orig" "$file"; touch "$file"' EXIT
   mutate "$file" "$old" "$new"
@@ -61,5 +67,5 @@ for m in "${MUTANTS[@]}"; do
   trap - EXIT
 done
 cmake --build --preset ci -j "$JOBS" >/dev/null  # the unmutated build again
-echo "mutants: ${#MUTANTS[@]} tried, $survivors survived, $broken did not compile"
+echo "mutants: $tried tried, $survivors survived, $broken did not compile"
 [ "$survivors" -eq 0 ] && [ "$broken" -eq 0 ]
