@@ -62,6 +62,20 @@ TEST_P(Moved, MatchesUnmovedOnEveryBackend) {
 
 INSTANTIATE_TEST_SUITE_P(Thesis, Moved, ::testing::Values("scene1.xml", "scene2.xml", "scene3.xml"));
 
+// Moved 1e12 (where float positions are 2^16 apart, coarser than the scene), scene 3 still
+// loads, its load-time checks made on the file's digits, and renders like its unmoved self.
+TEST(EyeRelative, SceneThreeMovedByATrillionLoadsAndRendersTheSame) {
+  const std::string path = std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml";
+  const std::string xml = readText(path);
+  const Scene here = parseScene(xml, path);
+  const Scene there = parseScene(moved(xml, dvec3(1e12)), path);
+  EXPECT_EQ(there.camera.eye, there.camera.target);  // in float they coincide
+  for (const char* b : {"thesis", "embree-native"}) {
+    const Image a = renderDefault8(here, b, 320, 240), m = renderDefault8(there, b, 320, 240);
+    EXPECT_LE(pixelsOverTwoSteps(a, m), a.pixels().size() / 10000) << b;
+  }
+}
+
 TEST(EyeRelative, PipelineSceneIsEyeCentred) {
   const Scene s = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene2.xml");
   Pipeline p(s, Config());

@@ -352,7 +352,10 @@ void loadFov(SceneCtx& ctx, const XMLElement* el, Camera& cam) {
 }
 
 void checkView(const SceneCtx& ctx, const XMLElement* el, const Camera& cam) {
-  const dvec3 eye(cam.eye), target(cam.target), up(cam.up);
+  // In the file's digits (double): far from the origin the float positions of a camera a few
+  // hundred units long may round to one point.
+  const dvec3 eye = exactPosition(cam.eye, cam.eyeExact), target = exactPosition(cam.target, cam.targetExact);
+  const dvec3 up(cam.up);
   if (eye == target) fail(ctx, el, "eye and target must differ");
   if (glm::length(up) == 0.0) fail(ctx, el, "up must not be zero");
   const double s = glm::length(glm::cross(glm::normalize(up), glm::normalize(eye - target)));
