@@ -262,3 +262,41 @@ TEST(Dispatch, EveryIsaPathRendersTheDefaultPathsImage) {
   EXPECT_NE(bad.out.find("not a path of this build"), std::string::npos) << bad.out;
 }
 #endif
+
+// Memory exhaustion is input the machine cannot take, named with the sizes (exit 4, no file),
+// never "std::bad_alloc" (exit 70). Under ulimit -v: a 200k-sphere file is refused before it is
+// parsed (its estimate exceeds the headroom); 1e6 generated spheres before the build.
+TEST(App, OutOfMemoryIsNamedWithTheSizes) {
+  TempDir d("app_oom");
+  const std::string scene = d / "r200k.xml";
+  ASSERT_EQ(tt::testing::runShell("python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 200000 " + scene).code, 0);
+  const tt::testing::CmdResult load = tt::testing::runShell("ulimit -v 300000; " + std::string(TT_BINARY) + " render " + scene + " -o " +
+                                  (d / "x.png"));
+  EXPECT_EQ(load.code, 4) << load.out;
+  EXPECT_NE(load.out.find("out of memory loading 24 MB of XML (about"), std::string::npos) << load.out;
+  EXPECT_FALSE(fs::exists(d / "x.png"));
+  const tt::testing::CmdResult build = tt::testing::runShell("ulimit -v 420000; " + std::string(TT_BINARY) +
+                                   " bench --scale-point 1000000 --backends thesis --set hierarchy.type=bvh --runs 1 "
+                                   "--warmup 0");
+  EXPECT_EQ(build.code, 4) << build.out;
+  EXPECT_NE(build.out.find("out of memory building thesis for 1000000 spheres (about"), std::string::npos)
+      << build.out;
+}
+
+// A disk that fills while the image is written: a clear error naming the file, exit 4, and no
+// file, whole or half, left behind (a 16 KB tmpfs; skipped where mounting one is not allowed).
+TEST(App, AFullDiskIsNamedAndLeavesNoFile) {
+  TempDir d("app_full");
+  const std::string tiny = d / "tiny";
+  fs::create_directories(tiny);
+  if (tt::testing::runShell("mount -t tmpfs -o size=16k tmpfs " + tiny).code != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  for (const char* ext : {"png", "exr"}) {
+    const std::string out = tiny + "/x." + ext;
+    const tt::testing::CmdResult r = run("render " + kScenes + "scene3.xml --width 640 --height 480 -o " + out);
+    EXPECT_EQ(r.code, 4) << r.out;
+    EXPECT_NE(r.out.find(out + ": cannot write the image"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::is_empty(tiny)) << ext;
+  }
+  tt::testing::runShell("umount " + tiny);
+}

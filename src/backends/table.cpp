@@ -7,6 +7,7 @@
 #include "backends/reference/reference_backend.h"
 #include "backends/thesis/thesis_backend.h"
 #include "core/error.h"
+#include "util/memory.h"
 #include "util/strings.h"
 
 namespace tt {
@@ -18,18 +19,36 @@ constexpr Structure kAllStructures[] = {Structure::None,    Structure::Scene,  S
 const std::vector<std::string> kEmbreeReads = {"embree.quality", "embree.flags", "embree.packet",
                                                "embree.shadowpacket"};
 
+// Peak bytes per sphere, scene included, at 1e6 spheres (bench --scale 1000000 --set
+// hierarchy.type=bvh, Xeon rocketlake, 2026-12-18): thesis 281, embree 259, embree-native 200 MB
+// above the start; rounded up.
 std::vector<BackendEntry> makeTable() {
+  const std::vector<Structure> all(std::begin(kAllStructures), std::end(kAllStructures));
   return {
-      {"thesis", "the hand-written tracer: the thesis's structures (hierarchy.type) and per-frame data",
-       kCapPackets | kCapFrameData | kCapSphereFormula | kCapStructures,
-       std::vector<Structure>(std::begin(kAllStructures), std::end(kAllStructures)), {}, true, "",
-       makeThesisBackend},
-      {"embree", "Intel Embree 3, spheres as user geometry calling the shared ray/sphere test",
-       kCapPackets | kCapSphereFormula, {}, kEmbreeReads, true, "", makeEmbreeBackend},
-      {"embree-native", "Intel Embree 3, its own sphere primitive (RTC_GEOMETRY_TYPE_SPHERE_POINT)", kCapPackets,
-       {}, kEmbreeReads, true, "", makeEmbreeNativeBackend},
-      {"reference", "double precision, brute force: the truth the others are checked against", kCapDouble, {}, {},
-       false, "", makeReferenceBackend},
+      {.name = "thesis",
+       .help = "the hand-written tracer: the thesis's structures (hierarchy.type) and per-frame data",
+       .capabilities = kCapPackets | kCapFrameData | kCapSphereFormula | kCapStructures,
+       .structures = all,
+       .bytesPerSphere = 300,
+       .make = makeThesisBackend},
+      {.name = "embree",
+       .help = "Intel Embree 3, spheres as user geometry calling the shared ray/sphere test",
+       .capabilities = kCapPackets | kCapSphereFormula,
+       .reads = kEmbreeReads,
+       .bytesPerSphere = 280,
+       .make = makeEmbreeBackend},
+      {.name = "embree-native",
+       .help = "Intel Embree 3, its own sphere primitive (RTC_GEOMETRY_TYPE_SPHERE_POINT)",
+       .capabilities = kCapPackets,
+       .reads = kEmbreeReads,
+       .bytesPerSphere = 220,
+       .make = makeEmbreeNativeBackend},
+      {.name = "reference",
+       .help = "double precision, brute force: the truth the others are checked against",
+       .capabilities = kCapDouble,
+       .timedByDefault = false,
+       .bytesPerSphere = 200,
+       .make = makeReferenceBackend},
   };
 }
 
@@ -111,7 +130,19 @@ std::vector<std::string> floatBackendNames() {
 }
 
 std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene, const Config& config) {
-  return findBackend(name).make(scene, config.options());
+  return buildBackend(findBackend(name), scene, config.options());
+}
+
+std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene, const Options& options) {
+  const uint64_t n = scene.spheres.size(), needed = n * entry.bytesPerSphere, headroom = util::memoryHeadroom();
+  const std::string what = "out of memory building " + entry.name + " for " + std::to_string(n) + " spheres (about " +
+                           util::megabytes(needed) + " needed, ";
+  if (needed > headroom) throw InputError(what + util::megabytes(headroom) + " available)");
+  try {
+    return entry.make(scene, options);
+  } catch (const std::bad_alloc&) {
+    throw InputError(what + "the allocation failed)");
+  }
 }
 
 bool settingApplies(const Setting& s, const BackendEntry& entry, Structure structure) {

@@ -19,15 +19,18 @@
 namespace tt {
 
 struct BackendEntry {
-  std::string name;
-  std::string help;
+  std::string name{};
+  std::string help{};
   uint32_t capabilities = 0;            // Capability bits (scene/settings.h)
-  std::vector<Structure> structures;    // hierarchy.type values it builds (with kCapStructures)
-  std::vector<std::string> reads;       // its own settings (Setting::backendOwn) it reads
+  std::vector<Structure> structures{};  // hierarchy.type values it builds (with kCapStructures)
+  std::vector<std::string> reads{};     // its own settings (Setting::backendOwn) it reads
   bool timedByDefault = true;           // in bench's default set (a brute-force reference is not)
-  std::string file;                     // the plugin it came from, "" for a built-in
+  // Peak memory per sphere while building, scene included (measured, bench --scale 1e6): what a
+  // hopeless size is refused by before allocating. 0: unknown (a plugin).
+  uint64_t bytesPerSphere = 0;
+  std::string file{};                   // the plugin it came from, "" for a built-in
   // Builds the backend for `scene` (throws InputError on bad input).
-  std::function<std::unique_ptr<Backend>(const Scene& scene, const Options& options)> make;
+  std::function<std::unique_ptr<Backend>(const Scene& scene, const Options& options)> make{};
 
   bool has(uint32_t caps) const { return (capabilities & caps) == caps; }
   bool builds(Structure s) const;
@@ -56,6 +59,11 @@ const std::vector<std::string>& backendNames();
 std::vector<std::string> floatBackendNames();
 // findBackend(name).make(scene, config.options()).
 std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene, const Config& config);
+
+// Builds `entry` for `scene`, refusing before it allocates when the estimate exceeds what the
+// process may still take, and naming the sizes when an allocation fails: InputError "out of
+// memory building <backend> for N spheres (about X MB needed, Y MB available)".
+std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene, const Options& options);
 
 // Whether setting `s` means something for `entry` building `structure`.
 bool settingApplies(const Setting& s, const BackendEntry& entry, Structure structure);

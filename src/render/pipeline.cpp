@@ -26,7 +26,7 @@ Pipeline::Pipeline(const Scene& scene, Config config, const dvec3& origin)
 
 void Pipeline::build() {
   const auto t0 = std::chrono::steady_clock::now();
-  backend_ = entry_->make(scene_, config_.options());
+  backend_ = buildBackend(*entry_, scene_, config_.options());
   buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -1,6 +1,7 @@
 // tinyxml2 loaders for the scene and config files: one small function per element, dispatched
 // on the element's name. Errors carry "file:line: <element>: message"; unknown elements and
 // attributes are warnings with file:line, never silently dropped.
+#include "util/memory.h"
 #include "scene/loader.h"
 
 #include <tinyxml2.h>
@@ -623,8 +624,30 @@ Scene parseScene(const std::string& xml, const std::string& nameForMessages,
   return sceneFromRoot(parseRoot(doc, xml, src, {"scene"}, "<scene>"), nameForMessages, warn);
 }
 
+// What parsing `bytes` of XML takes at its peak: tinyxml2's document and the scene, measured at
+// about 10x the file (a 123 MB file of 1e6 spheres peaked at 1.23 GB).
+constexpr uint64_t kLoadBytesPerFileByte = 10;
+
+// Runs `parse` on `xml` read from `path`: refused before it starts when `perByte` bytes per byte
+// of XML exceed what the process may still take (0: no estimate, the document is parsed
+// already), and an allocation that fails named with the sizes (InputError).
+template <class Parse>
+auto guardMemory(const std::string& path, const std::string& xml, Parse&& parse,
+                 uint64_t perByte = kLoadBytesPerFileByte) {
+  const uint64_t needed = perByte * xml.size(), headroom = util::memoryHeadroom();
+  const std::string what = path + ": out of memory loading " + util::megabytes(xml.size()) + " of XML (about " +
+                           util::megabytes(needed) + " needed, ";
+  if (needed > headroom) throw InputError(what + util::megabytes(headroom) + " available)");
+  try {
+    return parse();
+  } catch (const std::bad_alloc&) {
+    throw InputError(what + "the allocation failed)");
+  }
+}
+
 Scene loadScene(const std::string& path, const WarningSink& warn) {
-  Scene scene = parseScene(readFile(path), path, warn);
+  const std::string xml = readFile(path);
+  Scene scene = guardMemory(path, xml, [&] { return parseScene(xml, path, warn); });
   scene.path = path;
   return scene;
 }
@@ -657,11 +680,12 @@ SceneInput loadSceneOrConfig(const std::string& path, const WarningSink& warn) {
   checkSphereCount(xml, path);
   XMLDocument doc;
   const Source src{path, warn};
-  const XMLElement* root =
-      parseRoot(doc, xml, src, {"scene", "rayman", "config"}, "<scene>, <rayman> or <config>");
+  const XMLElement* root = guardMemory(path, xml, [&] {
+    return parseRoot(doc, xml, src, {"scene", "rayman", "config"}, "<scene>, <rayman> or <config>");
+  });
   SceneInput in;
   if (isOneOf(root->Name(), {"scene"})) {
-    in.scene = sceneFromRoot(root, path, warn);
+    in.scene = guardMemory(path, xml, [&] { return sceneFromRoot(root, path, warn); }, 0);
     in.scene.path = path;
     return in;
   }
