@@ -11,6 +11,7 @@
 
 #include "core/image.h"
 #include "core/image_io.h"
+#include "core/image_read.h"
 #include "support.h"
 
 namespace tt {
@@ -113,7 +114,7 @@ TEST(ImageWriters, RenderedFramesReadBackAsOpenImageIOsFiles) {
 
 TEST(ImageModule, ReadsThroughTheModuleAndNamesBadFiles) {
   TempDir dir("image_module");
-  const fs::path bad = dir.path() / "bad.png";
+  const fs::path bad = dir.path() / "bad.tif";  // PNG and EXR are read natively
   std::ofstream(bad) << "not a png";
   try {
     readImage(bad.string());
@@ -122,6 +123,71 @@ TEST(ImageModule, ReadsThroughTheModuleAndNamesBadFiles) {
     EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
   }
   EXPECT_TRUE(imageio::loaded());
+}
+
+// PNG and EXR read without the module give the module's floats bit for bit: the references, a
+// rendered EXR, the probe image, and grey, grey+alpha and RGBA PNGs the module wrote.
+TEST(ImageNative, ReadsEqualTheModule) {
+  TempDir dir("image_native");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(std::string(TT_SOURCE_DIR) + "/reference"))
+    if (e.path().extension() == ".png") files.push_back(e.path().string());
+  const Image probe = probeImage();
+  for (const char* name : {"probe.png", "probe.exr"}) {
+    files.push_back((dir.path() / name).string());
+    writeImage(probe, files.back());
+  }
+  for (int channels : {1, 2, 4}) {
+    imageio::Pixels p;
+    p.width = 19, p.height = 7, p.channels = channels;
+    for (int i = 0; i < p.width * p.height * channels; ++i) p.data.push_back(float((i * 37) % 256));
+    files.push_back((dir.path() / ("c" + std::to_string(channels) + ".png")).string());
+    std::string error;
+    ASSERT_TRUE(imageio::api().write(files.back(), p, false, error)) << error;
+  }
+  ASSERT_GE(files.size(), 10u);
+  for (const std::string& f : files) EXPECT_TRUE(samePixels(imageio::readPixels(f), imageio::read(f))) << f;
+  EXPECT_THROW(imageio::readPixels((dir.path() / "missing.png").string()), std::runtime_error);
+}
+
+// The native comparison and |A-B| equal ImageBufAlgo's: every pair of references of one size,
+// and a reference against itself with a few values changed, NaN and Inf among them.
+TEST(ImageNative, CompareAndAbsdiffEqualTheModule) {
+  const std::string ref = std::string(TT_SOURCE_DIR) + "/reference/";
+  std::vector<std::pair<imageio::Pixels, imageio::Pixels>> pairs;
+  const imageio::Pixels s1 = imageio::readPixels(ref + "scene1.png"), s2 = imageio::readPixels(ref + "scene2.png");
+  pairs.emplace_back(s1, s2);
+  imageio::Pixels changed = s1;
+  for (size_t i = 0; i < changed.data.size(); i += 97) changed.data[i] += float(i % 7) * 0.003f;
+  changed.data[5] = NAN;
+  changed.data[11] = INFINITY;
+  pairs.emplace_back(s1, changed);
+  pairs.emplace_back(s1, s1);
+  for (const auto& [a, b] : pairs)
+    for (float fail : {0.0f, 0.004f, 0.02f, 1.0f})
+      for (float warn : {0.0f, 0.002f, 0.01f}) {
+        imageio::Comparison oiio;
+        std::string error;
+        ASSERT_TRUE(imageio::api().compare(a, b, fail, warn, oiio, error)) << error;
+        const imageio::Comparison mine = imageio::comparePixels(a, b, fail, warn);
+        const std::string at = "fail " + std::to_string(fail) + " warn " + std::to_string(warn);
+        EXPECT_DOUBLE_EQ(mine.meanError, oiio.meanError) << at;
+        // The squares' sum is rounded in another order: equal to 1e-12 (diff prints 6 digits).
+        auto close = [](double x, double y, double tol) {
+          return x == y || (std::isnan(x) && std::isnan(y)) || std::fabs(x - y) <= tol;
+        };
+        EXPECT_TRUE(close(mine.rmsError, oiio.rmsError, 1e-12 * oiio.rmsError)) << at;
+        EXPECT_TRUE(close(mine.psnr, oiio.psnr, 1e-9)) << at;
+        EXPECT_EQ(mine.maxError, oiio.maxError) << at;
+        EXPECT_EQ(mine.maxX, oiio.maxX) << at;
+        EXPECT_EQ(mine.maxY, oiio.maxY) << at;
+        EXPECT_EQ(mine.nfail, oiio.nfail) << at;
+        EXPECT_EQ(mine.nwarn, oiio.nwarn) << at;
+      }
+  imageio::Pixels oiio;
+  std::string error;
+  ASSERT_TRUE(imageio::api().absdiffScaled(s1, s2, 3.5f, oiio, error)) << error;
+  EXPECT_TRUE(samePixels(imageio::absdiffScaled(s1, s2, 3.5f), oiio));
 }
 
 // The libraries a run of twintrace loads (ld.so's own list).

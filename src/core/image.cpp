@@ -19,6 +19,7 @@
 #include <stdexcept>
 
 #include "core/image_io.h"
+#include "core/image_read.h"
 #include "util/files.h"
 #include "util/modules.h"
 
@@ -150,7 +151,7 @@ imageio::Pixels toPixels(const Image& img, bool clamp) {
 }
 
 Image readImage(const std::string& path) {
-  return toImage(imageio::read(path));
+  return toImage(imageio::readPixels(path));
 }
 
 namespace imageio {

@@ -33,7 +33,8 @@ class Image {
 // the path.
 void writeImage(const Image& img, const std::string& path);
 
-// Reads any image OpenImageIO reads (through its module, core/image_io.h), as float RGB. Throws
+// Reads PNG and EXR natively (core/image_read.h), any other image OpenImageIO reads through its
+// module (core/image_io.h), as float RGB. Throws
 // std::runtime_error naming the path.
 Image readImage(const std::string& path);
 
