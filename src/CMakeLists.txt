@@ -1,7 +1,7 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
 #   util <- core <- scene <- backends/common <- backends/{thesis,embree,reference} <- backends <- render
-#   <- compare <- view <- app
+#   <- compare, check <- view <- app
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
@@ -86,6 +86,10 @@ macro(tt_engine)
   target_include_directories(tt_compare${TT_SFX} PUBLIC ${PROJECT_BINARY_DIR}/generated)
 
   # The viewer without its window (frame loop, camera, compare views, benchmark): tested headless.
+  # The backend conformance suite (twintrace check-backend, tests/test_check.cpp).
+  tt_library(tt_check check)
+  target_link_libraries(tt_check${TT_SFX} PUBLIC tt_render${TT_SFX})
+
   tt_library(tt_view view)
   target_link_libraries(tt_view${TT_SFX} PUBLIC tt_compare${TT_SFX})
 
@@ -94,7 +98,7 @@ macro(tt_engine)
 
   # Everything a verb or a test links: the top library.
   add_library(twintrace_lib${TT_SFX} INTERFACE)
-  target_link_libraries(twintrace_lib${TT_SFX} INTERFACE tt_compare${TT_SFX} tt_view${TT_SFX})
+  target_link_libraries(twintrace_lib${TT_SFX} INTERFACE tt_compare${TT_SFX} tt_check${TT_SFX} tt_view${TT_SFX})
 endmacro()
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)

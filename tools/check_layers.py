@@ -3,7 +3,7 @@
 
 Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
 backends/thesis, backends/embree and backends/reference (internals: only the factory sees
-them), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
+them), render, compare, check (the backend conformance suite, beside compare), view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """
@@ -23,8 +23,9 @@ ALLOWED = {
     "backends": SEAM | {"backends/thesis", "backends/embree", "backends/reference"},
     "render": SEAM | {"render"},
     "compare": SEAM | {"render", "compare"},
+    "check": SEAM | {"render", "check"},
     "view": SEAM | {"render", "compare", "view"},
-    "app": SEAM | {"render", "compare", "view", "app"},
+    "app": SEAM | {"render", "compare", "check", "view", "app"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
