@@ -273,9 +273,7 @@ int runBench(int argc, char** argv) {
   o.runsGiven = app.count("--runs") > 0;
   o.warmupGiven = app.count("--warmup") > 0;
   parseModeValues(o);
-  for (const std::string& b : o.backends)
-    if (std::find(backendNames().begin(), backendNames().end(), b) == backendNames().end())
-      throw UsageError("--backends: unknown backend '" + b + "' (" + backendList() + ")");
+  for (const std::string& b : o.backends) requireBackend("--backends", b);
   if (o.thesis || !o.scale.empty()) {  // only the plain bench writes files
     const char* mode = o.thesis ? "--thesis" : "--scale";
     for (const auto& [flag, value] : {std::pair{"--json", &o.json}, {"--csv", &o.csv}, {"--report", &o.report}})

@@ -19,6 +19,8 @@ bool gQuiet = false;
 CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
   return CLI::Validator(
       [key, flag](std::string& value) -> std::string {
+        // A plugin is loaded where it is used: one that fails to is bad input (exit 4), not usage.
+        if (key == "backend.name" && value.rfind("plugin:", 0) == 0) return "";
         try {
           checkSetting(key, value, flag);
           return "";
@@ -116,6 +118,18 @@ std::string backendList() {
   std::string s;
   for (const std::string& b : backendNames()) s += (s.empty() ? "" : " | ") + b;
   return s;
+}
+
+void requireBackend(const std::string& flag, const std::string& name) {
+  if (name.rfind("plugin:", 0) == 0) {
+    findBackend(name);  // a plugin that fails to load: InputError naming the file (exit 4)
+    return;
+  }
+  try {
+    findBackend(name);
+  } catch (const InputError&) {
+    throw UsageError(flag + ": unknown backend '" + name + "' (" + backendList() + ", or plugin:PATH.so)");
+  }
 }
 
 std::vector<std::string> flatten(const std::vector<std::string>& items) {

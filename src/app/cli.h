@@ -58,6 +58,9 @@ class SwitchOptions {
 
 // "a | b | c" of backendNames(): what --backend takes.
 std::string backendList();
+// Throws UsageError naming `flag` unless `name` is a built-in or a plugin findBackend loads (a
+// plugin:PATH that fails to load throws its InputError naming the file).
+void requireBackend(const std::string& flag, const std::string& name);
 // Splits "a,b" (CLI11 gives one string per occurrence) into a flat list.
 std::vector<std::string> flatten(const std::vector<std::string>& items);
 

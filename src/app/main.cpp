@@ -27,6 +27,7 @@ const Verb kVerbs[] = {
     {"regress", tt::runRegress, "image regression against reference/ (--update, --report)"},
     {"bench", tt::runBench, "time backends x presets, error vs reference, thesis tables, scaling"},
     {"view", tt::runView, "real-time window: fly, live switches, A|B and diff views (--headless)"},
+    {"check-backend", tt::runCheckBackend, "hold a backend or plugin to the reference (exit 0 pass, 1 fail)"},
 };
 
 std::string versionText() {

@@ -85,9 +85,7 @@ int runRegress(int argc, char** argv) {
   const bool manifestGiven = app.count("--manifest") > 0;
   o.manifest = manifestPath(o, f, manifestGiven);
   o.backends = flatten(f.backends);
-  for (const std::string& b : o.backends)
-    if (std::find(backendNames().begin(), backendNames().end(), b) == backendNames().end())
-      throw UsageError("--backend: unknown backend '" + b + "' (" + backendList() + ")");
+  for (const std::string& b : o.backends) requireBackend("--backend", b);
   o.sets = switches.sets(app);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
   if (!quiet()) o.progress = bench::stderrProgress("regress", "case").report;

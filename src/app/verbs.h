@@ -8,4 +8,5 @@ int runStress(int argc, char** argv);
 int runRegress(int argc, char** argv);
 int runBench(int argc, char** argv);
 int runView(int argc, char** argv);
+int runCheckBackend(int argc, char** argv);
 }  // namespace tt

@@ -44,8 +44,7 @@ view::ViewMode parseMode(const std::string& m) {
 void addViewOptions(CLI::App& app, ViewArgs& v) {
   app.add_option("input", v.spec.input, "scene or config file")->type_name("SCENE|CONFIG");
   app.add_option("--preset", v.spec.preset, "apply a preset of tools/presets.txt");
-  app.add_option("--compare", v.spec.compareBackend, "also render with backend B2: A|B split, flicker, diff, FLIP")
-      ->check(CLI::IsMember(backendNames()));
+  app.add_option("--compare", v.spec.compareBackend, "also render with backend B2: A|B split, flicker, diff, FLIP");
   app.add_option("--compare-preset", v.spec.comparePreset, "also render with preset P on top of A's switches");
   app.add_option("--view", v.mode, "a | b | split | flicker | diff | flip (what screenshots show when comparing)")
       ->check(CLI::IsMember({"a", "b", "split", "flicker", "diff", "flip"}));
@@ -67,6 +66,7 @@ void checkViewArgs(ViewArgs& v) {
   if (v.spec.input.empty()) throw UsageError("no scene or config file given");
   if (!v.spec.compareBackend.empty() && !v.spec.comparePreset.empty())
     throw UsageError("--compare and --compare-preset exclude each other");
+  if (!v.spec.compareBackend.empty()) requireBackend("--compare", v.spec.compareBackend);
   if (!v.benchmark.empty()) {
     v.warmup = v.benchmark[0], v.timed = v.benchmark[1];
     if (v.warmup < 0 || v.timed < 1 || v.warmup > 100000 || v.timed > 100000)
