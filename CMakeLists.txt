@@ -74,5 +74,27 @@ install(TARGETS twintrace_oiio ${TT_ENGINE_MODULES} LIBRARY DESTINATION ${TT_MOD
 install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})
 install(FILES tools/presets.txt tools/thesis_tables.txt DESTINATION ${TT_DATA_SUBDIR}/tools)
 
+# The plugin SDK (issue 21): include/twintrace/{plugin.h,backend.hpp} and a CMake package, so an
+# out-of-tree backend (examples/grid_backend) does find_package(twintrace) and links the
+# INTERFACE target twintrace::backend (the include folder). The package's version is the
+# project's; the ABI a plugin is built for is TT_PLUGIN_ABI, checked by the host on load.
+add_library(twintrace_backend_sdk INTERFACE)
+target_include_directories(twintrace_backend_sdk INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src/backends/sdk> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(twintrace_backend_sdk PROPERTIES EXPORT_NAME backend)
+install(TARGETS twintrace_backend_sdk EXPORT twintraceTargets)
+install(FILES src/backends/sdk/twintrace/plugin.h src/backends/sdk/twintrace/backend.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twintrace)
+set(TT_CMAKE_SUBDIR "${CMAKE_INSTALL_LIBDIR}/cmake/twintrace")
+install(EXPORT twintraceTargets NAMESPACE twintrace:: DESTINATION ${TT_CMAKE_SUBDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/twintraceConfig.cmake.in ${PROJECT_BINARY_DIR}/twintraceConfig.cmake
+                              INSTALL_DESTINATION ${TT_CMAKE_SUBDIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/twintraceConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/twintraceConfig.cmake ${PROJECT_BINARY_DIR}/twintraceConfigVersion.cmake
+        DESTINATION ${TT_CMAKE_SUBDIR})
+
 enable_testing()
 add_subdirectory(tests)
