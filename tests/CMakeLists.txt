@@ -26,6 +26,11 @@ add_test(NAME regress
 # from any folder (tools/test_install.sh installs to a temporary prefix).
 add_test(NAME install COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_install.sh ${PROJECT_BINARY_DIR})
 
+# The plugin SDK (issue 21): examples/grid_backend built against the installed tree as a separate
+# project, checked with check-backend, render and regress; a planted bug and broken plugins fail.
+add_test(NAME plugin COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_plugin.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(plugin PROPERTIES TIMEOUT 600)
+
 # FLIP against NVIDIA's reference (flip-evaluator from PyPI, in a venv the script makes).
 add_test(NAME flip_nvidia COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_flip.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(flip_nvidia PROPERTIES TIMEOUT 600)
