@@ -44,11 +44,11 @@ const char* exitCodeTable() {
   return "exit codes (every verb):\n"
          "   0  ok\n"
          "   1  check failed: diff over --warn; regress: a case failed or none ran; stress: the\n"
-         "      config defaults do not win\n"
+         "      config defaults do not win; check-backend: a case failed\n"
          "   2  diff: over --fail\n"
          "   3  diff: the images differ in size; render: NaN/Inf pixels (written black)\n"
          "   4  unreadable or invalid input (scene, config, manifest, image, presets, JSON\n"
-         "      baseline), or an output file that cannot be written\n"
+         "      baseline, a plugin that fails to load), or an output file that cannot be written\n"
          "   5  bench --baseline: a case is slower than --max-slowdown\n"
          "  64  usage: unknown option or verb, missing or out-of-range value\n"
          "  70  internal error (a bug: please report it)\n";
