@@ -36,12 +36,13 @@ TEST_P(CheckBuiltin, EveryCasePasses) {
   EXPECT_EQ(where.size(), 2 * std::max<size_t>(1, e.structures.size()));  // two scenes
 }
 
-INSTANTIATE_TEST_SUITE_P(Builtins, CheckBuiltin, ::testing::ValuesIn(backendNames()), [](const auto& p) {
-  std::string s = p.param;
-  for (char& ch : s)
-    if (ch == '-') ch = '_';
-  return s;
-});
+INSTANTIATE_TEST_SUITE_P(Builtins, CheckBuiltin, ::testing::ValuesIn(backendNames()),
+                         [](const auto& p) {
+                           std::string s = p.param;
+                           for (char& ch : s)
+                             if (ch == '-') ch = '_';
+                           return s;
+                         });
 
 // The default backend, but every closest hit beyond t = 50 is missed.
 class ShortSighted final : public Backend {
@@ -54,7 +55,9 @@ class ShortSighted final : public Backend {
     hit = h;
     return true;
   }
-  bool occluded(const Ray& ray, TraceCounters* counters) const override { return inner_->occluded(ray, counters); }
+  bool occluded(const Ray& ray, TraceCounters* counters) const override {
+    return inner_->occluded(ray, counters);
+  }
 
  private:
   std::unique_ptr<Backend> inner_;

@@ -10,9 +10,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <vector>
-
 #include <twintrace/backend.hpp>
+#include <vector>
 
 namespace {
 
@@ -57,7 +56,8 @@ class Grid final : public twintrace::Backend {
     bool blocked = false;
     walk(ray, [&](const uint32_t* first, const uint32_t* last, double, Mailbox& seen) {
       for (const uint32_t* i = first; i != last && !blocked; ++i)
-        blocked = sphere(*i).casts_shadow && !seen.tested(*i) && hitSphere(*i, ray, ray.tmin, ray.tmax) < kInf;
+        blocked = sphere(*i).casts_shadow && !seen.tested(*i) &&
+                  hitSphere(*i, ray, ray.tmin, ray.tmax) < kInf;
       return blocked;
     });
     return blocked;
@@ -105,7 +105,9 @@ class Grid final : public twintrace::Backend {
     const double c = std::floor((x - lo_[axis]) / size_[axis]);
     return int(std::clamp(c, 0.0, double(n_[axis] - 1)));
   }
-  size_t index(int x, int y, int z) const { return (size_t(z) * size_t(n_[1]) + size_t(y)) * size_t(n_[0]) + size_t(x); }
+  size_t index(int x, int y, int z) const {
+    return (size_t(z) * size_t(n_[1]) + size_t(y)) * size_t(n_[0]) + size_t(x);
+  }
 
   // Each sphere into every cell its (slightly grown) box overlaps: counted, then placed.
   void fill() {
@@ -119,8 +121,10 @@ class Grid final : public twintrace::Backend {
         for (int z = a[2]; z <= b[2]; ++z)
           for (int y = a[1]; y <= b[1]; ++y)
             for (int x = a[0]; x <= b[0]; ++x) {
-              if (pass == 0) ++start_[index(x, y, z) + 1];
-              else items_[at[index(x, y, z)]++] = i;
+              if (pass == 0)
+                ++start_[index(x, y, z) + 1];
+              else
+                items_[at[index(x, y, z)]++] = i;
             }
       }
       if (pass == 0)
@@ -183,7 +187,8 @@ class Grid final : public twintrace::Backend {
       const double cellExit = w.exit();
       if (visit(items_.data() + start_[c], items_.data() + start_[c + 1], cellExit, seen)) return;
       if (cellExit > t1) return;
-      const int a = w.next[0] <= w.next[1] ? (w.next[0] <= w.next[2] ? 0 : 2) : (w.next[1] <= w.next[2] ? 1 : 2);
+      const int a = w.next[0] <= w.next[1] ? (w.next[0] <= w.next[2] ? 0 : 2)
+                                           : (w.next[1] <= w.next[2] ? 1 : 2);
       w.cell[a] += w.step[a];
 #ifdef GRID_PLANTED_BUG
       w.cell[a] += w.step[a];  // the planted bug: one cell too far, skipping one
@@ -201,4 +206,5 @@ class Grid final : public twintrace::Backend {
 
 }  // namespace
 
-TWINTRACE_BACKEND(Grid, "grid", "a uniform grid over the spheres walked by 3D-DDA (examples/grid_backend)")
+TWINTRACE_BACKEND(Grid, "grid",
+                  "a uniform grid over the spheres walked by 3D-DDA (examples/grid_backend)")

@@ -112,7 +112,8 @@ Ray grazingRay(Rng& g, const Sphere& sp, const vec3& u) {
   r.org = sp.center + sp.radius * u - (2.0f + 5.0f * g.u()) * sp.radius * t;
   const int ulps = int(g.rng() % 9) - 4;
   for (int k = 0; k < 3; ++k)
-    for (int j = 0; j < std::abs(ulps); ++j) r.org[k] = std::nextafter(r.org[k], ulps > 0 ? kInf : -kInf);
+    for (int j = 0; j < std::abs(ulps); ++j)
+      r.org[k] = std::nextafter(r.org[k], ulps > 0 ? kInf : -kInf);
   r.dir = t;
   return r;
 }
@@ -142,12 +143,16 @@ std::vector<Ray> edgeRays(const Scene& s, int count, unsigned seed) {
     const vec3 u = g.unit();
     Ray r;
     switch (g.rng() % 4) {
-      case 0: r = grazingRay(g, sp, u); break;
+      case 0:
+        r = grazingRay(g, sp, u);
+        break;
       case 1:  // origin on the surface, any direction
         r.org = sp.center + sp.radius * u;
         r.dir = g.unit();
         break;
-      default: r = tMaxEdgeRay(g, s, sp, u); break;
+      default:
+        r = tMaxEdgeRay(g, s, sp, u);
+        break;
     }
     r.tMin = (g.rng() % 3 == 0) ? 1e-4f : 0.0f;
     rays.push_back(r);
@@ -207,12 +212,14 @@ bool bruteIntersect(const Scene& s, const Ray& r, Hit& hit) {
   best.t = r.tMax;
   bool found = false;
   for (uint32_t i = 0; i < s.spheres.size(); ++i) {
-    const float t = intersectSphere(r.org, r.dir, s.spheres[i].center, s.spheres[i].radius, r.tMin, best.t);
+    const float t =
+        intersectSphere(r.org, r.dir, s.spheres[i].center, s.spheres[i].radius, r.tMin, best.t);
     if (t < best.t) best = Hit{t, i}, found = true;
   }
   const uint32_t base = uint32_t(s.spheres.size());
   for (uint32_t i = 0; i < s.planes.size(); ++i) {
-    const float t = intersectPlane(r.org, r.dir, s.planes[i].point, s.planes[i].normal, r.tMin, best.t);
+    const float t =
+        intersectPlane(r.org, r.dir, s.planes[i].point, s.planes[i].normal, r.tMin, best.t);
     if (t < best.t) best = Hit{t, base + i}, found = true;
   }
   if (found) hit = best;
@@ -221,7 +228,8 @@ bool bruteIntersect(const Scene& s, const Ray& r, Hit& hit) {
 
 float bruteHitOf(const Scene& s, const Ray& r, uint32_t id) {
   if (id < s.spheres.size())
-    return intersectSphere(r.org, r.dir, s.spheres[id].center, s.spheres[id].radius, r.tMin, r.tMax);
+    return intersectSphere(r.org, r.dir, s.spheres[id].center, s.spheres[id].radius, r.tMin,
+                           r.tMax);
   const size_t p = id - s.spheres.size();
   if (p >= s.planes.size()) return kInf;
   return intersectPlane(r.org, r.dir, s.planes[p].point, s.planes[p].normal, r.tMin, r.tMax);

@@ -88,11 +88,13 @@ const std::vector<Fixture>& fixtures() {
 std::vector<Target> targets(const BackendEntry& e) {
   if (!e.has(kCapStructures) || e.structures.empty()) return {{e.name, {}}};
   std::vector<Target> out;
-  for (Structure s : e.structures) out.push_back({targetName(e, s), {{"hierarchy.type", structureName(s)}}});
+  for (Structure s : e.structures)
+    out.push_back({targetName(e, s), {{"hierarchy.type", structureName(s)}}});
   return out;
 }
 
-std::unique_ptr<Backend> build(const BackendEntry& e, const Scene& scene, const Sets& a, const Sets& b = {}) {
+std::unique_ptr<Backend> build(const BackendEntry& e, const Scene& scene, const Sets& a,
+                               const Sets& b = {}) {
   Config c;
   for (const Sets* sets : {&a, &b})
     for (const auto& [key, value] : *sets) c.set(key, value);
@@ -101,8 +103,8 @@ std::unique_ptr<Backend> build(const BackendEntry& e, const Scene& scene, const 
 
 std::string describe(const Ray& r) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "org (%.9g %.9g %.9g) dir (%.9g %.9g %.9g) t (%g, %g)", r.org.x, r.org.y,
-                r.org.z, r.dir.x, r.dir.y, r.dir.z, r.tMin, r.tMax);
+  std::snprintf(buf, sizeof buf, "org (%.9g %.9g %.9g) dir (%.9g %.9g %.9g) t (%g, %g)", r.org.x,
+                r.org.y, r.org.z, r.dir.x, r.dir.y, r.dir.z, r.tMin, r.tMax);
   return buf;
 }
 
@@ -116,10 +118,13 @@ std::string show(const Answer& a) {
 // Counts the answers of one case and keeps the first that differs.
 class Tally {
  public:
-  Tally(std::string name, std::string where) { result_.name = std::move(name), result_.where = std::move(where); }
+  Tally(std::string name, std::string where) {
+    result_.name = std::move(name), result_.where = std::move(where);
+  }
   void add(bool same, const Ray& r, const std::string& got, const std::string& want) {
     ++result_.answers;
-    if (!same && result_.differ++ == 0) result_.first = describe(r) + ": got " + got + ", expected " + want;
+    if (!same && result_.differ++ == 0)
+      result_.first = describe(r) + ": got " + got + ", expected " + want;
   }
   const CaseResult& result() const { return result_; }
 
@@ -128,20 +133,25 @@ class Tally {
 };
 
 bool sameBits(const Answer& a, const Answer& b) {
-  return a.found == b.found && a.hit.object == b.hit.object && std::bit_cast<uint32_t>(a.hit.t) == std::bit_cast<uint32_t>(b.hit.t);
+  return a.found == b.found && a.hit.object == b.hit.object &&
+         std::bit_cast<uint32_t>(a.hit.t) == std::bit_cast<uint32_t>(b.hit.t);
 }
 
-bool close(float a, float b) { return std::fabs(a - b) <= kTolerance * std::max(1.0f, std::fabs(b)); }
+bool close(float a, float b) {
+  return std::fabs(a - b) <= kTolerance * std::max(1.0f, std::fabs(b));
+}
 
 // The float formula's answer exactly (a tie at the same t may name either object), or the
 // reference's within kTolerance. A miss must leave the hit untouched.
-bool agrees(const Scene& s, const Ray& r, const Answer& got, const Answer& ref, const Answer& brute) {
+bool agrees(const Scene& s, const Ray& r, const Answer& got, const Answer& ref,
+            const Answer& brute) {
   if (!got.found) return sameBits(got, Answer{}) && (!ref.found || !brute.found);
   const float tOfGot = bruteHitOf(s, r, got.hit.object);
   if (brute.found && std::bit_cast<uint32_t>(got.hit.t) == std::bit_cast<uint32_t>(brute.hit.t) &&
       (got.hit.object == brute.hit.object || tOfGot == brute.hit.t))
     return true;
-  return ref.found && close(got.hit.t, ref.hit.t) && (got.hit.object == ref.hit.object || close(tOfGot, ref.hit.t));
+  return ref.found && close(got.hit.t, ref.hit.t) &&
+         (got.hit.object == ref.hit.object || close(tOfGot, ref.hit.t));
 }
 
 // The backend's own single-ray answers, per family.
@@ -159,11 +169,12 @@ Singles singles(const Backend& b, const std::vector<Ray>& rays) {
   return out;
 }
 
-CaseResult closestCase(const Fixture& fx, const Family& f, const Singles& got, const std::string& where) {
+CaseResult closestCase(const Fixture& fx, const Family& f, const Singles& got,
+                       const std::string& where) {
   Tally tl("closest " + f.name, where);
   for (size_t i = 0; i < f.rays.size(); ++i)
-    tl.add(agrees(fx.scene, f.rays[i], got.hits[i], f.ref[i], f.brute[i]), f.rays[i], show(got.hits[i]),
-           show(f.ref[i]) + " (reference)");
+    tl.add(agrees(fx.scene, f.rays[i], got.hits[i], f.ref[i], f.brute[i]), f.rays[i],
+           show(got.hits[i]), show(f.ref[i]) + " (reference)");
   return tl.result();
 }
 
@@ -177,8 +188,8 @@ CaseResult anyCase(const Family& f, const Singles& got, const std::string& where
 }
 
 // intersectMany and occludedMany over consecutive batches of every size, against single rays.
-CaseResult batchCase(const Backend& b, const Scene& s, const std::vector<Ray>& rays, const Singles& one,
-                     const std::string& where) {
+CaseResult batchCase(const Backend& b, const Scene& s, const std::vector<Ray>& rays,
+                     const Singles& one, const std::string& where) {
   Tally tl("batches", where);
   const std::unique_ptr<FrameData> frame = b.beginFrame(CameraFrame(s.camera, 64, 48).view());
   const RayBatch kind{RayBatch::Kind::Incoherent, frame.get()};
@@ -193,8 +204,10 @@ CaseResult batchCase(const Backend& b, const Scene& s, const std::vector<Ray>& r
       for (size_t i = 0; i < size_t(n); ++i) {
         const Answer a{found[i], hits[i]};
         const size_t k = next + i;
-        tl.add(sameBits(a, one.hits[k]), rays[k], show(a) + " (intersectMany)", show(one.hits[k]) + " (intersect)");
-        tl.add(blocked[i] == bool(one.blocked[k]), rays[k], blocked[i] ? "blocked (occludedMany)" : "clear (occludedMany)",
+        tl.add(sameBits(a, one.hits[k]), rays[k], show(a) + " (intersectMany)",
+               show(one.hits[k]) + " (intersect)");
+        tl.add(blocked[i] == bool(one.blocked[k]), rays[k],
+               blocked[i] ? "blocked (occludedMany)" : "clear (occludedMany)",
                one.blocked[k] ? "blocked (occluded)" : "clear (occluded)");
       }
       next += size_t(n);
@@ -203,8 +216,8 @@ CaseResult batchCase(const Backend& b, const Scene& s, const std::vector<Ray>& r
 }
 
 // Primary tiles of a 64x48 frame through beginFrame, against the single rays of `plain`.
-CaseResult frameCase(const Backend& b, const Backend& plain, const Scene& s, const std::string& name,
-                     const std::string& where) {
+CaseResult frameCase(const Backend& b, const Backend& plain, const Scene& s,
+                     const std::string& name, const std::string& where) {
   Tally tl(name, where);
   const CameraFrame cam(s.camera, 64, 48);
   const std::unique_ptr<FrameData> frame = b.beginFrame(cam.view());
@@ -219,16 +232,16 @@ CaseResult frameCase(const Backend& b, const Backend& plain, const Scene& s, con
         b.intersectMany(rays.data(), hits.data(), found, n, kind);
         for (size_t i = 0; i < size_t(n); ++i) {
           const Answer want = closest(plain, rays[i]);
-          tl.add(sameBits({found[i], hits[i]}, want), rays[i], show({found[i], hits[i]}) + " (tile)",
-                 show(want) + " (intersect)");
+          tl.add(sameBits({found[i], hits[i]}, want), rays[i],
+                 show({found[i], hits[i]}) + " (tile)", show(want) + " (intersect)");
         }
       }
   return tl.result();
 }
 
 // `threads` threads answer every ray at once; each must give the one-thread answers.
-CaseResult threadCase(const Backend& b, const std::vector<Ray>& rays, const Singles& one, int threads,
-                      const std::string& where) {
+CaseResult threadCase(const Backend& b, const std::vector<Ray>& rays, const Singles& one,
+                      int threads, const std::string& where) {
   std::vector<Singles> got(size_t(std::max(threads, 1)));
   std::vector<std::thread> pool;
   for (Singles& g : got) pool.emplace_back([&b, &rays, &g] { g = singles(b, rays); });
@@ -236,8 +249,10 @@ CaseResult threadCase(const Backend& b, const std::vector<Ray>& rays, const Sing
   Tally tl(std::to_string(got.size()) + " threads", where);
   for (const Singles& g : got)
     for (size_t i = 0; i < rays.size(); ++i) {
-      tl.add(sameBits(g.hits[i], one.hits[i]), rays[i], show(g.hits[i]) + " (a thread)", show(one.hits[i]));
-      tl.add(g.blocked[i] == one.blocked[i], rays[i], g.blocked[i] ? "blocked (a thread)" : "clear (a thread)",
+      tl.add(sameBits(g.hits[i], one.hits[i]), rays[i], show(g.hits[i]) + " (a thread)",
+             show(one.hits[i]));
+      tl.add(g.blocked[i] == one.blocked[i], rays[i],
+             g.blocked[i] ? "blocked (a thread)" : "clear (a thread)",
              one.blocked[i] ? "blocked" : "clear");
     }
   return tl.result();
@@ -281,7 +296,8 @@ void checkTarget(const BackendEntry& e, const Fixture& fx, const Target& t, cons
   if (e.has(kCapFrameData)) {
     report(frameCase(*b, *b, fx.scene, "frame data", where));
     for (const auto& [option, sets] : perFrameOptions())
-      report(frameCase(*build(e, fx.scene, t.sets, sets), *b, fx.scene, "frame data " + option, where));
+      report(frameCase(*build(e, fx.scene, t.sets, sets), *b, fx.scene, "frame data " + option,
+                       where));
   }
   report(threadCase(*b, mixed, one, o.threads, where));
 }
@@ -295,7 +311,9 @@ const std::vector<std::pair<std::string, Sets>>& perFrameOptions() {
       {"extents_sorted", {{"projectionextents.value", "1"}, {"projectionextents.sorted", "1"}}},
       {"extents_binned", {{"projectionextents.value", "1"}, {"projectionextents.binned", "1"}}},
       {"extents_binned_sorted",
-       {{"projectionextents.value", "1"}, {"projectionextents.binned", "1"}, {"projectionextents.sorted", "1"}}},
+       {{"projectionextents.value", "1"},
+        {"projectionextents.binned", "1"},
+        {"projectionextents.sorted", "1"}}},
   };
   return o;
 }
@@ -310,11 +328,12 @@ std::vector<CaseResult> checkBackend(const BackendEntry& entry, const CheckOptio
 std::string formatCase(const CaseResult& c) {
   char buf[256];
   if (!c.skipped.empty()) {
-    std::snprintf(buf, sizeof buf, "SKIP %-28s [%s] (%s)\n", c.name.c_str(), c.where.c_str(), c.skipped.c_str());
+    std::snprintf(buf, sizeof buf, "SKIP %-28s [%s] (%s)\n", c.name.c_str(), c.where.c_str(),
+                  c.skipped.c_str());
     return buf;
   }
-  std::snprintf(buf, sizeof buf, "%s %-28s [%s] %d answers", c.pass() ? "PASS" : "FAIL", c.name.c_str(),
-                c.where.c_str(), c.answers);
+  std::snprintf(buf, sizeof buf, "%s %-28s [%s] %d answers", c.pass() ? "PASS" : "FAIL",
+                c.name.c_str(), c.where.c_str(), c.answers);
   std::string s = buf;
   if (!c.pass()) s += ", " + std::to_string(c.differ) + " differ\n     first: " + c.first;
   return s + "\n";

@@ -21,18 +21,18 @@ const std::vector<std::pair<std::string, Sets>>& perFrameOptions();
 
 // One case: how many answers were compared and how many differed (beyond the tolerance).
 struct CaseResult {
-  std::string name;    // "closest random"
-  std::string where;   // "random1000, thesis (bvh)"
+  std::string name;   // "closest random"
+  std::string where;  // "random1000, thesis (bvh)"
   int answers = 0;
   int differ = 0;
-  std::string first;   // the first differing ray and both answers ("" when none differ)
-  std::string skipped; // why the case did not run ("" when it ran)
+  std::string first;    // the first differing ray and both answers ("" when none differ)
+  std::string skipped;  // why the case did not run ("" when it ran)
   bool pass() const { return differ == 0; }
 };
 
 struct CheckOptions {
-  int threads = 8;                                 // the threads case runs this many at once
-  std::function<void(const CaseResult&)> onCase;   // called as each case finishes
+  int threads = 8;                                // the threads case runs this many at once
+  std::function<void(const CaseResult&)> onCase;  // called as each case finishes
 };
 
 // Runs every case on `entry`. Throws InputError when the backend cannot be built.

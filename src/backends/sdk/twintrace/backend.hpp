@@ -73,8 +73,17 @@ struct Exports {
     return static_cast<const Backend*>(b)->occluded(*ray) ? 1 : 0;
   }
   static tt_backend_api api(const char* name, const char* help) {
-    return tt_backend_api{TT_PLUGIN_ABI, sizeof(tt_backend_api), name,      help,    0u,     create,
-                          destroy,       intersect,             occluded,  nullptr, nullptr};
+    return tt_backend_api{TT_PLUGIN_ABI,
+                          sizeof(tt_backend_api),
+                          name,
+                          help,
+                          0u,
+                          create,
+                          destroy,
+                          intersect,
+                          occluded,
+                          nullptr,
+                          nullptr};
   }
 };
 
@@ -83,10 +92,11 @@ struct Exports {
 }  // namespace twintrace
 
 // Exports twintrace_backend() for the class CLASS under NAME with one line of HELP.
-#define TWINTRACE_BACKEND(CLASS, NAME, HELP)                                                    \
-  extern "C" __attribute__((visibility("default"))) const tt_backend_api* twintrace_backend(void) { \
-    static const tt_backend_api api = ::twintrace::detail::Exports<CLASS>::api(NAME, HELP);     \
-    return &api;                                                                                \
+#define TWINTRACE_BACKEND(CLASS, NAME, HELP)                                                 \
+  extern "C" __attribute__((visibility("default"))) const tt_backend_api* twintrace_backend( \
+      void) {                                                                                \
+    static const tt_backend_api api = ::twintrace::detail::Exports<CLASS>::api(NAME, HELP);  \
+    return &api;                                                                             \
   }
 
 #endif
