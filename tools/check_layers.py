@@ -3,7 +3,7 @@
 
 Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
 every other folder of backends/ (one backend's internals, e.g. thesis, embree, reference: only
-the backend table in backends/ sees them; backends/sdk is the plugin ABI, plain C), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
+the backend table in backends/ sees them; backends/sdk is the plugin ABI, plain C), render, compare, check (the backend conformance suite, beside compare), view, app. A layer may include its own headers and those of the layers beneath it; only
 backends/embree includes Embree. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """
@@ -24,8 +24,9 @@ ALLOWED = {
     "backends": SEAM,
     "render": SEAM | {"render"},
     "compare": SEAM | {"render", "compare"},
+    "check": SEAM | {"render", "check"},
     "view": SEAM | {"render", "compare", "view"},
-    "app": SEAM | {"render", "compare", "view", "app"},
+    "app": SEAM | {"render", "compare", "check", "view", "app"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 

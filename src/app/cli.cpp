@@ -19,6 +19,8 @@ bool gQuiet = false;
 CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
   return CLI::Validator(
       [key, flag](std::string& value) -> std::string {
+        // A plugin is loaded where it is used: one that fails to is bad input (exit 4), not usage.
+        if (key == "backend.name" && value.rfind("plugin:", 0) == 0) return "";
         try {
           checkSetting(key, value, flag);
           return "";
@@ -42,11 +44,11 @@ const char* exitCodeTable() {
   return "exit codes (every verb):\n"
          "   0  ok\n"
          "   1  check failed: diff over --warn; regress: a case failed or none ran; stress: the\n"
-         "      config defaults do not win\n"
+         "      config defaults do not win; check-backend: a case failed\n"
          "   2  diff: over --fail\n"
          "   3  diff: the images differ in size; render: NaN/Inf pixels (written black)\n"
          "   4  unreadable or invalid input (scene, config, manifest, image, presets, JSON\n"
-         "      baseline), or an output file that cannot be written\n"
+         "      baseline, a plugin that fails to load), or an output file that cannot be written\n"
          "   5  bench --baseline: a case is slower than --max-slowdown\n"
          "  64  usage: unknown option or verb, missing or out-of-range value\n"
          "  70  internal error (a bug: please report it)\n";
@@ -116,6 +118,18 @@ std::string backendList() {
   std::string s;
   for (const std::string& b : backendNames()) s += (s.empty() ? "" : " | ") + b;
   return s;
+}
+
+void requireBackend(const std::string& flag, const std::string& name) {
+  if (name.rfind("plugin:", 0) == 0) {
+    findBackend(name);  // a plugin that fails to load: InputError naming the file (exit 4)
+    return;
+  }
+  try {
+    findBackend(name);
+  } catch (const InputError&) {
+    throw UsageError(flag + ": unknown backend '" + name + "' (" + backendList() + ", or plugin:PATH.so)");
+  }
 }
 
 std::vector<std::string> flatten(const std::vector<std::string>& items) {
