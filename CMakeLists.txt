@@ -68,7 +68,7 @@ add_subdirectory(src)
 
 # The installed tree: bin/twintrace and its data under share/twintrace in the source tree's
 # layout (scenes/, reference/, tools/presets.txt, tools/thesis_tables.txt), so one lookup rule
-# (bench::findDataFile) serves both.
+# (util::findDataFile) serves both.
 install(TARGETS twintrace RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS twintrace_oiio ${TT_ENGINE_MODULES} LIBRARY DESTINATION ${TT_MODULE_SUBDIR})
 install(DIRECTORY scenes reference DESTINATION ${TT_DATA_SUBDIR})

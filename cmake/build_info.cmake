@@ -15,7 +15,7 @@ add_custom_target(tt_git_commit
 # The targets whose sources include build_info.h wait for it; deferred to the end of the top
 # folder, where they exist.
 function(_tt_git_commit_dependencies)
-  foreach(_t tt_compare twintrace)
+  foreach(_t tt_bench twintrace)
     if(TARGET ${_t})
       add_dependencies(${_t} tt_git_commit)
     endif()

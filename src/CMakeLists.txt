@@ -1,7 +1,9 @@
 # One static library per folder; each links only the layers beneath it, and tools/check_layers.py
 # (run by every build) refuses an #include that reaches up or into a backend's internals:
 #   util <- core <- scene <- backends/common <- backends/{thesis,embree,reference} <- backends <- render
-#   <- compare <- view <- app
+#   <- metrics <- {bench, studies, regress} (siblings: none includes another) <- view (metrics and
+#   below) <- app
+# src/micro (Google Benchmark micro-benchmarks) is built apart, at the bottom of this file.
 add_custom_target(tt_layer_check ALL
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}
   COMMENT "Checking that includes respect the layers")
@@ -43,10 +45,11 @@ endfunction()
 # The engine: every layer, one static library per folder, names suffixed by TT_SFX, each compiled
 # with the extra options TT_OPTS and definitions TT_DEFS (a dispatch build's ISA path).
 macro(tt_engine)
-  # String, file and module helpers (standard library + dlfcn): the bottom layer, beneath core.
+  # String, file, data-file, progress and module helpers (standard library + dlfcn): the bottom
+  # layer, beneath core.
   tt_library(tt_util util)
   target_link_libraries(tt_util${TT_SFX} PUBLIC ${CMAKE_DL_LIBS})
-  target_compile_definitions(tt_util${TT_SFX} PRIVATE ${TT_MODULE_DEFS})
+  target_compile_definitions(tt_util${TT_SFX} PRIVATE ${TT_MODULE_DEFS} TT_DATA_SUBDIR="${TT_DATA_SUBDIR}")
 
   tt_library(tt_core core)
   target_link_libraries(tt_core${TT_SFX} PUBLIC glm::glm tt_util${TT_SFX} PRIVATE PNG::PNG OpenEXR::OpenEXR)
@@ -79,22 +82,39 @@ macro(tt_engine)
                               PROPERTIES COMPILE_OPTIONS -fno-math-errno)
   target_link_libraries(tt_render${TT_SFX} PUBLIC tt_backends${TT_SFX} TBB::tbb)
 
-  tt_library(tt_compare compare)
-  target_link_libraries(tt_compare${TT_SFX} PUBLIC tt_render${TT_SFX} nlohmann_json::nlohmann_json
-                        PRIVATE tt_scene${TT_SFX})
+  # Image differences, FLIP and the statistics of timed runs: what the viewer, bench and regress share.
+  tt_library(tt_metrics metrics)
+  target_link_libraries(tt_metrics${TT_SFX} PUBLIC tt_core${TT_SFX})
+
+  # bench: the timing harness, presets timed, frame budgets, scaling, thesis tables, the baseline
+  # gate and the JSON, report and plot writers.
+  tt_library(tt_bench bench)
+  target_link_libraries(tt_bench${TT_SFX} PUBLIC tt_metrics${TT_SFX} tt_render${TT_SFX}
+                        nlohmann_json::nlohmann_json)
   # build_info.h (cmake/build_info.cmake): version, commit, build type and flags for the JSON context.
-  target_include_directories(tt_compare${TT_SFX} PUBLIC ${PROJECT_BINARY_DIR}/generated)
+  target_include_directories(tt_bench${TT_SFX} PUBLIC ${PROJECT_BINARY_DIR}/generated)
+
+  # The numerical stress study (twintrace stress).
+  tt_library(tt_studies studies)
+  target_link_libraries(tt_studies${TT_SFX} PUBLIC tt_metrics${TT_SFX} tt_render${TT_SFX}
+                        nlohmann_json::nlohmann_json)
+
+  # The image regression: manifest, cases, reports (twintrace regress).
+  tt_library(tt_regress regress)
+  target_link_libraries(tt_regress${TT_SFX} PUBLIC tt_metrics${TT_SFX} tt_render${TT_SFX}
+                        nlohmann_json::nlohmann_json)
 
   # The viewer without its window (frame loop, camera, compare views, benchmark): tested headless.
   tt_library(tt_view view)
-  target_link_libraries(tt_view${TT_SFX} PUBLIC tt_compare${TT_SFX})
+  target_link_libraries(tt_view${TT_SFX} PUBLIC tt_metrics${TT_SFX} tt_render${TT_SFX})
 
   tt_library(tt_view_window view/window)
   target_link_libraries(tt_view_window${TT_SFX} PUBLIC tt_view${TT_SFX} PRIVATE tt_imgui_backends)
 
   # Everything a verb or a test links: the top library.
   add_library(twintrace_lib${TT_SFX} INTERFACE)
-  target_link_libraries(twintrace_lib${TT_SFX} INTERFACE tt_compare${TT_SFX} tt_view${TT_SFX})
+  target_link_libraries(twintrace_lib${TT_SFX} INTERFACE tt_bench${TT_SFX} tt_studies${TT_SFX}
+                        tt_regress${TT_SFX} tt_view${TT_SFX})
 endmacro()
 
 file(GLOB TT_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
@@ -153,7 +173,7 @@ endif()
 # run by CTest. build/<dir>/src/twintrace_microbench
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(twintrace_microbench bench/micro_bench.cpp)
+  add_executable(twintrace_microbench micro/micro_bench.cpp)
   target_link_libraries(twintrace_microbench PRIVATE twintrace_lib benchmark::benchmark twintrace_warnings)
   target_compile_definitions(twintrace_microbench PRIVATE TT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -13,7 +13,7 @@
 
 #include "backends/table.h"
 #include "backends/common/primary_frame.h"
-#include "compare/bench.h"
+#include "scene/random_scene.h"
 #include "render/camera.h"
 #include "render_support.h"
 #include "scene/loader.h"
@@ -55,7 +55,7 @@ Scene aroundTheEye() {
 }
 
 Scene sceneNamed(const std::string& name) {
-  if (name == "random2000") return bench::makeRandomScene(2000, 2, 7);
+  if (name == "random2000") return makeRandomScene(2000, 2, 7);
   if (name == "around_eye") return aroundTheEye();
   if (name == "around_eye_few") {  // few spheres: the eye's sphere and the floor decide most rays
     Scene s = aroundTheEye();
@@ -172,7 +172,7 @@ TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
 // projectionextents.binned=auto bins a frame only when the scene has at most a sixteenth as many
 // spheres as the frame has pixels; otherwise the BVH's packets answer, with the same hits.
 TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {
-  const Scene scene = bench::makeRandomScene(2000, 2, 7);
+  const Scene scene = makeRandomScene(2000, 2, 7);
   Config config;
   config.set("hierarchy.type", "bvh");
   config.set("projectionextents.value", "1");

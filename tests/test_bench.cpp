@@ -14,14 +14,19 @@
 #include <sstream>
 #include <string>
 
-#include "compare/bench.h"
-#include "compare/bench_json.h"
-#include "compare/bench_metrics.h"
-#include "compare/bench_thesis.h"
-#include "compare/plot.h"
-#include "compare/regression.h"
+#include "bench/bench.h"
+#include "bench/bench_json.h"
+#include "bench/bench_thesis.h"
+#include "bench/plot.h"
+#include "bench/scale.h"
 #include "core/error.h"
+#include "metrics/image_metrics.h"
+#include "metrics/statistics.h"
+#include "regress/regression.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
+#include "scene/random_scene.h"
+#include "util/files.h"
 #include "support.h"
 
 namespace fs = std::filesystem;
@@ -51,7 +56,7 @@ int run(const std::string& args, const std::string& out) {
 }  // namespace
 
 TEST(BenchPresets, ParsesNamesSwitchesAndKinds) {
-  const auto p = bench::parsePresets(
+  const auto p = parsePresets(
       "# comment\n\nnone: shadow.caching=0  # lossless baseline\nskip: shadow.skipnext=1 # lossy §4.1.3\n", "p.txt");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].name, "none");
@@ -65,21 +70,21 @@ TEST(BenchPresets, ParsesNamesSwitchesAndKinds) {
 }
 
 TEST(BenchPresets, UnknownKeyFailsOnlyWhenSelected) {
-  const auto p = bench::parsePresets("ok: shadow.use=0 # lossless\nfuture: warp.drive=1 # lossy\n", "p.txt");
+  const auto p = parsePresets("ok: shadow.use=0 # lossless\nfuture: warp.drive=1 # lossy\n", "p.txt");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_TRUE(p[0].error.empty());
   EXPECT_NE(p[1].error.find("p.txt:2"), std::string::npos) << p[1].error;
   EXPECT_NE(p[1].error.find("unknown setting"), std::string::npos) << p[1].error;
   Config c;
-  EXPECT_NO_THROW(bench::applyPreset(c, p[0]));
+  EXPECT_NO_THROW(applyPreset(c, p[0]));
   EXPECT_EQ(c.str("shadow.use"), "0");
-  EXPECT_THROW(bench::applyPreset(c, p[1]), InputError);
+  EXPECT_THROW(applyPreset(c, p[1]), InputError);
 }
 
 TEST(BenchPresets, MalformedLinesNameFileAndLine) {
   auto msg = [](const std::string& text) {
     try {
-      bench::parsePresets(text, "p.txt");
+      parsePresets(text, "p.txt");
     } catch (const InputError& e) {
       return std::string(e.what());
     }
@@ -92,8 +97,8 @@ TEST(BenchPresets, MalformedLinesNameFileAndLine) {
 }
 
 TEST(BenchPresets, ProjectFileLoadsAndHasTheBaseline) {
-  const auto p = bench::loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
-  const bench::Preset* none = bench::findPreset(p, "none");
+  const auto p = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+  const Preset* none = findPreset(p, "none");
   ASSERT_NE(none, nullptr);
   EXPECT_FALSE(none->lossy);
   EXPECT_TRUE(none->error.empty()) << none->error;
@@ -117,16 +122,16 @@ TEST(BenchThesisTables, FigureCountMustMatchColumns) {
 }
 
 TEST(BenchStats, MedianPairedSpeedupAndGrowth) {
-  EXPECT_DOUBLE_EQ(bench::median({3, 1, 2}), 2.0);
-  EXPECT_DOUBLE_EQ(bench::median({4, 1, 2, 3}), 2.5);
-  EXPECT_NEAR(bench::pairedSpeedup({5, 10, 2}, {10, 20, 4}), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(tt::median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(tt::median({4, 1, 2, 3}), 2.5);
+  EXPECT_NEAR(pairedSpeedup({5, 10, 2}, {10, 20, 4}), 0.5, 1e-12);
   EXPECT_NEAR(bench::growthExponent({10, 100, 1000}, {3, 300, 30000}), 2.0, 1e-9);
   EXPECT_TRUE(std::isnan(bench::growthExponent({10}, {1})));
 }
 
 TEST(BenchStats, ParetoFront) {
   // (time, error): (1, .5) (2, .2) (3, .3: dominated by (2,.2)) (4, 0)
-  const auto f = bench::paretoFront({{3, 0.3}, {1, 0.5}, {4, 0.0}, {2, 0.2}});
+  const auto f = paretoFront({{3, 0.3}, {1, 0.5}, {4, 0.0}, {2, 0.2}});
   ASSERT_EQ(f.size(), 3u);
   EXPECT_EQ(f[0], 1u);
   EXPECT_EQ(f[1], 3u);
@@ -185,12 +190,12 @@ TEST(BenchFlip, BoundedMonotoneAndSymmetricEnough) {
 }
 
 TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
-  const Scene a = bench::makeRandomScene(50, 2, 7), b = bench::makeRandomScene(50, 2, 7);
+  const Scene a = makeRandomScene(50, 2, 7), b = makeRandomScene(50, 2, 7);
   ASSERT_EQ(a.spheres.size(), 50u);
   EXPECT_EQ(a.lights.size(), 2u);
   EXPECT_EQ(a.planes.size(), 1u);
   for (size_t i = 0; i < 50; ++i) EXPECT_EQ(a.spheres[i].center, b.spheres[i].center);
-  EXPECT_NE(bench::makeRandomScene(50, 2, 8).spheres[0].center, a.spheres[0].center);
+  EXPECT_NE(makeRandomScene(50, 2, 8).spheres[0].center, a.spheres[0].center);
   const fs::path xml = fs::temp_directory_path() / ("tt_bench_field_" + std::to_string(::getpid()) + ".xml");
   const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 50 " +
                           xml.string() + " --bench --lights 2 --seed 7";
@@ -609,13 +614,13 @@ TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
                            "table C | own first row, equal to A's\nbase preset=none scene=" + scene +
                            "\ncol c | \nrow p0 | | 1\nrow p1 | reflection.depth=0 | 1\n";
   const auto tables = bench::parseThesisTables(text, "t.txt");
-  const auto presets = bench::parsePresets("none: shadow.caching=0 # lossless\n", "p.txt");
+  const auto presets = parsePresets("none: shadow.caching=0 # lossless\n", "p.txt");
   bench::ThesisOptions opt;
   opt.runs = 3;
   opt.warmup = 1;
   opt.commonSets = {"resolution.width=8", "resolution.height=6", "threads.value=1"};
   std::vector<int> framesPerRun;
-  bench::Progress progress;
+  util::Progress progress;
   progress.report = [&](const std::string&, int done, int total, double) {
     if (done == 1) framesPerRun.push_back(total);
   };
@@ -640,7 +645,7 @@ TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
 // The bench plan reads the settings registry: a preset's switch that means nothing for a backend
 // is named beside its row.
 TEST(BenchPlan, NotesPresetSwitchesThatDoNotApply) {
-  const auto presets = tt::bench::parsePresets(
+  const auto presets = tt::parsePresets(
       "bvh: hierarchy.type=bvh  # lossless\noct: hierarchy.type=octree octree.depth=5 camera.steps=1  # lossless\n",
       "p.txt");
   tt::Config embree, bvh;

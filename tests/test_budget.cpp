@@ -15,7 +15,7 @@
 
 #include <unistd.h>
 
-#include "compare/budget.h"
+#include "bench/budget.h"
 #include "core/error.h"
 
 namespace fs = std::filesystem;

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "compare/regression.h"
-#include "compare/stress.h"
+#include "regress/regression.h"
+#include "studies/stress.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
 
@@ -69,10 +69,10 @@ TEST(EyeRelative, PipelineSceneIsEyeCentred) {
   EXPECT_EQ(p.origin(), dvec3(s.camera.eye));
   EXPECT_EQ(dvec3(p.scene().spheres[0].center), dvec3(s.spheres[0].center) - p.origin());
   // Re-basing on another point changes the coordinates, not the image (within float rounding).
-  const Image a = regress::quantize8(p.render());
+  const Image a = quantize8(p.render());
   p.rebase(dvec3(0.0));
   EXPECT_EQ(p.scene().spheres[0].center, s.spheres[0].center);
-  EXPECT_LE(pixelsOverTwoSteps(a, regress::quantize8(p.render())), a.pixels().size() / 10000);
+  EXPECT_LE(pixelsOverTwoSteps(a, quantize8(p.render())), a.pixels().size() / 10000);
 }
 
 // coordinates.eyerelative=0: the backends see the file's coordinates in float, as the thesis
@@ -91,12 +91,12 @@ TEST(EyeRelative, SwitchOffKeepsTheFilesCoordinates) {
   EXPECT_EQ(p.scene().spheres[0].center, there.spheres[0].center);
   EXPECT_EQ(p.scene().camera.eye, there.camera.eye);
   EXPECT_FALSE(p.farFromOrigin(there.camera));  // never re-based with the switch off
-  const Image moved = regress::quantize8(p.render());
-  const Image unmoved = regress::quantize8(Pipeline(here, off).render());
+  const Image moved = quantize8(p.render());
+  const Image unmoved = quantize8(Pipeline(here, off).render());
   EXPECT_GT(pixelsOverTwoSteps(unmoved, moved), unmoved.pixels().size() / 100);  // > 1%
   Config on = off;
   on.set("coordinates.eyerelative", "1");
-  EXPECT_LE(pixelsOverTwoSteps(unmoved, regress::quantize8(Pipeline(there, on).render())), 1u);
+  EXPECT_LE(pixelsOverTwoSteps(unmoved, quantize8(Pipeline(there, on).render())), 1u);
 }
 
 // Pipeline::farFromOrigin: past kRebaseFactor view distances from the origin, not before.

@@ -35,12 +35,19 @@ TEST(Layers, RenderMayNotSeeBackendInternals) {
   EXPECT_EQ(checkOneFile(dir, "render/x.cpp", "#include \"backends/thesis/bvh.h\""), 1);
 }
 
-TEST(Layers, CompareMayNotIncludeEmbree) {
+TEST(Layers, BenchMayNotIncludeEmbree) {
   TempDir dir("layers_embree");
-  EXPECT_EQ(checkOneFile(dir, "compare/x.cpp", "#include <embree3/rtcore.h>"), 1);
+  EXPECT_EQ(checkOneFile(dir, "bench/x.cpp", "#include <embree3/rtcore.h>"), 1);
 }
 
 TEST(Layers, DownwardIncludesPass) {
   TempDir dir("layers_down");
-  EXPECT_EQ(checkOneFile(dir, "compare/x.cpp", "#include \"render/renderer.h\"\n#include \"backends/backend.h\""), 0);
+  EXPECT_EQ(checkOneFile(dir, "bench/x.cpp", "#include \"render/renderer.h\"\n#include \"metrics/statistics.h\"\n#include \"backends/backend.h\""), 0);
+}
+
+TEST(Layers, SiblingsAboveMetricsStayApart) {
+  TempDir studies("layers_studies");
+  EXPECT_EQ(checkOneFile(studies, "studies/x.cpp", "#include \"regress/regression.h\""), 1);
+  TempDir view("layers_view");
+  EXPECT_EQ(checkOneFile(view, "view/x.cpp", "#include \"bench/bench.h\""), 1);
 }

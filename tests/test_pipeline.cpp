@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <string>
 
-#include "compare/bench.h"
-#include "compare/regression.h"
+#include "bench/harness.h"
 #include "core/image.h"
+#include "metrics/image_metrics.h"
+#include "regress/regression.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
 #include "support.h"
@@ -47,7 +48,7 @@ TEST_P(BenchAndRender, SameImageAndCounters) {
   ASSERT_TRUE(cells[0].setupError.empty()) << cells[0].setupError;
 
   const Image fromRender = regress::readReference(dir / "r.png");
-  const Image fromBench = regress::quantize8(cells[0].image);
+  const Image fromBench = quantize8(cells[0].image);
   ASSERT_EQ(fromRender.pixels().size(), fromBench.pixels().size());
   size_t differ = 0;
   for (size_t i = 0; i < fromBench.pixels().size(); ++i) differ += fromRender.pixels()[i] != fromBench.pixels()[i];

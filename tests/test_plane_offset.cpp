@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "compare/stress.h"
+#include "studies/stress.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/pipeline.h"

@@ -1,4 +1,4 @@
-// compare/plot: the power-law fit on log-log axes (exact power laws and a hand-computed R^2), the
+// bench/plot: the power-law fit on log-log axes (exact power laws and a hand-computed R^2), the
 // label placement that never overlaps, and the log-log SVG (its legend states the fit).
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "compare/plot.h"
+#include "bench/plot.h"
 
 using namespace tt;
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <string>
 
-#include "compare/regression.h"
-#include "compare/stress.h"
+#include "regress/regression.h"
+#include "studies/stress.h"
 #include "render/pipeline.h"
 #include "render_support.h"
 #include "scene/loader.h"

@@ -9,7 +9,7 @@
 
 #include "backends/table.h"
 #include "render/analysis.h"
-#include "compare/bench.h"
+#include "scene/random_scene.h"
 #include "render/renderer.h"
 #include "conformance_support.h"
 #include "render_support.h"
@@ -77,7 +77,7 @@ TEST(ReflectionBatch, DepthDistanceCachingAndNoShadows) {
 }
 
 TEST(ReflectionBatch, SameImageOnARandomField) {
-  const Scene scene = bench::makeRandomScene(3000, 3, 7);
+  const Scene scene = makeRandomScene(3000, 3, 7);
   for (const auto& backend : kBackends) {
     if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;  // slow at 3000 spheres
     std::vector<std::string> sets = backend;

@@ -14,8 +14,8 @@
 #include <sstream>
 #include <string>
 
-#include "compare/bench_metrics.h"
-#include "compare/regression.h"
+#include "metrics/image_metrics.h"
+#include "regress/regression.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "support.h"

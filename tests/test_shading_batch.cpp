@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "compare/bench.h"
+#include "scene/random_scene.h"
 #include "conformance_support.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
@@ -125,7 +125,7 @@ TEST(ShadingBatch, SameImageAndCountWhereColoursOverflow) {
 }
 
 TEST(ShadingBatch, SameImageOnARandomField) {
-  const Scene scene = bench::makeRandomScene(2000, 4, 11);
+  const Scene scene = makeRandomScene(2000, 4, 11);
   for (const auto& backend : kBackends) {
     if (backend.size() > 1 && backend[1] == "hierarchy.type=octree") continue;  // slow here
     expectSame(scene, "random " + join(backend), small(backend));
@@ -147,7 +147,7 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
   for (const char* name : {"scene1.xml", "scene3.xml", "stress_floor.xml"})
     cases.push_back({load(name), {}});
   cases.push_back({load("scene2.xml"), {"offset.method=ulp"}});
-  cases.push_back({bench::makeRandomScene(2000, 4, 11), {"hierarchy.type=bvh"}});
+  cases.push_back({makeRandomScene(2000, 4, 11), {"hierarchy.type=bvh"}});
   int uniform = 0, mixed = 0;
   int planes = 0, spheres = 0, shapes = 0;  // groups surfaceLanes takes as which shapes
   for (const Case& c : cases) {

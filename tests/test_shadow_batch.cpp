@@ -10,7 +10,7 @@
 
 #include "backends/table.h"
 #include "render/analysis.h"
-#include "compare/bench.h"
+#include "scene/random_scene.h"
 #include "render/renderer.h"
 #include "conformance_support.h"
 #include "render_support.h"
@@ -58,7 +58,7 @@ TEST(ShadowBatch, SameImageAsSingleShadowRaysOnThesisScenes) {
 }
 
 TEST(ShadowBatch, SameImageOnARandomFieldWithShadowlessObjects) {
-  Scene scene = bench::makeRandomScene(3000, 3, 7);
+  Scene scene = makeRandomScene(3000, 3, 7);
   for (size_t i = 0; i < scene.spheres.size(); i += 5) scene.spheres[i].castShadow = false;
   for (size_t i = 2; i < scene.spheres.size(); i += 7) scene.spheres[i].receiveShadow = false;
   for (const auto& backend : kBackends) {

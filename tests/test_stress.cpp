@@ -11,7 +11,7 @@
 #include <string>
 
 #include "backends/table.h"
-#include "compare/stress.h"
+#include "studies/stress.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/intersect.h"

@@ -9,9 +9,10 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "compare/bench.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
+#include "scene/random_scene.h"
 
 namespace {
 
@@ -22,21 +23,21 @@ struct ThreadCase {
 };
 void PrintTo(const ThreadCase& c, std::ostream* os) { *os << c.backend << " " << c.preset; }
 
-std::vector<bench::Preset> presets() {
-  return bench::loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+std::vector<Preset> presets() {
+  return loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
 }
 
 std::vector<ThreadCase> cases() {
   std::vector<ThreadCase> out;
   for (const std::string& b : backendNames())
-    for (const bench::Preset& p : presets())
+    for (const Preset& p : presets())
       if (p.error.empty()) out.push_back({b, p.name});
   return out;
 }
 
 Image renderAt(const SceneInput& in, const ThreadCase& c, int threads) {
   Config config = in.config;
-  bench::applyPreset(config, *bench::findPreset(presets(), c.preset));
+  applyPreset(config, *findPreset(presets(), c.preset));
   config.set("backend.name", c.backend, "test");
   config.set("resolution.width", "48", "test");
   config.set("resolution.height", "36", "test");
@@ -74,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(EverySwitch, Threads, ::testing::ValuesIn(cases()), cas
 // The BVH's parallel build (TBB; std::thread forks in the TSan build) over a scene big enough to
 // fork, then rendered at 1, 2 and 8 threads: the same image, and no ThreadSanitizer report.
 TEST(ThreadsBvh, ParallelBuildAndRenderGiveOneImage) {
-  const Scene scene = bench::makeRandomScene(20000, 2, 7);
+  const Scene scene = makeRandomScene(20000, 2, 7);
   auto render = [&](int threads) {
     Config config;
     config.set("hierarchy.type", "bvh", "test");

@@ -15,7 +15,7 @@
 #include <mutex>
 #include <string>
 
-#include "compare/regression.h"
+#include "regress/regression.h"
 #include "core/image.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
@@ -232,7 +232,7 @@ TEST(ViewFrames, FarCameraRebasesTheModel) {
   const Pipeline fresh(before->scene, before->config, dvec3(c.eye));
   EXPECT_TRUE(samePixels(f->a, fresh.render(c)));
   Config config = before->config;
-  const Image truth = regress::quantize8(Pipeline(unmoved, config).render());
+  const Image truth = quantize8(Pipeline(unmoved, config).render());
   auto over2 = [&](const Image& img) {
     size_t n = 0;
     for (size_t i = 0; i < img.pixels().size(); ++i) {
@@ -241,8 +241,8 @@ TEST(ViewFrames, FarCameraRebasesTheModel) {
     }
     return n;
   };
-  EXPECT_LE(over2(regress::quantize8(f->a)), truth.pixels().size() / 10000);
-  EXPECT_GT(over2(regress::quantize8(before->a->render(c))), truth.pixels().size() / 100);
+  EXPECT_LE(over2(quantize8(f->a)), truth.pixels().size() / 10000);
+  EXPECT_GT(over2(quantize8(before->a->render(c))), truth.pixels().size() / 100);
 }
 
 TEST(ViewFrames, CompareRendersBothBackends) {

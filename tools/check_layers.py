@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
-Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
-backends/thesis, backends/embree and backends/reference (internals: only the factory sees
-them), render, compare, view, app. A layer may include its own headers and those of the layers beneath it; only
-backends/embree includes Embree. Run by every build (target tt_layer_check).
+Layers, lowest first: util (string, file and progress helpers: the standard library only), core,
+scene, backends (the seam: backends/*.h, and backends/common), backends/thesis, backends/embree and
+backends/reference (internals: only the factory sees them), render, metrics (image differences,
+FLIP, statistics), then bench, studies and regress (siblings on metrics: none includes another),
+view (metrics and below: not bench), app. A layer may include its own headers and those of the
+layers beneath it; only backends/embree includes Embree. src/micro (micro-benchmarks) is not
+checked. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """
 import pathlib
@@ -22,9 +25,12 @@ ALLOWED = {
     "backends/reference": SEAM | {"backends/reference"},
     "backends": SEAM | {"backends/thesis", "backends/embree", "backends/reference"},
     "render": SEAM | {"render"},
-    "compare": SEAM | {"render", "compare"},
-    "view": SEAM | {"render", "compare", "view"},
-    "app": SEAM | {"render", "compare", "view", "app"},
+    "metrics": SEAM | {"render", "metrics"},
+    "bench": SEAM | {"render", "metrics", "bench"},
+    "studies": SEAM | {"render", "metrics", "studies"},
+    "regress": SEAM | {"render", "metrics", "regress"},
+    "view": SEAM | {"render", "metrics", "view"},
+    "app": SEAM | {"render", "metrics", "bench", "studies", "regress", "view", "app"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
@@ -44,7 +50,7 @@ def main():
             continue
         rel = path.relative_to(src).as_posix()
         layer = layer_of(rel)
-        if layer not in ALLOWED:  # src/bench: micro-benchmarks may look at anything
+        if layer not in ALLOWED:  # src/micro: micro-benchmarks may look at anything
             continue
         for no, line in enumerate(path.read_text().splitlines(), 1):
             m = INCLUDE.match(line)

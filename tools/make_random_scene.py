@@ -7,7 +7,7 @@ them to /tmp or out/.
 
 With --bench the layout is the one `twintrace bench --scale` builds in memory (issue 6): N spheres
 (radius 2-5) scattered over a square field on a plane, L lights (--lights), splitmix64 random
-numbers so the C++ side (makeRandomScene in src/render/bench.cpp) makes the same scene:
+numbers so the C++ side (makeRandomScene in src/scene/random_scene.cpp) makes the same scene:
 
   tools/make_random_scene.py 10000 /tmp/field10k.xml --bench --lights 3 --seed 1
 """
@@ -19,7 +19,7 @@ MASK64 = (1 << 64) - 1
 
 
 class SplitMix64:
-    """The generator src/render/bench.cpp uses, bit for bit."""
+    """The generator src/scene/random_scene.cpp uses, bit for bit."""
 
     def __init__(self, seed):
         self.s = seed & MASK64
@@ -36,7 +36,7 @@ class SplitMix64:
 
 
 def write_bench_field(count, lights, seed, out):
-    """Keep in step with makeRandomScene() in src/render/bench.cpp."""
+    """Keep in step with makeRandomScene() in src/scene/random_scene.cpp."""
     rng = SplitMix64(seed)
     side = 12.0 * math.sqrt(max(count, 1))
     with open(out, "w") as f:

@@ -22,9 +22,9 @@ MUTANTS=(
   "src/scene/loader.cpp|std::fabs(v) >= 0x1.ffffffp+127|std::fabs(v) > std::numeric_limits<float>::max()|test_loader|LoaderLimits.NumbersUpToTheLargestFloat"
   "src/scene/loader.cpp|++count <= kMaxSpheres|++count < kMaxSpheres|test_loader|LoaderLimits.SphereCountUpToTheLimitItself"
   "src/scene/loader.cpp|size > kMaxFileBytes|size > kMaxFileBytes + 1|test_loader|LoaderLimits.FileSizeOnePastTheLimit"
-  "src/compare/plot.cpp|for (const Box& b : placed) free = free && !overlaps(b, c);|for (const Box& b : placed) (void)b;|test_bench|BenchReport.TimeVsErrorLabelsNeverOverlap"
-  "src/compare/plot.cpp|f.r2 = sbb > 0 ? 1.0 - ssRes / sbb : kNaN;|f.r2 = sbb > 0 ? 1.0 - ssRes / (sbb + ssRes) : kNaN;|test_plot|PowerFit.HandComputedExponentAndR2"
-  "src/compare/bench.cpp|return flip ? r->truth.flip : r->truth.meanAbs;|return flip ? r->error.flip : r->error.meanAbs;|test_bench|BenchReport.TimeVsErrorPlotsTheErrorAgainstTheReference"
+  "src/bench/plot.cpp|for (const Box& b : placed) free = free && !overlaps(b, c);|for (const Box& b : placed) (void)b;|test_bench|BenchReport.TimeVsErrorLabelsNeverOverlap"
+  "src/bench/plot.cpp|f.r2 = sbb > 0 ? 1.0 - ssRes / sbb : kNaN;|f.r2 = sbb > 0 ? 1.0 - ssRes / (sbb + ssRes) : kNaN;|test_plot|PowerFit.HandComputedExponentAndR2"
+  "src/bench/bench_report.cpp|return flip ? r->truth.flip : r->truth.meanAbs;|return flip ? r->error.flip : r->error.meanAbs;|test_bench|BenchReport.TimeVsErrorPlotsTheErrorAgainstTheReference"
 )
 
 # Replaces the one occurrence of $2 by $3 in $1 (fails if it is not there exactly once).

@@ -1,6 +1,6 @@
 // twintrace bench: hand-written versus Embree, frame time against error, the thesis's tables and
-// scaling. Argument parsing only; the work lives in src/render/bench*.{h,cpp}.
-#include "compare/bench.h"
+// scaling. Argument parsing only; the work lives in src/bench.
+#include "bench/bench.h"
 
 #include <unistd.h>
 
@@ -16,11 +16,14 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
-#include "compare/bench_json.h"
-#include "compare/bench_thesis.h"
-#include "compare/budget.h"
-#include "compare/plot.h"
+#include "bench/bench_json.h"
+#include "bench/bench_thesis.h"
+#include "bench/budget.h"
+#include "bench/plot.h"
+#include "bench/scale.h"
 #include "core/error.h"
+#include "util/files.h"
+#include "util/progress.h"
 #include "util/strings.h"
 
 namespace tt {
@@ -230,7 +233,7 @@ double slowdownFraction(const std::string& text) {
   return v / 100.0;
 }
 
-int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::string& presetsPath);
+int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& presetsPath);
 
 nlohmann::json readJson(const std::string& path) {
   std::ifstream in(path);
@@ -304,10 +307,10 @@ int runBench(int argc, char** argv) {
   }
   if (!o.scale.empty()) return runScale(o, argv);
 
-  const std::string presetsPath = bench::findDataFile(o.presetsFile);
-  const std::vector<bench::Preset> presets = bench::loadPresets(presetsPath);
+  const std::string presetsPath = util::findDataFile(o.presetsFile);
+  const std::vector<Preset> presets = loadPresets(presetsPath);
   if (o.listPresets) {
-    for (const bench::Preset& p : presets) {
+    for (const Preset& p : presets) {
       std::string sets;
       for (const auto& [k, v] : p.sets) sets += " " + k + "=" + v;
       std::printf("%-18s %-8s%s%s\n", p.name.c_str(), p.lossy ? "lossy" : "lossless", sets.c_str(),
@@ -315,8 +318,8 @@ int runBench(int argc, char** argv) {
     }
     return 0;
   }
-  const bench::Progress progressLine = bench::stderrProgress("bench");
-  const bench::Progress* progress = quiet() ? nullptr : &progressLine;
+  const util::Progress progressLine = util::stderrProgress("bench");
+  const util::Progress* progress = quiet() ? nullptr : &progressLine;
 
   if (o.thesis) {
     bench::ThesisOptions t;
@@ -325,7 +328,7 @@ int runBench(int argc, char** argv) {
     t.commonSets = o.sets;
     t.runs = o.runs;
     t.warmup = o.warmup;
-    const auto tables = bench::loadThesisTables(bench::findDataFile(o.tablesFile));
+    const auto tables = bench::loadThesisTables(util::findDataFile(o.tablesFile));
     std::printf("thesis tables (%s): 2004 = Pentium III 863 MHz, seconds/frame; ours = ms/frame, median of %d "
                 "runs after %d warm-up\n", o.tablesFile.c_str(), o.runs, o.warmup);
     bench::runThesisTables(tables, presets, t, stdout, progress);
@@ -337,9 +340,9 @@ int runBench(int argc, char** argv) {
 
 namespace {
 
-int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::string& presetsPath) {
-  const bench::Progress progressLine = bench::stderrProgress("bench");
-  const bench::Progress* progress = quiet() ? nullptr : &progressLine;
+int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& presetsPath) {
+  const util::Progress progressLine = util::stderrProgress("bench");
+  const util::Progress* progress = quiet() ? nullptr : &progressLine;
   const double maxSlowdown = slowdownFraction(o.maxSlowdown);
   nlohmann::json baseline;
   if (!o.baseline.empty()) baseline = readJson(o.baseline);
@@ -349,11 +352,11 @@ int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::strin
   plan.flip = o.flip;
   plan.orbit = o.camera == "orbit";
   plan.backends = o.backends;
-  const bench::Preset* none = bench::findPreset(presets, "none");
+  const Preset* none = findPreset(presets, "none");
   if (!none) throw InputError(presetsPath + ": no preset 'none' (the lossless reference)");
   plan.presets.push_back(none);
   if (o.presetNames.empty() || (o.presetNames.size() == 1 && o.presetNames[0] == "all")) {
-    for (const bench::Preset& p : presets) {
+    for (const Preset& p : presets) {
       if (&p == none) continue;
       if (!p.error.empty()) {
         std::fprintf(stderr, "bench: skipping preset '%s': %s\n", p.name.c_str(), p.error.c_str());
@@ -363,7 +366,7 @@ int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::strin
     }
   } else {
     for (const std::string& n : o.presetNames) {
-      const bench::Preset* p = bench::findPreset(presets, n);
+      const Preset* p = findPreset(presets, n);
       if (!p) throw UsageError("unknown preset '" + n + "' (see --list-presets)");
       if (!p->error.empty()) throw InputError(p->error);
       if (p != none) plan.presets.push_back(p);
@@ -371,7 +374,7 @@ int runPlan(Opts& o, const std::vector<bench::Preset>& presets, const std::strin
   }
   if (o.scenes.empty())
     for (const char* s : {"scenes/scene1_config.xml", "scenes/scene2_config.xml", "scenes/scene3_config.xml"})
-      o.scenes.push_back(bench::findDataFile(s));
+      o.scenes.push_back(util::findDataFile(s));
   for (const std::string& path : o.scenes) {
     Job job = loadJob(path);
     bench::BenchScene bs;

@@ -8,7 +8,7 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "compare/bench_metrics.h"
+#include "metrics/image_metrics.h"
 #include "core/image.h"
 
 namespace tt {

@@ -1,6 +1,6 @@
 // twintrace regress: render every case of the regression manifest with its backends, compare
 // with its reference image, print one line per case, optionally update references or write an
-// HTML report. The logic lives in render/regression.{h,cpp}.
+// HTML report. The logic lives in src/regress.
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,9 +13,9 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
-#include "compare/bench.h"
-#include "compare/regression.h"
+#include "regress/regression.h"
 #include "util/files.h"
+#include "util/progress.h"
 
 namespace tt {
 
@@ -51,11 +51,11 @@ void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, Swit
 }
 
 // --manifest as given; else ROOT/reference/manifest.txt; else the current folder's, the source
-// tree's or the installed one (bench::findDataFile).
+// tree's or the installed one (util::findDataFile).
 std::string manifestPath(const regress::Options& o, const RegressFlags& f, bool manifestGiven) {
   if (manifestGiven) return o.manifest;
   if (!f.root.empty()) return (std::filesystem::path(f.root) / "reference/manifest.txt").string();
-  return bench::findDataFile("reference/manifest.txt");
+  return util::findDataFile("reference/manifest.txt");
 }
 
 std::string selfPath() {
@@ -90,7 +90,7 @@ int runRegress(int argc, char** argv) {
       throw UsageError("--backend: unknown backend '" + b + "' (" + backendList() + ")");
   o.sets = switches.sets(app);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
-  if (!quiet()) o.progress = bench::stderrProgress("regress", "case").report;
+  if (!quiet()) o.progress = util::stderrProgress("regress", "case").report;
   const regress::Summary s = regress::run(o, stdout);
   const char* ci = std::getenv("CI");
   const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");

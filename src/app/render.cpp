@@ -9,12 +9,15 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
-#include "compare/autopreset.h"
-#include "compare/bench.h"
+#include "bench/autopreset.h"
 #include "core/image.h"
+#include "metrics/statistics.h"
 #include "render/analysis.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
+#include "scene/presets.h"
+#include "util/files.h"
+#include "util/progress.h"
 
 namespace tt {
 
@@ -57,21 +60,21 @@ static void printExplain(const Analysis& a) {
 
 // --preset NAME from tools/presets.txt, or auto: the fastest lossless preset for this scene.
 static void applyNamedPreset(Job& job, const std::string& name) {
-  const auto presets = bench::loadPresets(bench::findDataFile("tools/presets.txt"));
+  const auto presets = loadPresets(util::findDataFile("tools/presets.txt"));
   if (name != "auto") {
-    const bench::Preset* p = bench::findPreset(presets, name);
+    const Preset* p = findPreset(presets, name);
     if (!p) throw UsageError("unknown preset '" + name + "' (see twintrace bench --list-presets)");
-    bench::applyPreset(job.config, *p);
+    applyPreset(job.config, *p);
     return;
   }
-  const bench::Progress progress = bench::stderrProgress("preset auto");
+  const util::Progress progress = util::stderrProgress("preset auto");
   const AutoPick pick =
       pickFastestLossless(job.scene, job.config, presets, 3, quiet() ? nullptr : &progress);
   if (!pick.preset) throw UsageError("--preset auto: no lossless preset could run");
   std::printf("auto:");
   for (const auto& [n, ms] : pick.medians) std::printf(" %s %.2f ms;", n.c_str(), ms);
   std::printf("\nauto: picked '%s'\n", pick.preset->name.c_str());
-  bench::applyPreset(job.config, *pick.preset);
+  applyPreset(job.config, *pick.preset);
 }
 
 namespace {
@@ -154,7 +157,7 @@ void printJson(const RenderArgs& o, const Pipeline& pipeline, const RenderStats&
                       {"height", settings.height},
                       {"backend", pipeline.backend().name()},
                       {"frames_ms", ms},
-                      {"median_ms", bench::median(ms)}};
+                      {"median_ms", median(ms)}};
   if (o.stats) j["stats"] = statsJson(st);
   if (profile) j["profile"] = profileJson(*profile);
   if (o.explain)
@@ -168,7 +171,7 @@ void printSummary(const RenderArgs& o, const Pipeline& pipeline, const RenderSta
   const RenderOptions& settings = pipeline.settings();
   const auto [lo, hi] = std::minmax_element(ms.begin(), ms.end());
   std::printf("%s: %dx%d, backend %s, %.2f ms", o.input.c_str(), settings.width, settings.height,
-              pipeline.backend().name().c_str(), bench::median(ms));
+              pipeline.backend().name().c_str(), median(ms));
   if (o.repeat > 1) std::printf(" (median of %d, min %.2f, max %.2f)", o.repeat, *lo, *hi);
   std::printf(" -> %s\n", o.output.c_str());
   if (o.stats) printStats(st, settings.width, settings.height);
@@ -182,7 +185,7 @@ int renderJob(const Job& job, const RenderArgs& o) {
   Image img;
   std::vector<double> ms;
   std::vector<RenderStats> frames;  // for --profile: the median frame's split
-  const bench::Progress progress = bench::stderrProgress("render");
+  const util::Progress progress = util::stderrProgress("render");
   double elapsed = 0.0;
   for (int i = 0; i < o.repeat; ++i) {
     img = pipeline.render(&st);

@@ -9,10 +9,10 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "compare/bench.h"
-#include "compare/stress.h"
+#include "studies/stress.h"
 #include "scene/config.h"
 #include "util/files.h"
+#include "util/progress.h"
 
 namespace tt {
 
@@ -88,7 +88,7 @@ int runStress(int argc, char** argv) {
   bool scenes = true;
   addStressOptions(app, opt, json, scenes);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
-  if (!quiet()) opt.progress = bench::stderrProgress("stress", "regime").report;
+  if (!quiet()) opt.progress = util::stderrProgress("stress", "regime").report;
   for (const std::string& r : opt.regimes) {
     bool known = false;
     for (const auto& [name, what] : stressRegimes()) known |= name == r;
@@ -99,7 +99,7 @@ int runStress(int argc, char** argv) {
   if (scenes) {  // issue 12: the stress scenes against the reference and the thesis image
     std::vector<std::string> paths;
     for (const char* s : {"stress_far", "stress_floor", "stress_inside", "stress_grazing", "stress_touching"})
-      paths.push_back(bench::findDataFile(std::string("scenes/") + s + ".xml"));
+      paths.push_back(util::findDataFile(std::string("scenes/") + s + ".xml"));
     std::fputs(formatSceneErrors(stressSceneErrors(paths, 160, 120)).c_str(), stdout);
   }
   const Config defaults;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -50,6 +51,23 @@ void writeTextAtomically(const std::string& path, std::string_view text) {
     f.close();
     if (!f) throw std::runtime_error(path + ": cannot write");
   });
+}
+
+std::string findDataFile(const std::string& relative) {
+  if (fs::exists(relative) || fs::path(relative).is_absolute()) return relative;
+  std::error_code ec;
+  if (const char* root = std::getenv("TWINTRACE_DATA"); root && fs::exists(fs::path(root) / relative, ec))
+    return (fs::path(root) / relative).string();
+  // From the executable up: a source tree (build/<preset>/src/twintrace) or an install prefix
+  // (bin/twintrace beside share/twintrace).
+  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  for (int i = 0; i < 6 && !ec && !dir.empty(); ++i) {
+    if (fs::exists(dir / relative, ec)) return (dir / relative).string();
+    if (fs::exists(dir / TT_DATA_SUBDIR / relative, ec)) return (dir / TT_DATA_SUBDIR / relative).string();
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  return relative;
 }
 
 }  // namespace tt::util

@@ -1,5 +1,6 @@
-// File helpers: whole-file reads and atomic writes (a temporary file in the target's folder,
-// renamed over the target only when complete). Standard library only.
+// File helpers: whole-file reads, atomic writes (a temporary file in the target's folder,
+// renamed over the target only when complete) and the lookup of the project's data files.
+// Standard library only.
 #pragma once
 
 #include <functional>
@@ -23,5 +24,10 @@ void writeAtomically(const std::string& path, const std::function<void(const std
 // Writes `text` to `path` atomically, creating missing parent folders. Throws
 // std::runtime_error("PATH: cannot write") when it cannot.
 void writeTextAtomically(const std::string& path, std::string_view text);
+
+// Finds a project data file (tools/presets.txt, scenes/...): as given, else under $TWINTRACE_DATA,
+// else under the parents of the executable's folder, each also as PARENT/share/twintrace/... (an
+// installed tree). Returns `relative` unchanged when not found.
+std::string findDataFile(const std::string& relative);
 
 }  // namespace tt::util

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "compare/bench.h"
+#include "metrics/statistics.h"
 #include "render/camera.h"
 #include "view/camera_control.h"
 #include "view/compose.h"
@@ -88,10 +88,10 @@ BenchmarkResult runBenchmark(FrameLoop& loop, int warmup, int frames, const Came
   loop.controller().reset();
   r.minMs = *std::min_element(r.ms.begin(), r.ms.end());
   r.maxMs = *std::max_element(r.ms.begin(), r.ms.end());
-  r.medianMs = bench::median(r.ms);
+  r.medianMs = median(r.ms);
   r.fps = 1000.0 / r.medianMs;
   r.mraysPerS = totalSeconds > 0 ? double(totalRays) / totalSeconds * 1e-6 : 0.0;
-  if (!r.msB.empty()) r.medianMsB = bench::median(r.msB);
+  if (!r.msB.empty()) r.medianMsB = median(r.msB);
   return r;
 }
 

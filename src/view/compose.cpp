@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "compare/bench_metrics.h"
+#include "metrics/image_metrics.h"
 
 namespace tt::view {
 

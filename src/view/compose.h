@@ -1,5 +1,5 @@
 // What the window shows of a frame: A alone, B alone, A|B split at a divider, |A-B| amplified, or
-// the LDR-FLIP error map (compare/bench_metrics: black none, red, yellow, white the most);
+// the LDR-FLIP error map (metrics/image_metrics: black none, red, yellow, white the most);
 // the count of pixels whose 8-bit values differ and the A/B frame-time ratio. No window needed.
 #pragma once
 

@@ -2,26 +2,27 @@
 
 #include <stdexcept>
 
-#include "compare/bench.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
+#include "util/files.h"
 #include "util/strings.h"
 
 namespace tt::view {
 
-static const std::vector<bench::Preset>& presets() {
-  static const std::vector<bench::Preset> all = bench::loadPresets(bench::findDataFile("tools/presets.txt"));
+static const std::vector<Preset>& presets() {
+  static const std::vector<Preset> all = loadPresets(util::findDataFile("tools/presets.txt"));
   return all;
 }
 
 void applyPresetByName(Config& config, const std::string& name) {
-  const bench::Preset* p = bench::findPreset(presets(), name);
+  const Preset* p = findPreset(presets(), name);
   if (!p) throw std::invalid_argument("unknown preset '" + name + "' (see twintrace bench --list-presets)");
-  bench::applyPreset(config, *p);
+  applyPreset(config, *p);
 }
 
 std::vector<std::string> presetNames() {
   std::vector<std::string> names;
-  for (const bench::Preset& p : presets()) names.push_back(p.name);
+  for (const Preset& p : presets()) names.push_back(p.name);
   return names;
 }
 

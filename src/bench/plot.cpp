@@ -1,4 +1,4 @@
-#include "compare/plot.h"
+#include "bench/plot.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,18 +1,19 @@
-#include "compare/autopreset.h"
+#include "bench/autopreset.h"
+#include "metrics/statistics.h"
 
 namespace tt {
 
 AutoPick pickFastestLossless(const Scene& scene, const Config& config,
-                             const std::vector<bench::Preset>& presets, int runs, const bench::Progress* progress) {
+                             const std::vector<Preset>& presets, int runs, const util::Progress* progress) {
   std::vector<bench::Cell> cells;
-  std::vector<const bench::Preset*> used;
-  for (const bench::Preset& p : presets) {
+  std::vector<const Preset*> used;
+  for (const Preset& p : presets) {
     if (p.lossy || !p.error.empty()) continue;
     bench::Cell c;
     c.label = p.name;
     c.scene = &scene;
     c.config = config;
-    bench::applyPreset(c.config, p);
+    applyPreset(c.config, p);
     cells.push_back(std::move(c));
     used.push_back(&p);
   }
@@ -21,7 +22,7 @@ AutoPick pickFastestLossless(const Scene& scene, const Config& config,
   double best = 0.0;
   for (size_t i = 0; i < cells.size(); ++i) {
     if (cells[i].ms.empty()) continue;
-    const double m = bench::median(cells[i].ms);
+    const double m = median(cells[i].ms);
     pick.medians.push_back({used[i]->name, m});
     if (!pick.preset || m < best) pick.preset = used[i], best = m;
   }

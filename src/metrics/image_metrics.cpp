@@ -1,4 +1,4 @@
-#include "compare/bench_metrics.h"
+#include "metrics/image_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -294,6 +294,15 @@ ErrorMetrics errorMetrics(const Image& reference, const Image& test, bool withFl
   m.pixelsOver = d.overFail;
   m.flip = withFlip ? meanFlip(reference, test) : std::numeric_limits<double>::quiet_NaN();
   return m;
+}
+
+Image quantize8(const Image& img) {
+  Image q(img.width(), img.height());
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      for (int ch = 0; ch < 3; ++ch)
+        q.at(x, y)[ch] = float(std::lround(std::clamp(img.at(x, y)[ch], 0.0f, 1.0f) * 255.0f)) / 255.0f;
+  return q;
 }
 
 }  // namespace tt

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "compare/bench.h"
-#include "compare/bench_metrics.h"
+#include "bench/bench.h"
+#include "metrics/image_metrics.h"
 
 namespace tt::bench {
 
@@ -84,6 +84,8 @@ std::vector<Rung> losslessRungs(const std::vector<Preset>& presets);
 // y at x extrapolated from measured (xs, ys) (x ascending, ys > 0): a power law through the last
 // two points (exponent clamped to [0, 2]), linear in x from one point; NaN without points.
 double predictMs(const std::vector<double>& xs, const std::vector<double>& ys, double x);
+// "12.3 ms", for the notes of a skipped measurement.
+std::string msText(double ms);
 
 // ---- the run ---------------------------------------------------------------------------------
 struct Resolution {
@@ -162,7 +164,7 @@ std::string referenceDescription();
 
 // Measures everything `options` asks; stops at --max-minutes with what it has (complete=false).
 BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets,
-                    const Progress* progress);
+                    const util::Progress* progress);
 
 // ---- output ----------------------------------------------------------------------------------
 void printBudgetTables(const BudgetRun& run, std::FILE* out);

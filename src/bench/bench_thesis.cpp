@@ -1,4 +1,4 @@
-#include "compare/bench_thesis.h"
+#include "bench/bench_thesis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "metrics/statistics.h"
 #include "scene/loader.h"
 #include "util/files.h"
 #include "util/strings.h"
@@ -92,7 +93,7 @@ struct Resolved {
 }  // namespace
 
 void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
-                     const ThesisOptions& opt, std::FILE* out, const Progress* progress) {
+                     const ThesisOptions& opt, std::FILE* out, const util::Progress* progress) {
   std::map<std::string, std::unique_ptr<Scene>> scenes;  // path#lights
   std::map<std::string, std::pair<std::string, Config>> jobs;  // path -> (scene file, its config)
 
@@ -107,7 +108,7 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       }
     try {
       if (r.scenePath.empty()) throw InputError("no scene= for this cell");
-      const std::string path = findDataFile(r.scenePath);
+      const std::string path = util::findDataFile(r.scenePath);
       if (!jobs.count(path)) {
         SceneInput input = loadSceneOrConfig(path);
         jobs[path] = {input.scene.path, input.config};

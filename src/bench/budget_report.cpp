@@ -6,7 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "compare/budget.h"
+#include "bench/budget.h"
+#include "metrics/statistics.h"
 #include "util/files.h"
 #include "util/strings.h"
 

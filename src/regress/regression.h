@@ -23,6 +23,7 @@
 
 #include "backends/table.h"
 #include "core/image.h"
+#include "metrics/image_metrics.h"
 
 namespace tt::regress {
 
@@ -69,9 +70,6 @@ struct Comparison {
   double overPercent = 0.0;
   bool pass = false;
 };
-
-// The image as a PNG would store it: each channel clamp(c,0,1)*255 rounded, back as floats.
-Image quantize8(const Image& img);
 
 // Reads a reference image, quantized exactly as quantize8 would (so an unchanged render is 0).
 Image readReference(const std::string& path);

@@ -58,4 +58,7 @@ Color magma(float v);
 Image flipMapImage(const Image& reference, const Image& test,
                    double pixelsPerDegree = flipDefaultPixelsPerDegree());
 
+// The image as a PNG would store it: each channel clamp(c,0,1)*255 rounded, back as floats.
+Image quantize8(const Image& img);
+
 }  // namespace tt

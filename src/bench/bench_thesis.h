@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "compare/bench.h"
+#include "bench/bench.h"
 
 namespace tt::bench {
 
@@ -38,6 +38,6 @@ struct ThesisOptions {
 // cells and its baseline's (its first row, or the same cells of its `vs` table), so every row
 // is paired with a baseline measured in the same rounds; identical cells within it run once.
 void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
-                     const ThesisOptions& options, std::FILE* out, const Progress* progress);
+                     const ThesisOptions& options, std::FILE* out, const util::Progress* progress);
 
 }  // namespace tt::bench

@@ -64,6 +64,9 @@ struct StressReport {
 
 // The regimes, in table order: name and one-line description.
 std::vector<std::pair<std::string, std::string>> stressRegimes();
+// The ray/sphere formulas (not backend names) and the origin-offset methods, in table order.
+inline constexpr const char* kStressFormulas[] = {"naive", "robust", "embree"};
+inline constexpr const char* kStressOffsets[] = {"none", "epsilon", "ulp", "pbrt"};
 
 StressReport runStressStudy(const StressOptions& options);
 

@@ -1,4 +1,4 @@
-#include "compare/bench_json.h"
+#include "bench/bench_json.h"
 
 #include <unistd.h>
 
@@ -11,6 +11,7 @@
 
 #include "build_info.h"
 #include "core/error.h"
+#include "metrics/statistics.h"
 
 namespace tt::bench {
 

@@ -1,4 +1,4 @@
-#include "compare/stress.h"
+#include "studies/stress.h"
 
 #include <pmmintrin.h>
 #include <xmmintrin.h>
@@ -21,9 +21,9 @@
 #include <tbb/task_arena.h>
 
 #include "backends/sphere_probe.h"
-#include "compare/regression.h"
 #include "core/intersect.h"
 #include "core/offset.h"
+#include "metrics/image_metrics.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
@@ -284,8 +284,6 @@ struct OffsetAcc {
   }
 };
 
-const char* const kFormulas[] = {"naive", "robust", "embree"};  // formulas, not backend names
-const char* const kOffsets[] = {"none", "epsilon", "ulp", "pbrt"};
 constexpr int kNumFormulas = 3, kNumOffsets = 4;
 constexpr float kEpsilon = 1e-3f;  // offset.epsilon's default
 
@@ -495,7 +493,7 @@ StressReport runStressStudy(const StressOptions& options) {
       if ((f == 2 && !embree) || total.f[f].rays == 0) continue;  // plane regimes: no sphere rays
       FormulaAcc& a = total.f[f];
       FormulaResult r;
-      r.formula = kFormulas[f];
+      r.formula = kStressFormulas[f];
       r.rays = a.rays;
       r.falseHits = a.falseHits;
       r.falseMisses = a.falseMisses;
@@ -511,7 +509,7 @@ StressReport runStressStudy(const StressOptions& options) {
     for (int m = 0; m < kNumOffsets; ++m) {
       OffsetAcc& a = total.off[m];
       OffsetResult r;
-      r.method = kOffsets[m];
+      r.method = kStressOffsets[m];
       r.rays = a.rays;
       r.selfHits = a.selfHits;
       r.lost = a.lost;
@@ -526,244 +524,6 @@ StressReport runStressStudy(const StressOptions& options) {
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
-}
-
-FormulaResult formulaTotal(const StressReport& report, const std::string& formula) {
-  FormulaResult t;
-  t.formula = formula;
-  for (const RegimeResult& r : report.regimes)
-    for (const FormulaResult& f : r.formulas) {
-      if (f.formula != formula) continue;
-      t.rays += f.rays;
-      t.falseHits += f.falseHits;
-      t.falseMisses += f.falseMisses;
-      t.wrongObject += f.wrongObject;
-      t.ambiguous += f.ambiguous;
-      t.hits += f.hits;
-      t.logP99 += std::log(std::max(f.tErrP99, 1e-12));
-      ++t.regimes;
-      t.tErrMedian = std::max(t.tErrMedian, f.tErrMedian);  // worst regime
-      t.tErrP99 = std::max(t.tErrP99, f.tErrP99);
-      t.tErrMax = std::max(t.tErrMax, f.tErrMax);
-    }
-  return t;
-}
-
-OffsetResult offsetTotal(const StressReport& report, const std::string& method) {
-  OffsetResult t;
-  t.method = method;
-  for (const RegimeResult& r : report.regimes)
-    for (const OffsetResult& o : r.offsets) {
-      if (o.method != method) continue;
-      t.rays += o.rays;
-      t.selfHits += o.selfHits;
-      t.lost += o.lost;
-      t.medianOffset = std::max(t.medianOffset, o.medianOffset);  // worst regime
-    }
-  return t;
-}
-
-std::string winningFormula(const StressReport& report) {
-  std::string best;
-  FormulaResult bestT;
-  // Among the formulas intersect.method can select; Embree's is shown for comparison only.
-  for (const char* f : {"naive", "robust"}) {
-    const FormulaResult t = formulaTotal(report, f);
-    if (t.rays == 0) continue;
-    if (best.empty() || t.misclassified() < bestT.misclassified() ||
-        (t.misclassified() == bestT.misclassified() && t.tErrP99 < bestT.tErrP99)) {
-      best = f;
-      bestT = t;
-    }
-  }
-  return best;
-}
-
-std::string winningOffset(const StressReport& report) {
-  std::string best;
-  OffsetResult bestT;
-  for (const char* m : kOffsets) {
-    const OffsetResult t = offsetTotal(report, m);
-    const uint64_t bad = t.selfHits + t.lost, bestBad = bestT.selfHits + bestT.lost;
-    if (best.empty() || bad < bestBad || (bad == bestBad && t.medianOffset < bestT.medianOffset)) {
-      best = m;
-      bestT = t;
-    }
-  }
-  return best;
-}
-
-namespace {
-
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* format, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
-}
-
-std::string percent(uint64_t n, uint64_t of) {
-  if (of == 0) return "-";
-  if (n == 0) return "0";
-  return fmt("%.3g%%", 100.0 * double(n) / double(of));
-}
-
-}  // namespace
-
-std::string formatStressReport(const StressReport& report) {
-  std::string out;
-  out += fmt("Ray/sphere in float vs a long-double reference (%llu primary rays, %llu secondary, %.1f s)\n\n",
-             (unsigned long long)report.primaryRays, (unsigned long long)report.secondaryRays,
-             report.seconds);
-  for (const RegimeResult& r : report.regimes) out += fmt("  %-12s %s\n", r.name.c_str(), r.description.c_str());
-  if (!report.embreeNote.empty()) out += "  (no embree column: " + report.embreeNote + ")\n";
-  out += "\nIntersection: miscl. = false hits + false misses + wrong sphere, beyond the rounding of the\n"
-          "float inputs (ambig.: within it, either answer is right); t error = |t-tRef|/tRef\n";
-  out += fmt("%-12s %-7s %9s %9s %9s %9s %9s %10s %10s %10s\n", "regime", "formula", "rays", "miscl.",
-             "falseHit", "falseMiss", "ambig.", "t err med", "t err p99", "t err max");
-  auto formulaRow = [&](const std::string& regime, const FormulaResult& f) {
-    out += fmt("%-12s %-7s %9llu %9s %9llu %9llu %9llu %10.2e %10.2e %10.2e\n", regime.c_str(), f.formula.c_str(),
-               (unsigned long long)f.rays, percent(f.misclassified(), f.rays).c_str(),
-               (unsigned long long)f.falseHits, (unsigned long long)f.falseMisses,
-               (unsigned long long)f.ambiguous, f.tErrMedian,
-               f.tErrP99, f.tErrMax);
-  };
-  for (const RegimeResult& r : report.regimes)
-    for (const FormulaResult& f : r.formulas) formulaRow(r.name, f);
-  for (const char* f : kFormulas) {
-    const FormulaResult t = formulaTotal(report, f);
-    if (t.rays) formulaRow("ALL (worst)", t);
-  }
-  out += "\nShadow acne: % of shadow + reflection rays from robust hits that hit their own sphere\n";
-  out += "(inside: [lost %] = pushed through the wall, missed the far side); epsilon = 1e-3;\n"
-         "pbrt = reprojected sphere point + its error bound, as the renderer does\n";
-  out += fmt("%-12s %9s", "regime", "rays");
-  for (const char* m : kOffsets) out += fmt(" %14s", m);
-  out += "\n";
-  auto offsetRow = [&](const std::string& regime, const std::vector<OffsetResult>& offs) {
-    out += fmt("%-12s %9llu", regime.c_str(), (unsigned long long)(offs.empty() ? 0 : offs[0].rays));
-    for (const OffsetResult& o : offs) {
-      std::string cell = percent(o.selfHits, o.rays);
-      if (o.lost) cell += " [" + percent(o.lost, o.rays) + "]";
-      out += fmt(" %14s", cell.c_str());
-    }
-    out += "\n";
-  };
-  for (const RegimeResult& r : report.regimes) offsetRow(r.name, r.offsets);
-  std::vector<OffsetResult> totals;
-  for (const char* m : kOffsets) totals.push_back(offsetTotal(report, m));
-  offsetRow("ALL", totals);
-  out += fmt("%-12s %9s", "offset/|p|", "(worst)");
-  for (const OffsetResult& o : totals) out += fmt(" %14.2e", o.medianOffset);
-  out += "\n\n";
-  const std::string wf = winningFormula(report), wo = winningOffset(report);
-  out += "winner: intersect.method=" + wf + " (of robust | naive; embree's own formula is compared,\n"
-         "not selectable), offset.method=" + wo + "\n";
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Acne in a rendered scene
-
-Image renderDefault8(const Scene& scene, const std::string& backend, int width, int height) {
-  Config c;
-  c.setResolution(width, height, "stress");
-  c.setBackend(backend, "stress");
-  return regress::quantize8(Pipeline(scene, c).render());
-}
-
-uint64_t pixelsOverTwoSteps(const Image& a, const Image& b) {
-  uint64_t n = 0;
-  for (size_t i = 0; i < a.pixels().size(); ++i) {
-    const Color d = glm::abs(a.pixels()[i] - b.pixels()[i]);
-    n += std::max({d.r, d.g, d.b}) > 2.5f / 255.0f;
-  }
-  return n;
-}
-
-std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height) {
-  std::vector<SceneError> rows;
-  for (const std::string& path : scenePaths) {
-    const Scene scene = loadScene(path);
-    const std::string baseline = defaultBackend().name;
-    const Image truth = renderDefault8(scene, referenceBackend().name, width, height);
-    const Image thesis = renderDefault8(scene, baseline, width, height);
-    for (const std::string& b : floatBackendNames()) {
-      const Image img = b == baseline ? thesis : renderDefault8(scene, b, width, height);
-      const std::string name = std::filesystem::path(path).stem().string();
-      rows.push_back({name, b, img.pixels().size(), pixelsOverTwoSteps(img, truth), pixelsOverTwoSteps(img, thesis)});
-    }
-  }
-  return rows;
-}
-
-std::string formatSceneErrors(const std::vector<SceneError>& rows) {
-  std::string out = "\nPixels wrong in the stress scenes (defaults; a channel over 2/255):\n";
-  out += fmt("%-16s %-14s %12s %12s\n", "scene", "backend", "vs reference", "vs thesis");
-  for (const SceneError& r : rows)
-    out += fmt("%-16s %-14s %12s %12s\n", r.scene.c_str(), r.backend.c_str(),
-               percent(r.vsReference, r.pixels).c_str(), percent(r.vsThesis, r.pixels).c_str());
-  return out;
-}
-
-SelfHitStats countSelfHits(const Scene& scene, const Backend& backend, const RenderOptions& settings) {
-  SelfHitStats st;
-  const CameraFrame cam(scene.camera, settings.width, settings.height);
-  auto isSelf = [&](uint32_t object, const vec3& n, bool insideSphere, const vec3& dir, const Ray& r) {
-    Hit h;
-    if (!backend.intersect(r, h) || h.object != object) return false;
-    if (!insideSphere) return true;
-    const double chord = 2.0 * double(scene.spheres[object].radius) * double(glm::dot(n, dir));
-    return double(h.t) < 0.5 * chord;
-  };
-  for (int y = 0; y < settings.height; ++y)
-    for (int x = 0; x < settings.width; ++x) {
-      const Ray ray = cam.primary(x, y);
-      Hit hit;
-      if (!backend.intersect(ray, hit)) continue;
-      ++st.primaryHits;
-      const vec3 p = ray.org + hit.t * ray.dir;
-      vec3 n;
-      bool insideSphere = false;
-      if (scene.isPlane(hit.object)) {
-        n = scene.plane(hit.object).normal;
-      } else {
-        const Sphere& s = scene.spheres[hit.object];
-        n = (p - s.center) / s.radius;
-      }
-      if (glm::dot(n, ray.dir) > 0.0f) {
-        n = -n;
-        insideSphere = !scene.isPlane(hit.object);
-      }
-      const vec3 org =
-          scene.isPlane(hit.object)
-              ? offsetPlaneOrigin(settings.offset, p, n, settings.offsetEpsilon,
-                                  scene.plane(hit.object).point, ray, hit.t)
-              : offsetHitOrigin(settings.offset, p, n, settings.offsetEpsilon,
-                                scene.spheres[hit.object].center, scene.spheres[hit.object].radius);
-      for (const Light& light : scene.lights) {
-        const vec3 toLight = light.position - p;
-        const float dist = glm::length(toLight);
-        if (dist == 0.0f) continue;
-        const vec3 l = toLight / dist;
-        if (glm::dot(n, l) <= 0.0f) continue;
-        Ray r;
-        r.org = org;
-        r.dir = l;
-        r.tMax = dist;
-        ++st.shadowRays;
-        st.selfHits += isSelf(hit.object, n, insideSphere, l, r);
-      }
-      Ray r;
-      r.org = org;
-      r.dir = glm::normalize(glm::reflect(ray.dir, n));
-      ++st.reflectionRays;
-      st.selfHits += isSelf(hit.object, n, insideSphere, r.dir, r);
-    }
-  return st;
 }
 
 }  // namespace tt

@@ -1,4 +1,4 @@
-#include "compare/regression.h"
+#include "regress/regression.h"
 
 #include <fnmatch.h>
 
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "backends/table.h"
-#include "compare/bench_metrics.h"
+#include "metrics/image_metrics.h"
 #include "core/error.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
@@ -184,15 +184,6 @@ bool matchesFilter(const std::string& name, const std::string& filter) {
   for (const std::string& glob : splitList(filter))
     if (fnmatch(glob.c_str(), name.c_str(), 0) == 0) return true;
   return false;
-}
-
-Image quantize8(const Image& img) {
-  Image q(img.width(), img.height());
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x < img.width(); ++x)
-      for (int ch = 0; ch < 3; ++ch)
-        q.at(x, y)[ch] = float(std::lround(std::clamp(img.at(x, y)[ch], 0.0f, 1.0f) * 255.0f)) / 255.0f;
-  return q;
 }
 
 Image readReference(const std::string& path) { return quantize8(readImage(path)); }

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compare/bench.h"
+#include "bench/bench.h"
 
 namespace tt::bench {
 

@@ -5,18 +5,19 @@
 #include <string>
 #include <vector>
 
-#include "compare/bench.h"
+#include "bench/harness.h"
+#include "scene/presets.h"
 
 namespace tt {
 
 struct AutoPick {
-  const bench::Preset* preset = nullptr;  // the fastest lossless preset
+  const Preset* preset = nullptr;  // the fastest lossless preset
   std::vector<std::pair<std::string, double>> medians;  // every candidate, median ms
 };
 
 // Candidates: the lossless presets of `presets` whose switches exist ("none" included).
 AutoPick pickFastestLossless(const Scene& scene, const Config& config,
-                             const std::vector<bench::Preset>& presets, int runs = 3,
-                             const bench::Progress* progress = nullptr);
+                             const std::vector<Preset>& presets, int runs = 3,
+                             const util::Progress* progress = nullptr);
 
 }  // namespace tt

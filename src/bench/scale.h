@@ -1,0 +1,35 @@
+// `twintrace bench --scale`: frame time, build time and peak memory against the sphere count N
+// of generated scenes (scene/random_scene.h), one child process per point.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/config.h"
+
+namespace tt::bench {
+
+struct ScalePoint {
+  int n = 0;
+  std::string backend;
+  double medianMs = 0, minMs = 0, maxMs = 0, buildMs = 0;
+  double peakRssMb = 0, startRssMb = 0;  // VmHWM at the end, VmRSS before building the scene
+  std::string skipped;                   // why the point was not measured
+};
+// Measures one point in this process (the child side of `bench --scale`).
+ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string& backend,
+                             const Config& config, int runs, int warmup);
+// Field "VmHWM" / "VmRSS" of /proc/self/status in kB, 0 if unknown.
+double vmKb(const char* field);
+// DIR/index.html for `bench --scale --report DIR`: frame time, build time and peak memory above
+// the start against N on log-log axes, one series per backend with its fitted exponent and R^2
+// (plot::svgLogLog), each plot also as DIR/scale_{frame,build,memory}.svg; the points in a table.
+// Skipped points (ScalePoint::skipped) are listed, not drawn. `about`: one line on the run.
+void writeScaleReport(const std::vector<ScalePoint>& points, const std::string& about,
+                      const std::string& dir);
+
+// Least-squares slope of log(y) against log(x): the growth exponent (y ~ x^k). NaN if < 2 points.
+double growthExponent(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace tt::bench
