@@ -721,3 +721,20 @@ TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
   EXPECT_EQ(code(common + "--baseline " + (dir / "missing.json"), dir / "m.txt"), 4);
   EXPECT_EQ(code(common + "--baseline " + faster + " --max-slowdown lots", dir / "u.txt"), 64);
 }
+
+// The --scale child's line reads back as the point it printed; any other line is not a point.
+TEST(BenchScale, ScalePointLineRoundTrips) {
+  bench::ScalePoint p;
+  p.n = 1000, p.backend = "embree", p.medianMs = 1.25, p.minMs = 1.0, p.maxMs = 2.5;
+  p.buildMs = 0.5, p.peakRssMb = 120.125, p.startRssMb = 80.5;
+  const auto q = bench::parseScalePointLine(bench::scalePointLine(p));
+  ASSERT_TRUE(q.has_value());
+  EXPECT_EQ(q->n, 1000);
+  EXPECT_EQ(q->backend, "embree");
+  EXPECT_DOUBLE_EQ(q->medianMs, 1.25);
+  EXPECT_DOUBLE_EQ(q->maxMs, 2.5);
+  EXPECT_DOUBLE_EQ(q->peakRssMb, 120.125);
+  EXPECT_DOUBLE_EQ(q->startRssMb, 80.5);
+  EXPECT_FALSE(bench::parseScalePointLine("SCALEPOINT 10 thesis").has_value());
+  EXPECT_FALSE(bench::parseScalePointLine("warning: something").has_value());
+}

@@ -197,6 +197,23 @@ TEST(Regress, ManifestErrorsNameFileAndLine) {
   EXPECT_EQ(m.cases[1].reference, kSource + "/reference/late.png");
 }
 
+// width= and height= take the registry's resolution range (resolution.width: [1, 16384]), not a
+// range of their own.
+TEST(Regress, ManifestSizesFollowTheRegistry) {
+  const std::string scene = kSource + "/scenes/scene2.xml";
+  const regress::Manifest m = regress::parseManifestText("a " + scene + " width=16384 height=9000\n", "/x/m.txt");
+  ASSERT_EQ(m.cases.size(), 1u);
+  EXPECT_EQ(m.cases[0].width, 16384);
+  EXPECT_EQ(m.cases[0].height, 9000);
+  try {
+    regress::parseManifestText("a " + scene + " width=16385\n", "/x/m.txt");
+    ADD_FAILURE() << "width=16385 taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("width must be a whole number in [1, 16384]"), std::string::npos)
+        << e.what();
+  }
+}
+
 // --- test the test: unchanged passes, perturbed fails -------------------------------------
 
 TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {

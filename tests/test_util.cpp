@@ -10,6 +10,7 @@
 
 #include "support.h"
 #include "util/files.h"
+#include "util/process.h"
 #include "util/strings.h"
 
 namespace tt {
@@ -142,8 +143,18 @@ TEST(UtilLayer, UtilIncludesOnlyItselfAndEveryLayerMayIncludeIt) {
   };
   EXPECT_EQ(one("util/x.h", "#include \"core/image.h\""), 1);
   EXPECT_EQ(one("util/x.h", "#include \"util/strings.h\""), 0);
-  for (const char* layer : {"core", "scene", "backends/common", "backends/thesis", "render", "compare", "app"})
+  for (const char* layer : {"core", "scene", "backends/common", "backends/thesis", "render", "metrics", "bench",
+                            "studies", "regress", "view", "app"})
     EXPECT_EQ(one(std::string(layer) + "/x.cpp", "#include \"util/files.h\""), 0) << layer;
+}
+
+// runChild: an argv array, no shell (so a quote or a ';' is one argument), stdout read back.
+TEST(Process, RunChildPassesArgvAsIsAndReadsStdout) {
+  const util::ChildOutput c = util::runChild({"/bin/echo", "it's", "a;b", "$HOME"});
+  EXPECT_EQ(c.out, "it's a;b $HOME\n");
+  EXPECT_EQ(c.exitCode, 0);
+  EXPECT_EQ(util::runChild({"/bin/sh", "-c", "exit 3"}).exitCode, 3);
+  EXPECT_THROW(util::runChild({"/no/such/program"}), std::runtime_error);
 }
 
 }  // namespace

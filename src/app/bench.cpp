@@ -1,14 +1,10 @@
 // twintrace bench: hand-written versus Embree, frame time against error, the thesis's tables and
 // scaling. Argument parsing only; the work lives in src/bench.
-#include "bench/bench.h"
-
-#include <unistd.h>
+#include "bench/bench_command.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,10 +12,8 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
-#include "bench/bench_json.h"
 #include "bench/bench_thesis.h"
 #include "bench/budget.h"
-#include "bench/plot.h"
 #include "bench/scale.h"
 #include "core/error.h"
 #include "util/files.h"
@@ -31,20 +25,6 @@ namespace tt {
 namespace {
 
 std::vector<std::string> splitComma(const std::string& s) { return util::splitList(s); }
-
-std::string shellQuote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
-}
-
-// "N^1.23", or "n/a" when the exponent could not be fitted (fewer than two measured points).
-std::string powerOfN(double k) {
-  if (!std::isfinite(k)) return "n/a";
-  char b[32];
-  std::snprintf(b, sizeof b, "N^%.2f", k);
-  return b;
-}
 
 struct Opts {
   std::vector<std::string> scenes, backends, presetNames, sets, tables;
@@ -60,94 +40,13 @@ struct Opts {
   bench::BudgetRequest frameBudget;  // --budget and its flags
 };
 
-int runScale(const Opts& o, char** argv0) {
-  const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  (void)argv0;
-  const int runs = o.runsGiven ? o.runs : 3, warmup = o.warmupGiven ? o.warmup : 1;
-  std::printf("scaling: random spheres + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, one "
-              "child process per point (peak RSS = its VmHWM)\n",
-              o.lights, (unsigned long long)o.seed, runs, warmup);
-  std::printf("%-13s %10s %10s %10s %10s %10s %11s %11s\n", "backend", "spheres", "median ms", "min", "max",
-              "build ms", "peak RSS MB", "+scene MB");
-  std::vector<bench::ScalePoint> points;  // for --report
-  for (const std::string& b : o.backends) {
-    std::vector<double> ns, ts, ms, bs;
-    for (int n : o.scale) {
-      if (ns.size() >= 1) {
-        const double k = ns.size() >= 2 ? std::max(1.0, bench::growthExponent(ns, ts)) : 1.0;
-        const double predicted = ts.back() * std::pow(n / ns.back(), k) * (runs + warmup) / 1e3;
-        if (predicted > o.budget) {
-          char why[128];
-          std::snprintf(why, sizeof why, "skipped: predicted %.0f s > --scale-budget %.0f s",
-                        predicted, o.budget);
-          std::printf("%-13s %10d  %s\n", b.c_str(), n, why);
-          std::fflush(stdout);
-          bench::ScalePoint skip;
-          skip.n = n, skip.backend = b, skip.skipped = why;
-          points.push_back(skip);
-          continue;
-        }
-      }
-      std::string cmd = shellQuote(self) + " bench --scale-point " + std::to_string(n) + " --backends " +
-                        shellQuote(b) + " --lights " + std::to_string(o.lights) + " --seed " +
-                        std::to_string(o.seed) + " --runs " + std::to_string(runs) + " --warmup " +
-                        std::to_string(warmup);
-      for (const std::string& s : o.sets) cmd += " --set " + shellQuote(s);
-      std::fprintf(stderr, "[bench --scale] %s: %d spheres ...\n", b.c_str(), n);
-      FILE* p = ::popen(cmd.c_str(), "r");
-      if (!p) throw std::runtime_error("cannot start " + self);
-      char line[512];
-      bench::ScalePoint pt;
-      bool got = false;
-      while (std::fgets(line, sizeof line, p)) {
-        char name[64];
-        if (std::sscanf(line, "SCALEPOINT %d %63s %lf %lf %lf %lf %lf %lf", &pt.n, name, &pt.medianMs, &pt.minMs,
-                        &pt.maxMs, &pt.buildMs, &pt.peakRssMb, &pt.startRssMb) == 8)
-          got = true;
-      }
-      const int rc = ::pclose(p);
-      if (!got || rc != 0) {
-        std::printf("%-13s %10d  failed (child exit %d)\n", b.c_str(), n, rc);
-        bench::ScalePoint failed;
-        failed.n = n, failed.backend = b,
-        failed.skipped = "failed (child exit " + std::to_string(rc) + ")";
-        points.push_back(failed);
-        continue;
-      }
-      std::printf("%-13s %10d %10.2f %10.2f %10.2f %10.1f %11.1f %11.1f\n", b.c_str(), n, pt.medianMs, pt.minMs,
-                  pt.maxMs, pt.buildMs, pt.peakRssMb, pt.peakRssMb - pt.startRssMb);
-      std::fflush(stdout);
-      ns.push_back(n);
-      ts.push_back(pt.medianMs);
-      ms.push_back(pt.peakRssMb - pt.startRssMb);
-      bs.push_back(pt.buildMs);
-      pt.backend = b;
-      points.push_back(pt);
-    }
-    auto fit = [&ns](const std::vector<double>& y) {
-      const plot::PowerFit f = plot::fitPowerLaw(ns, y);
-      char r2[32] = "";
-      if (std::isfinite(f.r2)) std::snprintf(r2, sizeof r2, " (R^2 %.3f)", f.r2);
-      return powerOfN(f.exponent) + r2;
-    };
-    std::printf(
-        "%-13s fitted growth (least squares on log-log): frame time ~ %s, build ~ %s, memory above "
-        "start ~ %s\n",
-        b.c_str(), fit(ts).c_str(), fit(bs).c_str(), fit(ms).c_str());
-  }
-  if (!o.report.empty()) {
-    char about[256];
-    std::snprintf(
-        about, sizeof about,
-        "random spheres + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, one child "
-        "process per point (peak RSS = its VmHWM)",
-        o.lights, (unsigned long long)o.seed, runs, warmup);
-    bench::writeScaleReport(points, about, o.report);
-    std::printf("\nreport: %s/index.html\n", o.report.c_str());
-  }
-  return 0;
+bench::ScaleRequest scaleRequest(const Opts& o) {
+  bench::ScaleRequest q;
+  q.sizes = o.scale, q.backends = o.backends, q.sets = o.sets;
+  q.lights = o.lights, q.seed = o.seed, q.budgetSeconds = o.budget, q.report = o.report;
+  q.runs = o.runsGiven ? o.runs : 3, q.warmup = o.warmupGiven ? o.warmup : 1;
+  return q;
 }
-
 
 void addPlanOptions(CLI::App& app, Opts& o, std::vector<std::string>& backends) {
   app.add_option("scenes", o.scenes, "scenes or configs (default: thesis scenes 1-3)")->type_name("SCENES...");
@@ -235,16 +134,6 @@ double slowdownFraction(const std::string& text) {
 
 int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& presetsPath);
 
-nlohmann::json readJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the baseline");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not JSON: " + e.what());
-  }
-}
-
 }  // namespace
 
 int runBench(int argc, char** argv) {
@@ -301,23 +190,14 @@ int runBench(int argc, char** argv) {
     for (const std::string& s : o.sets) applySet(c, s);
     const bench::ScalePoint p =
         bench::measureScalePoint(o.scalePoint, o.lights, o.seed, o.backends.at(0), c, o.runs, o.warmup);
-    std::printf("SCALEPOINT %d %s %.6f %.6f %.6f %.6f %.3f %.3f\n", p.n, p.backend.c_str(), p.medianMs, p.minMs,
-                p.maxMs, p.buildMs, p.peakRssMb, p.startRssMb);
+    std::printf("%s\n", bench::scalePointLine(p).c_str());
     return 0;
   }
-  if (!o.scale.empty()) return runScale(o, argv);
+  if (!o.scale.empty()) return bench::runScale(scaleRequest(o), stdout), 0;
 
   const std::string presetsPath = util::findDataFile(o.presetsFile);
   const std::vector<Preset> presets = loadPresets(presetsPath);
-  if (o.listPresets) {
-    for (const Preset& p : presets) {
-      std::string sets;
-      for (const auto& [k, v] : p.sets) sets += " " + k + "=" + v;
-      std::printf("%-18s %-8s%s%s\n", p.name.c_str(), p.lossy ? "lossy" : "lossless", sets.c_str(),
-                  p.error.empty() ? "" : ("   [unavailable: " + p.error + "]").c_str());
-    }
-    return 0;
-  }
+  if (o.listPresets) return bench::printPresets(presets, stdout), 0;
   const util::Progress progressLine = util::stderrProgress("bench");
   const util::Progress* progress = quiet() ? nullptr : &progressLine;
 
@@ -328,10 +208,7 @@ int runBench(int argc, char** argv) {
     t.commonSets = o.sets;
     t.runs = o.runs;
     t.warmup = o.warmup;
-    const auto tables = bench::loadThesisTables(util::findDataFile(o.tablesFile));
-    std::printf("thesis tables (%s): 2004 = Pentium III 863 MHz, seconds/frame; ours = ms/frame, median of %d "
-                "runs after %d warm-up\n", o.tablesFile.c_str(), o.runs, o.warmup);
-    bench::runThesisTables(tables, presets, t, stdout, progress);
+    bench::runThesisCommand(t, o.tablesFile, presets, progress, stdout);
     return 0;
   }
 
@@ -340,21 +217,12 @@ int runBench(int argc, char** argv) {
 
 namespace {
 
-int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& presetsPath) {
-  const util::Progress progressLine = util::stderrProgress("bench");
-  const util::Progress* progress = quiet() ? nullptr : &progressLine;
-  const double maxSlowdown = slowdownFraction(o.maxSlowdown);
-  nlohmann::json baseline;
-  if (!o.baseline.empty()) baseline = readJson(o.baseline);
-  bench::BenchPlan plan;
-  plan.runs = o.runs;
-  plan.warmup = o.warmup;
-  plan.flip = o.flip;
-  plan.orbit = o.camera == "orbit";
-  plan.backends = o.backends;
+// "none" first, then the presets --presets names (all whose switches exist by default).
+std::vector<const Preset*> selectPresets(const Opts& o, const std::vector<Preset>& presets,
+                                         const std::string& presetsPath) {
   const Preset* none = findPreset(presets, "none");
   if (!none) throw InputError(presetsPath + ": no preset 'none' (the lossless reference)");
-  plan.presets.push_back(none);
+  std::vector<const Preset*> out = {none};
   if (o.presetNames.empty() || (o.presetNames.size() == 1 && o.presetNames[0] == "all")) {
     for (const Preset& p : presets) {
       if (&p == none) continue;
@@ -362,42 +230,38 @@ int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& pres
         std::fprintf(stderr, "bench: skipping preset '%s': %s\n", p.name.c_str(), p.error.c_str());
         continue;
       }
-      plan.presets.push_back(&p);
+      out.push_back(&p);
     }
-  } else {
-    for (const std::string& n : o.presetNames) {
-      const Preset* p = findPreset(presets, n);
-      if (!p) throw UsageError("unknown preset '" + n + "' (see --list-presets)");
-      if (!p->error.empty()) throw InputError(p->error);
-      if (p != none) plan.presets.push_back(p);
-    }
+    return out;
   }
+  for (const std::string& n : o.presetNames) {
+    const Preset* p = findPreset(presets, n);
+    if (!p) throw UsageError("unknown preset '" + n + "' (see --list-presets)");
+    if (!p->error.empty()) throw InputError(p->error);
+    if (p != none) out.push_back(p);
+  }
+  return out;
+}
+
+int runPlan(Opts& o, const std::vector<Preset>& presets, const std::string& presetsPath) {
+  const util::Progress progressLine = util::stderrProgress("bench");
+  const util::Progress* progress = quiet() ? nullptr : &progressLine;
+  bench::BenchOutputs out;
+  out.maxSlowdown = slowdownFraction(o.maxSlowdown);
+  out.json = o.json, out.csv = o.csv, out.report = o.report, out.baselinePath = o.baseline;
+  if (!o.baseline.empty()) out.baseline = bench::readBaseline(o.baseline);
+  bench::BenchPlan plan;
+  plan.runs = o.runs;
+  plan.warmup = o.warmup;
+  plan.flip = o.flip;
+  plan.orbit = o.camera == "orbit";
+  plan.backends = o.backends;
+  plan.presets = selectPresets(o, presets, presetsPath);
   if (o.scenes.empty())
     for (const char* s : {"scenes/scene1_config.xml", "scenes/scene2_config.xml", "scenes/scene3_config.xml"})
       o.scenes.push_back(util::findDataFile(s));
-  for (const std::string& path : o.scenes) {
-    Job job = loadJob(path);
-    bench::BenchScene bs;
-    bs.path = path;
-    bs.label = std::filesystem::path(path).stem().string();
-    bs.scene = std::move(job.scene);
-    bs.config = job.config;
-    for (const std::string& s : o.sets) applySet(bs.config, s);
-    plan.scenes.push_back(std::move(bs));
-  }
-  std::vector<bench::Result> results = bench::runBench(plan, progress);
-  bench::printTable(plan, results, stdout);
-  if (!o.json.empty()) bench::writeJson(plan, results, o.json);
-  if (!o.csv.empty()) bench::writeCsv(results, o.csv);
-  if (!o.report.empty()) {
-    bench::writeReport(plan, results, o.report);
-    std::printf("\nreport: %s/index.html\n", o.report.c_str());
-  }
-  if (o.baseline.empty()) return kExitOk;
-  const bench::GateResult gate =
-      bench::compareRuns(baseline, bench::benchJson(plan, results), maxSlowdown, o.baseline);
-  bench::printGate(gate, maxSlowdown, stdout);
-  return gate.slower > 0 ? kExitSlower : kExitOk;
+  for (const std::string& path : o.scenes) plan.scenes.push_back(bench::loadBenchScene(path, o.sets));
+  return bench::runBenchPlan(plan, out, progress, stdout) > 0 ? kExitSlower : kExitOk;
 }
 
 }  // namespace

@@ -21,8 +21,6 @@ namespace tt {
 
 namespace {
 
-constexpr const char* kCiReportDir = "out/regress-report";
-
 struct RegressFlags {
   std::string root, reportDir, json;
   std::vector<std::string> backends;
@@ -43,7 +41,7 @@ void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, Swit
                "leave passing ones alone; names each");
   app.add_option("--report", f.reportDir,
                  std::string("write DIR/index.html (new / reference / diff, failing cases first) with its images "
-                             "in DIR/img; with CI=true a failing run always writes one, to ") + kCiReportDir);
+                             "in DIR/img; with CI=true a failing run always writes one, to ") + regress::kCiReportDir);
   app.add_option("--json", f.json, "write every case's outcome as JSON to F");
   switches.add(app, "--threads", "threads.value");
   switches.addSet(app);
@@ -91,22 +89,9 @@ int runRegress(int argc, char** argv) {
   o.sets = switches.sets(app);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
   if (!quiet()) o.progress = util::stderrProgress("regress", "case").report;
-  const regress::Summary s = regress::run(o, stdout);
-  const char* ci = std::getenv("CI");
-  const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");
-  std::string reportDir = f.reportDir;
-  if (reportDir.empty() && inCi && s.failed > 0) reportDir = kCiReportDir;
-  if (!f.json.empty()) util::writeTextAtomically(f.json, regress::summaryJson(s).dump(2) + "\n");
-  if (!reportDir.empty()) {
-    const std::string page = regress::writeReport(reportDir, s, o);
-    std::error_code ec;
-    std::printf("regress: report file://%s\n", std::filesystem::absolute(page, ec).c_str());
-  }
-  const bool updatable = std::any_of(s.outcomes.begin(), s.outcomes.end(), [](const regress::Outcome& oc) {
-    return oc.status == regress::Status::Fail || oc.status == regress::Status::New;
-  });
-  if (updatable)
-    std::printf("regress: FAILED. If the new images are right: %s --update\n", o.updateCommand.c_str());
+  regress::Outputs out;
+  out.reportDir = f.reportDir, out.json = f.json;
+  const regress::Summary s = regress::runCommand(o, out, stdout);
   return s.failed > 0 || s.cases == 0 ? kExitCheckFailed : kExitOk;
 }
 

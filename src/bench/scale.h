@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,26 @@ double vmKb(const char* field);
 // Skipped points (ScalePoint::skipped) are listed, not drawn. `about`: one line on the run.
 void writeScaleReport(const std::vector<ScalePoint>& points, const std::string& about,
                       const std::string& dir);
+
+// The child's one line on stdout ("SCALEPOINT n backend median min max build peak start") and
+// its reading (nullopt for any other line).
+std::string scalePointLine(const ScalePoint& point);
+std::optional<ScalePoint> parseScalePointLine(const std::string& line);
+
+struct ScaleRequest {
+  std::vector<int> sizes;  // sphere counts N, smallest first
+  std::vector<std::string> backends;
+  std::vector<std::string> sets;  // --set switches, passed on to every child
+  int lights = 3, runs = 3, warmup = 1;
+  uint64_t seed = 1;
+  double budgetSeconds = 60.0;  // skip a point predicted to take longer (all its frames)
+  std::string report;           // DIR for writeScaleReport, "" for none
+};
+// `bench --scale`: every point measured in a child process of its own (this executable's
+// `bench --scale-point N`, started without a shell), because a point's peak memory is the
+// child's VmHWM, which a process never lowers and a freed scene would leave behind in this one.
+// Prints one line per point and each backend's fitted growth to `out`.
+std::vector<ScalePoint> runScale(const ScaleRequest& request, std::FILE* out);
 
 // Least-squares slope of log(y) against log(x): the growth exponent (y ~ x^k). NaN if < 2 points.
 double growthExponent(const std::vector<double>& x, const std::vector<double>& y);

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
+#include "scene/image_size.h"
 #include "scene/loader.h"
 #include "util/files.h"
 #include "util/strings.h"
@@ -69,8 +70,10 @@ void applyKey(Case& c, const std::string& key, const std::string& value, const s
     c.sharedReference = true;
   } else if (key == "width" || key == "height") {
     const double d = number(value, key, where);
-    if (d < 1 || d > 8192 || d != std::floor(d))
-      throw InputError(where + ": " + key + " must be a whole number in [1, 8192], got '" + value + "'");
+    const SideRange range = imageSideRange();
+    if (d < range.lo || d > range.hi || d != std::floor(d))
+      throw InputError(where + ": " + key + " must be a whole number in [" + std::to_string(range.lo) +
+                       ", " + std::to_string(range.hi) + "], got '" + value + "'");
     (key == "width" ? c.width : c.height) = int(d);
   } else if (key == "fail") {
     c.thresholds.fail = number(value, key, where);
@@ -457,6 +460,27 @@ nlohmann::json summaryJson(const Summary& s) {
   }
   return {{"cases", s.cases}, {"passed", s.passed},   {"failed", s.failed},
           {"seconds", s.seconds}, {"updated", s.updated}, {"outcomes", outcomes}};
+}
+
+Summary runCommand(const Options& o, const Outputs& out, std::FILE* stream) {
+  const Summary s = run(o, stream);
+  const char* ci = std::getenv("CI");
+  const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");
+  std::string reportDir = out.reportDir;
+  if (reportDir.empty() && inCi && s.failed > 0) reportDir = kCiReportDir;
+  if (!out.json.empty()) util::writeTextAtomically(out.json, summaryJson(s).dump(2) + "\n");
+  if (!reportDir.empty()) {
+    const std::string page = writeReport(reportDir, s, o);
+    std::error_code ec;
+    std::fprintf(stream, "regress: report file://%s\n", std::filesystem::absolute(page, ec).c_str());
+  }
+  const bool updatable = std::any_of(s.outcomes.begin(), s.outcomes.end(), [](const Outcome& oc) {
+    return oc.status == Status::Fail || oc.status == Status::New;
+  });
+  if (updatable)
+    std::fprintf(stream, "regress: FAILED. If the new images are right: %s --update\n",
+                 o.updateCommand.c_str());
+  return s;
 }
 
 }  // namespace tt::regress

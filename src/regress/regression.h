@@ -129,4 +129,16 @@ nlohmann::json summaryJson(const Summary& s);
 // Writes DIR/index.html and its images (DIR/img/...), failing cases first. Returns the html path.
 std::string writeReport(const std::string& dir, const Summary& s, const Options& o);
 
+// Where a failing run writes its report under CI=true (or CI=1) when --report is not given.
+constexpr const char* kCiReportDir = "out/regress-report";
+
+struct Outputs {
+  std::string reportDir;  // --report DIR, "" for none
+  std::string json;       // --json FILE, "" for none
+};
+
+// `twintrace regress` once its arguments are parsed: run(), then the JSON and the report asked
+// for (and the CI one), and the --update hint when a case failed or is new.
+Summary runCommand(const Options& o, const Outputs& out, std::FILE* stream);
+
 }  // namespace tt::regress

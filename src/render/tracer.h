@@ -119,11 +119,11 @@ class Tracer {
   // One primary ray: its colour and the object it hit (UINT32_MAX for none).
   Color tracePixel(const Ray& ray, uint32_t& object);
 
-  // Which batches this frame's settings allow for a tile (same rays, same counters, same image
-  // as shading each pixel singly): shadow rays when caching and skip pixels are off, reflection
-  // rays when reflections are on and skip pixels off, the reflected points' shadow rays with
-  // both.
-  // The tracer's own batch, reused tile after tile (its flags set from the settings).
+  // The tracer's own batch, reused tile after tile. Its flags (set from the settings by
+  // batchFor in tracer.cpp) say which batches a tile may use, each giving the same rays,
+  // counters and image as shading each pixel singly: shadow rays when caching and skip pixels
+  // are off, reflection rays when reflections are on and skip pixels off, the reflected points'
+  // shadow rays with both.
   TileBatch& tileBatch() { return batch_; }
   // Surface points of the tile's primary hits, then its shadow and/or reflection batches.
   void traceTile(const Ray* rays, const Hit* hits, const bool* found, int n, TileBatch& batch);

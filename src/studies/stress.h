@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -107,5 +108,11 @@ uint64_t pixelsOverTwoSteps(const Image& a, const Image& b);
 
 std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height);
 std::string formatSceneErrors(const std::vector<SceneError>& rows);
+
+// `twintrace stress` once its arguments are parsed: the study, its tables on `out`, the stress
+// scenes' errors when `scenes`, and the JSON to `json` unless "". True when the config's
+// defaults (intersect.method, offset.method) are the winners.
+bool runStressCommand(const StressOptions& options, bool scenes, const std::string& json,
+                      std::FILE* out);
 
 }  // namespace tt

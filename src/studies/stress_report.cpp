@@ -1,9 +1,13 @@
-// The stress study's totals, winners and tables.
+// The stress study's totals, winners, tables and JSON, and the `twintrace stress` run.
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
+#include "scene/config.h"
 #include "studies/stress.h"
+#include "util/files.h"
 
 namespace tt {
 
@@ -151,6 +155,66 @@ std::string formatSceneErrors(const std::vector<SceneError>& rows) {
     out += fmt("%-16s %-14s %12s %12s\n", r.scene.c_str(), r.backend.c_str(),
                percent(r.vsReference, r.pixels).c_str(), percent(r.vsThesis, r.pixels).c_str());
   return out;
+}
+
+namespace {
+
+nlohmann::json formulaJson(const FormulaResult& f) {
+  return {{"formula", f.formula},          {"rays", f.rays},
+          {"false_hits", f.falseHits},     {"false_misses", f.falseMisses},
+          {"wrong_object", f.wrongObject}, {"ambiguous", f.ambiguous},
+          {"hits", f.hits},                {"t_rel_error_median", f.tErrMedian},
+          {"t_rel_error_p99", f.tErrP99},  {"t_rel_error_max", f.tErrMax}};
+}
+
+nlohmann::json offsetJson(const OffsetResult& o) {
+  return {{"method", o.method}, {"rays", o.rays}, {"self_hits", o.selfHits}, {"lost", o.lost},
+          {"median_offset", o.medianOffset}};
+}
+
+nlohmann::json stressJson(const StressReport& report) {
+  nlohmann::json regimes = nlohmann::json::array();
+  for (const RegimeResult& r : report.regimes) {
+    nlohmann::json j = {{"name", r.name}, {"description", r.description}};
+    j["formulas"] = nlohmann::json::array();
+    for (const FormulaResult& f : r.formulas) j["formulas"].push_back(formulaJson(f));
+    j["offsets"] = nlohmann::json::array();
+    for (const OffsetResult& o : r.offsets) j["offsets"].push_back(offsetJson(o));
+    regimes.push_back(j);
+  }
+  return {{"regimes", regimes},
+          {"primary_rays", report.primaryRays},
+          {"secondary_rays", report.secondaryRays},
+          {"seconds", report.seconds},
+          {"embree_note", report.embreeNote}};
+}
+
+}  // namespace
+
+bool runStressCommand(const StressOptions& options, bool scenes, const std::string& json,
+                      std::FILE* out) {
+  const StressReport report = runStressStudy(options);
+  std::fputs(formatStressReport(report).c_str(), out);
+  if (scenes) {  // issue 12: the stress scenes against the reference and the thesis image
+    std::vector<std::string> paths;
+    for (const char* s : {"stress_far", "stress_floor", "stress_inside", "stress_grazing", "stress_touching"})
+      paths.push_back(util::findDataFile(std::string("scenes/") + s + ".xml"));
+    std::fputs(formatSceneErrors(stressSceneErrors(paths, 160, 120)).c_str(), out);
+  }
+  const Config defaults;
+  const std::string wf = winningFormula(report), wo = winningOffset(report);
+  const std::string df = sphereMethodName(defaults.options().render.sphereMethod),
+                    dofs = offsetMethodName(defaults.options().render.offset);
+  const bool same = wf == df && (wo == dofs || (wo == "pbrt" && dofs == "pbrt"));
+  std::fprintf(out, "defaults: intersect.method=%s, offset.method=%s -> %s\n", df.c_str(),
+               dofs.c_str(), same ? "the defaults win" : "the defaults do NOT win");
+  if (!json.empty()) {
+    nlohmann::json j = stressJson(report);
+    j["winners"] = {{"formula", wf}, {"offset", wo}};
+    j["defaults"] = {{"intersect.method", df}, {"offset.method", dofs}, {"win", same}};
+    util::writeTextAtomically(json, j.dump(2) + "\n");
+  }
+  return same;
 }
 
 }  // namespace tt
