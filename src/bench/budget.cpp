@@ -1,20 +1,14 @@
 #include "bench/budget.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <memory>
-#include <thread>
+#include <cstdio>
 
 #include "core/error.h"
-#include "util/files.h"
 #include "metrics/statistics.h"
-#include "scene/loader.h"
-#include "scene/random_scene.h"
 #include "scene/settings.h"
+#include "util/files.h"
+#include "util/progress.h"
 #include "util/strings.h"
 
 namespace tt::bench {
