@@ -11,12 +11,12 @@
 #include <tuple>
 #include <vector>
 
-#include "backends/table.h"
 #include "backends/common/primary_frame.h"
-#include "scene/random_scene.h"
+#include "backends/table.h"
 #include "render/camera.h"
 #include "render_support.h"
 #include "scene/loader.h"
+#include "scene/random_scene.h"
 
 using namespace tt;
 

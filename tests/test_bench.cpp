@@ -26,8 +26,8 @@
 #include "scene/loader.h"
 #include "scene/presets.h"
 #include "scene/random_scene.h"
-#include "util/files.h"
 #include "support.h"
+#include "util/files.h"
 
 namespace fs = std::filesystem;
 using namespace tt;

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "regress/regression.h"
-#include "studies/stress.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
+#include "studies/stress.h"
 
 namespace tt {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <string>
 
-#include "studies/stress.h"
 #include "core/intersect.h"
 #include "core/offset.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
+#include "studies/stress.h"
 
 namespace tt {
 namespace {

@@ -7,10 +7,10 @@
 #include <string>
 
 #include "regress/regression.h"
-#include "studies/stress.h"
 #include "render/pipeline.h"
 #include "render_support.h"
 #include "scene/loader.h"
+#include "studies/stress.h"
 
 namespace tt {
 namespace {

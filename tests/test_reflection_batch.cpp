@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "render/analysis.h"
-#include "scene/random_scene.h"
-#include "render/renderer.h"
 #include "conformance_support.h"
+#include "render/analysis.h"
+#include "render/renderer.h"
 #include "render_support.h"
 #include "scene/loader.h"
+#include "scene/random_scene.h"
 
 using namespace tt;
 

@@ -14,10 +14,10 @@
 #include <sstream>
 #include <string>
 
-#include "metrics/image_metrics.h"
-#include "regress/regression.h"
 #include "core/error.h"
 #include "core/image.h"
+#include "metrics/image_metrics.h"
+#include "regress/regression.h"
 #include "support.h"
 
 namespace fs = std::filesystem;

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "backends/table.h"
-#include "scene/random_scene.h"
 #include "conformance_support.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
@@ -19,6 +18,7 @@
 #include "render/tracer.h"
 #include "render_support.h"
 #include "scene/loader.h"
+#include "scene/random_scene.h"
 
 using namespace tt;
 

@@ -11,7 +11,6 @@
 #include <string>
 
 #include "backends/table.h"
-#include "studies/stress.h"
 #include "core/error.h"
 #include "core/image.h"
 #include "core/intersect.h"
@@ -21,6 +20,7 @@
 #include "scene/config.h"
 #include "scene/loader.h"
 #include "scene/settings.h"
+#include "studies/stress.h"
 #include "support.h"
 #include "util/strings.h"
 

@@ -15,8 +15,8 @@
 #include <mutex>
 #include <string>
 
-#include "regress/regression.h"
 #include "core/image.h"
+#include "regress/regression.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"

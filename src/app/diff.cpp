@@ -8,8 +8,8 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "metrics/image_metrics.h"
 #include "core/image.h"
+#include "metrics/image_metrics.h"
 
 namespace tt {
 

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "backends/table.h"
-#include "metrics/image_metrics.h"
 #include "core/error.h"
+#include "metrics/image_metrics.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
 #include "scene/image_size.h"
