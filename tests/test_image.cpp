@@ -209,8 +209,19 @@ TEST(ImageModule, WritingAFrameDoesNotLoadOpenImageIO) {
     EXPECT_EQ(libs.find("OpenImageIO"), std::string::npos) << args << "\n" << libs;
   }
   ASSERT_TRUE(fs::exists(png) && fs::exists(exr));
-  // Reading does: diff opens the module (and OpenImageIO under it) on first use.
-  const std::string libs = loadedLibraries("diff " + png + " " + png);
+  // Nor does diff of PNG or EXR files (read natively), with its |A-B| map.
+  for (const std::string& args : {"diff " + png + " " + png, "diff " + exr + " " + exr + " -o " + png}) {
+    const std::string libs = loadedLibraries(args);
+    EXPECT_NE(libs.find("libc.so"), std::string::npos) << args << ": no ld.so list\n" << libs;
+    EXPECT_EQ(libs.find("OpenImageIO"), std::string::npos) << args << "\n" << libs;
+  }
+  // Another format opens the module (and OpenImageIO under it) on first use.
+  const std::string tif = (dir.path() / "a.tif").string();
+  imageio::Pixels p = toPixels(readImage(png), true);
+  for (float& v : p.data) v = std::round(v * 255.0f);
+  std::string error;
+  ASSERT_TRUE(imageio::api().write(tif, p, false, error)) << error;
+  const std::string libs = loadedLibraries("diff " + tif + " " + png);
   EXPECT_NE(libs.find(imageio::kModuleFile), std::string::npos) << libs;
   EXPECT_NE(libs.find("libOpenImageIO"), std::string::npos) << libs;
 }

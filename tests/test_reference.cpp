@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <string>
 
-#include "compare/regression.h"
-#include "compare/stress.h"
+#include "regress/regression.h"
 #include "render/pipeline.h"
 #include "render_support.h"
 #include "scene/loader.h"
+#include "studies/stress.h"
 
 namespace tt {
 namespace {

@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Fails (exit 1) when a file under src/ includes a header of a layer it may not use.
 
-Layers, lowest first: util (string and file helpers: the standard library only), core, scene, backends (the seam: backends/*.h, and backends/common),
-every other folder of backends/ (one backend's internals, e.g. thesis, embree, reference: only
-the backend table in backends/ sees them; backends/sdk is the plugin ABI, plain C), render, compare, check (the backend conformance suite, beside compare), view, app. A layer may include its own headers and those of the layers beneath it; only
-backends/embree includes Embree. Run by every build (target tt_layer_check).
+Layers, lowest first: util (string, file and progress helpers: the standard library only), core,
+scene, backends (the seam: backends/*.h, and backends/common), every other folder of backends/
+(one backend's internals, e.g. thesis, embree, reference: only the backend table in backends/ sees
+them; backends/sdk is the plugin ABI, plain C), render, metrics (image differences, FLIP,
+statistics), then bench, studies, regress and check (the backend conformance suite) (siblings on
+metrics: none includes another), view (metrics and below: not bench), app. A layer may include its
+own headers and those of the layers beneath it; only backends/embree includes Embree. src/micro
+(micro-benchmarks) is not checked. Run by every build (target tt_layer_check).
 Usage: check_layers.py PROJECT_ROOT
 """
 import pathlib
@@ -23,10 +27,13 @@ ALLOWED = {
     "backends/common": SEAM,
     "backends": SEAM,
     "render": SEAM | {"render"},
-    "compare": SEAM | {"render", "compare"},
-    "check": SEAM | {"render", "check"},
-    "view": SEAM | {"render", "compare", "view"},
-    "app": SEAM | {"render", "compare", "check", "view", "app"},
+    "metrics": SEAM | {"render", "metrics"},
+    "bench": SEAM | {"render", "metrics", "bench"},
+    "studies": SEAM | {"render", "metrics", "studies"},
+    "regress": SEAM | {"render", "metrics", "regress"},
+    "check": SEAM | {"render", "metrics", "check"},
+    "view": SEAM | {"render", "metrics", "view"},
+    "app": SEAM | {"render", "metrics", "bench", "studies", "regress", "check", "view", "app"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
@@ -57,7 +64,7 @@ def main():
             continue
         rel = path.relative_to(src).as_posix()
         layer = layer_of(rel)
-        if layer not in ALLOWED:  # src/bench: micro-benchmarks may look at anything
+        if layer not in ALLOWED:  # src/micro: micro-benchmarks may look at anything
             continue
         for no, line in enumerate(path.read_text().splitlines(), 1):
             m = INCLUDE.match(line)

@@ -26,8 +26,10 @@ tt="$prefix/bin/twintrace"
 # The presets and scenes are found too.
 "$tt" bench --list-presets >/dev/null
 "$tt" render "$prefix/share/twintrace/scenes/scene2_config.xml" --width 32 --height 24 --preset lossless -o x.png
-# ... the installed module, not the build tree's.
-opened=$(LD_DEBUG=files "$tt" diff x.png x.png 2>&1 >/dev/null)
+# ... the installed module, not the build tree's, for a format read through OpenImageIO (PNG and
+# EXR are read without it).
+oiiotool x.png -o x.tif
+opened=$(LD_DEBUG=files "$tt" diff x.tif x.tif 2>&1 >/dev/null)
 grep -q "file=$prefix/lib/twintrace/libtwintrace_oiio.so" <<<"$opened" ||
   { echo "test_install: diff did not open $prefix/lib/twintrace/libtwintrace_oiio.so" >&2; exit 1; }
 echo "test_install: ok"

@@ -8,8 +8,9 @@
 
 #include "app/cli.h"
 #include "app/verbs.h"
-#include "compare/bench_metrics.h"
 #include "core/image.h"
+#include "core/image_read.h"
+#include "metrics/image_metrics.h"
 
 namespace tt {
 
@@ -61,11 +62,7 @@ void writeDiffImage(const imageio::Pixels& a, const imageio::Pixels& b, const Di
                     float maxError) {
   if (o.map == "flip") return writeImage(flipMapImage(rgbOf(a), rgbOf(b)), o.output);
   const float gain = o.scale > 0.0f ? o.scale : (maxError > 0.0f ? 1.0f / maxError : 1.0f);
-  imageio::Pixels d;
-  std::string error;
-  if (!imageio::api().absdiffScaled(a, b, gain, d, error))
-    throw std::runtime_error("|A-B|: " + error);
-  writeImage(rgbOf(d), o.output);
+  writeImage(rgbOf(imageio::absdiffScaled(a, b, gain)), o.output);
 }
 
 }  // namespace
@@ -81,10 +78,11 @@ int runDiff(int argc, char** argv) {
   addDiffOptions(app, o);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
   imageio::Pixels a, b;
-  std::string errA, errB;
-  const imageio::Api& io = imageio::api();
-  if (!io.read(o.a, a, errA) || !io.read(o.b, b, errB)) {
-    std::fprintf(stderr, "twintrace diff: cannot read: %s%s\n", errA.c_str(), errB.c_str());
+  try {  // PNG and EXR without OpenImageIO (core/image_read.h): diff starts like render
+    a = imageio::readPixels(o.a);
+    b = imageio::readPixels(o.b);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "twintrace diff: cannot read: %s\n", e.what());
     return kExitBadInput;
   }
   if (a.width != b.width || a.height != b.height) {

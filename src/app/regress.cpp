@@ -1,6 +1,6 @@
 // twintrace regress: render every case of the regression manifest with its backends, compare
 // with its reference image, print one line per case, optionally update references or write an
-// HTML report. The logic lives in render/regression.{h,cpp}.
+// HTML report. The logic lives in src/regress.
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,15 +13,13 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
-#include "compare/bench.h"
-#include "compare/regression.h"
+#include "regress/regression.h"
 #include "util/files.h"
+#include "util/progress.h"
 
 namespace tt {
 
 namespace {
-
-constexpr const char* kCiReportDir = "out/regress-report";
 
 struct RegressFlags {
   std::string root, reportDir, json;
@@ -43,7 +41,7 @@ void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, Swit
                "leave passing ones alone; names each");
   app.add_option("--report", f.reportDir,
                  std::string("write DIR/index.html (new / reference / diff, failing cases first) with its images "
-                             "in DIR/img; with CI=true a failing run always writes one, to ") + kCiReportDir);
+                             "in DIR/img; with CI=true a failing run always writes one, to ") + regress::kCiReportDir);
   app.add_option("--json", f.json, "write every case's outcome as JSON to F");
   switches.add(app, "--threads", "threads.value");
   switches.addSet(app);
@@ -51,11 +49,11 @@ void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, Swit
 }
 
 // --manifest as given; else ROOT/reference/manifest.txt; else the current folder's, the source
-// tree's or the installed one (bench::findDataFile).
+// tree's or the installed one (util::findDataFile).
 std::string manifestPath(const regress::Options& o, const RegressFlags& f, bool manifestGiven) {
   if (manifestGiven) return o.manifest;
   if (!f.root.empty()) return (std::filesystem::path(f.root) / "reference/manifest.txt").string();
-  return bench::findDataFile("reference/manifest.txt");
+  return util::findDataFile("reference/manifest.txt");
 }
 
 std::string selfPath() {
@@ -88,23 +86,10 @@ int runRegress(int argc, char** argv) {
   for (const std::string& b : o.backends) requireBackend("--backend", b);
   o.sets = switches.sets(app);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
-  if (!quiet()) o.progress = bench::stderrProgress("regress", "case").report;
-  const regress::Summary s = regress::run(o, stdout);
-  const char* ci = std::getenv("CI");
-  const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");
-  std::string reportDir = f.reportDir;
-  if (reportDir.empty() && inCi && s.failed > 0) reportDir = kCiReportDir;
-  if (!f.json.empty()) util::writeTextAtomically(f.json, regress::summaryJson(s).dump(2) + "\n");
-  if (!reportDir.empty()) {
-    const std::string page = regress::writeReport(reportDir, s, o);
-    std::error_code ec;
-    std::printf("regress: report file://%s\n", std::filesystem::absolute(page, ec).c_str());
-  }
-  const bool updatable = std::any_of(s.outcomes.begin(), s.outcomes.end(), [](const regress::Outcome& oc) {
-    return oc.status == regress::Status::Fail || oc.status == regress::Status::New;
-  });
-  if (updatable)
-    std::printf("regress: FAILED. If the new images are right: %s --update\n", o.updateCommand.c_str());
+  if (!quiet()) o.progress = util::stderrProgress("regress", "case").report;
+  regress::Outputs out;
+  out.reportDir = f.reportDir, out.json = f.json;
+  const regress::Summary s = regress::runCommand(o, out, stdout);
   return s.failed > 0 || s.cases == 0 ? kExitCheckFailed : kExitOk;
 }
 

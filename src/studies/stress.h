@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct StressReport {
 
 // The regimes, in table order: name and one-line description.
 std::vector<std::pair<std::string, std::string>> stressRegimes();
+// The ray/sphere formulas (not backend names) and the origin-offset methods, in table order.
+inline constexpr const char* kStressFormulas[] = {"naive", "robust", "embree"};  // not a backend name: formulas
+inline constexpr const char* kStressOffsets[] = {"none", "epsilon", "ulp", "pbrt"};
 
 StressReport runStressStudy(const StressOptions& options);
 
@@ -104,5 +108,11 @@ uint64_t pixelsOverTwoSteps(const Image& a, const Image& b);
 
 std::vector<SceneError> stressSceneErrors(const std::vector<std::string>& scenePaths, int width, int height);
 std::string formatSceneErrors(const std::vector<SceneError>& rows);
+
+// `twintrace stress` once its arguments are parsed: the study, its tables on `out`, the stress
+// scenes' errors when `scenes`, and the JSON to `json` unless "". True when the config's
+// defaults (intersect.method, offset.method) are the winners.
+bool runStressCommand(const StressOptions& options, bool scenes, const std::string& json,
+                      std::FILE* out);
 
 }  // namespace tt

@@ -1,9 +1,11 @@
-#include "compare/bench_metrics.h"
+#include "metrics/image_metrics.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "core/image_read.h"
 
 namespace tt {
 
@@ -261,10 +263,7 @@ Image flipMapImage(const Image& reference, const Image& test, double ppd) {
 }
 
 PixelDiff diffPixels(const imageio::Pixels& a, const imageio::Pixels& b, float fail, float warn) {
-  imageio::Comparison r;
-  std::string error;
-  if (!imageio::api().compare(a, b, fail, warn, r, error))
-    throw std::runtime_error("compare: " + error);
+  const imageio::Comparison r = imageio::comparePixels(a, b, fail, warn);  // ImageBufAlgo's, natively
   PixelDiff d;
   d.meanError = r.meanError;
   d.rmsError = r.rmsError;
@@ -294,6 +293,15 @@ ErrorMetrics errorMetrics(const Image& reference, const Image& test, bool withFl
   m.pixelsOver = d.overFail;
   m.flip = withFlip ? meanFlip(reference, test) : std::numeric_limits<double>::quiet_NaN();
   return m;
+}
+
+Image quantize8(const Image& img) {
+  Image q(img.width(), img.height());
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      for (int ch = 0; ch < 3; ++ch)
+        q.at(x, y)[ch] = float(std::lround(std::clamp(img.at(x, y)[ch], 0.0f, 1.0f) * 255.0f)) / 255.0f;
+  return q;
 }
 
 }  // namespace tt
