@@ -14,13 +14,24 @@
 
 namespace tt::testing {
 
+// Not a setting: in a list of switches, renderWith shades each tile's pixels one by one from its
+// batches (Pipeline::setShadeTilesPerPixel), the oracle the tile lanes must match bit for bit.
+inline const std::string kShadeTilesPerPixel = "test: shade tiles per pixel";
+
 inline Image renderWith(const Scene& scene, const std::vector<std::string>& sets, RenderStats& st) {
   Config config;
+  bool perPixel = false;
   for (const std::string& set : sets) {
+    if (set == kShadeTilesPerPixel) {
+      perPixel = true;
+      continue;
+    }
     const auto kv = util::splitKeyValue(set);
     config.set(kv->key, kv->value);
   }
-  return Pipeline(scene, config).render(&st);
+  Pipeline pipeline(scene, config);
+  pipeline.setShadeTilesPerPixel(perPixel);
+  return pipeline.render(&st);
 }
 
 // "a b c" from {"a", "b", "c"}, for messages.

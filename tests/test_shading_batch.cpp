@@ -1,9 +1,11 @@
-// Tile shading in SoA lanes (shading.batch, render/shading.h): the same image, bit for bit, and
-// the same ray counters as shading each pixel of the tile batches singly, for every backend, on
+// Tile shading in SoA lanes (render/shading.h): the same image, bit for bit, and the same ray
+// counters as the oracle that shades each pixel of the tile batches singly (the same backend
+// batch calls: RenderOptions::shadeTilesPerPixel, kept for this test only), for every backend, on
 // the thesis scenes, a point light among spheres (attenuation, range), a scene with a dark light
 // and objects that receive no shadow, a random field, the stress scenes (a precise sphere) under
-// every offset method; and the switch really turns the lane
-// path on (and off where a batch it needs is off).
+// every offset method; and the lane path really runs where every batch that applies is on (and
+// not where one is off). The retired switch shading.batch=0 chose that oracle: slower everywhere
+// measured (issue 21).
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -25,7 +27,7 @@ using namespace tt;
 namespace {
 
 void expectSame(const Scene& scene, const std::string& what, const std::vector<std::string>& sets) {
-  tt::testing::expectSameRender(scene, what, sets, {"shading.batch=0"}, {"shading.batch=1"});
+  tt::testing::expectSameRender(scene, what, sets, {tt::testing::kShadeTilesPerPixel}, {});
 }
 
 const std::vector<std::vector<std::string>> kBackends = tt::testing::allSetStrings();
@@ -245,20 +247,22 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
   EXPECT_GT(shapes, 0);
 }
 
-TEST(ShadingBatch, TheSwitchTurnsTheLanePathOnWhereItsBatchesAreOn) {
+TEST(ShadingBatch, TheLanePathRunsWhereItsBatchesAreOn) {
   const Scene scene = load("scene3.xml");
-  const auto with = [&](const std::vector<std::string>& sets) {
+  const auto with = [&](const std::vector<std::string>& sets, bool perPixel = false) {
     Config c;
     for (const std::string& s : sets) {
       const auto kv = util::splitKeyValue(s);
       c.set(kv->key, kv->value);
     }
-    return lanesOn(Pipeline(scene, c));
+    Pipeline p(scene, c);
+    p.setShadeTilesPerPixel(perPixel);
+    return lanesOn(p);
   };
   EXPECT_TRUE(with({}));
+  EXPECT_FALSE(with({}, true));  // the oracle
   EXPECT_TRUE(with({"shadow.use=0"}));
   EXPECT_TRUE(with({"reflection.depth=0", "reflection.batch=0"}));
-  EXPECT_FALSE(with({"shading.batch=0"}));
   EXPECT_FALSE(with({"shadow.caching=1"}));
   EXPECT_FALSE(with({"shadow.skipnext=1"}));
   EXPECT_FALSE(with({"shadow.batch=0"}));

@@ -44,6 +44,8 @@ class Pipeline {
   void setProfiling(bool on) { settings_.profile = on; }
   // The viewer's time split: time the tiles and batched calls (RenderOptions::timeSplit).
   void setTimeSplit(bool on) { settings_.timeSplit = on; }
+  // Tests only: the tile lanes' oracle (RenderOptions::shadeTilesPerPixel).
+  void setShadeTilesPerPixel(bool on) { settings_.shadeTilesPerPixel = on; }
   const dvec3& origin() const { return origin_; }
   // True when `camera` (file coordinates) has moved so far from origin() that float positions
   // near it lose more than 2^-14 of its view distance |target - eye|: farther than

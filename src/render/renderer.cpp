@@ -135,7 +135,7 @@ static void renderTile(Tracer& tracer, const CameraFrame& cam, const RenderOptio
   TileBatch& batch = tracer.tileBatch();
   if (batch.any()) tracer.traceTile(rays, hits, found, n, batch);
   int i = 0;
-  if (batch.shaded) {  // shading.batch: traceTile shaded every pixel of the tile
+  if (batch.shaded) {  // lanes: traceTile shaded every pixel of the tile
     const Color* colors = batch.lane->color.data();
     if (allFinite(colors, n)) {  // the rows as they are (else pixel by pixel)
       for (int y = y0; y < y1; ++y, i += x1 - x0)

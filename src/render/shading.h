@@ -1,4 +1,4 @@
-// Phong over a tile's points at once (shading.batch): the points in SoA lanes, light by light,
+// Phong over a tile's points at once (Tracer's tile lanes): the points in SoA lanes, light by light,
 // each lane computing Tracer::lightCase and Tracer::lightContribution with the same float
 // operations in the same order (the build has no FMA contraction), so the same colours bit for
 // bit; std::pow stays the scalar libm call, made only for the lanes the scalar path calls it for.

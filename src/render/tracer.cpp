@@ -45,9 +45,11 @@ static TileBatch batchFor(const Scene& scene, const RenderOptions& s) {
               !scene.lights.empty();
   b.reflections = s.reflectionBatch && s.shading && s.reflectionDepth > 0 && !s.skipPixels;
   b.reflectedShadows = s.reflectedShadowBatch && b.shadows && b.reflections;
-  // shading.batch: when every batch that applies is on (no ray of depth 0 or 1's lights traced
-  // one point at a time, where shadow caching's or skip pixels' order would matter).
-  b.lanes = s.shadingBatch && s.shading && s.shadowCache() == 0 && !s.skipPixels &&
+  // Shaded in SoA lanes when every batch that applies is on (no ray of depth 0 or 1's lights
+  // traced one point at a time, where shadow caching's or skip pixels' order would matter), unless
+  // a test asks for the lanes' oracle (RenderOptions::shadeTilesPerPixel, the retired switch
+  // shading.batch=0: slower everywhere measured, issue 21).
+  b.lanes = !s.shadeTilesPerPixel && s.shading && s.shadowCache() == 0 && !s.skipPixels &&
             (b.shadows || !s.shadows || scene.lights.empty()) &&
             (b.reflections || s.reflectionDepth == 0);
   if (b.lanes) {
@@ -450,7 +452,7 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
   stats_.shadowBlocked += blockedCount;
 }
 
-// shading.batch: the whole tile's colours, as shadeTile would shade pixel after pixel (the same
+// The lanes: the whole tile's colours, as shadeTile would shade pixel after pixel (the same
 // rays, counters and floats): the primary points' shadow batch, the reflection batch, the
 // reflected points' shadow rays (batched or one at a time), Phong in lanes for both sets of
 // points, reflections deeper than 1 traced singly.

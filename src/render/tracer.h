@@ -63,7 +63,7 @@ struct ShadowBatch {
   std::vector<int> slot;
   std::vector<Ray> rays;
   Flags blocked;
-  std::vector<int> lane;  // shading.batch (laneShadows): per ray, its light's and lane's state
+  std::vector<int> lane;  // lanes (laneShadows): per ray, its light's and lane's state
 };
 
 // What a tile batch already knows about one point being shaded: its lights' terms and shadow
@@ -78,7 +78,7 @@ struct PointAnswers {
 // The batches of one tile of primary hits (shadow.batch, reflection.batch,
 // reflection.shadowbatch): the surface points, their shadow rays, their reflection rays and
 // hits, and the reflected points' shadow rays. Filled by Tracer::traceTile, read by shadeTile.
-// With `lanes` (shading.batch), traceTile also shades the tile's primary and depth-1 reflected
+// With `lanes` (every batch that applies on), traceTile also shades the tile's primary and depth-1 reflected
 // points in SoA lanes (render/shading.h) and shadeTile reads the pixel's colour.
 struct TileBatch {
   bool shadows = false, reflections = false, reflectedShadows = false, lanes = false;
@@ -90,7 +90,7 @@ struct TileBatch {
   Flags reflFound;
   std::vector<SurfacePoint> reflSp;
   ShadowBatch reflShadow;
-  // shading.batch: the points in lanes, their lights' terms, the reflected points' colours and
+  // lanes: the points in lanes, their lights' terms, the reflected points' colours and
   // per pixel its colour; `shaded` says whether this tile used them.
   struct Lanes {
     ShadePoints points, reflPoints;

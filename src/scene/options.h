@@ -45,7 +45,6 @@ struct RenderOptions {
   bool shadowBatch = true;          // primary hits' shadow rays per tile through occludedMany
   bool reflectionBatch = true;      // primary hits' reflection rays per tile through intersectMany
   bool reflectedShadowBatch = false;  // with both: the reflected hits' shadow rays through occludedMany
-  bool shadingBatch = true;         // with every batch that applies: Phong of a tile in SoA lanes
   bool showExtents = false;         // §6.1: draw the projective extents
   bool analysis = true;             // skip work the scene cannot show
   bool eyeRelative = true;          // build on the scene minus the eye, in double
@@ -59,6 +58,10 @@ struct RenderOptions {
   // reflection seconds: the viewer's split); on with profile too. Off, a frame reads no clock
   // per tile and those seconds stay 0.
   bool timeSplit = false;
+  // Tests only, the oracle of the tile lanes: shade a tile's pixels one by one from its shadow
+  // and reflection batches (the same backend calls as the lanes). The retired switch
+  // shading.batch=0: slower everywhere measured (issue 21).
+  bool shadeTilesPerPixel = false;
 
   // Occluders remembered per light, 0 when shadow caching is off.
   int shadowCache() const { return shadowCaching ? shadowCacheSize : 0; }

@@ -149,10 +149,6 @@ std::vector<Setting> makeRegistry() {
       flag("sampling.show", "0", "leave filled pixels black to show the sample dots", K::Image,
            atSampling(&SamplingOptions::show)),
       flag("shading.use", "1", "1: Phong shading, 0: flat material colour", K::Image, at(&O::render, &R::shading)),
-      flag("shading.batch", "1",
-           "with the shadow and reflection batches that apply: Phong of a tile's primary and "
-           "first reflected points in SoA lanes",
-           K::Lossless, at(&O::render, &R::shadingBatch)),
       flag("shadow.use", "1", "hard shadows", K::Image, at(&O::render, &R::shadows)),
       flag("shadow.caching", "0", "test the last occluder per light first (§4.1.2)", K::Lossless,
            at(&O::render, &R::shadowCaching)),
@@ -176,7 +172,7 @@ std::vector<Setting> makeRegistry() {
            at(&O::render, &R::reflectionBatch)),
       flag("reflection.shadowbatch", "0",
            "with shadow.batch and reflection.batch: the reflected hits' shadow rays as one more "
-           "batch (measured no faster on scene 3: off)",
+           "batch (faster on scenes 1-3 with BVH packets, slower at 1e5 spheres: off)",
            K::Lossless, at(&O::render, &R::reflectedShadowBatch)),
       needing(kCapFrameData, flag("projectionextents.value", "0", "projective extents (§6.1)", K::Lossless,
                                   at(&O::frame, &F::extents))),
