@@ -8,6 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#ifndef TT_DATA_SUBDIR  // set by CMake (the install layout); the fuzzers build without it
+#define TT_DATA_SUBDIR "share/twintrace"
+#endif
+
 namespace tt::util {
 
 namespace fs = std::filesystem;

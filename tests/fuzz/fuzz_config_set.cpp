@@ -43,11 +43,9 @@ void checkInvariants(const tt::Config& config) {
         break;
       case tt::SettingType::Int:
       case tt::SettingType::Float: {
-        const double d = config.number(s.key);
+        const double d = std::strtod(v.c_str(), nullptr);
         if (!std::isfinite(d) || d < s.lo || d > s.hi) std::abort();
-        if (s.type == tt::SettingType::Int &&
-            (d != std::floor(d) || static_cast<double>(config.integer(s.key)) != d))
-          std::abort();
+        if (s.type == tt::SettingType::Int && d != std::floor(d)) std::abort();
         break;
       }
       case tt::SettingType::Choice:
@@ -58,7 +56,12 @@ void checkInvariants(const tt::Config& config) {
         break;
     }
   }
-  if (config.target() == 0) std::abort();
+  // The typed options agree with the texts (the registry stored each value in its field).
+  const tt::Options& o = config.options();
+  if (o.render.width != std::stoi(config.str("resolution.width"))) std::abort();
+  if (o.render.shadows != (config.str("shadow.use") == "1")) std::abort();
+  if (std::string(tt::structureName(o.structure.type)) != config.str("hierarchy.type")) std::abort();
+  if (o.backend != config.str("backend.name")) std::abort();
 }
 
 }  // namespace
