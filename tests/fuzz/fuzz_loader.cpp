@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     tt::Config config;
     tt::parseConfig(xml, "fuzz.xml", config, quiet);
-    (void)config.integer("resolution.width");  // limits are checked on set: reading is defined
+    if (config.options().render.width < 1) std::abort();  // limits are checked on set
   } catch (const tt::InputError&) {
   }
   return 0;
