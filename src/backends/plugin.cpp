@@ -31,12 +31,14 @@ float hostHitSphere(const void* host, uint32_t index, const tt_ray* ray, float t
 // and asks the plugin about the spheres.
 class PluginBackend final : public Backend {
  public:
-  PluginBackend(const Scene& scene, const Options& options, const tt_backend_api& api, const std::string& file)
+  PluginBackend(const Scene& scene, const Options& options, const tt_backend_api& api,
+                const std::string& file)
       : prims_(scene, options), api_(api), file_(file) {
     spheres_.reserve(prims_.spheres.size());
     for (size_t i = 0; i < prims_.spheres.size(); ++i) {
       const SphereData& s = prims_.spheres[i];
-      spheres_.push_back(tt_sphere{{s.center.x, s.center.y, s.center.z}, s.radius, prims_.casts[i]});
+      spheres_.push_back(
+          tt_sphere{{s.center.x, s.center.y, s.center.z}, s.radius, prims_.casts[i]});
     }
     scene_ = tt_scene{spheres_.data(), uint32_t(spheres_.size()), hostHitSphere, &prims_};
     char error[512] = {0};
@@ -45,11 +47,13 @@ class PluginBackend final : public Backend {
     } catch (const std::exception& e) {
       throw InputError(file_ + ": backend '" + api_.name + "' failed to build: " + e.what());
     } catch (...) {
-      throw InputError(file_ + ": backend '" + api_.name + "' failed to build (an unknown exception)");
+      throw InputError(file_ + ": backend '" + api_.name +
+                       "' failed to build (an unknown exception)");
     }
     if (!handle_)
-      throw InputError(file_ + ": backend '" + api_.name + "' failed to build: " +
-                       (error[0] ? std::string(error, strnlen(error, sizeof error)) : "no reason given"));
+      throw InputError(
+          file_ + ": backend '" + api_.name + "' failed to build: " +
+          (error[0] ? std::string(error, strnlen(error, sizeof error)) : "no reason given"));
   }
   ~PluginBackend() override {
     if (handle_ && api_.destroy) api_.destroy(handle_);
@@ -57,14 +61,16 @@ class PluginBackend final : public Backend {
   std::string name() const override { return api_.name; }
 
   bool intersect(const Ray& ray, Hit& hit, TraceCounters* counters) const override {
-    return prims_.closestPlanesFirst(ray, hit, counters, [&](const Ray& cut, Hit& best, TraceCounters&) {
-      const tt_ray r = toPlugin(cut);
-      tt_hit h{kInf, UINT32_MAX};
-      if (!api_.intersect(handle_, &r, &h) || !valid(h, cut)) return false;
-      best.t = h.t;
-      best.object = h.sphere;
-      return true;
-    });
+    return prims_.closestPlanesFirst(ray, hit, counters,
+                                     [&](const Ray& cut, Hit& best, TraceCounters&) {
+                                       const tt_ray r = toPlugin(cut);
+                                       tt_hit h{kInf, UINT32_MAX};
+                                       if (!api_.intersect(handle_, &r, &h) || !valid(h, cut))
+                                         return false;
+                                       best.t = h.t;
+                                       best.object = h.sphere;
+                                       return true;
+                                     });
   }
   bool occluded(const Ray& ray, TraceCounters* counters) const override {
     if (prims_.occludedByPlanes(ray, counters)) return true;
@@ -77,7 +83,8 @@ class PluginBackend final : public Backend {
     std::vector<uint8_t> b(static_cast<size_t>(n), 0);
     for (int i = 0; i < n; ++i) r[size_t(i)] = toPlugin(rays[i]);
     api_.occluded_many(handle_, r.data(), b.data(), uint32_t(n));
-    for (int i = 0; i < n; ++i) blocked[i] = b[size_t(i)] != 0 || prims_.occludedByPlanes(rays[i], counters);
+    for (int i = 0; i < n; ++i)
+      blocked[i] = b[size_t(i)] != 0 || prims_.occludedByPlanes(rays[i], counters);
   }
 
  private:
@@ -103,7 +110,8 @@ std::string pluginFile(std::string_view name) {
     const std::string dir = dirs.substr(start, colon - start);
     start = colon + 1;
     if (dir.empty()) continue;
-    for (const std::string& file : {"libtwintrace_backend_" + std::string(name) + ".so", std::string(name) + ".so"}) {
+    for (const std::string& file :
+         {"libtwintrace_backend_" + std::string(name) + ".so", std::string(name) + ".so"}) {
       const std::filesystem::path p = std::filesystem::path(dir) / file;
       std::error_code ec;
       if (std::filesystem::is_regular_file(p, ec)) return p.string();
@@ -127,11 +135,13 @@ const tt_backend_api& loadApi(const std::string& file) {
   }
   if (!api) throw InputError(file + ": " TT_PLUGIN_ENTRY "() returned no backend");
   if (api->abi != TT_PLUGIN_ABI)
-    throw InputError(file + ": built for plugin ABI " + std::to_string(api->abi) + ", this twintrace loads ABI " +
-                     std::to_string(TT_PLUGIN_ABI) + ": rebuild it against this twintrace's include/twintrace");
+    throw InputError(file + ": built for plugin ABI " + std::to_string(api->abi) +
+                     ", this twintrace loads ABI " + std::to_string(TT_PLUGIN_ABI) +
+                     ": rebuild it against this twintrace's include/twintrace");
   if (api->struct_size < sizeof(tt_backend_api))
-    throw InputError(file + ": its tt_backend_api is " + std::to_string(api->struct_size) + " bytes, ABI " +
-                     std::to_string(TT_PLUGIN_ABI) + " has " + std::to_string(sizeof(tt_backend_api)));
+    throw InputError(file + ": its tt_backend_api is " + std::to_string(api->struct_size) +
+                     " bytes, ABI " + std::to_string(TT_PLUGIN_ABI) + " has " +
+                     std::to_string(sizeof(tt_backend_api)));
   if (!api->name || !*api->name || !api->create || !api->intersect || !api->occluded)
     throw InputError(file + ": the plugin declares no name, create, intersect or occluded");
   return *api;

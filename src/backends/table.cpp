@@ -14,8 +14,8 @@ namespace tt {
 
 namespace {
 
-constexpr Structure kAllStructures[] = {Structure::None,    Structure::Scene,  Structure::Spheres,
-                                        Structure::Aabb,    Structure::Octree, Structure::Bvh};
+constexpr Structure kAllStructures[] = {Structure::None, Structure::Scene,  Structure::Spheres,
+                                        Structure::Aabb, Structure::Octree, Structure::Bvh};
 const std::vector<std::string> kEmbreeReads = {"embree.quality", "embree.flags", "embree.packet",
                                                "embree.shadowpacket"};
 
@@ -26,7 +26,8 @@ std::vector<BackendEntry> makeTable() {
   const std::vector<Structure> all(std::begin(kAllStructures), std::end(kAllStructures));
   return {
       {.name = "thesis",
-       .help = "the hand-written tracer: the thesis's structures (hierarchy.type) and per-frame data",
+       .help =
+           "the hand-written tracer: the thesis's structures (hierarchy.type) and per-frame data",
        .capabilities = kCapPackets | kCapFrameData | kCapSphereFormula | kCapStructures,
        .structures = all,
        .bytesPerSphere = 300,
@@ -97,7 +98,9 @@ const BackendEntry& findBackend(std::string_view name) {
                    ", plugin:PATH.so, or a plugin's name in $TWINTRACE_PLUGIN_PATH)");
 }
 
-const BackendEntry& defaultBackend() { return builtinBackends().front(); }
+const BackendEntry& defaultBackend() {
+  return builtinBackends().front();
+}
 
 const BackendEntry& referenceBackend() {
   for (const BackendEntry& e : builtinBackends())
@@ -111,7 +114,9 @@ std::vector<std::string> defaultPair() {
   return names;
 }
 
-std::string backendName(const Options& options) { return findBackend(options.backend).name; }
+std::string backendName(const Options& options) {
+  return findBackend(options.backend).name;
+}
 
 const std::vector<std::string>& backendNames() {
   static const std::vector<std::string> names = [] {
@@ -129,14 +134,17 @@ std::vector<std::string> floatBackendNames() {
   return out;
 }
 
-std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene, const Config& config) {
+std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene,
+                                     const Config& config) {
   return buildBackend(findBackend(name), scene, config.options());
 }
 
-std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene, const Options& options) {
-  const uint64_t n = scene.spheres.size(), needed = n * entry.bytesPerSphere, headroom = util::memoryHeadroom();
-  const std::string what = "out of memory building " + entry.name + " for " + std::to_string(n) + " spheres (about " +
-                           util::megabytes(needed) + " needed, ";
+std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene,
+                                      const Options& options) {
+  const uint64_t n = scene.spheres.size(), needed = n * entry.bytesPerSphere,
+                 headroom = util::memoryHeadroom();
+  const std::string what = "out of memory building " + entry.name + " for " + std::to_string(n) +
+                           " spheres (about " + util::megabytes(needed) + " needed, ";
   if (needed > headroom) throw InputError(what + util::megabytes(headroom) + " available)");
   try {
     return entry.make(scene, options);

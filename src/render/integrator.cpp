@@ -9,8 +9,9 @@ namespace {
 class WhittedIntegrator final : public Integrator {
  public:
   const char* name() const override { return "whitted"; }
-  Image render(const Scene& scene, const Camera& camera, const Backend& backend, const RenderOptions& options,
-               RenderStats* stats, const FrameControl* control) const override {
+  Image render(const Scene& scene, const Camera& camera, const Backend& backend,
+               const RenderOptions& options, RenderStats* stats,
+               const FrameControl* control) const override {
     return tt::render(scene, camera, backend, options, stats, control);
   }
 };
@@ -18,8 +19,9 @@ class WhittedIntegrator final : public Integrator {
 class ReferenceIntegrator final : public Integrator {
  public:
   const char* name() const override { return "reference"; }  // not a backend name
-  Image render(const Scene& scene, const Camera& camera, const Backend&, const RenderOptions& options,
-               RenderStats* stats, const FrameControl*) const override {
+  Image render(const Scene& scene, const Camera& camera, const Backend&,
+               const RenderOptions& options, RenderStats* stats,
+               const FrameControl*) const override {
     return renderReference(scene, camera, options, stats);
   }
 };
@@ -32,7 +34,8 @@ IntegratorType integratorFor(IntegratorType type, const BackendEntry& backend) {
 }
 
 std::unique_ptr<Integrator> makeIntegrator(IntegratorType type, const BackendEntry& backend) {
-  if (integratorFor(type, backend) == IntegratorType::Reference) return std::make_unique<ReferenceIntegrator>();
+  if (integratorFor(type, backend) == IntegratorType::Reference)
+    return std::make_unique<ReferenceIntegrator>();
   return std::make_unique<WhittedIntegrator>();
 }
 

@@ -1,6 +1,5 @@
 #include "scene/config.h"
 
-
 #include "core/error.h"
 #include "util/strings.h"
 
@@ -27,7 +26,9 @@ bool Config::assign(const std::string& assignment, const std::string& where) {
   return true;
 }
 
-bool Config::has(const std::string& key) const { return findSetting(key) != nullptr; }
+bool Config::has(const std::string& key) const {
+  return findSetting(key) != nullptr;
+}
 
 const std::string& Config::str(const std::string& key) const {
   auto it = values_.find(key);
@@ -46,7 +47,9 @@ const std::string& Config::origin(const std::string& key) const {
   return it == origins_.end() ? none : it->second;
 }
 
-void Config::setBackend(const std::string& name, const std::string& where) { set("backend.name", name, where); }
+void Config::setBackend(const std::string& name, const std::string& where) {
+  set("backend.name", name, where);
+}
 
 void Config::setResolution(int width, int height, const std::string& where) {
   set("resolution.width", std::to_string(width), where);
@@ -57,7 +60,9 @@ void Config::setThreads(int threads, const std::string& where) {
   set("threads.value", std::to_string(threads), where);
 }
 
-void Config::setStructure(Structure s, const std::string& where) { set("hierarchy.type", structureName(s), where); }
+void Config::setStructure(Structure s, const std::string& where) {
+  set("hierarchy.type", structureName(s), where);
+}
 
 void Config::setFrustumCulling(bool on, const std::string& where) {
   set("viewfrustumculling.use", on ? "1" : "0", where);
