@@ -139,13 +139,25 @@ std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene,
   return buildBackend(findBackend(name), scene, config.options());
 }
 
+namespace {
+
+std::string outOfMemory(const BackendEntry& entry, uint64_t spheres) {
+  return "out of memory building " + entry.name + " for " + std::to_string(spheres) +
+         " spheres (about " + util::megabytes(spheres * entry.bytesPerSphere) + " needed, ";
+}
+
+}  // namespace
+
+void requireMemoryFor(const BackendEntry& entry, uint64_t spheres) {
+  const uint64_t headroom = util::memoryHeadroom();
+  if (spheres * entry.bytesPerSphere > headroom)
+    throw InputError(outOfMemory(entry, spheres) + util::megabytes(headroom) + " available)");
+}
+
 std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene,
                                       const Options& options) {
-  const uint64_t n = scene.spheres.size(), needed = n * entry.bytesPerSphere,
-                 headroom = util::memoryHeadroom();
-  const std::string what = "out of memory building " + entry.name + " for " + std::to_string(n) +
-                           " spheres (about " + util::megabytes(needed) + " needed, ";
-  if (needed > headroom) throw InputError(what + util::megabytes(headroom) + " available)");
+  requireMemoryFor(entry, scene.spheres.size());
+  const std::string what = outOfMemory(entry, scene.spheres.size());
   try {
     return entry.make(scene, options);
   } catch (const std::bad_alloc&) {

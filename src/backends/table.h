@@ -64,6 +64,8 @@ std::unique_ptr<Backend> makeBackend(std::string_view name, const Scene& scene, 
 // process may still take, and naming the sizes when an allocation fails: InputError "out of
 // memory building <backend> for N spheres (about X MB needed, Y MB available)".
 std::unique_ptr<Backend> buildBackend(const BackendEntry& entry, const Scene& scene, const Options& options);
+// The same refusal before a scene of `spheres` is even made (bench --scale generates its scenes).
+void requireMemoryFor(const BackendEntry& entry, uint64_t spheres);
 
 // Whether setting `s` means something for `entry` building `structure`.
 bool settingApplies(const Setting& s, const BackendEntry& entry, Structure structure);

@@ -36,6 +36,7 @@ ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string
   p.n = n;
   p.backend = backend;
   p.startRssMb = vmKb("VmRSS") / 1024.0;
+  requireMemoryFor(findBackend(backend), uint64_t(n));  // the estimate includes the scene
   const Scene scene = makeRandomScene(n, lights, seed);
   std::vector<Cell> cells(1);
   cells[0].label = std::to_string(n) + " spheres " + backend;
