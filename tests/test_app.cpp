@@ -1,5 +1,6 @@
 // The command line as a user runs it: render, diff and their exit codes and files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -289,8 +290,10 @@ TEST(App, AFullDiskIsNamedAndLeavesNoFile) {
   TempDir d("app_full");
   const std::string tiny = d / "tiny";
   fs::create_directories(tiny);
-  if (tt::testing::runShell("mount -t tmpfs -o size=16k tmpfs " + tiny).code != 0)
-    GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  // Root (as on the developers' and CI's machines) must be able to mount it: only others skip.
+  const bool mounted = tt::testing::runShell("mount -t tmpfs -o size=16k tmpfs " + tiny).code == 0;
+  if (!mounted && geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  ASSERT_TRUE(mounted) << "root could not mount a tmpfs at " << tiny;
   for (const char* ext : {"png", "exr"}) {
     const std::string out = tiny + "/x." + ext;
     const tt::testing::CmdResult r = run("render " + kScenes + "scene3.xml --width 640 --height 480 -o " + out);

@@ -8,7 +8,6 @@ namespace {
 
 class WhittedIntegrator final : public Integrator {
  public:
-  const char* name() const override { return "whitted"; }
   Image render(const Scene& scene, const Camera& camera, const Backend& backend,
                const RenderOptions& options, RenderStats* stats,
                const FrameControl* control) const override {
@@ -18,7 +17,6 @@ class WhittedIntegrator final : public Integrator {
 
 class ReferenceIntegrator final : public Integrator {
  public:
-  const char* name() const override { return "reference"; }  // not a backend name
   Image render(const Scene& scene, const Camera& camera, const Backend&,
                const RenderOptions& options, RenderStats* stats,
                const FrameControl*) const override {

@@ -16,7 +16,6 @@ namespace tt {
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  virtual const char* name() const = 0;
   // One frame of `scene` from `camera`. Reference ignores `control` (it renders whole frames).
   virtual Image render(const Scene& scene, const Camera& camera, const Backend& backend,
                        const RenderOptions& options, RenderStats* stats,
