@@ -92,6 +92,19 @@ TEST(Settings, TargetsNameTheStructure) {
   EXPECT_EQ(describeAppliesTo(*findSetting("shadow.use")), "every backend");
 }
 
+// An integer given in another spelling is stored as digits, so the text and the typed field agree
+// (the fuzzer's finding: "1e3" was kept as text while the field held 1000).
+TEST(Settings, AnIntegerInAnotherSpellingIsStoredAsDigits) {
+  Config c;
+  c.set("resolution.width", "1e3");
+  EXPECT_EQ(c.str("resolution.width"), "1000");
+  EXPECT_EQ(c.options().render.width, 1000);
+  c.set("resolution.width", "320.0");
+  EXPECT_TRUE(c.isDefault("resolution.width"));
+  c.set("sampling.threshold", "2.5e-1");
+  EXPECT_EQ(c.str("sampling.threshold"), "2.5e-1");  // a float keeps its text
+}
+
 // Every setting lands in its typed field when it is set (the registry's bindings).
 TEST(Settings, EverySetValueReachesItsTypedField) {
   Config c;

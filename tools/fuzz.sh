@@ -31,6 +31,7 @@ for t in "${TARGETS[@]}"; do
   esac
   bin="$OUT/fuzz_$t"
   work="$OUT/$t"
+  rm -rf "$work/artifacts"  # a finding of an earlier run is in the corpus already
   mkdir -p "$work/corpus" "$work/artifacts"
   cp -n "$seeds"/* "$work/corpus/" 2>/dev/null || true
   if [ ! -x "$bin" ] || [ -n "$(find src/util src/scene src/core "tests/fuzz/fuzz_$t.cpp" -newer "$bin" -print -quit)" ]; then

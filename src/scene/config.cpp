@@ -14,9 +14,10 @@ Config::Config() {
 
 void Config::set(const std::string& key, const std::string& value, const std::string& where) {
   const Setting& s = checkSetting(key, value, where);
-  values_[key] = value;
+  const std::string text = canonicalValue(s, value);
+  values_[key] = text;
   origins_[key] = where;
-  if (s.store) s.store(options_, value);
+  if (s.store) s.store(options_, text);
 }
 
 bool Config::assign(const std::string& assignment, const std::string& where) {

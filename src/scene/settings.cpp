@@ -322,6 +322,12 @@ const Setting* findSetting(const std::string& key) {
   return nullptr;
 }
 
+std::string canonicalValue(const Setting& s, const std::string& value) {
+  double v = 0.0;
+  if (s.type != T::Int || !parseNumber(value, v)) return value;
+  return std::to_string(static_cast<long long>(v));
+}
+
 const Setting& checkSetting(const std::string& key, const std::string& value, const std::string& where) {
   const Setting* s = findSetting(key);
   if (!s) throw InputError(where + ": unknown setting '" + key + "' (see 'twintrace render --list-settings')");

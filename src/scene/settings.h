@@ -67,6 +67,9 @@ const Setting* findSetting(const std::string& key);
 // Throws InputError("<where>: ...") when the key is unknown or the value is not of its type,
 // out of its range or not one of its choices.
 const Setting& checkSetting(const std::string& key, const std::string& value, const std::string& where);
+// The one spelling a Config stores for a checked value: an integer as digits ("1e3" -> "1000"),
+// anything else as given.
+std::string canonicalValue(const Setting& s, const std::string& value);
 
 // A check a higher layer adds to a text setting: why `value` is refused, "" when it is taken. The
 // backend table checks backend.name with it (so a config file's bad backend names its line).
