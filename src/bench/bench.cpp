@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "metrics/statistics.h"
 #include "render/pipeline.h"
+#include "util/files.h"
 #include "util/strings.h"
 
 namespace tt::bench {
@@ -106,6 +107,13 @@ std::vector<Result> runBench(const BenchPlan& plan, const util::Progress* progre
     }
   }
   return results;
+}
+
+std::vector<std::string> thesisScenePaths() {
+  std::vector<std::string> paths;
+  for (const char* s : {"scenes/scene1_config.xml", "scenes/scene2_config.xml", "scenes/scene3_config.xml"})
+    paths.push_back(util::findDataFile(s));
+  return paths;
 }
 
 }  // namespace tt::bench

@@ -62,4 +62,8 @@ void writeCsv(const std::vector<Result>& results, const std::string& path);
 // Writes the images as DIR/<scene>_<backend>_<preset>.png.
 void writeReport(const BenchPlan& plan, std::vector<Result>& results, const std::string& dir);
 
+// The thesis's scenes 1-3 (their config files), found with util::findDataFile: what bench and
+// bench --budget run when no scene is named.
+std::vector<std::string> thesisScenePaths();
+
 }  // namespace tt::bench

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "backends/table.h"
 #include "bench/bench_json.h"
 #include "core/error.h"
 #include "scene/loader.h"
@@ -68,6 +69,94 @@ void runThesisCommand(const ThesisOptions& t, const std::string& tablesFile,
                "median of %d runs after %d warm-up\n",
                tablesFile.c_str(), t.runs, t.warmup);
   runThesisTables(tables, presets, t, out, progress);
+}
+
+namespace {
+
+// "none" first, then the presets --presets names (all whose switches exist by default).
+std::vector<const Preset*> selectPresets(const std::vector<std::string>& names,
+                                         const std::vector<Preset>& presets,
+                                         const std::string& presetsPath) {
+  const Preset* none = findPreset(presets, "none");
+  if (!none) throw InputError(presetsPath + ": no preset 'none' (the lossless reference)");
+  std::vector<const Preset*> out = {none};
+  if (names.empty() || (names.size() == 1 && names[0] == "all")) {
+    for (const Preset& p : presets) {
+      if (&p == none) continue;
+      if (!p.error.empty()) {
+        std::fprintf(stderr, "bench: skipping preset '%s': %s\n", p.name.c_str(), p.error.c_str());
+        continue;
+      }
+      out.push_back(&p);
+    }
+    return out;
+  }
+  for (const std::string& n : names) {
+    const Preset* p = findPreset(presets, n);
+    if (!p) throw InputError(presetsPath + ": no preset '" + n + "'");  // the CLI checked the names
+    if (!p->error.empty()) throw InputError(p->error);
+    if (p != none) out.push_back(p);
+  }
+  return out;
+}
+
+int runPlan(BenchCommand& c, const std::vector<Preset>& presets, const std::string& presetsPath,
+            const util::Progress* progress, std::FILE* out) {
+  BenchOutputs& o = c.outputs;
+  if (!o.baselinePath.empty()) o.baseline = readBaseline(o.baselinePath);
+  BenchPlan plan;
+  plan.runs = c.runs;
+  plan.warmup = c.warmup;
+  plan.flip = c.flip;
+  plan.orbit = c.orbit;
+  plan.backends = c.backends;
+  plan.presets = selectPresets(c.presetNames, presets, presetsPath);
+  if (c.scenes.empty()) c.scenes = thesisScenePaths();
+  for (const std::string& path : c.scenes) plan.scenes.push_back(loadBenchScene(path, c.sets));
+  return runBenchPlan(plan, o, progress, out);
+}
+
+// The child side of --scale: one point, one line.
+void runScaleChild(const BenchCommand& c, std::FILE* out) {
+  Config config;
+  for (const std::string& s : c.sets) config.assign(s, "--set");
+  const ScalePoint p = measureScalePoint(c.scalePoint, c.scale.lights, c.scale.seed, c.backends.at(0),
+                                         config, c.runs, c.warmup);
+  std::fprintf(out, "%s\n", scalePointLine(p).c_str());
+}
+
+void runScaleCommand(BenchCommand& c, std::FILE* out) {
+  ScaleRequest q = c.scale;
+  q.backends = c.backends, q.sets = c.sets, q.report = c.outputs.report;
+  q.runs = c.runsGiven ? c.runs : 3, q.warmup = c.warmupGiven ? c.warmup : 1;
+  runScale(q, out);
+}
+
+int runBudget(BenchCommand& c) {
+  BudgetRequest& q = c.budget;
+  q.scenes = c.scenes, q.backends = c.backends, q.sets = c.sets, q.presetsFile = c.presetsFile;
+  q.json = c.outputs.json, q.report = c.outputs.report, q.flip = c.flip;
+  q.runs = c.runsGiven ? c.runs : -1, q.warmup = c.warmupGiven ? c.warmup : -1;
+  return runBudgetCommand(q);
+}
+
+}  // namespace
+
+int runBenchCommand(BenchCommand& c, const util::Progress* progress, std::FILE* out) {
+  if (!c.budget.budgets.empty()) return runBudget(c);
+  if (c.backends.empty())
+    c.backends = c.thesis ? std::vector<std::string>{defaultBackend().name} : floatBackendNames();
+  if (c.scalePoint >= 0) return runScaleChild(c, out), 0;
+  if (!c.scale.sizes.empty()) return runScaleCommand(c, out), 0;
+  const std::string presetsPath = util::findDataFile(c.presetsFile);
+  const std::vector<Preset> presets = loadPresets(presetsPath);
+  if (c.listPresets) return printPresets(presets, out), 0;
+  if (!c.thesis) return runPlan(c, presets, presetsPath, progress, out);
+  ThesisOptions t;
+  t.tables = c.tables, t.backends = c.backends, t.commonSets = c.sets;
+  t.runs = c.runs, t.warmup = c.warmup;
+  runThesisCommand(t, c.tablesFile, presets, progress, out);
+  return 0;
 }
 
 }  // namespace tt::bench

@@ -10,6 +10,8 @@
 
 #include "bench/bench.h"
 #include "bench/bench_thesis.h"
+#include "bench/budget.h"
+#include "bench/scale.h"
 #include "scene/presets.h"
 #include "util/progress.h"
 
@@ -33,6 +35,25 @@ struct BenchOutputs {
 // Returns the number of cases slower than the baseline (0 without one).
 int runBenchPlan(const BenchPlan& plan, const BenchOutputs& outputs, const util::Progress* progress,
                  std::FILE* out);
+
+// Everything `twintrace bench` was asked, parsed and checked by src/app/bench.cpp.
+struct BenchCommand {
+  std::vector<std::string> scenes;    // "": the thesis scenes 1-3
+  std::vector<std::string> backends;  // "": every float backend (the default one with --thesis)
+  std::vector<std::string> presetNames, sets, tables;
+  std::string presetsFile = "tools/presets.txt", tablesFile = "tools/thesis_tables.txt";
+  BenchOutputs outputs;
+  int runs = 15, warmup = 2;
+  bool runsGiven = false, warmupGiven = false;  // --scale and --budget have defaults of their own
+  bool flip = true, orbit = false, thesis = false, listPresets = false;
+  ScaleRequest scale;     // --scale (scale.sizes empty: not asked)
+  int scalePoint = -1;    // >= 0: the child side of --scale
+  BudgetRequest budget;   // --budget (budget.budgets empty: not asked)
+};
+
+// Runs the mode `command` asks for, printing to `out` (progress lines to `progress`, may be
+// null). Returns the number of cases slower than --baseline (0 without one).
+int runBenchCommand(BenchCommand& command, const util::Progress* progress, std::FILE* out);
 
 // bench --list-presets: one line per preset, its switches, and why it cannot run if it cannot.
 void printPresets(const std::vector<Preset>& presets, std::FILE* out);

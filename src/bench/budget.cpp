@@ -259,9 +259,7 @@ int runBudgetCommand(const BudgetRequest& q) {
   o.flip = q.flip;
   o.command = q.command;
   o.thesisScenes = q.scenes;
-  if (o.thesisScenes.empty())
-    for (const char* s : {"scenes/scene1_config.xml", "scenes/scene2_config.xml", "scenes/scene3_config.xml"})
-      o.thesisScenes.push_back(util::findDataFile(s));
+  if (o.thesisScenes.empty()) o.thesisScenes = thesisScenePaths();
   const std::vector<Preset> presets = loadPresets(util::findDataFile(q.presetsFile));
   const util::Progress progress = util::stderrProgress("budget");
   const BudgetRun run = runBudget(o, presets, &progress);
