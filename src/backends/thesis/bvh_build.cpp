@@ -3,120 +3,22 @@
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
-#include <thread>
 #include <type_traits>
 
-#ifndef TT_TSAN
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/task_arena.h>
-#include <tbb/task_group.h>
-#endif
-
 #include "backends/common/simd.h"
+#include "backends/thesis/build_parallel.h"
+#include "backends/thesis/bvh_binary.h"
 #include "core/bounds.h"
 
 namespace tt::bvh {
 
 namespace {
 
-// A binary node. Plain floats, not an Aabb (whose members start empty): `new BNode[2n]` then
-// writes nothing, where the Aabbs' initialisation was a serial pass over 2n nodes (88 MB at 1M
-// spheres) before the build. Every field is set by the builder.
-struct BNode {
-  float lo[3], hi[3];
-  uint32_t start, count;  // leaf when count > 0: range of the index array
-  uint32_t left;          // inner: the children are left and left + 1 (node indices)
-  uint32_t n4;            // inner: the Node4s its collapse makes (see Collapser), 0 for a leaf
-  float area;             // inner: the box's halfArea() (the collapse compares the children's)
-  void setBox(const Aabb& b) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = b.lo[a];
-      hi[a] = b.hi[a];
-    }
-  }
-};
-
 constexpr int kBins = 16;
 constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
 constexpr uint32_t kParallelBinning = 1u << 17;    // nodes this big bin their spheres in parallel
-constexpr uint32_t kGrain = 1u << 14;              // spheres per task of a parallel loop
 constexpr uint32_t kParallelPartition = 1u << 17;  // nodes this big partition in parallel
-constexpr uint32_t kParallelCollapse = 1024;       // collapsed subtrees this big (Node4s) fork
-
-// The build's parallelism, as render/parallel.h does it: TBB, and in the ThreadSanitizer build
-// (TT_TSAN; Debian's libtbb is not built with TSan) std::thread for the top forks and plain loops
-// otherwise. Every result is the same on any thread count: loops write disjoint ranges, and
-// reductions are min/max and integer sums.
-template <class Fn>
-void parallelRange(uint32_t begin, uint32_t end, Fn fn) {
-#ifdef TT_TSAN
-  fn(begin, end);
-#else
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(begin, end, kGrain),
-                    [&](const tbb::blocked_range<uint32_t>& r) { fn(r.begin(), r.end()); });
-#endif
-}
-
-// fn(i) for i in [0, n), each on any thread.
-template <class Fn>
-void parallelEach(uint32_t n, Fn fn) {
-#ifdef TT_TSAN
-  for (uint32_t i = 0; i < n; ++i) fn(i);
-#else
-  tbb::parallel_for(uint32_t(0), n, fn);
-#endif
-}
-
-// fn(i0, i1, acc) over chunks of kGrain from `init`, the chunks' results merged in chunk order:
-// the same result on any thread count even where merging is not associative (signed zeros and
-// NaNs under min/max).
-template <class T, class Fn, class Merge>
-T reduceChunks(uint32_t begin, uint32_t end, const T& init, Fn fn, Merge merge) {
-  const uint32_t chunks = (end - begin + kGrain - 1) / kGrain;
-  std::vector<T> part(chunks, init);
-  parallelEach(chunks, [&](uint32_t c) {
-    fn(begin + c * kGrain, std::min(end, begin + (c + 1) * kGrain), part[c]);
-  });
-  T acc = init;
-  for (const T& p : part) merge(acc, p);
-  return acc;
-}
-
-// a() and b() at once; `depth` (of the node that forks) bounds the threads of the TSan build.
-template <class A, class B>
-void fork(int depth, A a, B b) {
-#ifdef TT_TSAN
-  if (depth < 3) {
-    std::thread t(a);
-    b();
-    t.join();
-    return;
-  }
-  a();
-  b();
-#else
-  (void)depth;
-  tbb::task_group tg;
-  tg.run(a);
-  b();
-  tg.wait();
-#endif
-}
-
-// The build's big arrays are Arrays of n records left unset (each is written in parallel before it
-// is read). (Advising them as transparent huge pages, as Embree's allocator does, made the
-// 1M-sphere build 5-10% faster in most runs but up to 6x slower in some on this virtual machine,
-// the kernel clearing fresh 2 MB pages: dropped.)
-template <class T>
-Array<T> unsetArray(size_t n) {
-  static_assert(std::is_trivially_default_constructible_v<T>);
-  Array<T> a;
-  a.resize(n);
-  return a;
-}
 
 // A box as two 4-lane vectors (x, y, z, unused): the build's min/max run on SSE.
 struct Box4 {
@@ -204,32 +106,6 @@ struct PrimRef {
   }
 };
 
-// The children a binary node's Node4 gets: its two, then the inner child with the largest surface
-// opened (replaced by its first child, its second appended) until there are four or only leaves.
-// A root that is a leaf is its own one child. Returns the number of children.
-int kidsOf(const BNode* bin, uint32_t b, uint32_t kids[4]) {
-  if (bin[b].count > 0) {
-    kids[0] = b;
-    return 1;
-  }
-  int nk = 0;
-  kids[nk++] = bin[b].left;
-  kids[nk++] = bin[b].left + 1;
-  while (nk < 4) {
-    int best = -1;
-    float bestArea = -1.0f;
-    for (int i = 0; i < nk; ++i)
-      if (bin[kids[i]].count == 0 && bin[kids[i]].area > bestArea) {
-        best = i;
-        bestArea = bin[kids[i]].area;
-      }
-    if (best < 0) break;
-    const uint32_t open = kids[best];
-    kids[best] = bin[open].left;
-    kids[nk++] = bin[open].left + 1;
-  }
-  return nk;
-}
 
 class Builder {
  public:
@@ -616,75 +492,8 @@ class Builder {
   SideBoxes bounds_;      // the root's box (left) and centroid box (right)
 };
 
-// The 4-wide nodes, in the depth-first order (a node, then its children's subtrees in turn) of
-// a sequential collapse: the binary nodes' Node4 counts (n4) place every subtree before it is
-// made, so subtrees are made in parallel.
-class Collapser {
- public:
-  Collapser(const BNode* bin, Node4* out) : bin_(bin), out_(out) {}
-
-  struct Result {
-    int depth = 0;      // Node4 levels, this one included
-    size_t leaves = 0;  // leaf codes below
-  };
-
-  // Makes the Node4 of binary node b at out[self] and its subtrees after it; `level` counts
-  // the forks above (it bounds the TSan build's threads).
-  Result collapse(uint32_t b, uint32_t self, int level) const {
-    uint32_t kids[4];
-    const int nk = kidsOf(bin_, b, kids);
-    uint32_t codes[4];
-    Result r;
-    uint32_t next = self + 1;
-    for (int i = 0; i < nk; ++i) {
-      const BNode& k = bin_[kids[i]];
-      if (k.count > 0) {
-        codes[i] = leafCode(k.start, k.count);
-        ++r.leaves;
-      } else {
-        codes[i] = next;
-        next += k.n4;
-      }
-    }
-    Node4& n = out_[self];
-    for (int i = 0; i < 4; ++i) {
-      for (int a = 0; a < 3; ++a) {  // an empty child: lo = +inf, hi = -inf
-        n.b[a][i] = i < nk ? bin_[kids[i]].lo[a] : kInf;
-        n.b[3 + a][i] = i < nk ? bin_[kids[i]].hi[a] : -kInf;
-      }
-      n.child[i] = i < nk ? codes[i] : kEmpty;
-    }
-    Result below[4];
-    auto kid = [&](int i) {
-      if (!isLeaf(codes[i])) below[i] = collapse(kids[i], codes[i], level + 1);
-    };
-    if (next - self >= kParallelCollapse && nk > 1) {
-      fork(
-          level,
-          [&] {
-            for (int i = 0; i < nk / 2; ++i) kid(i);
-          },
-          [&] {
-            for (int i = nk / 2; i < nk; ++i) kid(i);
-          });
-    } else {
-      for (int i = 0; i < nk; ++i) kid(i);
-    }
-    int deepest = 0;
-    for (int i = 0; i < nk; ++i) {
-      deepest = std::max(deepest, below[i].depth);
-      r.leaves += below[i].leaves;
-    }
-    r.depth = 1 + deepest;
-    return r;
-  }
-
- private:
-  const BNode* bin_;
-  Node4* out_;
-};
-
 }  // namespace
+
 
 template <class T>
 static void gatherAll(const Array<uint32_t>& order, const T* in, T* out) {
@@ -712,8 +521,7 @@ Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
   const Array<BNode> bin = builder.build();
   const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
   tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
-  Collapser c(bin.data(), tree.nodes.data());
-  const Collapser::Result r = c.collapse(0, 0, 0);
+  const CollapseResult r = collapse(bin.data(), tree.nodes.data());
   tree.depth = r.depth;
   tree.leaves = r.leaves;
   return tree;
