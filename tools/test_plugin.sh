@@ -2,7 +2,8 @@
 # The plugin SDK as a stranger uses it: installs a build to a temporary prefix, builds
 # examples/grid_backend as a separate CMake project against it (find_package(twintrace)), and
 # runs the installed twintrace with the plugin: check-backend passes, render equals the built-in
-# backend's image bit for bit, regress passes. Then the planted bug (-DGRID_PLANTED_BUG=ON) must
+# backend's image bit for bit, regress passes, and bench, bench --scale, bench --budget and
+# view --compare take it. Then the planted bug (-DGRID_PLANTED_BUG=ON) must
 # fail check-backend with a differing ray, and broken plugins (no entry point, another ABI, a
 # create that fails, a constructor that throws) must end in exit 4 naming the file, never a crash.
 #   tools/test_plugin.sh BUILD_DIR
@@ -47,6 +48,13 @@ tail -1 regress.txt
 TWINTRACE_PLUGIN_PATH="$tmp/grid" "$tt" render "$scene" --backend grid --width 32 --height 24 -o byname.png
 "$tt" bench "$scene" --backends "plugin:$grid" --presets none --runs 1 --warmup 0 --no-flip --width 32 --height 24 -q >bench.txt
 "$tt" bench --scale 200 --backends "plugin:$grid" --runs 1 --warmup 0 -q >scale.txt
+"$tt" bench --budget 1000 "$prefix/share/twintrace/scenes/scene3_config.xml" --backends "plugin:$grid" \
+  --resolutions 32x24 --spheres 100 --runs 1 --warmup 0 --no-flip -q --json budget.json >budget.txt
+grep -q 'libtwintrace_backend_grid.so' budget.json || fail "bench --budget measured no grid"
+# view --compare with the plugin as A: what it shows as A is the built-in's image, bit for bit.
+"$tt" view "$scene" --backend "plugin:$grid" --compare thesis --headless --frames 2 --view a \
+  --screenshot view_a.png >/dev/null
+cmp -s view_a.png thesis.png || fail "view --compare's grid image differs from the default backend's"
 
 # The planted bug: the DDA skips a cell; check-backend must fail and show a differing ray.
 build_grid "$tmp/grid_bug" -DGRID_PLANTED_BUG=ON

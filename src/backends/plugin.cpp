@@ -77,6 +77,33 @@ class PluginBackend final : public Backend {
     const tt_ray r = toPlugin(ray);
     return api_.occluded(handle_, &r) != 0;
   }
+  // The planes cut each ray first (as intersect does), then the plugin answers the batch.
+  void intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
+                     TraceCounters* counters) const override {
+    if (!api_.intersect_many || n <= 0) return Backend::intersectMany(rays, hits, found, n, batch, counters);
+    std::vector<Hit> planes(static_cast<size_t>(n));
+    std::vector<tt_ray> cut(static_cast<size_t>(n));
+    std::vector<tt_hit> h(static_cast<size_t>(n), tt_hit{kInf, UINT32_MAX});
+    std::vector<uint8_t> f(static_cast<size_t>(n), 0);
+    std::vector<uint8_t> onPlane(static_cast<size_t>(n), 0);
+    for (int i = 0; i < n; ++i) {
+      Ray r = rays[i];
+      planes[size_t(i)].t = r.tMax;
+      onPlane[size_t(i)] = prims_.intersectPlanes(r, planes[size_t(i)], counters);
+      if (onPlane[size_t(i)]) r.tMax = std::nextafter(planes[size_t(i)].t, kInf);
+      cut[size_t(i)] = toPlugin(r);
+    }
+    api_.intersect_many(handle_, cut.data(), h.data(), f.data(), uint32_t(n));
+    for (int i = 0; i < n; ++i) {
+      const size_t k = size_t(i);
+      Ray r = rays[i];
+      r.tMax = cut[k].tmax;
+      const bool sphere = f[k] && valid(h[k], r);
+      if (sphere) hits[i] = Hit{h[k].t, h[k].sphere};
+      else if (onPlane[k]) hits[i] = planes[k];
+      found[i] = sphere || onPlane[k];
+    }
+  }
   void occludedMany(const Ray* rays, bool* blocked, int n, TraceCounters* counters) const override {
     if (!api_.occluded_many || n <= 0) return Backend::occludedMany(rays, blocked, n, counters);
     std::vector<tt_ray> r(static_cast<size_t>(n));

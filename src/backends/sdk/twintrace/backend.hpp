@@ -6,6 +6,7 @@
 //     explicit Grid(const tt_scene& scene) : Backend(scene) { ... }   // may throw
 //     bool intersect(const tt_ray& ray, tt_hit& hit) const override { ... }
 //     bool occluded(const tt_ray& ray) const override { ... }
+//     // optional: intersectMany / occludedMany for batches (default: one ray at a time)
 //   };
 //   TWINTRACE_BACKEND(Grid, "grid", "a uniform grid walked by 3D-DDA")
 //
@@ -33,6 +34,14 @@ class Backend {
   virtual bool intersect(const tt_ray& ray, tt_hit& hit) const = 0;
   // Any shadow-casting sphere hit with ray.tmin < t < ray.tmax.
   virtual bool occluded(const tt_ray& ray) const = 0;
+  // n rays at once (the host's tiles and shadow batches), the same answers as one at a time:
+  // override them to trace packets or streams.
+  virtual void intersectMany(const tt_ray* rays, tt_hit* hits, uint8_t* found, uint32_t n) const {
+    for (uint32_t i = 0; i < n; ++i) found[i] = intersect(rays[i], hits[i]) ? 1 : 0;
+  }
+  virtual void occludedMany(const tt_ray* rays, uint8_t* blocked, uint32_t n) const {
+    for (uint32_t i = 0; i < n; ++i) blocked[i] = occluded(rays[i]) ? 1 : 0;
+  }
 
   uint32_t sphereCount() const { return scene_.sphere_count; }
   const tt_sphere& sphere(uint32_t i) const { return scene_.spheres[i]; }
@@ -72,6 +81,13 @@ struct Exports {
   static int occluded(const void* b, const tt_ray* ray) noexcept {
     return static_cast<const Backend*>(b)->occluded(*ray) ? 1 : 0;
   }
+  static void intersectMany(const void* b, const tt_ray* rays, tt_hit* hits, uint8_t* found,
+                            uint32_t n) noexcept {
+    static_cast<const Backend*>(b)->intersectMany(rays, hits, found, n);
+  }
+  static void occludedMany(const void* b, const tt_ray* rays, uint8_t* blocked, uint32_t n) noexcept {
+    static_cast<const Backend*>(b)->occludedMany(rays, blocked, n);
+  }
   static tt_backend_api api(const char* name, const char* help) {
     return tt_backend_api{TT_PLUGIN_ABI,
                           sizeof(tt_backend_api),
@@ -82,8 +98,8 @@ struct Exports {
                           destroy,
                           intersect,
                           occluded,
-                          nullptr,
-                          nullptr};
+                          intersectMany,
+                          occludedMany};
   }
 };
 
