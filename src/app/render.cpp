@@ -13,25 +13,6 @@
 
 namespace tt {
 
-// --preset NAME from tools/presets.txt, or auto: the fastest lossless preset for this scene.
-static void applyNamedPreset(Job& job, const std::string& name) {
-  const auto presets = loadPresets(util::findDataFile("tools/presets.txt"));
-  if (name != "auto") {
-    const Preset* p = findPreset(presets, name);
-    if (!p) throw UsageError("unknown preset '" + name + "' (see twintrace bench --list-presets)");
-    applyPreset(job.config, *p);
-    return;
-  }
-  const util::Progress progress = util::stderrProgress("preset auto");
-  const AutoPick pick =
-      pickFastestLossless(job.scene, job.config, presets, 3, quiet() ? nullptr : &progress);
-  if (!pick.preset) throw UsageError("--preset auto: no lossless preset could run");
-  std::printf("auto:");
-  for (const auto& [n, ms] : pick.medians) std::printf(" %s %.2f ms;", n.c_str(), ms);
-  std::printf("\nauto: picked '%s'\n", pick.preset->name.c_str());
-  applyPreset(job.config, *pick.preset);
-}
-
 namespace {
 
 struct RenderArgs : RenderRequest {
@@ -86,7 +67,13 @@ int runRender(int argc, char** argv) {
   if (o.output.empty()) throw UsageError("no output file given (-o OUT.png)");
   Job job = loadJob(o.input);
   for (const std::string& s : switches.sets(app)) applySet(job.config, s);
-  if (!o.preset.empty()) applyNamedPreset(job, o.preset);
+  if (!o.preset.empty()) {
+    const auto presets = loadPresets(util::findDataFile("tools/presets.txt"));
+    if (o.preset != "auto" && !findPreset(presets, o.preset))
+      throw UsageError("unknown preset '" + o.preset + "' (see twintrace bench --list-presets)");
+    const util::Progress progress = util::stderrProgress("preset auto");
+    applyNamedPreset(job.scene, job.config, presets, o.preset, quiet() ? nullptr : &progress, stdout);
+  }
   o.quiet = quiet();
   if (const uint64_t bad = renderFrames(job.scene, job.config, o)) {
     std::fprintf(stderr, "error: %llu pixels were NaN/Inf (written black)\n", (unsigned long long)bad);

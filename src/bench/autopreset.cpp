@@ -1,4 +1,5 @@
 #include "bench/autopreset.h"
+#include "core/error.h"
 #include "metrics/statistics.h"
 
 namespace tt {
@@ -27,6 +28,22 @@ AutoPick pickFastestLossless(const Scene& scene, const Config& config,
     if (!pick.preset || m < best) pick.preset = used[i], best = m;
   }
   return pick;
+}
+
+void applyNamedPreset(const Scene& scene, Config& config, const std::vector<Preset>& presets,
+                      const std::string& name, const util::Progress* progress, std::FILE* out) {
+  if (name != "auto") {
+    const Preset* p = findPreset(presets, name);
+    if (!p) throw InputError("unknown preset '" + name + "' (see twintrace bench --list-presets)");
+    applyPreset(config, *p);
+    return;
+  }
+  const AutoPick pick = pickFastestLossless(scene, config, presets, 3, progress);
+  if (!pick.preset) throw InputError("--preset auto: no lossless preset could run");
+  std::fprintf(out, "auto:");
+  for (const auto& [n, ms] : pick.medians) std::fprintf(out, " %s %.2f ms;", n.c_str(), ms);
+  std::fprintf(out, "\nauto: picked '%s'\n", pick.preset->name.c_str());
+  applyPreset(config, *pick.preset);
 }
 
 }  // namespace tt

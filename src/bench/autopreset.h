@@ -2,6 +2,7 @@
 // frames and keep the fastest. All candidates give the baseline image, so the pick is free.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,11 @@ struct AutoPick {
 AutoPick pickFastestLossless(const Scene& scene, const Config& config,
                              const std::vector<Preset>& presets, int runs = 3,
                              const util::Progress* progress = nullptr);
+
+// render --preset NAME: applies preset `name` of `presets` to `config`, or with "auto" the
+// fastest lossless one for `scene`, printing the candidates' medians and the pick to `out`.
+// Throws InputError for a name that is not a preset, or when no lossless preset could run.
+void applyNamedPreset(const Scene& scene, Config& config, const std::vector<Preset>& presets,
+                      const std::string& name, const util::Progress* progress, std::FILE* out);
 
 }  // namespace tt
