@@ -11,6 +11,7 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "build_info.h"
+#include "util/interrupt.h"
 
 namespace {
 
@@ -39,9 +40,20 @@ std::string versionText() {
          TT_BUILD_TYPE + ", " + TT_COMPILER + "\nisa " + isa + "\nflags " + TT_CXX_FLAGS;
 }
 
+// A run that a signal stopped exits 128 + the signal, whatever it returned.
+int interruptedExit(const Verb& v, int rc) {
+  const int sig = tt::util::interruptSignal();
+  if (!sig) return rc;
+  std::fprintf(stderr, "twintrace %s: %s: stopped\n", v.name, tt::util::signalName(sig).c_str());
+  return 128 + sig;
+}
+
 int runVerb(const Verb& v, int argc, char** argv) {
+  if (std::strcmp(v.name, "view") != 0) tt::util::catchInterrupts();  // the window quits as windows do
   try {
-    return v.run(argc, argv);
+    return interruptedExit(v, v.run(argc, argv));
+  } catch (const tt::util::Interrupted&) {
+    return interruptedExit(v, 0);
   } catch (const tt::UsageError& e) {
     std::fprintf(stderr, "twintrace %s: %s (see twintrace %s --help)\n", v.name, e.what(), v.name);
     return tt::kExitUsage;

@@ -7,6 +7,7 @@
 #include "metrics/statistics.h"
 #include "render/pipeline.h"
 #include "util/files.h"
+#include "util/interrupt.h"
 #include "util/strings.h"
 
 namespace tt::bench {
@@ -38,9 +39,26 @@ std::vector<std::string> notApplicableKeys(const Preset& preset, const Config& c
   return keys;
 }
 
+static void addSceneResults(const BenchPlan& plan, const BenchScene& bs, const util::Progress* progress,
+                            std::vector<Result>& results);
+
 std::vector<Result> runBench(const BenchPlan& plan, const util::Progress* progress) {
   std::vector<Result> results;
   for (const BenchScene& bs : plan.scenes) {
+    try {
+      addSceneResults(plan, bs, progress, results);
+    } catch (const util::Interrupted&) {
+      break;  // the scenes measured to the end are kept (bench_json marks the run partial)
+    }
+  }
+  return results;
+}
+
+// One scene's cells: every backend x preset, measured interleaved, each against the scene's
+// lossless reference and the truth.
+static void addSceneResults(const BenchPlan& plan, const BenchScene& bs, const util::Progress* progress,
+                            std::vector<Result>& results) {
+  {
     std::vector<Cell> cells;
     std::vector<std::pair<std::string, const Preset*>> keys;
     for (const std::string& b : plan.backends)
@@ -106,7 +124,6 @@ std::vector<Result> runBench(const BenchPlan& plan, const util::Progress* progre
       results.push_back(std::move(r));
     }
   }
-  return results;
 }
 
 std::vector<std::string> thesisScenePaths() {

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "scene/loader.h"
 #include "util/files.h"
+#include "util/interrupt.h"
 
 namespace tt::bench {
 
@@ -38,6 +39,9 @@ int runBenchPlan(const BenchPlan& plan, const BenchOutputs& o, const util::Progr
                  std::FILE* out) {
   std::vector<Result> results = runBench(plan, progress);
   printTable(plan, results, out);
+  if (util::interrupted())
+    std::fprintf(out, "PARTIAL RUN: %s stopped it; the scenes above were measured to the end\n",
+                 util::signalName(util::interruptSignal()).c_str());
   if (!o.json.empty()) writeJson(plan, results, o.json);
   if (!o.csv.empty()) writeCsv(results, o.csv);
   if (!o.report.empty()) {

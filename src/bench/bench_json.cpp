@@ -12,6 +12,7 @@
 #include "build_info.h"
 #include "core/error.h"
 #include "metrics/statistics.h"
+#include "util/interrupt.h"
 
 namespace tt::bench {
 
@@ -117,6 +118,13 @@ json runContext() {
           {"march", TT_MARCH}};
 }
 
+// null for a whole run; "interrupted by SIGINT: the scenes measured to the end" for one a signal
+// stopped (runBench keeps the scenes it finished).
+json partialReason() {
+  if (!util::interrupted()) return nullptr;
+  return util::signalName(util::interruptSignal()) + " stopped the run: only the scenes measured to the end";
+}
+
 json benchJson(const BenchPlan& plan, const std::vector<Result>& results) {
   const Config& c = plan.scenes.front().config;
   json rs = json::array();
@@ -131,6 +139,7 @@ json benchJson(const BenchPlan& plan, const std::vector<Result>& results) {
           {"threads", c.options().render.threads},
           {"error_reference", "backend " + defaultBackend().name + ", preset none"},
           {"truth_reference", "backend " + referenceBackend().name + " (double precision)"},
+          {"partial", partialReason()},  // null, or why the run stopped before its end
           {"results", rs}};
 }
 

@@ -17,6 +17,7 @@
 #include "scene/loader.h"
 #include "scene/random_scene.h"
 #include "scene/settings.h"
+#include "util/interrupt.h"
 #include "util/strings.h"
 
 namespace tt::bench {
@@ -52,8 +53,8 @@ struct Context {
 
   double farMs() const { return o.farFactor * o.budgetsMs.back(); }
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start).count(); }
-  void checkTime() const {
-    if (deadlineS > 0 && elapsed() > deadlineS) throw OutOfTime{};
+  void checkTime() const {  // --max-minutes, or a signal (util/interrupt.h): the run stops
+    if ((deadlineS > 0 && elapsed() > deadlineS) || util::interrupted()) throw OutOfTime{};
   }
   void tick() {
     ++frames;
@@ -64,10 +65,18 @@ struct Context {
   }
 };
 
-double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
+// Why a run stopped early: the signal that arrived, else --max-minutes.
+std::string stopCause() {
+  return util::interrupted() ? util::signalName(util::interruptSignal()) : std::string("--max-minutes");
+}
+
+double frameMs(Context& ctx, const Pipeline& p, const Camera& camera, Image* keep) {
   ctx.checkTime();
   RenderStats st;
-  Image img = p.render(&st);
+  FrameControl control;
+  control.cancel = util::interruptFlag();  // a signal stops the frame at its next tile
+  Image img = p.render(camera, &st, control);
+  ctx.checkTime();  // before the frame, cut short by a signal, counts
   if (keep && keep->width() == 0) *keep = std::move(img);
   ctx.tick();
   return st.seconds * 1e3;
@@ -95,7 +104,7 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
   }
   for (size_t i = 0; i < n; ++i) {
     if (!live[i]) continue;
-    const double probe = frameMs(ctx, *live[i], &b.images[i]);
+    const double probe = frameMs(ctx, *live[i], scene.camera, &b.images[i]);
     if (probe <= ctx.farMs()) continue;
     b.timings[i] = timingOf({probe}, b.timings[i].buildMs);
     b.timings[i].skipped = "one frame took " + msText(probe) + ", far over budget: not timed further";
@@ -106,7 +115,7 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
   for (int round = 0; round < warm + ctx.o.runs; ++round)
     for (size_t i = 0; i < n; ++i)
       if (live[i]) {
-        const double t = frameMs(ctx, *live[i], nullptr);
+        const double t = frameMs(ctx, *live[i], scene.camera, nullptr);
         if (round >= warm) ms[i].push_back(t);
       }
   for (size_t i = 0; i < n; ++i)
@@ -476,13 +485,15 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
             stopped = true;
           }
         }
-        if (stopped) allAnswers(cell, ctx.o, Fit::NotMeasured, "stopped by --max-minutes");
+        if (stopped) allAnswers(cell, ctx.o, Fit::NotMeasured, "stopped by " + stopCause());
         run.cells.push_back(std::move(cell));
         ++ctx.cellsDone;
       }
       if (images.haveErrors) run.errors.push_back(images.errors);
     }
-  if (stopped) run.complete = false, run.stopReason = "--max-minutes reached";
+  if (stopped)
+    run.complete = false,
+    run.stopReason = util::interrupted() ? stopCause() + " stopped the run" : "--max-minutes reached";
 }
 
 }  // namespace

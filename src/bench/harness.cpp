@@ -7,9 +7,9 @@
 #include "core/error.h"
 #include "render/camera.h"
 #include "render/pipeline.h"
+#include "util/interrupt.h"
 
 namespace tt::bench {
-
 
 void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const util::Progress* progress,
                     bool orbit) {
@@ -34,7 +34,10 @@ void runInterleaved(std::vector<Cell>& cells, int runs, int warmup, const util::
       Cell& c = cells[i];
       RenderStats st;
       const float angle = orbit ? 6.28318531f * float(std::max(0, round - warmup)) / float(runs) : 0.0f;
-      Image img = live[i]->render(orbitCamera(c.scene->camera, angle), &st);
+      FrameControl control;
+      control.cancel = util::interruptFlag();  // Ctrl-C: the frame stops at its next tile
+      Image img = live[i]->render(orbitCamera(c.scene->camera, angle), &st, control);
+      util::checkInterrupt();
       if (round == 0) c.image = std::move(img);
       if (round >= warmup) {
         c.ms.push_back(st.seconds * 1e3);

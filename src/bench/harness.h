@@ -28,6 +28,7 @@ struct Cell {
 
 // Renders every cell `warmup` times, then `runs` rounds of one frame per cell in order
 // (A B C A B C ...). A cell whose setup throws InputError keeps the message and is skipped.
+// A signal (util/interrupt.h) stops the frame in flight and throws util::Interrupted.
 // With `orbit`, timed run i sees the scene's camera turned by 2 pi i / runs about its target
 // (orbitCamera): the moving-camera case, every per-frame optimization recomputed each frame. The
 // warm-up frames and the kept image use the scene's camera.

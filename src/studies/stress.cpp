@@ -27,6 +27,7 @@
 #include "render/camera.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
+#include "util/interrupt.h"
 
 namespace tt {
 
@@ -479,11 +480,16 @@ StressReport runStressStudy(const StressOptions& options) {
         Rng g(options.seed * 0x9E3779B97F4A7C15ull + regimeIndex * 1000003ull + c);
         Batch b;
         for (uint64_t k = c * kBatchesPerChunk; k < std::min(batches, (c + 1) * kBatchesPerChunk); ++k) {
+          if (util::interrupted()) return;  // the regime is dropped below
           regime.make(g, b);
           runBatch(parts[c], b, g, probe);
         }
       });
     });
+    if (util::interrupted()) {  // keep the regimes measured to the end
+      report.stoppedBy = util::signalName(util::interruptSignal());
+      break;
+    }
     Acc total;
     for (Acc& a : parts) total.merge(a);
     RegimeResult rr;

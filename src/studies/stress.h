@@ -61,6 +61,7 @@ struct StressReport {
   uint64_t primaryRays = 0, secondaryRays = 0;
   double seconds = 0.0;
   std::string embreeNote;  // why Embree's formula is missing, if it is
+  std::string stoppedBy;   // the signal that stopped the study (its regimes are those finished)
 };
 
 // The regimes, in table order: name and one-line description.

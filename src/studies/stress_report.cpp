@@ -186,7 +186,8 @@ nlohmann::json stressJson(const StressReport& report) {
           {"primary_rays", report.primaryRays},
           {"secondary_rays", report.secondaryRays},
           {"seconds", report.seconds},
-          {"embree_note", report.embreeNote}};
+          {"embree_note", report.embreeNote},
+          {"partial", report.stoppedBy.empty() ? nlohmann::json() : nlohmann::json(report.stoppedBy + " stopped the study")}};
 }
 
 }  // namespace
@@ -195,7 +196,8 @@ bool runStressCommand(const StressOptions& options, bool scenes, const std::stri
                       std::FILE* out) {
   const StressReport report = runStressStudy(options);
   std::fputs(formatStressReport(report).c_str(), out);
-  if (scenes) {  // issue 12: the stress scenes against the reference and the thesis image
+  if (!report.stoppedBy.empty()) std::fprintf(out, "PARTIAL: %s stopped the study\n", report.stoppedBy.c_str());
+  if (scenes && report.stoppedBy.empty()) {  // issue 12: the stress scenes against the reference and the thesis image
     std::vector<std::string> paths;
     for (const char* s : {"stress_far", "stress_floor", "stress_inside", "stress_grazing", "stress_touching"})
       paths.push_back(util::findDataFile(std::string("scenes/") + s + ".xml"));

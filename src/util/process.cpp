@@ -1,5 +1,7 @@
 #include "util/process.h"
 
+#include <signal.h>
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,6 +9,8 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+
+#include "util/interrupt.h"
 
 extern char** environ;
 
@@ -31,13 +35,17 @@ pid_t spawnWithPipe(const std::vector<std::string>& argv, const int pipeFds[2]) 
   return pid;
 }
 
-std::string readAll(int fd) {
+// The child's stdout to its end. A signal caught meanwhile (util/interrupt.h) is passed on to
+// the child once, so it stops too.
+std::string readAll(int fd, pid_t pid) {
   std::string out;
   char buf[4096];
+  bool passedOn = false;
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     if (n > 0) out.append(buf, size_t(n));
     else if (n == 0 || errno != EINTR) break;
+    if (interrupted() && !passedOn) ::kill(pid, interruptSignal()), passedOn = true;
   }
   return out;
 }
@@ -66,7 +74,7 @@ ChildOutput runChild(const std::vector<std::string>& argv) {
   }
   ::close(fds[1]);
   ChildOutput child;
-  child.out = readAll(fds[0]);
+  child.out = readAll(fds[0], pid);
   ::close(fds[0]);
   child.exitCode = waitFor(pid);
   return child;
