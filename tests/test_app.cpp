@@ -303,3 +303,63 @@ TEST(App, AFullDiskIsNamedAndLeavesNoFile) {
   }
   tt::testing::runShell("umount " + tiny);
 }
+
+namespace {
+
+// Starts `twintrace ARGS` in the background (stdout to OUT, stderr to ERR), waits until its
+// stderr shows `ready` (a progress line: work is under way), sends `signal`, and returns its
+// exit code. Polls; nothing here depends on how fast the machine is.
+int interruptAfter(const std::string& args, const std::string& ready, const char* signal, const std::string& out,
+                   const std::string& err) {
+  const std::string script = err + ".sh";
+  std::ofstream(script) << TT_BINARY << " " << args << " >" << out << " 2>" << err << " & pid=$!\n"
+                        << "until grep -q '" << ready << "' " << err << " || ! kill -0 $pid 2>/dev/null; do sleep 0.05; done\n"
+                        << "kill -" << signal << " $pid\nwait $pid\necho rc=$?\n";
+  const tt::testing::CmdResult r = tt::testing::runShell("bash " + script);
+  const size_t at = r.out.rfind("rc=");
+  return at == std::string::npos ? -1 : std::stoi(r.out.substr(at + 3));
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+}  // namespace
+
+// Ctrl-C in the middle of a bench: it stops, writes its JSON marked partial, says so, exits 130,
+// and leaves no temporary file beside the JSON.
+TEST(App, SigintStopsABenchWhichWritesWhatItMeasured) {
+  TempDir d("app_sigint");
+  const std::string json = d / "b.json";
+  const int rc = interruptAfter("bench " + kScenes + "scene1.xml " + kScenes + "scene2.xml --presets none,fast "
+                                "--runs 10000 --warmup 0 --no-flip --width 32 --height 24 --json " + json,
+                                "\\[bench\\]", "INT", d / "out.txt", d / "err.txt");
+  EXPECT_EQ(rc, 130);
+  const nlohmann::json j = readJson(json);
+  ASSERT_FALSE(j.is_discarded()) << "no JSON written";
+  EXPECT_TRUE(j["partial"].is_string()) << j.dump();
+  EXPECT_NE(j["partial"].get<std::string>().find("SIGINT"), std::string::npos);
+  std::ifstream out(d / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("PARTIAL RUN: SIGINT stopped it"), std::string::npos) << text;
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(d.path()))
+    files += e.path().extension() != ".txt" && e.path().extension() != ".sh";
+  EXPECT_EQ(files, 1u) << "only b.json beside the logs";
+}
+
+// kill (SIGTERM) during a stress study: the regimes finished before it are kept in the JSON,
+// marked partial, and the exit code is 143.
+TEST(App, SigtermStopsAStressStudyWhichKeepsTheRegimesItFinished) {
+  TempDir d("app_sigterm");
+  const std::string json = d / "s.json";
+  const int rc = interruptAfter("stress --rays 400000 --no-scenes --json " + json,
+                                "regime 1/", "TERM", d / "out.txt", d / "err.txt");
+  EXPECT_EQ(rc, 143);
+  const nlohmann::json j = readJson(json);
+  ASSERT_FALSE(j.is_discarded()) << "no JSON written";
+  EXPECT_TRUE(j["partial"].is_string()) << j.dump().substr(0, 300);
+  EXPECT_GE(j["regimes"].size(), 1u);
+  EXPECT_LT(j["regimes"].size(), 15u);
+}

@@ -7,13 +7,13 @@
 #include "core/error.h"
 #include "scene/loader.h"
 #include "scene/settings.h"
+#include "util/progress.h"
 #include "util/strings.h"
 
 namespace tt {
 
 namespace {
 
-bool gQuiet = false;
 
 // The registry's check of a value (type, range, choices) as a CLI11 validator.
 CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
@@ -139,8 +139,8 @@ std::vector<std::string> flatten(const std::vector<std::string>& items) {
   return out;
 }
 
-void setQuiet(bool q) { gQuiet = q; }
-bool quiet() { return gQuiet; }
+void setQuiet(bool q) { util::setQuiet(q); }
+bool quiet() { return util::quiet(); }
 
 Job loadJob(const std::string& path) {
   SceneInput in = loadSceneOrConfig(path);

@@ -14,6 +14,7 @@
 #include "metrics/statistics.h"
 #include "scene/random_scene.h"
 #include "util/process.h"
+#include "util/progress.h"
 
 namespace tt::bench {
 
@@ -102,7 +103,7 @@ std::vector<std::string> childArgv(const ScaleRequest& q, int n, const std::stri
 }
 
 ScalePoint measureInChild(const ScaleRequest& q, int n, const std::string& backend) {
-  std::fprintf(stderr, "[bench --scale] %s: %d spheres ...\n", backend.c_str(), n);
+  util::progressNote("[bench --scale] " + backend + ": " + std::to_string(n) + " spheres ...");
   const util::ChildOutput child = util::runChild(childArgv(q, n, backend));
   std::optional<ScalePoint> got;
   std::istringstream lines(child.out);

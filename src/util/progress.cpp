@@ -7,7 +7,19 @@
 
 namespace tt::util {
 
+namespace {
+bool gQuiet = false;
+}  // namespace
+
+void setQuiet(bool quiet) { gQuiet = quiet; }
+bool quiet() { return gQuiet; }
+
+void progressNote(const std::string& line) {
+  if (!gQuiet) std::fprintf(stderr, "%s\n", line.c_str());
+}
+
 Progress stderrProgress(const std::string& prefix, const std::string& unit) {
+  if (gQuiet) return Progress{};
   const bool tty = ::isatty(2);
   auto last = std::make_shared<double>(-1e9);
   Progress p;

@@ -13,6 +13,13 @@ struct Progress {
 };
 
 // A progress line on stderr: "\r" updates on a terminal, a line every few seconds otherwise.
+// Under setQuiet(true) (every verb's -q) it reports nothing.
 Progress stderrProgress(const std::string& prefix, const std::string& unit = "frame");
+
+// -q: no progress lines or notes from any verb.
+void setQuiet(bool quiet);
+bool quiet();
+// One line of progress on stderr ("[bench --scale] ...") unless quiet.
+void progressNote(const std::string& line);
 
 }  // namespace tt::util
