@@ -126,10 +126,10 @@ TEST(App, RepeatMedianOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
                        (dir / "r.png"));
   ASSERT_EQ(r.code, 0) << r.out;
   double median = 0, lo = 0, hi = 0;
-  const size_t at = r.out.find("backend thesis, ");
+  const size_t at = r.out.find(", ", r.out.find("backend thesis"));  // "thesis" or "thesis-bvh"
   ASSERT_NE(at, std::string::npos) << r.out;
   ASSERT_EQ(
-      std::sscanf(r.out.c_str() + at, "backend thesis, %lf ms (median of 2, min %lf, max %lf)",
+      std::sscanf(r.out.c_str() + at, ", %lf ms (median of 2, min %lf, max %lf)",
                   &median, &lo, &hi),
       3)
       << r.out;

@@ -11,6 +11,7 @@
 #include "regress/regression.h"
 #include "render/pipeline.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
 #include "support.h"
 
 using namespace tt;
@@ -42,6 +43,7 @@ TEST_P(BenchAndRender, SameImageAndCounters) {
   std::vector<bench::Cell> cells(1);
   cells[0].label = GetParam();
   cells[0].scene = &scene;
+  applySceneFileDefaults(scene, cells[0].config);  // what render does with a scene file
   cells[0].config.set("resolution.width", "96");
   cells[0].config.set("resolution.height", "72");
   bench::runInterleaved(cells, 1, 0, nullptr);

@@ -6,6 +6,7 @@
 #include "backends/table.h"
 #include "core/error.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
 #include "scene/settings.h"
 #include "util/progress.h"
 #include "util/strings.h"
@@ -144,6 +145,7 @@ bool quiet() { return util::quiet(); }
 
 Job loadJob(const std::string& path) {
   SceneInput in = loadSceneOrConfig(path);
+  if (!in.isConfig) applySceneFileDefaults(in.scene, in.config);
   return Job{std::move(in.scene), std::move(in.config)};
 }
 

@@ -65,4 +65,11 @@ void applyPreset(Config& config, const Preset& preset) {
   for (const auto& [k, v] : preset.sets) config.set(k, v, preset.where);
 }
 
+void applySceneFileDefaults(const Scene& scene, Config& config) {
+  const std::string why = "the scene file's default (fastest lossless; --preset none: the baseline)";
+  if (scene.spheres.size() > 1) config.setStructure(Structure::Bvh, why);
+  for (const Light& l : scene.lights)
+    if (l.range < 1.0e30f) return config.set("light.rangechecking", "1", why);
+}
+
 }  // namespace tt

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scene/config.h"
+#include "scene/scene.h"
 
 namespace tt {
 
@@ -26,5 +27,13 @@ std::vector<Preset> loadPresets(const std::string& path);
 const Preset* findPreset(const std::vector<Preset>& presets, const std::string& name);
 // Applies a preset's switches. Throws InputError("file:line: unknown setting ...") when it has one.
 void applyPreset(Config& config, const Preset& preset);
+
+// The switches a scene file (one with no config of its own) renders with in render and view:
+// the fastest lossless set its contents pick, without timing, each giving --preset none's image
+// bit for bit (tests/test_render.cpp holds every scene file to it): the SAH BVH once there is more
+// than one sphere, and light range checks when a light has a range. camera.steps stays off (its
+// rays may round an ulp apart). A config file's switches are the thesis's experiment: it keeps
+// them. --set and --preset come after, so they win.
+void applySceneFileDefaults(const Scene& scene, Config& config);
 
 }  // namespace tt

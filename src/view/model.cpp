@@ -53,6 +53,7 @@ std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
   model->config = std::move(in.config);
   model->files = {spec.input};
   if (in.isConfig && !model->scene.path.empty()) model->files.push_back(model->scene.path);
+  if (!in.isConfig) applySceneFileDefaults(model->scene, model->config);
   applySets(model->config, spec.sets);
   if (!spec.preset.empty()) applyPresetByName(model->config, spec.preset);
   applySets(model->config, spec.overrides);
