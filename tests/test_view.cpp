@@ -304,8 +304,12 @@ TEST(ViewFrames, ReloadKeepsTheLastGoodFrameOnABrokenFile) {
 
   writeFile(scene, good.substr(0, good.size() / 2));  // half-written
   touchLater(scene);
+  ::testing::internal::CaptureStderr();
   EXPECT_TRUE(loop.checkReload());
+  const std::string said = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(loop.error().find("scene.xml:"), std::string::npos) << loop.error();
+  // On stderr too, whether a window shows it or not (the panel may be folded).
+  EXPECT_NE(said.find("reload: " + loop.error()), std::string::npos) << said;
   loop.request();
   const std::optional<view::Frame> kept = loop.wait();
   ASSERT_TRUE(kept);

@@ -1,5 +1,7 @@
 #include "view/frame_loop.h"
 
+#include <cstdio>
+
 #include <chrono>
 #include <exception>
 
@@ -145,7 +147,11 @@ bool FrameLoop::checkReload() {
   if (stamp == stamp_) return false;
   stamp_ = stamp;
   const Camera oldHome = model_->scene.camera;
-  if (rebuild(spec_) && !sameCamera(oldHome, model_->scene.camera)) {
+  if (!rebuild(spec_)) {  // on stderr too: the window may have its panel folded
+    std::fprintf(stderr, "reload: %s (keeping the last good frame)\n", error_.c_str());
+    return true;
+  }
+  if (!sameCamera(oldHome, model_->scene.camera)) {
     controller_.setHome(model_->scene.camera);  // the file's camera changed: show it
     controller_.reset();
   }

@@ -23,8 +23,7 @@ std::optional<Frame> runHeadless(FrameLoop& loop, const LoopOptions& options) {
   std::optional<Frame> last;
   const int frames = options.frames > 0 ? options.frames : 1;
   for (int i = 0; i < frames; ++i) {
-    if (loop.checkReload() && !loop.error().empty())
-      std::fprintf(stderr, "reload: %s (keeping the last good frame)\n", loop.error().c_str());
+    loop.checkReload();  // a reload error goes to stderr (FrameLoop::checkReload)
     loop.request();
     if (std::optional<Frame> f = loop.wait()) last = std::move(f);
   }

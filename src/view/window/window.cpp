@@ -242,6 +242,18 @@ static void writePendingScreenshot(WindowState& s, int fbH) {
   std::printf("screenshot: %s (read back from the window)\n", path.c_str());
 }
 
+// A reload error over the image's top-left corner, whether the panel is open or folded.
+static void drawErrorOverImage(const WindowState& s) {
+  if (s.loop.error().empty()) return;
+  const std::string text = s.loop.error() + " (showing the last good frame)";
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const ImVec2 at(float(s.imageRect.x) + 8.0f, float(s.imageRect.y) + 8.0f);
+  const float wrap = std::max(100.0f, float(s.imageRect.w) - 16.0f);
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + size.x + 4, at.y + size.y + 4), IM_COL32(0, 0, 0, 200));
+  dl->AddText(nullptr, 0.0f, at, IM_COL32(255, 110, 110, 255), text.c_str(), nullptr, wrap);
+}
+
 static void drawWindow(WindowState& s) {
   int fbW = 0, fbH = 0;
   glfwGetFramebufferSize(s.window, &fbW, &fbH);
@@ -258,6 +270,7 @@ static void drawWindow(WindowState& s) {
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
   drawPanel(s);
+  drawErrorOverImage(s);
   ImGui::Render();
   ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
   glfwSwapBuffers(s.window);
