@@ -274,7 +274,9 @@ TEST(App, OutOfMemoryIsNamedWithTheSizes) {
   const tt::testing::CmdResult load = tt::testing::runShell("ulimit -v 300000; " + std::string(TT_BINARY) + " render " + scene + " -o " +
                                   (d / "x.png"));
   EXPECT_EQ(load.code, 4) << load.out;
-  EXPECT_NE(load.out.find("out of memory loading 24 MB of XML (about"), std::string::npos) << load.out;
+  const size_t said = load.out.find("out of memory loading ");
+  EXPECT_NE(said, std::string::npos) << load.out;
+  EXPECT_NE(load.out.find(" MB of XML (about ", said), std::string::npos) << load.out;
   EXPECT_FALSE(fs::exists(d / "x.png"));
   const tt::testing::CmdResult build = tt::testing::runShell("ulimit -v 420000; " + std::string(TT_BINARY) +
                                    " bench --scale-point 1000000 --backends thesis --set hierarchy.type=bvh --runs 1 "

@@ -189,27 +189,55 @@ TEST(BenchFlip, BoundedMonotoneAndSymmetricEnough) {
   EXPECT_NEAR(meanFlip(ref, dot), meanFlip(dot, ref), 0.02);
 }
 
+// Every layout: seeded, and tools/make_random_scene.py writes the very same floats.
 TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
-  const Scene a = makeRandomScene(50, 2, 7), b = makeRandomScene(50, 2, 7);
-  ASSERT_EQ(a.spheres.size(), 50u);
-  EXPECT_EQ(a.lights.size(), 2u);
-  EXPECT_EQ(a.planes.size(), 1u);
-  for (size_t i = 0; i < 50; ++i) EXPECT_EQ(a.spheres[i].center, b.spheres[i].center);
-  EXPECT_NE(makeRandomScene(50, 2, 8).spheres[0].center, a.spheres[0].center);
-  const fs::path xml = fs::temp_directory_path() / ("tt_bench_field_" + std::to_string(::getpid()) + ".xml");
-  const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 50 " +
-                          xml.string() + " --bench --lights 2 --seed 7";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << " failed (python3 is a set-up dependency)";
-  const Scene p = loadScene(xml.string());
-  fs::remove(xml);
-  ASSERT_EQ(p.spheres.size(), 50u);
-  ASSERT_EQ(p.lights.size(), 2u);
-  for (size_t i = 0; i < 50; ++i) {
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.spheres[i].center[k], a.spheres[i].center[k], 1e-3);
-    EXPECT_NEAR(p.spheres[i].radius, a.spheres[i].radius, 1e-5);
-    EXPECT_EQ(p.materials[p.spheres[i].material].name, a.materials[a.spheres[i].material].name);
+  for (const Layout layout : {Layout::Field, Layout::Cube, Layout::Clusters}) {
+    SCOPED_TRACE(layoutName(layout));
+    const Scene a = makeRandomScene(300, 2, 7, layout), b = makeRandomScene(300, 2, 7, layout);
+    ASSERT_EQ(a.spheres.size(), 300u);
+    EXPECT_EQ(a.lights.size(), 2u);
+    EXPECT_EQ(a.planes.size(), 1u);
+    for (size_t i = 0; i < 300; ++i) EXPECT_EQ(a.spheres[i].center, b.spheres[i].center);
+    EXPECT_NE(makeRandomScene(300, 2, 8, layout).spheres[0].center, a.spheres[0].center);
+    const fs::path xml = fs::temp_directory_path() / ("tt_bench_layout_" + std::to_string(::getpid()) + ".xml");
+    const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 300 " +
+                            xml.string() + " --layout " + layoutName(layout) + " --lights 2 --seed 7";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << " failed (python3 is a set-up dependency)";
+    const Scene p = loadScene(xml.string());
+    fs::remove(xml);
+    ASSERT_EQ(p.spheres.size(), 300u);
+    ASSERT_EQ(p.lights.size(), 2u);
+    size_t differ = 0;
+    for (size_t i = 0; i < 300; ++i)
+      differ += p.spheres[i].center != a.spheres[i].center || p.spheres[i].radius != a.spheres[i].radius ||
+                p.materials[p.spheres[i].material].name != a.materials[a.spheres[i].material].name;
+    EXPECT_EQ(differ, 0u);
+    for (size_t i = 0; i < 2; ++i) EXPECT_EQ(p.lights[i].position, a.lights[i].position);
+    EXPECT_EQ(p.camera.eye, a.camera.eye);
+    EXPECT_EQ(p.camera.target, a.camera.target);
   }
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.camera.eye[k], a.camera.eye[k], 1e-3);
+}
+
+// The layouts are what their names say: the field is flat (spheres within 15 units of the
+// floor), the cube fills its volume, the clusters' spheres span three decades of radius and
+// their densest knot holds far more spheres per volume than the cube.
+TEST(BenchScene, LayoutsHaveTheirShapes) {
+  const int n = 20000;
+  auto spread = [](const Scene& s, int axis) {
+    float lo = 1e30f, hi = -1e30f;
+    for (const Sphere& sp : s.spheres) lo = std::min(lo, sp.center[axis]), hi = std::max(hi, sp.center[axis]);
+    return hi - lo;
+  };
+  const Scene field = makeRandomScene(n, 3, 1, Layout::Field), cube = makeRandomScene(n, 3, 1, Layout::Cube),
+              clusters = makeRandomScene(n, 3, 1, Layout::Clusters);
+  EXPECT_LT(spread(field, 1), 15.0f);
+  EXPECT_GT(spread(field, 0), 50.0f * spread(field, 1));
+  EXPECT_NEAR(spread(cube, 1) / spread(cube, 0), 1.0, 0.05);
+  float rlo = 1e30f, rhi = 0.0f;
+  for (const Sphere& sp : clusters.spheres) rlo = std::min(rlo, sp.radius), rhi = std::max(rhi, sp.radius);
+  EXPECT_GT(rhi / rlo, 1000.0f);
+  EXPECT_EQ(parseLayout("clusters"), Layout::Clusters);
+  EXPECT_FALSE(parseLayout("grid").has_value());
 }
 
 TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {

@@ -3,6 +3,7 @@
 #include "bench/bench_command.h"
 
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <string>
 #include <utility>
@@ -13,6 +14,7 @@
 #include "backends/table.h"
 #include "core/error.h"
 #include "scene/presets.h"
+#include "scene/random_scene.h"
 #include "util/files.h"
 #include "util/progress.h"
 #include "util/strings.h"
@@ -24,7 +26,7 @@ namespace {
 // The flags' texts, before they are checked into a bench::BenchCommand.
 struct Texts {
   std::vector<std::string> backends;
-  std::string maxSlowdown = "10%", seed, scale, camera = "static";
+  std::string maxSlowdown = "10%", seed, scale, camera = "static", layout = "field";
 };
 
 void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
@@ -71,6 +73,8 @@ void addModeOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
   app.add_option("--scale", t.scale, "random scenes of N1,N2,... spheres (one child process per point: peak RSS)");
   app.add_option("--lights", c.scale.lights, "lights of the --scale scenes (default 3)")->check(CLI::Range(0, 64));
   app.add_option("--seed", t.seed, "random seed of the --scale scenes (unsigned 64-bit, default 1)");
+  app.add_option("--layout", t.layout, std::string("how the --scale scenes' spheres lie: ") + layoutNames() +
+                                           " (default field; tools/make_random_scene.py writes the same)");
   app.add_option("--scale-budget", c.scale.budgetSeconds, "skip --scale points predicted slower than SEC (default 60)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--scale-point", c.scalePoint, "")->group("");  // the child side of --scale
@@ -99,6 +103,9 @@ void parseTexts(const Texts& t, bench::BenchCommand& c) {
     if (*end || n < 0 || n > 100000000) throw UsageError("--scale needs sphere counts, got '" + s + "'");
     c.scale.sizes.push_back(int(n));
   }
+  const std::optional<Layout> layout = parseLayout(t.layout);
+  if (!layout) throw UsageError(std::string("--layout must be one of ") + layoutNames() + ", got '" + t.layout + "'");
+  c.scale.layout = *layout;
   c.outputs.maxSlowdown = slowdownFraction(t.maxSlowdown);
   c.orbit = t.camera == "orbit";
   c.backends = flatten(t.backends);

@@ -122,10 +122,8 @@ int runPlan(BenchCommand& c, const std::vector<Preset>& presets, const std::stri
 
 // The child side of --scale: one point, one line.
 void runScaleChild(const BenchCommand& c, std::FILE* out) {
-  Config config;
-  for (const std::string& s : c.sets) config.assign(s, "--set");
-  const ScalePoint p = measureScalePoint(c.scalePoint, c.scale.lights, c.scale.seed, c.backends.at(0),
-                                         config, c.runs, c.warmup);
+  const ScalePoint p = measureScalePoint(c.scalePoint, c.scale.lights, c.scale.seed, c.backends.at(0), c.sets,
+                                         c.runs, c.warmup, c.scale.layout);
   std::fprintf(out, "%s\n", scalePointLine(p).c_str());
 }
 

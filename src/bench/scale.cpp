@@ -12,7 +12,9 @@
 #include "bench/plot.h"
 #include "core/error.h"
 #include "metrics/statistics.h"
+#include "scene/presets.h"
 #include "scene/random_scene.h"
+#include "util/interrupt.h"
 #include "util/process.h"
 #include "util/progress.h"
 
@@ -32,17 +34,18 @@ double vmKb(const char* field) {
 }
 
 ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string& backend,
-                             const Config& config, int runs, int warmup) {
+                             const std::vector<std::string>& sets, int runs, int warmup, Layout layout) {
   ScalePoint p;
   p.n = n;
   p.backend = backend;
   p.startRssMb = vmKb("VmRSS") / 1024.0;
   requireMemoryFor(findBackend(backend), uint64_t(n));  // the estimate includes the scene
-  const Scene scene = makeRandomScene(n, lights, seed);
+  const Scene scene = makeRandomScene(n, lights, seed, layout);
   std::vector<Cell> cells(1);
   cells[0].label = std::to_string(n) + " spheres " + backend;
   cells[0].scene = &scene;
-  cells[0].config = config;
+  applySceneFileDefaults(scene, cells[0].config);
+  for (const std::string& set : sets) cells[0].config.assign(set, "--set");
   cells[0].config.setBackend(backend, "--backends");
   runInterleaved(cells, runs, warmup, nullptr);
   if (!cells[0].setupError.empty()) throw InputError(cells[0].setupError);
@@ -96,6 +99,7 @@ std::vector<std::string> childArgv(const ScaleRequest& q, int n, const std::stri
                                    "--backends", backend,
                                    "--lights", std::to_string(q.lights),
                                    "--seed", std::to_string(q.seed),
+                                   "--layout", layoutName(q.layout),
                                    "--runs", std::to_string(q.runs),
                                    "--warmup", std::to_string(q.warmup)};
   for (const std::string& s : q.sets) argv.insert(argv.end(), {"--set", s});
@@ -143,6 +147,7 @@ void scaleBackend(const ScaleRequest& q, const std::string& b, std::vector<Scale
       }
     }
     const ScalePoint pt = measureInChild(q, n, b);
+    util::checkInterrupt();  // Ctrl-C: the child stopped too; no further points
     points.push_back(pt);
     if (!pt.skipped.empty()) {
       std::fprintf(out, "%-13s %10d  %s\n", b.c_str(), n, pt.skipped.c_str());
@@ -165,9 +170,9 @@ void scaleBackend(const ScaleRequest& q, const std::string& b, std::vector<Scale
 
 std::vector<ScalePoint> runScale(const ScaleRequest& q, std::FILE* out) {
   std::fprintf(out,
-               "scaling: random spheres + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, "
+               "scaling: random spheres (layout %s) + 1 plane, %d lights, seed %llu, %d runs after %d warm-up, "
                "one child process per point (peak RSS = its VmHWM)\n",
-               q.lights, (unsigned long long)q.seed, q.runs, q.warmup);
+               layoutName(q.layout), q.lights, (unsigned long long)q.seed, q.runs, q.warmup);
   std::fprintf(out, "%-13s %10s %10s %10s %10s %10s %11s %11s\n", "backend", "spheres",
                "median ms", "min", "max", "build ms", "peak RSS MB", "+scene MB");
   std::vector<ScalePoint> points;

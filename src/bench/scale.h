@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene/config.h"
+#include "scene/random_scene.h"
 
 namespace tt::bench {
 
@@ -19,9 +20,12 @@ struct ScalePoint {
   double peakRssMb = 0, startRssMb = 0;  // VmHWM at the end, VmRSS before building the scene
   std::string skipped;                   // why the point was not measured
 };
-// Measures one point in this process (the child side of `bench --scale`).
+// Measures one point in this process (the child side of `bench --scale`): the generated scene
+// with the switches a scene file gets (applySceneFileDefaults: the fastest lossless ones), then
+// the --set switches `sets`.
 ScalePoint measureScalePoint(int n, int lights, uint64_t seed, const std::string& backend,
-                             const Config& config, int runs, int warmup);
+                             const std::vector<std::string>& sets, int runs, int warmup,
+                             Layout layout = Layout::Field);
 // Field "VmHWM" / "VmRSS" of /proc/self/status in kB, 0 if unknown.
 double vmKb(const char* field);
 // DIR/index.html for `bench --scale --report DIR`: frame time, build time and peak memory above
@@ -42,6 +46,7 @@ struct ScaleRequest {
   std::vector<std::string> sets;  // --set switches, passed on to every child
   int lights = 3, runs = 3, warmup = 1;
   uint64_t seed = 1;
+  Layout layout = Layout::Field;  // --layout: how the spheres lie (scene/random_scene.h)
   double budgetSeconds = 60.0;  // skip a point predicted to take longer (all its frames)
   std::string report;           // DIR for writeScaleReport, "" for none
 };
