@@ -53,6 +53,7 @@ std::shared_ptr<const Model> loadModel(const ModelSpec& spec) {
   model->config = std::move(in.config);
   model->files = {spec.input};
   if (in.isConfig && !model->scene.path.empty()) model->files.push_back(model->scene.path);
+  model->fromConfig = in.isConfig;
   if (!in.isConfig) applySceneFileDefaults(model->scene, model->config);
   applySets(model->config, spec.sets);
   if (!spec.preset.empty()) applyPresetByName(model->config, spec.preset);
@@ -67,6 +68,7 @@ std::shared_ptr<const Model> rebasedModel(const Model& model, const ModelSpec& s
   next->scene = model.scene;
   next->config = model.config;
   next->files = model.files;
+  next->fromConfig = model.fromConfig;
   buildPipelines(*next, spec, origin);
   return next;
 }
@@ -79,6 +81,11 @@ std::filesystem::file_time_type newestChange(const std::vector<std::string>& fil
     if (!ec && t > newest) newest = t;
   }
   return newest;
+}
+
+std::string sideLabel(const Model& model, const std::string& backend, const std::string& preset) {
+  if (!preset.empty()) return backend + " + preset " + preset;
+  return backend + (model.fromConfig ? " (config switches)" : " (scene file defaults)");
 }
 
 }  // namespace tt::view

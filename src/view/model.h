@@ -29,7 +29,12 @@ struct Model {
   Config config;                  // A's switches (before the pipeline's analysis)
   std::unique_ptr<Pipeline> a, b;  // b only when comparing
   std::vector<std::string> files;  // the files it was read from (watched for changes)
+  bool fromConfig = false;         // a config file's switches (else a scene file's defaults)
 };
+
+// What side A or B of the compare view runs, for the A/B line: "thesis (config switches)",
+// "embree (scene file defaults)", "thesis + preset fast".
+std::string sideLabel(const Model& model, const std::string& backend, const std::string& preset);
 
 // Loads the files and builds the pipelines. Throws InputError (file:line) or UsageError-like
 // std::invalid_argument for a bad option.

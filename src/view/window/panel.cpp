@@ -36,9 +36,12 @@ static void drawCompare(WindowState& s) {
   const Frame& f = *s.frame;
   if (!f.model->b) return;
   ImGui::Separator();
-  const std::string& preset = s.loop.spec().comparePreset;
-  const std::string b = f.model->b->backend().name() + (preset.empty() ? "" : " + preset " + preset);
-  ImGui::Text("A: %s   B: %s", f.model->a->backend().name().c_str(), b.c_str());
+  const ModelSpec& spec = s.loop.spec();
+  const std::string a = sideLabel(*f.model, f.model->a->backend().name(), spec.preset);
+  const std::string b = sideLabel(*f.model, f.model->b->backend().name(),
+                                  spec.comparePreset.empty() ? spec.preset : spec.preset + "+" + spec.comparePreset);
+  ImGui::Text("A: %s", a.c_str());
+  ImGui::Text("B: %s", b.c_str());
   for (ViewMode m :
        {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff, ViewMode::Flip}) {
     if (m != ViewMode::A) ImGui::SameLine();
@@ -49,7 +52,11 @@ static void drawCompare(WindowState& s) {
   const double total = double(f.a.width()) * f.a.height();
   ImGui::Text("differing pixels: %llu (%.3f%%)", (unsigned long long)s.differing,
               100.0 * double(s.differing) / total);
-  ImGui::Text("A/B time: %.2f / %.2f ms = %.3f", f.msA(), f.msB(), f.msB() > 0 ? f.msA() / f.msB() : 0.0);
+  ImGui::Text("A %.2f ms | B %.2f ms (A takes %.2fx B's time)", f.msA(), f.msB(),
+              f.msB() > 0 ? f.msA() / f.msB() : 0.0);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("each side's own switches, as named above: a config file's thesis switches\n"
+                      "can make A far slower than B's backend at the same image");
 }
 
 static void drawError(const WindowState& s) {
