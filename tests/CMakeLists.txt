@@ -4,7 +4,8 @@ include(GoogleTest)
 foreach(src ${TT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE twintrace_lib GTest::gtest_main twintrace_warnings)
+  target_link_libraries(${name} PRIVATE twintrace_lib GTest::gtest_main twintrace_warnings
+                        tinyxml2::tinyxml2)  # tests read JUnit XML with a real parser
   target_compile_definitions(${name} PRIVATE
     TT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TT_BINARY="$<TARGET_FILE:twintrace>")

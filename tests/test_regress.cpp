@@ -4,6 +4,7 @@
 // references; --report writes a page with failing cases first.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <tinyxml2.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "core/image.h"
 #include "metrics/image_metrics.h"
 #include "regress/regression.h"
+#include "regress/results.h"
 #include "support.h"
 
 namespace fs = std::filesystem;
@@ -461,4 +463,199 @@ TEST(Regress, ReportEscapesBothQuoteKinds) {
   EXPECT_NE(html.find("it&#39;s &lt;b&gt;&quot;bad&quot;&lt;/b&gt; &amp; worse"), std::string::npos) << html;
   EXPECT_NE(html.find("m&#39;anifest.txt"), std::string::npos);
   EXPECT_EQ(html.find("it's"), std::string::npos);
+}
+
+// --- JUnit XML, shards and their merge (issue 23) ---------------------------------------------
+
+namespace {
+
+// A small manifest in `dir`: five cases at 64x48 with references (made by --update), then the
+// scene of one case moved (FAIL) and one case without a reference (NEW).
+std::string smallManifest(const TempDir& dir) {
+  const std::string xml = readText(kSource + "/scenes/scene1.xml");
+  writePerturbed(dir, 1, xml);
+  std::string m = "defaults width=64 height=48 backends=thesis,embree\n";
+  for (const char* c :
+       {"a ../scenes/scene2_config.xml", "b ../scenes/scene3_config.xml shadow.use=0",
+        "c ../scenes/scene2.xml reflection.depth=0", "d ../scenes/thesis_example.xml"})
+    m += std::string(c) + "\n";
+  // At 160x120, so the moved sphere shows.
+  m += "moved " + (dir / "scene1_config.xml") + " width=160 height=120\n";
+  const std::string manifest = dir / "ref/manifest.txt";
+  fs::create_directories(dir / "ref");
+  fs::create_directory_symlink(kSource + "/scenes", dir / "scenes");
+  writeText(manifest, m);
+  EXPECT_EQ(run("regress -q --manifest " + manifest + " --update", dir.str()).code, 0);
+  writePerturbed(dir, 1, moveSphere(xml, -1));
+  writeText(manifest, m + "fresh ../scenes/scene1.xml\n");
+  return manifest;
+}
+
+const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* e, const char* name) {
+  return e ? e->FirstChildElement(name) : nullptr;
+}
+
+// Checks what the JUnit schema (Jenkins' junit-10.xsd, as GitLab and the GitHub reporters read
+// it) requires, and returns each testcase as "classname name: failure-message".
+std::vector<std::string> junitCases(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  EXPECT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << path << ": " << doc.ErrorStr();
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  EXPECT_TRUE(root && std::string(root->Name()) == "testsuites") << path;
+  std::vector<std::string> cases;
+  if (!root) return cases;
+  int tests = 0, failures = 0, errors = 0;
+  double time = 0;
+  for (const char* attr : {"name", "tests", "failures", "errors", "time"})
+    EXPECT_NE(root->Attribute(attr), nullptr) << "testsuites " << attr;
+  for (auto* suite = child(root, "testsuite"); suite;
+       suite = suite->NextSiblingElement("testsuite")) {
+    for (const char* attr : {"name", "tests", "failures", "errors", "time"})
+      EXPECT_NE(suite->Attribute(attr), nullptr) << "testsuite " << attr;
+    int n = 0, f = 0, e = 0;
+    double t = 0;
+    for (auto* tc = child(suite, "testcase"); tc; tc = tc->NextSiblingElement("testcase")) {
+      for (const char* attr : {"name", "classname", "time"})
+        EXPECT_NE(tc->Attribute(attr), nullptr) << "testcase " << attr;
+      ++n;
+      t += tc->DoubleAttribute("time");
+      std::string line = std::string(tc->Attribute("classname")) + " " + tc->Attribute("name");
+      for (const char* kind : {"failure", "error"})
+        if (const tinyxml2::XMLElement* bad = child(tc, kind)) {
+          EXPECT_NE(bad->Attribute("message"), nullptr) << line;
+          EXPECT_NE(bad->GetText(), nullptr) << line << ": " << kind << " has no text";
+          line += std::string(": ") + kind + " " +
+                  (bad->Attribute("message") ? bad->Attribute("message") : "");
+          ++(kind[0] == 'f' ? f : e);
+        }
+      cases.push_back(line);
+    }
+    EXPECT_EQ(suite->IntAttribute("tests"), n);
+    EXPECT_EQ(suite->IntAttribute("failures"), f);
+    EXPECT_EQ(suite->IntAttribute("errors"), e);
+    EXPECT_NEAR(suite->DoubleAttribute("time"), t, 0.002 * (n + 1));
+    tests += n, failures += f, errors += e, time += t;
+  }
+  EXPECT_EQ(root->IntAttribute("tests"), tests);
+  EXPECT_EQ(root->IntAttribute("failures"), failures);
+  EXPECT_EQ(root->IntAttribute("errors"), errors);
+  EXPECT_NEAR(root->DoubleAttribute("time"), time, 0.002 * (tests + 1));
+  return cases;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  return nlohmann::json::parse(readText(path));
+}
+
+// The document without what differs between runs of the same cases: times, machine, shards,
+// the report's image files.
+nlohmann::json withoutTimings(nlohmann::json j) {
+  for (const char* key : {"seconds", "context", "shards"}) j.erase(key);
+  for (nlohmann::json& oc : j.at("outcomes")) oc.erase("ms"), oc.erase("images");
+  return j;
+}
+
+}  // namespace
+
+TEST(Regress, JunitHasTheSchemasElementsAndTheFailuresNumbers) {
+  TempDir dir("junit");
+  const std::string manifest = smallManifest(dir);
+  const Result r =
+      run("regress -q --manifest " + manifest + " --junit out/r.xml --report rep", dir.str());
+  EXPECT_EQ(r.code, 1) << r.out;
+  const std::vector<std::string> cases = junitCases(dir / "out/r.xml");
+  ASSERT_EQ(cases.size(), 12u) << r.out;  // 6 cases x 2 backends
+  EXPECT_EQ(cases[0], "regress.thesis a");
+  EXPECT_EQ(cases[1], "regress.embree a");
+  const std::string moved = cases[8];
+  EXPECT_EQ(moved.rfind("regress.thesis moved: failure max error ", 0), 0u) << moved;
+  EXPECT_NE(moved.find("pixels over 0.002"), std::string::npos) << moved;
+  EXPECT_NE(moved.find("PSNR"), std::string::npos) << moved;
+  EXPECT_EQ(cases[10].rfind("regress.thesis fresh: failure no reference", 0), 0u) << cases[10];
+  // The failure's text names the report's images, which exist.
+  const std::string xml = readText(dir / "out/r.xml");
+  for (const char* img : {"rep/img/0_moved_thesis_new.png", "rep/img/0_moved_thesis_diff.png",
+                          "rep/img/0_moved_thesis_flip.png"}) {
+    EXPECT_NE(xml.find(img), std::string::npos) << img;
+    EXPECT_TRUE(fs::exists(dir / img)) << img;
+  }
+  // Markup in a message is escaped, so the file still parses.
+  regress::Summary s;
+  regress::Outcome oc;
+  oc.c.name = "x";
+  oc.backend = "thesis";
+  oc.message = "<b>&\"'\x01";
+  s.outcomes.push_back(oc);
+  writeText(dir / "odd.xml", regress::junitXml(s));
+  EXPECT_EQ(junitCases(dir / "odd.xml"),
+            (std::vector<std::string>{"regress.thesis x: error <b>&\"'"}));
+}
+
+TEST(Regress, ShardsMergeIntoTheUnshardedRun) {
+  TempDir dir("shards");
+  const std::string m = "regress -q --manifest " + smallManifest(dir);
+  EXPECT_EQ(run(m + " --json all.json --junit all.xml --report rall", dir.str()).code, 1);
+  const Result one = run(m + " --shard 1/2 --json s1.json --report r1", dir.str());
+  const Result two = run(m + " --shard 2/2 --json s2.json --report r2", dir.str());
+  EXPECT_EQ(one.code, 1) << one.out;  // moved (index 4) is in shard 1
+  EXPECT_NE(one.out.find("shard 1/2 of 6"), std::string::npos) << one.out;
+  const nlohmann::json s1 = readJson(dir / "s1.json"), s2 = readJson(dir / "s2.json");
+  auto names = [](const nlohmann::json& j) {
+    std::vector<std::string> n;
+    for (const auto& oc : j.at("outcomes")) n.push_back(oc.at("case"));
+    return n;
+  };
+  EXPECT_EQ(names(s1), (std::vector<std::string>{"a", "a", "c", "c", "moved", "moved"}));
+  EXPECT_EQ(names(s2), (std::vector<std::string>{"b", "b", "d", "d", "fresh", "fresh"}));
+  EXPECT_TRUE(s1.at("context").contains("cpu_model"));
+
+  const Result merged =
+      run("merge s2.json s1.json --json m.json --junit m.xml --report rm", dir.str());
+  EXPECT_EQ(merged.code, 1) << merged.out;
+  EXPECT_NE(merged.out.find("merge: shard 1/2 ran 3 cases"), std::string::npos) << merged.out;
+  const nlohmann::json all = readJson(dir / "all.json"), m2 = readJson(dir / "m.json");
+  EXPECT_EQ(withoutTimings(m2), withoutTimings(all)) << withoutTimings(m2).dump(1);
+  ASSERT_EQ(m2.at("shards").size(), 2u);
+  EXPECT_EQ(m2.at("shards")[0].at("context"), s1.at("context")) << "each shard's machine is kept";
+  EXPECT_EQ(junitCases(dir / "m.xml"), junitCases(dir / "all.xml"));
+  // The merged report is the unsharded run's page, drawn from the shards' images.
+  const std::string page = readText(dir / "rm/index.html");
+  EXPECT_NE(page.find("<b>4 failed</b>, 8 passed"), std::string::npos) << page.substr(0, 2000);
+  for (const char* img :
+       {"0_moved_thesis_new.png", "0_moved_thesis_ref.png", "0_moved_thesis_diff.png"})
+    EXPECT_EQ(readImage(dir / ("rm/img/" + std::string(img))).width(), 160) << img;
+}
+
+TEST(Regress, MergeRefusesMissingRepeatedAndForeignShards) {
+  TempDir dir("shardbad");
+  const std::string base = "regress -q --manifest " + smallManifest(dir);
+  const std::string m = base + " --filter a,b,c";
+  run(m + " --shard 1/2 --json h1.json", dir.str());
+  run(m + " --shard 2/2 --json h2.json", dir.str());
+  run(m + " --shard 1/3 --json t1.json", dir.str());
+  run(base + " --filter a,b --shard 1/2 --json other.json", dir.str());
+  auto refused = [&](const std::string& files, const std::string& why) {
+    const Result r = run("merge " + files + " --json out.json", dir.str());
+    EXPECT_EQ(r.code, 4) << files << ": " << r.out;
+    EXPECT_NE(r.out.find(why), std::string::npos) << files << ": " << r.out;
+    EXPECT_FALSE(fs::exists(dir / "out.json")) << files;
+  };
+  refused("h1.json", "shard 2/2 is missing");
+  refused("h1.json h1.json h2.json", "h1.json: shard 1/2 again");
+  refused("h1.json t1.json", "t1.json: shard 1/3 is not one of 2");
+  refused("other.json h2.json", "h2.json: another run (3 cases");
+  refused("h1.json nothing.json", "nothing.json: cannot read");
+  writeText(dir / "bench.json", "{\"tool\": \"twintrace bench\"}");
+  refused("bench.json h1.json", "not");
+  EXPECT_EQ(run("merge h1.json h2.json --json out.json", dir.str()).code, 0);
+  // --shard K/N is checked as usage.
+  for (const char* bad : {"0/2", "3/2", "2", "a/b", "1/0", "1/2/3"}) {
+    const Result r = run(m + " --shard " + bad, dir.str());
+    EXPECT_EQ(r.code, 64) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--shard"), std::string::npos) << bad << ": " << r.out;
+  }
+  // More shards than cases: an empty shard passes (a matrix may be wider than the manifest).
+  const Result empty = run(base + " --filter a --shard 2/2", dir.str());
+  EXPECT_EQ(empty.code, 0) << empty.out;
+  EXPECT_NE(empty.out.find("shard 2/2 takes none of the 1 cases"), std::string::npos) << empty.out;
 }

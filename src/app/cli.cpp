@@ -43,7 +43,7 @@ std::string registryHelp(const Setting& s) {
 const char* exitCodeTable() {
   return "exit codes (every verb):\n"
          "   0  ok\n"
-         "   1  check failed: diff over --warn; regress: a case failed or none ran; stress: the\n"
+         "   1  check failed: diff over --warn; regress, merge: a case failed or none ran; stress: the\n"
          "      config defaults do not win; check-backend: a case failed\n"
          "   2  diff: over --fail\n"
          "   3  diff: the images differ in size; render: NaN/Inf pixels (written black)\n"
@@ -137,6 +137,15 @@ std::vector<std::string> flatten(const std::vector<std::string>& items) {
   for (const std::string& i : items)
     for (const std::string& s : util::splitList(i)) out.push_back(s);
   return out;
+}
+
+util::Shard shardOption(const std::string& flag, const std::string& text) {
+  if (text.empty()) return {};
+  try {
+    return util::parseShard(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(flag + " " + e.what());
+  }
 }
 
 void setQuiet(bool q) { gQuiet = q; }

@@ -12,6 +12,7 @@
 
 #include "scene/config.h"
 #include "scene/scene.h"
+#include "util/shard.h"
 
 namespace tt {
 
@@ -63,6 +64,9 @@ std::string backendList();
 void requireBackend(const std::string& flag, const std::string& name);
 // Splits "a,b" (CLI11 gives one string per occurrence) into a flat list.
 std::vector<std::string> flatten(const std::vector<std::string>& items);
+
+// --shard K/N as a util::Shard; "" is the whole run. Throws UsageError naming `flag`.
+util::Shard shardOption(const std::string& flag, const std::string& text);
 
 // Progress and summaries on stderr unless --quiet.
 void setQuiet(bool quiet);

@@ -13,6 +13,7 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "backends/table.h"
+#include "bench/bench_json.h"
 #include "regress/regression.h"
 #include "util/files.h"
 #include "util/progress.h"
@@ -22,7 +23,7 @@ namespace tt {
 namespace {
 
 struct RegressFlags {
-  std::string root, reportDir, json;
+  std::string root, reportDir, json, junit, shard;
   std::vector<std::string> backends;
 };
 
@@ -42,7 +43,14 @@ void addRegressOptions(CLI::App& app, regress::Options& o, RegressFlags& f, Swit
   app.add_option("--report", f.reportDir,
                  std::string("write DIR/index.html (new / reference / diff, failing cases first) with its images "
                              "in DIR/img; with CI=true a failing run always writes one, to ") + regress::kCiReportDir);
-  app.add_option("--json", f.json, "write every case's outcome as JSON to F");
+  app.add_option("--json", f.json,
+                 "write every case's outcome as JSON to F (twintrace merge joins shards' files)");
+  app.add_option(
+      "--junit", f.junit,
+      "write JUnit XML to F: a testcase per case and backend, a failure with its numbers");
+  app.add_option("--shard", f.shard,
+                 "K/N: only the cases whose index among those matching --filter is K-1 mod N (a CI "
+                 "matrix of N jobs; join their --json files with twintrace merge)");
   switches.add(app, "--threads", "threads.value");
   switches.addSet(app);
   app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
@@ -85,12 +93,14 @@ int runRegress(int argc, char** argv) {
   o.backends = flatten(f.backends);
   for (const std::string& b : o.backends) requireBackend("--backend", b);
   o.sets = switches.sets(app);
+  o.shard = shardOption("--shard", f.shard);
   o.updateCommand = selfPath() + " regress" + (manifestGiven || !f.root.empty() ? " --manifest " + o.manifest : "");
   if (!quiet()) o.progress = util::stderrProgress("regress", "case").report;
   regress::Outputs out;
-  out.reportDir = f.reportDir, out.json = f.json;
+  out.reportDir = f.reportDir, out.json = f.json, out.junit = f.junit;
+  out.context = bench::runContext();
   const regress::Summary s = regress::runCommand(o, out, stdout);
-  return s.failed > 0 || s.cases == 0 ? kExitCheckFailed : kExitOk;
+  return s.failed > 0 || s.total == 0 ? kExitCheckFailed : kExitOk;
 }
 
 }  // namespace tt

@@ -9,4 +9,5 @@ int runRegress(int argc, char** argv);
 int runBench(int argc, char** argv);
 int runView(int argc, char** argv);
 int runCheckBackend(int argc, char** argv);
+int runMerge(int argc, char** argv);
 }  // namespace tt

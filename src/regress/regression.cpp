@@ -13,6 +13,7 @@
 #include "backends/table.h"
 #include "core/error.h"
 #include "metrics/image_metrics.h"
+#include "regress/results.h"
 #include "render/pipeline.h"
 #include "render/renderer.h"
 #include "scene/image_size.h"
@@ -125,6 +126,20 @@ void printLine(std::FILE* out, const Outcome& oc) {
   std::fprintf(out, "  %7.1f ms", oc.ms);
   if (!oc.message.empty()) std::fprintf(out, "  %s", oc.message.c_str());
   std::fprintf(out, "\n");
+}
+
+// The cases matching the filter, each with its index among them; of those, the shard's share.
+std::vector<std::pair<int, const Case*>> selectCases(const Manifest& man, const Options& o,
+                                                     int* total) {
+  std::vector<std::pair<int, const Case*>> mine;
+  int index = 0;
+  for (const Case& c : man.cases) {
+    if (!matchesFilter(c.name, o.filter)) continue;
+    if (o.shard.takes(size_t(index))) mine.emplace_back(index, &c);
+    ++index;
+  }
+  *total = index;
+  return mine;
 }
 
 }  // namespace
@@ -259,10 +274,12 @@ Summary run(const Options& o, std::FILE* out) {
   const auto t0 = std::chrono::steady_clock::now();
   const Manifest man = parseManifest(o.manifest);
   Summary s;
-  const int total = int(std::count_if(man.cases.begin(), man.cases.end(),
-                                      [&](const Case& c) { return matchesFilter(c.name, o.filter); }));
-  for (const Case& c : man.cases) {
-    if (!matchesFilter(c.name, o.filter)) continue;
+  s.manifest = o.manifest, s.filter = o.filter, s.updateCommand = o.updateCommand;
+  s.shard = o.shard;
+  const std::vector<std::pair<int, const Case*>> mine = selectCases(man, o, &s.total);
+  const int total = int(mine.size());
+  for (const auto& [index, cp] : mine) {
+    const Case& c = *cp;
     ++s.cases;
     if (o.progress) {
       const std::chrono::duration<double> spent = std::chrono::steady_clock::now() - t0;
@@ -297,6 +314,7 @@ Summary run(const Options& o, std::FILE* out) {
     for (const std::string& b : backends) {
       Outcome oc;
       oc.c = c;
+      oc.index = index;
       oc.backend = b;
       try {
         oc.result = renderCase(c, b, o.sets, o.threads, &oc.ms);
@@ -361,18 +379,27 @@ Summary run(const Options& o, std::FILE* out) {
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.progress && total > 0) o.progress("done", total, total, s.seconds);
-  std::fprintf(out, "regress: %d passed, %d failed, %zu reference%s updated (%d case%s from %s) in %.2f s\n",
-               s.passed, s.failed, s.updated.size(), s.updated.size() == 1 ? "" : "s", s.cases,
-               s.cases == 1 ? "" : "s", o.manifest.c_str(), s.seconds);
-  if (s.cases == 0) std::fprintf(out, "regress: no case matches --filter '%s'\n", o.filter.c_str());
+  std::fprintf(
+      out,
+      "regress: %d passed, %d failed, %zu reference%s updated (%d case%s from %s%s) in %.2f s\n",
+      s.passed, s.failed, s.updated.size(), s.updated.size() == 1 ? "" : "s", s.cases,
+      s.cases == 1 ? "" : "s", o.manifest.c_str(),
+      o.shard.whole() ? ""
+                      : (", shard " + o.shard.text() + " of " + std::to_string(s.total)).c_str(),
+      s.seconds);
+  if (s.total == 0)
+    std::fprintf(out, "regress: no case matches --filter '%s'\n", o.filter.c_str());
+  else if (s.cases == 0)
+    std::fprintf(out, "regress: shard %s takes none of the %d cases\n", o.shard.text().c_str(),
+                 s.total);
   return s;
 }
 
-std::string writeReport(const std::string& dir, const Summary& s, const Options& o) {
+std::string writeReport(const std::string& dir, Summary& s, const Options& o) {
   const fs::path root(dir);
   fs::create_directories(root / "img");
-  std::vector<const Outcome*> order;
-  for (const Outcome& oc : s.outcomes) order.push_back(&oc);
+  std::vector<Outcome*> order;
+  for (Outcome& oc : s.outcomes) order.push_back(&oc);
   auto rank = [](Status st) { return st == Status::Fail ? 0 : st == Status::Error ? 1 : st == Status::New ? 2 : 3; };
   std::stable_sort(order.begin(), order.end(),
                    [&](const Outcome* a, const Outcome* b) { return rank(a->status) < rank(b->status); });
@@ -394,7 +421,8 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
     << (o.filter.empty() ? "" : ", filter <code>" + html(o.filter) + "</code>") << ", "
     << fmt("%.2f", s.seconds) << " s. Failing cases first.</p>\n";
   int n = 0;
-  for (const Outcome* oc : order) {
+  for (Outcome* oc : order) {
+    oc->images = {};
     const std::string base = std::to_string(n++) + "_" + oc->c.name + "_" + oc->backend;
     const std::string st = statusName(oc->status);
     h << "<div class=\"case " << st << "\" id=\"" << html(oc->c.name + "-" + oc->backend) << "\">\n"
@@ -417,22 +445,29 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
       h << "<p>If the new image is right, update the reference with:<br><code>"
         << html(o.updateCommand + " --filter " + oc->c.name + " --update") << "</code></p>\n";
     h << "<div class=\"imgs\">\n";
-    auto figure = [&](const Image& img, const std::string& file, const std::string& caption) {
-      if (img.width() == 0) return;
-      writeImage(img, (root / "img" / file).string());
+    auto figure = [&](const Image& img, const std::string& file,
+                      const std::string& caption) -> std::string {
+      if (img.width() == 0) return "";
+      const std::string path = (root / "img" / file).string();
+      writeImage(img, path);
       h << "<figure><img src=\"img/" << html(file) << "\" alt=\"" << html(caption) << "\"><figcaption>"
         << html(caption) << "</figcaption></figure>\n";
+      return path;
     };
-    figure(oc->result, base + "_new.png", "new (" + oc->backend + ")");
-    figure(oc->reference, base + "_ref.png", "reference (" + fs::path(oc->c.reference).filename().string() + ")");
+    ReportImages& files = oc->images;
+    files.result = figure(oc->result, base + "_new.png", "new (" + oc->backend + ")");
+    files.reference = figure(oc->reference, base + "_ref.png",
+                             "reference (" + fs::path(oc->c.reference).filename().string() + ")");
     if (oc->result.width() > 0 && oc->reference.width() > 0 && !oc->cmp.sizeMismatch) {
       // At least x16 so small differences show beside large ones; x255 makes one 8-bit step white.
       const float gain = std::clamp(oc->cmp.maxError > 0 ? float(1.0 / oc->cmp.maxError) : 1.0f, 16.0f, 255.0f);
-      figure(diffImage(oc->result, oc->reference, gain), base + "_diff.png",
-             "|new - reference| x" + fmt("%.0f", gain) + " (amplified, clamped to white)");
+      files.diff =
+          figure(diffImage(oc->result, oc->reference, gain), base + "_diff.png",
+                 "|new - reference| x" + fmt("%.0f", gain) + " (amplified, clamped to white)");
       // Where the difference is visible: NVIDIA's FLIP map in its magma colours (black: none).
-      figure(flipMapImage(oc->reference, oc->result), base + "_flip.png",
-             "FLIP map (magma), mean " + fmt("%.5f", meanFlip(oc->reference, oc->result)));
+      files.flip =
+          figure(flipMapImage(oc->reference, oc->result), base + "_flip.png",
+                 "FLIP map (magma), mean " + fmt("%.5f", meanFlip(oc->reference, oc->result)));
     }
     h << "</div></div>\n";
   }
@@ -442,38 +477,20 @@ std::string writeReport(const std::string& dir, const Summary& s, const Options&
   return path;
 }
 
-nlohmann::json summaryJson(const Summary& s) {
-  nlohmann::json outcomes = nlohmann::json::array();
-  for (const Outcome& oc : s.outcomes) {
-    nlohmann::json j = {{"case", oc.c.name},
-                        {"backend", oc.backend},
-                        {"status", statusName(oc.status)},
-                        {"ms", oc.ms},
-                        {"message", oc.message},
-                        {"where", oc.c.where}};
-    if (oc.status == Status::Pass || oc.status == Status::Fail)
-      j["comparison"] = {{"max_error", oc.cmp.maxError}, {"mean_error", oc.cmp.meanError},
-                         {"psnr", std::isfinite(oc.cmp.psnr) ? nlohmann::json(oc.cmp.psnr) : nlohmann::json()},
-                         {"pixels_over", oc.cmp.over}, {"percent_over", oc.cmp.overPercent},
-                         {"size_mismatch", oc.cmp.sizeMismatch}};
-    outcomes.push_back(j);
-  }
-  return {{"cases", s.cases}, {"passed", s.passed},   {"failed", s.failed},
-          {"seconds", s.seconds}, {"updated", s.updated}, {"outcomes", outcomes}};
-}
-
 Summary runCommand(const Options& o, const Outputs& out, std::FILE* stream) {
-  const Summary s = run(o, stream);
+  Summary s = run(o, stream);
+  s.context = out.context;
   const char* ci = std::getenv("CI");
   const bool inCi = ci && (std::string(ci) == "true" || std::string(ci) == "1");
   std::string reportDir = out.reportDir;
   if (reportDir.empty() && inCi && s.failed > 0) reportDir = kCiReportDir;
-  if (!out.json.empty()) util::writeTextAtomically(out.json, summaryJson(s).dump(2) + "\n");
-  if (!reportDir.empty()) {
+  if (!reportDir.empty()) {  // first, so the JSON and the JUnit XML name its images
     const std::string page = writeReport(reportDir, s, o);
     std::error_code ec;
     std::fprintf(stream, "regress: report file://%s\n", std::filesystem::absolute(page, ec).c_str());
   }
+  if (!out.json.empty()) util::writeTextAtomically(out.json, summaryJson(s).dump(2) + "\n");
+  if (!out.junit.empty()) util::writeTextAtomically(out.junit, junitXml(s));
   const bool updatable = std::any_of(s.outcomes.begin(), s.outcomes.end(), [](const Outcome& oc) {
     return oc.status == Status::Fail || oc.status == Status::New;
   });

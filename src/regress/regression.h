@@ -24,6 +24,7 @@
 #include "backends/table.h"
 #include "core/image.h"
 #include "metrics/image_metrics.h"
+#include "util/shard.h"
 
 namespace tt::regress {
 
@@ -89,14 +90,21 @@ Image renderCase(const Case& c, const std::string& backend, const std::vector<st
 enum class Status { Pass, Fail, New, Error };
 const char* statusName(Status s);
 
+// The files writeReport wrote for one outcome ("" where it wrote none).
+struct ReportImages {
+  std::string result, reference, diff, flip;
+};
+
 struct Outcome {
   Case c;
+  int index = 0;  // the case's place in the manifest's cases that match --filter (before --shard)
   std::string backend;
   Status status = Status::Error;
   Comparison cmp;
   double ms = 0.0;
   std::string message;  // why it failed, or what --update did
   Image result, reference;
+  ReportImages images;
 };
 
 struct Options {
@@ -105,6 +113,7 @@ struct Options {
   std::vector<std::string> backends;  // replaces every case's backends when not empty
   std::vector<std::string> sets;      // --set, applied to every case
   int threads = -1;                   // -1: the config's value
+  util::Shard shard;                  // --shard K/N: the cases whose index is K-1 mod N
   bool update = false;
   std::string updateCommand;          // e.g. "build/release/src/twintrace regress --manifest M"
   // Called after every case: its name, cases done, cases total, seconds elapsed.
@@ -115,19 +124,22 @@ struct Summary {
   std::vector<Outcome> outcomes;
   std::vector<std::string> updated;  // reference files --update wrote
   int passed = 0, failed = 0, cases = 0;
+  int total = 0;  // cases matching --filter, all shards together
   double seconds = 0.0;
   std::string report;  // index.html written, if any
+  std::string manifest, filter, updateCommand;  // as in Options
+  util::Shard shard;
+  nlohmann::json context;  // where it ran (bench::runContext()), null when not known
+  nlohmann::json shards;   // a merged summary: each shard's {shard, context, seconds, cases}
 };
 
 // Runs the regression, printing one line per (case, backend) to `out`. Throws InputError on a
 // bad manifest; a case that cannot render is an Error outcome (counted as failed).
 Summary run(const Options& o, std::FILE* out);
 
-// Every outcome (case, backend, status, errors, time) and the totals, for regress --json.
-nlohmann::json summaryJson(const Summary& s);
-
-// Writes DIR/index.html and its images (DIR/img/...), failing cases first. Returns the html path.
-std::string writeReport(const std::string& dir, const Summary& s, const Options& o);
+// Writes DIR/index.html and its images (DIR/img/...), failing cases first, and records in each
+// outcome the files it wrote (Outcome::images). Returns the html path.
+std::string writeReport(const std::string& dir, Summary& s, const Options& o);
 
 // Where a failing run writes its report under CI=true (or CI=1) when --report is not given.
 constexpr const char* kCiReportDir = "out/regress-report";
@@ -135,10 +147,12 @@ constexpr const char* kCiReportDir = "out/regress-report";
 struct Outputs {
   std::string reportDir;  // --report DIR, "" for none
   std::string json;       // --json FILE, "" for none
+  std::string junit;      // --junit FILE, "" for none
+  nlohmann::json context;  // the machine, for the JSON (the app passes bench::runContext())
 };
 
-// `twintrace regress` once its arguments are parsed: run(), then the JSON and the report asked
-// for (and the CI one), and the --update hint when a case failed or is new.
+// `twintrace regress` once its arguments are parsed: run(), then the report, the JSON and the
+// JUnit XML asked for (and the CI report), and the --update hint when a case failed or is new.
 Summary runCommand(const Options& o, const Outputs& out, std::FILE* stream);
 
 }  // namespace tt::regress

@@ -1,0 +1,92 @@
+// twintrace merge: joins the --json files of the shards of one run (regress --shard K/N on N CI
+// jobs) into the result of the whole run, with its JSON, JUnit XML and report. The logic lives
+// in src/regress/results.cpp.
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli.h"
+#include "app/verbs.h"
+#include "core/error.h"
+#include "regress/results.h"
+#include "util/files.h"
+
+namespace tt {
+
+namespace {
+
+struct MergeFlags {
+  std::vector<std::string> files;
+  std::string json, junit, reportDir;
+};
+
+std::vector<std::pair<std::string, nlohmann::json>> readDocuments(
+    const std::vector<std::string>& files) {
+  std::vector<std::pair<std::string, nlohmann::json>> docs;
+  for (const std::string& file : files) {
+    const auto text = util::readText(file);
+    if (!text) throw InputError(file + ": cannot read");
+    try {
+      docs.emplace_back(file, nlohmann::json::parse(*text));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file + ": not JSON: " + e.what());
+    }
+  }
+  return docs;
+}
+
+void printMachines(const nlohmann::json& shards) {
+  for (const nlohmann::json& sh : shards) {
+    const nlohmann::json& c = sh.at("context");
+    const std::string host = c.is_object() ? c.value("host_name", "?") : "?";
+    const std::string cpu = c.is_object() ? c.value("cpu_model", "?") : "?";
+    std::printf("merge: shard %s ran %zu cases in %.2f s on %s (%s)\n",
+                sh.at("shard").get<std::string>().c_str(), sh.at("cases").size(),
+                sh.at("seconds").get<double>(), host.c_str(), cpu.c_str());
+  }
+}
+
+int mergeRegress(const std::vector<std::pair<std::string, nlohmann::json>>& docs,
+                 const MergeFlags& f) {
+  regress::Summary s = regress::mergeShards(docs);
+  printMachines(s.shards);
+  std::printf("merge: %d passed, %d failed (%d cases of %d from %s)\n", s.passed, s.failed, s.cases,
+              s.total, s.manifest.c_str());
+  if (!f.reportDir.empty()) {
+    regress::loadImages(s);
+    std::printf("merge: report %s\n",
+                regress::writeReport(f.reportDir, s, regress::optionsOf(s)).c_str());
+  }
+  if (!f.json.empty()) util::writeTextAtomically(f.json, regress::summaryJson(s).dump(2) + "\n");
+  if (!f.junit.empty()) util::writeTextAtomically(f.junit, regress::junitXml(s));
+  return s.failed > 0 || s.total == 0 ? kExitCheckFailed : kExitOk;
+}
+
+}  // namespace
+
+int runMerge(int argc, char** argv) {
+  CLI::App app(
+      "Joins the --json files of the shards 1/N .. N/N of one run (regress --shard K/N, one\n"
+      "per CI job) into the result of the whole run: outcomes in the unsharded order, each\n"
+      "shard's machine kept. Refuses a missing or repeated shard, shards of different runs,\n"
+      "and a case measured in two shards.",
+      "twintrace merge");
+  describeExits(app,
+                "0 every case passes, 1 a case failed, 4 unreadable, mismatched or missing shards");
+  MergeFlags f;
+  app.add_option("files", f.files, "the shards' --json files")->required();
+  app.add_option("--json", f.json, "write the merged result as JSON to F");
+  app.add_option("--junit", f.junit, "write the merged result as JUnit XML to F");
+  app.add_option(
+      "--report", f.reportDir,
+      "write DIR/index.html from the shards' report images (or the references) as regress does");
+  if (auto rc = parseArgs(app, argc, argv)) return *rc;
+  const auto docs = readDocuments(f.files);
+  if (regress::isRegressJson(docs.front().second)) return mergeRegress(docs, f);
+  throw InputError(docs.front().first + ": not a twintrace regress --json file");
+}
+
+}  // namespace tt
