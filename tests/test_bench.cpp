@@ -20,6 +20,7 @@
 #include "bench/plot.h"
 #include "bench/scale.h"
 #include "core/error.h"
+#include "junit_support.h"
 #include "metrics/image_metrics.h"
 #include "metrics/statistics.h"
 #include "regress/regression.h"
@@ -720,6 +721,39 @@ TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
   EXPECT_NE(slurp(dir / "s.txt").find("gate: 0 of 1 cases"), std::string::npos) << slurp(dir / "s.txt");
   EXPECT_EQ(code(common + "--baseline " + (dir / "missing.json"), dir / "m.txt"), 4);
   EXPECT_EQ(code(common + "--baseline " + faster + " --max-slowdown lots", dir / "u.txt"), 64);
+}
+
+// bench --baseline B --junit F: the gate as JUnit XML, a testcase per case and backend; the slower
+// one fails with its medians, change and p; a case the baseline lacks is skipped.
+TEST(BenchGate, JunitNamesTheSlowerCaseWithItsNumbers) {
+  tt::testing::TempDir dir("bench_junit");
+  const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
+  const std::string common =
+      "bench " + scene +
+      " --width 32 --height 24 --runs 7 --warmup 1 --presets none --no-flip --quiet ";
+  ASSERT_EQ(code(common + "--backends thesis,embree --json " + (dir / "a.json"), dir / "a.txt"), 0)
+      << slurp(dir / "a.txt");
+  nlohmann::json a = nlohmann::json::parse(slurp(dir / "a.json"));
+  for (auto& r : a["results"])  // the baseline: thesis 1000x faster, embree 1000x slower
+    for (auto& ms : r["runs_ms"]) ms = ms.get<double>() * (r["backend"] == "thesis" ? 1e-3 : 1e3);
+  std::ofstream(dir / "base.json") << a.dump();
+  EXPECT_EQ(code(common + "--backends thesis,embree,embree-native --baseline " +
+                     (dir / "base.json") + " --junit " + (dir / "gate.xml"),
+                 dir / "g.txt"),
+            5)
+      << slurp(dir / "g.txt");
+  const std::vector<std::string> cases = tt::testing::junitCases(dir / "gate.xml");
+  ASSERT_EQ(cases.size(), 3u) << slurp(dir / "gate.xml");
+  EXPECT_EQ(cases[0].rfind("bench.thesis scene2_config.xml none: failure slower: median ", 0), 0u)
+      << cases[0];
+  EXPECT_NE(cases[0].find(" ms -> "), std::string::npos) << cases[0];
+  EXPECT_NE(cases[0].find("gate +10.0%), p 0.0"), std::string::npos) << cases[0];
+  EXPECT_EQ(cases[1], "bench.embree scene2_config.xml none");
+  EXPECT_NE(cases[2].find("embree-native"), std::string::npos) << cases[2];
+  EXPECT_NE(cases[2].find(": skipped not in the baseline"), std::string::npos) << cases[2];
+  EXPECT_EQ(code(common + "--junit " + (dir / "x.xml"), dir / "u.txt"), 64)
+      << "--junit needs --baseline";
+  EXPECT_FALSE(fs::exists(dir / "x.xml"));
 }
 
 // The --scale child's line reads back as the point it printed; any other line is not a point.

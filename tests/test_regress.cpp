@@ -4,7 +4,6 @@
 // references; --report writes a page with failing cases first.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <tinyxml2.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +19,7 @@
 #include "metrics/image_metrics.h"
 #include "regress/regression.h"
 #include "regress/results.h"
+#include "junit_support.h"
 #include "support.h"
 
 namespace fs = std::filesystem;
@@ -491,58 +491,6 @@ std::string smallManifest(const TempDir& dir) {
   return manifest;
 }
 
-const tinyxml2::XMLElement* child(const tinyxml2::XMLElement* e, const char* name) {
-  return e ? e->FirstChildElement(name) : nullptr;
-}
-
-// Checks what the JUnit schema (Jenkins' junit-10.xsd, as GitLab and the GitHub reporters read
-// it) requires, and returns each testcase as "classname name: failure-message".
-std::vector<std::string> junitCases(const std::string& path) {
-  tinyxml2::XMLDocument doc;
-  EXPECT_EQ(doc.LoadFile(path.c_str()), tinyxml2::XML_SUCCESS) << path << ": " << doc.ErrorStr();
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  EXPECT_TRUE(root && std::string(root->Name()) == "testsuites") << path;
-  std::vector<std::string> cases;
-  if (!root) return cases;
-  int tests = 0, failures = 0, errors = 0;
-  double time = 0;
-  for (const char* attr : {"name", "tests", "failures", "errors", "time"})
-    EXPECT_NE(root->Attribute(attr), nullptr) << "testsuites " << attr;
-  for (auto* suite = child(root, "testsuite"); suite;
-       suite = suite->NextSiblingElement("testsuite")) {
-    for (const char* attr : {"name", "tests", "failures", "errors", "time"})
-      EXPECT_NE(suite->Attribute(attr), nullptr) << "testsuite " << attr;
-    int n = 0, f = 0, e = 0;
-    double t = 0;
-    for (auto* tc = child(suite, "testcase"); tc; tc = tc->NextSiblingElement("testcase")) {
-      for (const char* attr : {"name", "classname", "time"})
-        EXPECT_NE(tc->Attribute(attr), nullptr) << "testcase " << attr;
-      ++n;
-      t += tc->DoubleAttribute("time");
-      std::string line = std::string(tc->Attribute("classname")) + " " + tc->Attribute("name");
-      for (const char* kind : {"failure", "error"})
-        if (const tinyxml2::XMLElement* bad = child(tc, kind)) {
-          EXPECT_NE(bad->Attribute("message"), nullptr) << line;
-          EXPECT_NE(bad->GetText(), nullptr) << line << ": " << kind << " has no text";
-          line += std::string(": ") + kind + " " +
-                  (bad->Attribute("message") ? bad->Attribute("message") : "");
-          ++(kind[0] == 'f' ? f : e);
-        }
-      cases.push_back(line);
-    }
-    EXPECT_EQ(suite->IntAttribute("tests"), n);
-    EXPECT_EQ(suite->IntAttribute("failures"), f);
-    EXPECT_EQ(suite->IntAttribute("errors"), e);
-    EXPECT_NEAR(suite->DoubleAttribute("time"), t, 0.002 * (n + 1));
-    tests += n, failures += f, errors += e, time += t;
-  }
-  EXPECT_EQ(root->IntAttribute("tests"), tests);
-  EXPECT_EQ(root->IntAttribute("failures"), failures);
-  EXPECT_EQ(root->IntAttribute("errors"), errors);
-  EXPECT_NEAR(root->DoubleAttribute("time"), time, 0.002 * (tests + 1));
-  return cases;
-}
-
 nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(readText(path));
 }
@@ -563,7 +511,7 @@ TEST(Regress, JunitHasTheSchemasElementsAndTheFailuresNumbers) {
   const Result r =
       run("regress -q --manifest " + manifest + " --junit out/r.xml --report rep", dir.str());
   EXPECT_EQ(r.code, 1) << r.out;
-  const std::vector<std::string> cases = junitCases(dir / "out/r.xml");
+  const std::vector<std::string> cases = tt::testing::junitCases(dir / "out/r.xml");
   ASSERT_EQ(cases.size(), 12u) << r.out;  // 6 cases x 2 backends
   EXPECT_EQ(cases[0], "regress.thesis a");
   EXPECT_EQ(cases[1], "regress.embree a");
@@ -587,7 +535,7 @@ TEST(Regress, JunitHasTheSchemasElementsAndTheFailuresNumbers) {
   oc.message = "<b>&\"'\x01";
   s.outcomes.push_back(oc);
   writeText(dir / "odd.xml", regress::junitXml(s));
-  EXPECT_EQ(junitCases(dir / "odd.xml"),
+  EXPECT_EQ(tt::testing::junitCases(dir / "odd.xml"),
             (std::vector<std::string>{"regress.thesis x: error <b>&\"'"}));
 }
 
@@ -617,7 +565,7 @@ TEST(Regress, ShardsMergeIntoTheUnshardedRun) {
   EXPECT_EQ(withoutTimings(m2), withoutTimings(all)) << withoutTimings(m2).dump(1);
   ASSERT_EQ(m2.at("shards").size(), 2u);
   EXPECT_EQ(m2.at("shards")[0].at("context"), s1.at("context")) << "each shard's machine is kept";
-  EXPECT_EQ(junitCases(dir / "m.xml"), junitCases(dir / "all.xml"));
+  EXPECT_EQ(tt::testing::junitCases(dir / "m.xml"), tt::testing::junitCases(dir / "all.xml"));
   // The merged report is the unsharded run's page, drawn from the shards' images.
   const std::string page = readText(dir / "rm/index.html");
   EXPECT_NE(page.find("<b>4 failed</b>, 8 passed"), std::string::npos) << page.substr(0, 2000);

@@ -61,6 +61,9 @@ void addOutputOptions(CLI::App& app, bench::BenchOutputs& o, Texts& t) {
   app.add_option("--baseline", o.baselinePath, "compare with an earlier --json run case by case; exit 5 when a "
                                                "case is slower by more than --max-slowdown (Mann-Whitney U, p < 0.05)");
   app.add_option("--max-slowdown", t.maxSlowdown, "the gate's threshold, in percent (default 10%)");
+  app.add_option(
+      "--junit", o.junit,
+      "with --baseline: the gate as JUnit XML, a testcase per case, a slower one failing");
   app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
 }
 
@@ -115,6 +118,10 @@ void checkCombinations(const bench::BenchCommand& c) {
         throw UsageError(std::string(flag) + " is not supported with " + mode);
     if (!o.baselinePath.empty()) throw UsageError(std::string("--baseline is not supported with ") + mode);
   }
+  if (!o.junit.empty() && o.baselinePath.empty())
+    throw UsageError("--junit needs --baseline (the gate)");
+  if (!c.budget.budgets.empty() && !o.baselinePath.empty())
+    throw UsageError("--baseline is not supported with --budget");
   if (!c.presetNames.empty() && c.presetNames != std::vector<std::string>{"all"}) {
     const std::vector<Preset> presets = loadPresets(util::findDataFile(c.presetsFile));
     for (const std::string& n : c.presetNames)

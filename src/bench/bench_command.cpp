@@ -45,9 +45,11 @@ int runBenchPlan(const BenchPlan& plan, const BenchOutputs& o, const util::Progr
     std::fprintf(out, "\nreport: %s/index.html\n", o.report.c_str());
   }
   if (o.baselinePath.empty()) return 0;
-  const GateResult gate =
-      compareRuns(o.baseline, benchJson(plan, results), o.maxSlowdown, o.baselinePath);
+  const nlohmann::json now = benchJson(plan, results);
+  const GateResult gate = compareRuns(o.baseline, now, o.maxSlowdown, o.baselinePath);
   printGate(gate, o.maxSlowdown, out);
+  if (!o.junit.empty())
+    util::writeTextAtomically(o.junit, gateJunit(gate, o.maxSlowdown, now.at("context")));
   return gate.slower;
 }
 

@@ -27,6 +27,7 @@ nlohmann::json readBaseline(const std::string& path);
 struct BenchOutputs {
   std::string json, csv, report;  // "" for none
   std::string baselinePath;       // an earlier --json run to gate against, "" for none
+  std::string junit;              // the gate as JUnit XML (needs a baseline), "" for none
   nlohmann::json baseline;        // its contents (readBaseline)
   double maxSlowdown = 0.10;      // the gate's threshold, a fraction
 };

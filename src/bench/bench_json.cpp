@@ -12,6 +12,7 @@
 #include "build_info.h"
 #include "core/error.h"
 #include "metrics/statistics.h"
+#include "util/junit.h"
 
 namespace tt::bench {
 
@@ -191,6 +192,46 @@ void printGate(const GateResult& g, double maxSlowdown, std::FILE* out) {
   for (const std::string& m : g.missing) std::fprintf(out, "%s: not in the baseline\n", m.c_str());
   std::fprintf(out, "gate: %d of %zu cases slower than +%.1f%%: %s\n", g.slower, g.cases.size(), maxSlowdown * 100,
                g.slower ? "FAIL" : "PASS");
+}
+
+namespace {
+
+std::string gateNumbers(const CaseChange& c, double maxSlowdown) {
+  char b[256];
+  std::snprintf(b, sizeof b, "median %.4g ms -> %.4g ms (%+.1f%%, gate +%.1f%%), p %.4f%s",
+                c.baseMedianMs, c.newMedianMs, c.change * 100, maxSlowdown * 100, c.pValue,
+                c.tested ? "" : " (too few runs for the U test)");
+  return b;
+}
+
+util::JUnitCase gateCase(const CaseChange& c, double maxSlowdown) {
+  util::JUnitCase jc;
+  jc.name = std::filesystem::path(c.scene).filename().string() + " " + c.preset;
+  jc.classname = "bench." + c.backend;
+  jc.seconds = c.newMedianMs / 1000.0;
+  if (!c.slower) return jc;
+  jc.kind = util::JUnitCase::Kind::Failure;
+  jc.message = "slower: " + gateNumbers(c, maxSlowdown);
+  jc.text = "scene: " + c.scene + "\nbackend: " + c.backend + "\npreset: " + c.preset + "\n" +
+            jc.message + "\n";
+  return jc;
+}
+
+}  // namespace
+
+std::string gateJunit(const GateResult& g, double maxSlowdown, const json& context) {
+  util::JUnitSuite suite{
+      "bench gate", context.is_object() ? context.value("host_name", "") : "", {}};
+  for (const CaseChange& c : g.cases) suite.cases.push_back(gateCase(c, maxSlowdown));
+  for (const std::string& m : g.missing) {
+    util::JUnitCase jc;
+    jc.name = m;
+    jc.classname = "bench";
+    jc.kind = util::JUnitCase::Kind::Skipped;
+    jc.message = "not in the baseline";
+    suite.cases.push_back(jc);
+  }
+  return util::junitXml("twintrace bench --baseline", {suite});
 }
 
 }  // namespace tt::bench

@@ -47,4 +47,9 @@ GateResult compareRuns(const nlohmann::json& base, const nlohmann::json& now, do
                        const std::string& where);
 void printGate(const GateResult& g, double maxSlowdown, std::FILE* out);
 
+// The gate as JUnit XML (bench --baseline B --junit F): a testcase per case (classname
+// bench.BACKEND, name "SCENE PRESET", time its new median), a slower one failing with the medians,
+// the change and p; a case the baseline lacks is skipped. `context` (runContext()) names the host.
+std::string gateJunit(const GateResult& g, double maxSlowdown, const nlohmann::json& context);
+
 }  // namespace tt::bench

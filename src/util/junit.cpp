@@ -43,12 +43,12 @@ std::string xml(const std::string& s) {
 
 std::string seconds(double s) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.3f", s);
+  std::snprintf(b, sizeof b, "%.6f", s);
   return b;
 }
 
 struct Totals {
-  int tests = 0, failures = 0, errors = 0;
+  int tests = 0, failures = 0, errors = 0, skipped = 0;
   double seconds = 0.0;
 };
 
@@ -58,6 +58,7 @@ Totals totals(const std::vector<JUnitCase>& cases) {
     ++t.tests;
     t.failures += c.kind == JUnitCase::Kind::Failure;
     t.errors += c.kind == JUnitCase::Kind::Error;
+    t.skipped += c.kind == JUnitCase::Kind::Skipped;
     t.seconds += c.seconds;
   }
   return t;
@@ -72,6 +73,8 @@ std::string testcase(const JUnitCase& c) {
   std::string s = "    <testcase name=\"" + xml(c.name) + "\" classname=\"" + xml(c.classname) +
                   "\" time=\"" + seconds(c.seconds) + "\"";
   if (c.kind == JUnitCase::Kind::Pass) return s + "/>\n";
+  if (c.kind == JUnitCase::Kind::Skipped)
+    return s + ">\n      <skipped message=\"" + xml(c.message) + "\"/>\n    </testcase>\n";
   const char* tag = c.kind == JUnitCase::Kind::Failure ? "failure" : "error";
   return s + ">\n      <" + tag + " message=\"" + xml(c.message) + "\" type=\"" + tag + "\">" +
          xml(c.text) + "</" + tag + ">\n    </testcase>\n";
@@ -85,7 +88,7 @@ std::string junitXml(const std::string& name, const std::vector<JUnitSuite>& sui
   for (const JUnitSuite& suite : suites) {
     all.insert(all.end(), suite.cases.begin(), suite.cases.end());
     body += "  <testsuite name=\"" + xml(suite.name) + "\" " + counts(totals(suite.cases)) +
-            " skipped=\"0\"" +
+            " skipped=\"" + std::to_string(totals(suite.cases).skipped) + "\"" +
             (suite.hostname.empty() ? "" : " hostname=\"" + xml(suite.hostname) + "\"") + ">\n";
     for (const JUnitCase& c : suite.cases) body += testcase(c);
     body += "  </testsuite>\n";

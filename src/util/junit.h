@@ -1,7 +1,7 @@
 // JUnit XML, the test-result format GitLab, Jenkins, Azure Pipelines and GitHub's test reporters
 // read: <testsuites> of <testsuite name tests failures errors skipped time> of <testcase name
 // classname time>, a failing one with <failure message type>TEXT</failure> (an <error> for one
-// that could not run). Standard library only.
+// that could not run, a <skipped> for one not judged). Standard library only.
 #pragma once
 
 #include <string>
@@ -12,7 +12,7 @@ namespace tt::util {
 struct JUnitCase {
   std::string name, classname;
   double seconds = 0.0;
-  enum class Kind { Pass, Failure, Error } kind = Kind::Pass;
+  enum class Kind { Pass, Failure, Error, Skipped } kind = Kind::Pass;
   std::string message;  // the one-line reason (attribute)
   std::string text;     // the detail (element text): numbers, files
 };
