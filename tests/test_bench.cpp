@@ -756,6 +756,58 @@ TEST(BenchGate, JunitNamesTheSlowerCaseWithItsNumbers) {
   EXPECT_FALSE(fs::exists(dir / "x.xml"));
 }
 
+// bench --shard K/N takes every Nth scene; twintrace merge joins the shards' --json files into
+// the unsharded run's cases, in its order, each result marked with its shard (its machine in
+// "shards"); the merged file serves as a --baseline. A case in two shards is refused.
+TEST(BenchVerb, ShardsMergeIntoTheUnshardedCases) {
+  tt::testing::TempDir dir("bench_shards");
+  const std::string s = std::string(TT_SOURCE_DIR) + "/scenes/";
+  const std::string common =
+      "bench " + s + "scene1_config.xml " + s + "scene2_config.xml " + s +
+      "scene3_config.xml --width 16 --height 12 --runs 2 --warmup 0 --backends "
+      "thesis,embree --presets none,fast --no-flip --quiet ";
+  ASSERT_EQ(code(common + "--json " + (dir / "all.json"), dir / "a.txt"), 0)
+      << slurp(dir / "a.txt");
+  ASSERT_EQ(code(common + "--shard 1/2 --json " + (dir / "s1.json"), dir / "1.txt"), 0)
+      << slurp(dir / "1.txt");
+  ASSERT_EQ(code(common + "--shard 2/2 --json " + (dir / "s2.json"), dir / "2.txt"), 0)
+      << slurp(dir / "2.txt");
+  EXPECT_EQ(
+      code("merge " + (dir / "s2.json") + " " + (dir / "s1.json") + " --json " + (dir / "m.json"),
+           dir / "m.txt"),
+      0)
+      << slurp(dir / "m.txt");
+  const nlohmann::json all = nlohmann::json::parse(slurp(dir / "all.json"));
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir / "m.json"));
+  const nlohmann::json s1 = nlohmann::json::parse(slurp(dir / "s1.json"));
+  auto cases = [](const nlohmann::json& j) {
+    std::vector<std::string> out;
+    for (const auto& r : j.at("results"))
+      out.push_back(fs::path(r.at("scene").get<std::string>()).filename().string() + " " +
+                    r.at("backend").get<std::string>() + " " + r.at("preset").get<std::string>());
+    return out;
+  };
+  EXPECT_EQ(cases(m), cases(all));
+  EXPECT_EQ(cases(s1).size(), 8u);                   // scenes 1 and 3: 2 backends x 2 presets each
+  EXPECT_EQ(m.at("results")[4].at("shard"), "2/2");  // scene 2
+  ASSERT_EQ(m.at("shards").size(), 2u);
+  EXPECT_EQ(m.at("shards")[0].at("context"), s1.at("context"));
+  EXPECT_FALSE(m.contains("context"));
+  EXPECT_EQ(
+      code(common + "--baseline " + (dir / "m.json") + " --max-slowdown 1000000%", dir / "g.txt"),
+      0)
+      << slurp(dir / "g.txt");
+  EXPECT_NE(slurp(dir / "g.txt").find("gate: 0 of 12 cases"), std::string::npos)
+      << slurp(dir / "g.txt");
+  nlohmann::json twice = s1;
+  twice["shard"] = "2/2";
+  std::ofstream(dir / "twice.json") << twice.dump();
+  EXPECT_EQ(code("merge " + (dir / "s1.json") + " " + (dir / "twice.json"), dir / "t.txt"), 4);
+  EXPECT_NE(slurp(dir / "t.txt").find("in another shard too"), std::string::npos)
+      << slurp(dir / "t.txt");
+  EXPECT_EQ(code(common + "--shard 1/3 --scale 10", dir / "u.txt"), 64) << slurp(dir / "u.txt");
+}
+
 // The --scale child's line reads back as the point it printed; any other line is not a point.
 TEST(BenchScale, ScalePointLineRoundTrips) {
   bench::ScalePoint p;

@@ -301,3 +301,107 @@ TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
   EXPECT_NE(slurp((dir / "out.txt").string()).find("PARTIAL RUN"), std::string::npos);
   fs::remove_all(dir);
 }
+
+// ---- shards (issue 23): bench --budget --shard K/N, joined by twintrace merge ------------------
+
+TEST(BudgetOutput, JsonReadsBackAsTheSameRun) {
+  const BudgetRun run = handMadeRun();
+  const std::string text = budgetJson(run);
+  EXPECT_EQ(budgetJson(budgetFromJson(text, "b.json")), text);
+  try {
+    budgetFromJson("{\"tool\": \"twintrace bench\"}", "b.json");
+    ADD_FAILURE() << "a plain bench JSON read as a budget run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.json: not a twintrace bench --budget"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+namespace {
+
+int shell(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The tables' layout: every line's first 14 characters (the scene column, the headers), without
+// the machine lines (one per shard in a merged run).
+std::vector<std::string> layout(const std::string& text) {
+  std::vector<std::string> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("bench --budget", 0) != 0 && line.rfind("shard ", 0) != 0)
+      rows.push_back(line.substr(0, 14));
+  return rows;
+}
+
+std::vector<std::string> cellKeys(const nlohmann::json& j) {
+  std::vector<std::string> keys;
+  for (const auto& c : j.at("cells"))
+    keys.push_back(c.at("scene").get<std::string>() + " " + c.at("resolution").get<std::string>() +
+                   " " + c.at("backend").get<std::string>());
+  return keys;
+}
+
+}  // namespace
+
+TEST(BudgetRun, ShardsMergeIntoOneRunsTablesAndKeepTheirMachines) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("tt_budget_shards_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto at = [&](const std::string& f) { return (dir / f).string(); };
+  const std::string tt = std::string(TT_BINARY);
+  const std::string bench =
+      tt + " bench " + TT_SOURCE_DIR + "/scenes/scene2_config.xml --budget 16.7,1e-6 " +
+      "--resolutions 16x12,32x24 --spheres 10,20 --backends thesis,embree --runs 1 " +
+      "--warmup 0 --no-flip -q";
+  ASSERT_EQ(shell(bench + " --json " + at("all.json") + " > " + at("all.txt") + " 2>/dev/null"), 0);
+  ASSERT_EQ(
+      shell(bench + " --shard 1/2 --json " + at("s1.json") + " > " + at("s1.txt") + " 2>/dev/null"),
+      0);
+  ASSERT_EQ(
+      shell(bench + " --shard 2/2 --json " + at("s2.json") + " > " + at("s2.txt") + " 2>/dev/null"),
+      0);
+  const std::string merge = tt + " merge " + at("s2.json") + " " + at("s1.json");
+  ASSERT_EQ(shell(merge + " --json " + at("m.json") + " --report " + at("rep") + " > " +
+                  at("m.txt") + " 2>&1"),
+            0)
+      << slurp(at("m.txt"));
+  EXPECT_NE(slurp(at("s1.txt")).find("shard 1/2 of 3 scenes: scene2, N=20"), std::string::npos)
+      << slurp(at("s1.txt"));
+  const std::string all = slurp(at("all.txt")), merged = slurp(at("m.txt"));
+  EXPECT_EQ(layout(merged.substr(0, merged.find("\nreport:"))), layout(all)) << merged << "\n----\n"
+                                                                             << all;
+  const nlohmann::json a = nlohmann::json::parse(slurp(at("all.json"))),
+                       m = nlohmann::json::parse(slurp(at("m.json")));
+  EXPECT_EQ(cellKeys(m), cellKeys(a));
+  EXPECT_EQ(m.at("thesis_c1").size(), a.at("thesis_c1").size());
+  EXPECT_EQ(m.at("shard"), "1/1");
+  ASSERT_EQ(m.at("shards").size(), 2u);
+  EXPECT_EQ(m.at("shards")[0].at("scenes"), (std::vector<std::string>{"scene2", "N=20"}));
+  EXPECT_EQ(m.at("shards")[1].at("scenes"), (std::vector<std::string>{"N=10"}));
+  const nlohmann::json s1 = nlohmann::json::parse(slurp(at("s1.json")));
+  EXPECT_EQ(m.at("shards")[0].at("machine"), s1.at("machine")) << "each shard's machine is kept";
+  EXPECT_NE(merged.find("shard 2/2 (N=10): bench --budget: "), std::string::npos) << merged;
+  EXPECT_TRUE(fs::exists(at("rep/index.html")));
+  // A cell in two shards (timed on two machines) and a missing or repeated shard are refused.
+  nlohmann::json fake = s1;
+  fake["shard"] = "2/2";
+  std::ofstream(at("fake.json")) << fake.dump();
+  auto refused = [&](const std::string& files, const std::string& why) {
+    EXPECT_EQ(
+        shell(tt + " merge " + files + " --json " + at("x.json") + " > " + at("x.txt") + " 2>&1"),
+        4)
+        << files;
+    EXPECT_NE(slurp(at("x.txt")).find(why), std::string::npos)
+        << files << ": " << slurp(at("x.txt"));
+    EXPECT_FALSE(fs::exists(at("x.json")));
+  };
+  refused(at("s1.json") + " " + at("fake.json"),
+          "is in another shard too: a cell is never measured on two machines");
+  refused(at("s1.json"), "shard 2/2 is missing");
+  refused(at("s1.json") + " " + at("s1.json") + " " + at("s2.json"), "shard 1/2 again");
+  refused(at("all.json") + " " + at("s1.json"), "is not one of 1");
+  fs::remove_all(dir);
+}

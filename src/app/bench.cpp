@@ -24,7 +24,7 @@ namespace {
 // The flags' texts, before they are checked into a bench::BenchCommand.
 struct Texts {
   std::vector<std::string> backends;
-  std::string maxSlowdown = "10%", seed, scale, camera = "static";
+  std::string maxSlowdown = "10%", seed, scale, camera = "static", shard;
 };
 
 void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
@@ -40,6 +40,10 @@ void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
   app.add_option("--runs", c.runs, "timed frames per variant (default 15, as the thesis)")->check(CLI::Range(1, 10000));
   app.add_option("--warmup", c.warmup, "warm-up frames per variant (default 2)")->check(CLI::Range(0, 1000));
   app.add_flag("!--no-flip", c.flip, "skip the FLIP metric (faster)");
+  app.add_option(
+      "--shard", t.shard,
+      "K/N: only the scenes whose index (SCENES, or with --budget the scenes then the "
+      "--spheres) is K-1 mod N (a CI matrix; join the --json files with twintrace merge)");
   app.add_option("--camera", t.camera, "static (default) | orbit: the timed frames turn once about the target")
       ->check(CLI::IsMember({"static", "orbit"}));
 }
@@ -104,6 +108,7 @@ void parseTexts(const Texts& t, bench::BenchCommand& c) {
   }
   c.outputs.maxSlowdown = slowdownFraction(t.maxSlowdown);
   c.orbit = t.camera == "orbit";
+  c.shard = shardOption("--shard", t.shard);
   c.backends = flatten(t.backends);
   for (const std::string& b : c.backends) requireBackend("--backends", b);
 }
@@ -117,6 +122,7 @@ void checkCombinations(const bench::BenchCommand& c) {
       if (!value->empty() && !(value == &o.report && !c.thesis))  // --scale plots go to --report
         throw UsageError(std::string(flag) + " is not supported with " + mode);
     if (!o.baselinePath.empty()) throw UsageError(std::string("--baseline is not supported with ") + mode);
+    if (!c.shard.whole()) throw UsageError(std::string("--shard is not supported with ") + mode);
   }
   if (!o.junit.empty() && o.baselinePath.empty())
     throw UsageError("--junit needs --baseline (the gate)");

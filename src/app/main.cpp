@@ -25,7 +25,7 @@ const Verb kVerbs[] = {
     {"diff", tt::runDiff, "compare two images (exit 0 same, 1 warn, 2 fail, 3 sizes differ)"},
     {"stress", tt::runStress, "numerical stress study: ray/sphere formulas, offsets (acne)"},
     {"regress", tt::runRegress, "image regression against reference/ (--update, --report, --junit, --shard)"},
-    {"merge", tt::runMerge, "join the --json files of sharded regress runs (--json, --junit, --report)"},
+    {"merge", tt::runMerge, "join the --json files of sharded regress or bench runs (--json, --junit, --report)"},
     {"bench", tt::runBench, "time backends x presets, error vs reference, thesis tables, scaling"},
     {"view", tt::runView, "real-time window: fly, live switches, A|B and diff views (--headless)"},
     {"check-backend", tt::runCheckBackend, "hold a backend or plugin to the reference (exit 0 pass, 1 fail)"},

@@ -1,15 +1,15 @@
-// twintrace merge: joins the --json files of the shards of one run (regress --shard K/N on N CI
-// jobs) into the result of the whole run, with its JSON, JUnit XML and report. The logic lives
-// in src/regress/results.cpp.
+// twintrace merge: joins the --json files of the shards of one run (regress or bench --shard K/N
+// on N CI jobs) into the result of the whole run, with its JSON, JUnit XML (regress) and report.
+// The logic lives in src/regress/results.cpp and src/bench/shards.cpp.
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "app/cli.h"
 #include "app/verbs.h"
+#include "bench/shards.h"
 #include "core/error.h"
 #include "regress/results.h"
 #include "util/files.h"
@@ -65,6 +65,45 @@ int mergeRegress(const std::vector<std::pair<std::string, nlohmann::json>>& docs
   return s.failed > 0 || s.total == 0 ? kExitCheckFailed : kExitOk;
 }
 
+void noJunit(const MergeFlags& f, const char* what) {
+  if (!f.junit.empty())
+    throw UsageError(std::string("--junit: ") + what +
+                     " has no pass or fail (bench --baseline B --junit F gates a merged run)");
+}
+
+int mergeBench(const std::vector<std::pair<std::string, nlohmann::json>>& docs,
+               const MergeFlags& f) {
+  noJunit(f, "bench");
+  if (!f.reportDir.empty())
+    throw UsageError("--report: a merged bench has no images; rerun bench --report");
+  const nlohmann::json m = bench::mergeBenchShards(docs);
+  for (const nlohmann::json& sh : m.at("shards")) {
+    const nlohmann::json& c = sh.at("context");
+    std::printf("merge: shard %s: %zu results on %s (%s)\n",
+                sh.at("shard").get<std::string>().c_str(), sh.at("results").get<size_t>(),
+                c.value("host_name", "?").c_str(), c.value("cpu_model", "?").c_str());
+  }
+  std::printf("merge: %zu results of %zu scenes\n", m.at("results").size(),
+              m.at("all_scenes").size());
+  if (!f.json.empty()) util::writeTextAtomically(f.json, m.dump(2) + "\n");
+  return kExitOk;
+}
+
+int mergeBudget(const MergeFlags& f) {
+  noJunit(f, "bench --budget");
+  std::vector<std::pair<std::string, std::string>> texts;
+  for (const std::string& file : f.files)
+    texts.emplace_back(file, util::readText(file).value_or(""));
+  const bench::BudgetRun run = bench::mergeBudgetShards(texts);
+  bench::printBudgetTables(run, stdout);
+  if (!f.json.empty()) bench::writeBudgetJson(run, f.json);
+  if (!f.reportDir.empty()) {
+    bench::writeBudgetReport(run, f.reportDir);
+    std::printf("\nreport: %s/index.html\n", f.reportDir.c_str());
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int runMerge(int argc, char** argv) {
@@ -79,14 +118,17 @@ int runMerge(int argc, char** argv) {
   MergeFlags f;
   app.add_option("files", f.files, "the shards' --json files")->required();
   app.add_option("--json", f.json, "write the merged result as JSON to F");
-  app.add_option("--junit", f.junit, "write the merged result as JUnit XML to F");
+  app.add_option("--junit", f.junit, "write the merged regress result as JUnit XML to F");
   app.add_option(
       "--report", f.reportDir,
       "write DIR/index.html from the shards' report images (or the references) as regress does");
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
   const auto docs = readDocuments(f.files);
   if (regress::isRegressJson(docs.front().second)) return mergeRegress(docs, f);
-  throw InputError(docs.front().first + ": not a twintrace regress --json file");
+  if (bench::isBenchJson(docs.front().second)) return mergeBench(docs, f);
+  if (bench::isBudgetJson(docs.front().second)) return mergeBudget(f);
+  throw InputError(docs.front().first +
+                   ": not a twintrace regress, bench or bench --budget --json file");
 }
 
 }  // namespace tt

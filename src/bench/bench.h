@@ -10,6 +10,7 @@
 #include "bench/harness.h"
 #include "metrics/image_metrics.h"
 #include "scene/presets.h"
+#include "util/shard.h"
 
 namespace tt::bench {
 
@@ -45,6 +46,8 @@ struct BenchPlan {
   int runs = 15, warmup = 2;
   bool flip = true;
   bool orbit = false;  // the moving camera (see runInterleaved)
+  util::Shard shard;   // --shard K/N: `scenes` are the share of `allScenes` it takes
+  std::vector<std::string> allScenes;  // every scene's path before --shard ("": those of `scenes`)
 };
 
 // The switches of `preset`, set away from their defaults, that the settings registry says mean

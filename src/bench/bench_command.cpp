@@ -114,8 +114,15 @@ int runPlan(BenchCommand& c, const std::vector<Preset>& presets, const std::stri
   plan.backends = c.backends;
   plan.presets = selectPresets(c.presetNames, presets, presetsPath);
   if (c.scenes.empty()) c.scenes = thesisScenePaths();
-  for (const std::string& path : c.scenes) plan.scenes.push_back(loadBenchScene(path, c.sets));
-  return runBenchPlan(plan, o, progress, out);
+  plan.shard = c.shard;
+  plan.allScenes = c.scenes;
+  for (size_t i = 0; i < c.scenes.size(); ++i)
+    if (c.shard.takes(i)) plan.scenes.push_back(loadBenchScene(c.scenes[i], c.sets));
+  if (!plan.scenes.empty()) return runBenchPlan(plan, o, progress, out);
+  std::fprintf(out, "bench: shard %s takes none of the %zu scenes\n", c.shard.text().c_str(),
+               c.scenes.size());
+  if (!o.json.empty()) writeJson(plan, {}, o.json);
+  return 0;
 }
 
 // The child side of --scale: one point, one line.
@@ -139,6 +146,7 @@ int runBudget(BenchCommand& c) {
   q.scenes = c.scenes, q.backends = c.backends, q.sets = c.sets, q.presetsFile = c.presetsFile;
   q.json = c.outputs.json, q.report = c.outputs.report, q.flip = c.flip;
   q.runs = c.runsGiven ? c.runs : -1, q.warmup = c.warmupGiven ? c.warmup : -1;
+  q.shard = c.shard;
   return runBudgetCommand(q);
 }
 

@@ -50,6 +50,7 @@ struct BenchCommand {
   ScaleRequest scale;     // --scale (scale.sizes empty: not asked)
   int scalePoint = -1;    // >= 0: the child side of --scale
   BudgetRequest budget;   // --budget (budget.budgets empty: not asked)
+  util::Shard shard;      // --shard K/N: the scenes whose index is K-1 mod N (plain and --budget)
 };
 
 // Runs the mode `command` asks for, printing to `out` (progress lines to `progress`, may be

@@ -119,11 +119,16 @@ json runContext() {
 }
 
 json benchJson(const BenchPlan& plan, const std::vector<Result>& results) {
-  const Config& c = plan.scenes.front().config;
+  const Config c = plan.scenes.empty() ? Config() : plan.scenes.front().config;
   json rs = json::array();
   for (const Result& r : results) rs.push_back(resultJson(r));
+  std::vector<std::string> all = plan.allScenes;
+  if (all.empty())
+    for (const BenchScene& s : plan.scenes) all.push_back(s.path);
   return {{"tool", "twintrace bench"},
           {"context", runContext()},
+          {"shard", plan.shard.text()},
+          {"all_scenes", all},
           {"runs", plan.runs},
           {"warmup", plan.warmup},
           {"camera", plan.orbit ? "orbit" : "static"},

@@ -258,6 +258,7 @@ int runBudgetCommand(const BudgetRequest& q) {
   if (q.warmup >= 0) o.warmup = q.warmup;
   o.flip = q.flip;
   o.command = q.command;
+  o.shard = q.shard;
   o.thesisScenes = q.scenes;
   if (o.thesisScenes.empty()) o.thesisScenes = thesisScenePaths();
   const std::vector<Preset> presets = loadPresets(util::findDataFile(q.presetsFile));

@@ -107,6 +107,7 @@ struct BudgetOptions {
   double maxBuildMs = 60000.0;  // skip a cell whose backend build is predicted longer
   bool flip = true;
   std::string command;      // the command line, for the report
+  util::Shard shard;        // --shard K/N: the scenes (thesis scenes, then spheres) K-1 mod N
 };
 
 // The lossy rungs' error, measured once per (scene, resolution) on the reference backend.
@@ -143,8 +144,18 @@ struct Machine {
   std::string loadBefore, loadAfter;
 };
 
+// One shard of a merged run (twintrace merge): where its scenes were measured.
+struct BudgetShard {
+  std::string shard;  // "K/N"
+  Machine machine;
+  std::vector<std::string> scenes;
+  double seconds = 0.0;
+};
+
 struct BudgetRun {
   BudgetOptions options;
+  std::vector<std::string> allScenes;  // every scene's label before --shard, in measuring order
+  std::vector<BudgetShard> shards;     // a merged run: each shard's machine (else empty)
   Machine machine;
   std::string reference;  // how the reference image was made
   std::vector<Rung> ladder;  // the lossy rungs, unordered
@@ -169,6 +180,10 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
 // ---- output ----------------------------------------------------------------------------------
 void printBudgetTables(const BudgetRun& run, std::FILE* out);
 std::string budgetJson(const BudgetRun& run);
+// The run a budgetJson document holds (budget_read.cpp). Throws InputError naming `where`.
+BudgetRun budgetFromJson(const std::string& text, const std::string& where);
+// The scene labels of `o` in measuring order (thesis scenes "scene1", then "N=10", ...).
+std::vector<std::string> budgetSceneLabels(const BudgetOptions& o);
 void writeBudgetJson(const BudgetRun& run, const std::string& path);  // atomically
 void writeBudgetReport(const BudgetRun& run, const std::string& dir);  // DIR/index.html, atomically
 
@@ -180,6 +195,7 @@ struct BudgetRequest {
   std::string presetsFile, json, report, command;
   int runs = -1, warmup = -1;  // -1: the budget defaults (5 runs, 1 warm-up)
   bool flip = true;
+  util::Shard shard;
 };
 std::vector<double> parseBudgets(const std::string& text);
 std::vector<Resolution> parseResolutions(const std::string& text);

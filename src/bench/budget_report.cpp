@@ -177,6 +177,24 @@ Json errorsJson(const BudgetRun& run) {
   return out;
 }
 
+Json machineJson(const Machine& m) {
+  return Json{{"cpu", m.cpu},
+              {"cores", m.cores},
+              {"threads", m.threads},
+              {"loadavg_before", m.loadBefore},
+              {"loadavg_after", m.loadAfter}};
+}
+
+Json shardsJson(const BudgetRun& run) {
+  Json out = Json::array();
+  for (const BudgetShard& s : run.shards)
+    out.push_back(Json{{"shard", s.shard},
+                       {"machine", machineJson(s.machine)},
+                       {"scenes", s.scenes},
+                       {"seconds", s.seconds}});
+  return out;
+}
+
 Json runJson(const BudgetRun& run) {
   const BudgetOptions& o = run.options;
   Json res = Json::array(), ladder = Json::array(), cells = Json::array(), thesis = Json::array();
@@ -191,12 +209,8 @@ Json runJson(const BudgetRun& run) {
                           {"today_ms", t.todayMs}});
   return Json{{"tool", "twintrace bench --budget"}, {"command", o.command}, {"complete", run.complete},
               {"stop_reason", run.stopReason}, {"seconds", run.seconds},
-              {"machine",
-               {{"cpu", run.machine.cpu},
-                {"cores", run.machine.cores},
-                {"threads", run.machine.threads},
-                {"loadavg_before", run.machine.loadBefore},
-                {"loadavg_after", run.machine.loadAfter}}},
+              {"shard", o.shard.text()}, {"all_scenes", run.allScenes}, {"shards", shardsJson(run)},
+              {"machine", machineJson(run.machine)},
               {"budgets_ms", o.budgetsMs}, {"resolutions", res}, {"spheres", o.spheres},
               {"backends", o.backends},
               {"runs", o.runs}, {"warmup", o.warmup}, {"far_factor", o.farFactor},
@@ -206,13 +220,28 @@ Json runJson(const BudgetRun& run) {
 
 }  // namespace
 
-void printBudgetTables(const BudgetRun& run, std::FILE* out) {
-  const Machine& m = run.machine;
+namespace {
+
+void printMachine(const Machine& m, const BudgetRun& run, std::FILE* out) {
   std::fprintf(out,
                "bench --budget: %s, %d cores, %d render threads; load average %s before, %s after; %d "
                "timed runs after %d warm-up, interleaved, medians; error vs %s\n",
                m.cpu.c_str(), m.cores, m.threads, m.loadBefore.c_str(), m.loadAfter.c_str(), run.options.runs,
                run.options.warmup, run.reference.c_str());
+}
+
+}  // namespace
+
+void printBudgetTables(const BudgetRun& run, std::FILE* out) {
+  if (run.shards.empty()) printMachine(run.machine, run, out);
+  for (const BudgetShard& s : run.shards) {  // a merged run: each row's cells come from one shard
+    std::fprintf(out, "shard %s (%s): ", s.shard.c_str(), util::join(s.scenes, ", ").c_str());
+    printMachine(s.machine, run, out);
+  }
+  if (!run.options.shard.whole())
+    std::fprintf(out, "shard %s of %zu scenes: %s\n", run.options.shard.text().c_str(),
+                 run.allScenes.size(),
+                 rowsOf(run).empty() ? "none" : util::join(rowsOf(run), ", ").c_str());
   if (!run.complete) std::fprintf(out, "PARTIAL RUN: %s; unmeasured cells say so\n", run.stopReason.c_str());
   for (size_t k = 0; k < run.options.budgetsMs.size(); ++k)
     for (const std::string& b : run.options.backends) printFitTable(run, k, b, out);

@@ -28,6 +28,7 @@ struct OutOfTime {};
 
 struct SceneCase {
   std::string label;
+  size_t index = 0;  // in budgetSceneLabels(), before --shard
   int spheres = 0;
   bool generated = false;
   Scene scene;
@@ -303,20 +304,30 @@ class CellMeasurer {
   double bestMs_ = 0.0;
 };
 
+std::string thesisLabel(const std::string& path) {
+  return util::split(std::filesystem::path(path).stem().string(), '_').front();
+}
+
+// The scenes of the shard (all without --shard), loaded or generated.
 std::vector<SceneCase> sceneCases(const BudgetOptions& o) {
   std::vector<SceneCase> out;
+  size_t index = 0;
   for (const std::string& path : o.thesisScenes) {
+    if (!o.shard.takes(index++)) continue;
     SceneInput in = loadSceneOrConfig(path);
     SceneCase sc;
-    sc.label = util::split(std::filesystem::path(path).stem().string(), '_').front();
+    sc.label = thesisLabel(path);
+    sc.index = index - 1;
     sc.spheres = int(in.scene.spheres.size());
     sc.scene = std::move(in.scene);
     sc.config = in.config;
     out.push_back(std::move(sc));
   }
   for (int n : o.spheres) {
+    if (!o.shard.takes(index++)) continue;
     SceneCase sc;
     sc.label = "N=" + std::to_string(n);
+    sc.index = index - 1;
     sc.spheres = n;
     sc.generated = true;
     sc.scene = makeRandomScene(n, o.lights, o.seed);
@@ -416,7 +427,9 @@ void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
       {0.70, 0.40, 0.34, 0.30}, {0.64, 0.41, 0.20, 0.19}, {5.42, 1.93, 1.77, 1.51}};
   for (size_t s = 0; s < cases.size() && !cases[s].generated; ++s)
     for (const std::string& b : ctx.o.backends) {
-      ThesisRow row{cases[s].label, b, s < published.size() ? published[s] : std::vector<double>{}, {}};
+      const size_t i = cases[s].index;  // the thesis scene's place, so a shard keeps its figures
+      ThesisRow row{
+          cases[s].label, b, i < published.size() ? published[i] : std::vector<double>{}, {}};
       std::vector<Config> configs;
       for (const char* n : names) {
         const Preset* p = findPreset(presets, n);
@@ -487,6 +500,13 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
 
 }  // namespace
 
+std::vector<std::string> budgetSceneLabels(const BudgetOptions& o) {
+  std::vector<std::string> labels;
+  for (const std::string& path : o.thesisScenes) labels.push_back(thesisLabel(path));
+  for (int n : o.spheres) labels.push_back("N=" + std::to_string(n));
+  return labels;
+}
+
 Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none) {
   Config c = cellConfig;
   applyPreset(c, none);
@@ -509,6 +529,7 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
   run.machine = machine(options);
   run.reference = referenceDescription();
   run.ladder = lossyRungs(presets);
+  run.allScenes = budgetSceneLabels(options);
   const std::vector<SceneCase> cases = sceneCases(options);
   Context ctx(options, *none, progress);
   ctx.deadlineS = options.maxMinutes * 60.0;
