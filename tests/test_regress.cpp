@@ -299,8 +299,15 @@ TEST(Regress, MovingAnySphereOneUnitFails) {
 TEST(Regress, HelpDescribesTheFlags) {
   const Result r = run("regress --help");
   EXPECT_EQ(r.code, 0);
-  for (const char* flag : {"--filter", "--backend", "--update", "--report", "--manifest", "CI=true"})
+  for (const char* flag : {"--filter", "--backend", "--update", "--report", "--manifest", "CI=true",
+                           "--junit", "--shard"})
     EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  const Result merge = run("merge --help");
+  EXPECT_EQ(merge.code, 0);
+  for (const char* flag : {"--json", "--junit", "--report", "shard"})
+    EXPECT_NE(merge.out.find(flag), std::string::npos) << flag;
+  EXPECT_NE(run("--help").out.find("merge"), std::string::npos);
+  EXPECT_EQ(run("merge").code, 64) << "merge needs files";
   EXPECT_NE(run("regress --frobnicate").code, 0);
   EXPECT_NE(run("--help").out.find("regress"), std::string::npos);
 }

@@ -30,7 +30,7 @@ Status statusFrom(const std::string& name, const std::string& where) {
 }
 
 json imagesJson(const ReportImages& i) {
-  return {{"new", i.result}, {"reference", i.reference}, {"diff", i.diff}, {"flip", i.flip}};
+  return {{"new", i.result}, {"ref", i.reference}, {"diff", i.diff}, {"flip", i.flip}};
 }
 
 json outcomeJson(const Outcome& oc) {
@@ -43,7 +43,7 @@ json outcomeJson(const Outcome& oc) {
             {"message", oc.message},
             {"where", c.where},
             {"input", c.input},
-            {"reference", c.reference},
+            {"reference_file", c.reference},
             {"reference_backend", c.referenceBackend},
             {"sets", c.sets},
             {"width", c.width},
@@ -90,7 +90,7 @@ Outcome outcomeFrom(const json& j, const std::string& where) {
   oc.message = j.at("message").get<std::string>();
   c.where = j.at("where").get<std::string>();
   c.input = j.at("input").get<std::string>();
-  c.reference = j.at("reference").get<std::string>();
+  c.reference = j.at("reference_file").get<std::string>();
   c.referenceBackend = j.at("reference_backend").get<std::string>();
   c.sets = j.at("sets").get<std::vector<std::string>>();
   c.width = j.at("width").get<int>();
@@ -101,7 +101,7 @@ Outcome outcomeFrom(const json& j, const std::string& where) {
   if (j.contains("comparison")) oc.cmp = comparisonFrom(j.at("comparison"), c.thresholds);
   if (j.contains("images")) {
     const json& i = j.at("images");
-    oc.images = {i.at("new").get<std::string>(), i.at("reference").get<std::string>(),
+    oc.images = {i.at("new").get<std::string>(), i.at("ref").get<std::string>(),
                  i.at("diff").get<std::string>(), i.at("flip").get<std::string>()};
   }
   return oc;
