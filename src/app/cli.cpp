@@ -6,14 +6,15 @@
 #include "backends/table.h"
 #include "core/error.h"
 #include "scene/loader.h"
+#include "scene/presets.h"
 #include "scene/settings.h"
+#include "util/progress.h"
 #include "util/strings.h"
 
 namespace tt {
 
 namespace {
 
-bool gQuiet = false;
 
 // The registry's check of a value (type, range, choices) as a CLI11 validator.
 CLI::Validator registryCheck(const std::string& key, const std::string& flag) {
@@ -148,11 +149,12 @@ util::Shard shardOption(const std::string& flag, const std::string& text) {
   }
 }
 
-void setQuiet(bool q) { gQuiet = q; }
-bool quiet() { return gQuiet; }
+void setQuiet(bool q) { util::setQuiet(q); }
+bool quiet() { return util::quiet(); }
 
 Job loadJob(const std::string& path) {
   SceneInput in = loadSceneOrConfig(path);
+  if (!in.isConfig) applySceneFileDefaults(in.scene, in.config);
   return Job{std::move(in.scene), std::move(in.config)};
 }
 
