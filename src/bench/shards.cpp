@@ -80,7 +80,8 @@ json mergeBenchShards(const ShardFiles& files) {
   json merged = docs.front().second;
   json results = json::array(), record = json::array();
   std::set<std::string> cases;
-  const json* sized = nullptr;  // the first shard with results: its frame size and threads
+  std::vector<std::string> partial;  // the shards a signal stopped, and why
+  const json* sized = nullptr;       // the first shard with results: its frame size and threads
   for (const auto& [file, doc] : docs) {
     for (const char* key : {"all_scenes", "runs", "warmup", "camera"})
       sameAs(merged, doc, key, file);
@@ -97,6 +98,9 @@ json mergeBenchShards(const ShardFiles& files) {
       r["shard"] = doc.at("shard");
       results.push_back(r);
     }
+    if (doc.contains("partial") && !doc.at("partial").is_null())
+      partial.push_back(doc.at("shard").get<std::string>() + ": " +
+                        doc.at("partial").get<std::string>());
     record.push_back({{"shard", doc.at("shard")},
                       {"context", doc.at("context")},
                       {"results", doc.at("results").size()}});
@@ -110,6 +114,8 @@ json mergeBenchShards(const ShardFiles& files) {
   merged.erase("context");  // each result's machine is its shard's
   merged["shard"] = "1/1";
   merged["shards"] = record;
+  if (merged.contains("partial"))
+    merged["partial"] = partial.empty() ? json() : json(util::join(partial, "; "));
   merged["results"] = results;
   return merged;
 }
