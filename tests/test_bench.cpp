@@ -20,6 +20,7 @@
 #include "bench/plot.h"
 #include "bench/scale.h"
 #include "core/error.h"
+#include "junit_support.h"
 #include "metrics/image_metrics.h"
 #include "metrics/statistics.h"
 #include "regress/regression.h"
@@ -748,6 +749,91 @@ TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
   EXPECT_NE(slurp(dir / "s.txt").find("gate: 0 of 1 cases"), std::string::npos) << slurp(dir / "s.txt");
   EXPECT_EQ(code(common + "--baseline " + (dir / "missing.json"), dir / "m.txt"), 4);
   EXPECT_EQ(code(common + "--baseline " + faster + " --max-slowdown lots", dir / "u.txt"), 64);
+}
+
+// bench --baseline B --junit F: the gate as JUnit XML, a testcase per case and backend; the slower
+// one fails with its medians, change and p; a case the baseline lacks is skipped.
+TEST(BenchGate, JunitNamesTheSlowerCaseWithItsNumbers) {
+  tt::testing::TempDir dir("bench_junit");
+  const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
+  const std::string common =
+      "bench " + scene +
+      " --width 32 --height 24 --runs 7 --warmup 1 --presets none --no-flip --quiet ";
+  ASSERT_EQ(code(common + "--backends thesis,embree --json " + (dir / "a.json"), dir / "a.txt"), 0)
+      << slurp(dir / "a.txt");
+  nlohmann::json a = nlohmann::json::parse(slurp(dir / "a.json"));
+  for (auto& r : a["results"])  // the baseline: thesis 1000x faster, embree 1000x slower
+    for (auto& ms : r["runs_ms"]) ms = ms.get<double>() * (r["backend"] == "thesis" ? 1e-3 : 1e3);
+  std::ofstream(dir / "base.json") << a.dump();
+  EXPECT_EQ(code(common + "--backends thesis,embree,embree-native --baseline " +
+                     (dir / "base.json") + " --junit " + (dir / "gate.xml"),
+                 dir / "g.txt"),
+            5)
+      << slurp(dir / "g.txt");
+  const std::vector<std::string> cases = tt::testing::junitCases(dir / "gate.xml");
+  ASSERT_EQ(cases.size(), 3u) << slurp(dir / "gate.xml");
+  EXPECT_EQ(cases[0].rfind("bench.thesis scene2_config.xml none: failure slower: median ", 0), 0u)
+      << cases[0];
+  EXPECT_NE(cases[0].find(" ms -> "), std::string::npos) << cases[0];
+  EXPECT_NE(cases[0].find("gate +10.0%), p 0.0"), std::string::npos) << cases[0];
+  EXPECT_EQ(cases[1], "bench.embree scene2_config.xml none");
+  EXPECT_NE(cases[2].find("embree-native"), std::string::npos) << cases[2];
+  EXPECT_NE(cases[2].find(": skipped not in the baseline"), std::string::npos) << cases[2];
+  EXPECT_EQ(code(common + "--junit " + (dir / "x.xml"), dir / "u.txt"), 64)
+      << "--junit needs --baseline";
+  EXPECT_FALSE(fs::exists(dir / "x.xml"));
+}
+
+// bench --shard K/N takes every Nth scene; twintrace merge joins the shards' --json files into
+// the unsharded run's cases, in its order, each result marked with its shard (its machine in
+// "shards"); the merged file serves as a --baseline. A case in two shards is refused.
+TEST(BenchVerb, ShardsMergeIntoTheUnshardedCases) {
+  tt::testing::TempDir dir("bench_shards");
+  const std::string s = std::string(TT_SOURCE_DIR) + "/scenes/";
+  const std::string common =
+      "bench " + s + "scene1_config.xml " + s + "scene2_config.xml " + s +
+      "scene3_config.xml --width 16 --height 12 --runs 2 --warmup 0 --backends "
+      "thesis,embree --presets none,fast --no-flip --quiet ";
+  ASSERT_EQ(code(common + "--json " + (dir / "all.json"), dir / "a.txt"), 0)
+      << slurp(dir / "a.txt");
+  ASSERT_EQ(code(common + "--shard 1/2 --json " + (dir / "s1.json"), dir / "1.txt"), 0)
+      << slurp(dir / "1.txt");
+  ASSERT_EQ(code(common + "--shard 2/2 --json " + (dir / "s2.json"), dir / "2.txt"), 0)
+      << slurp(dir / "2.txt");
+  EXPECT_EQ(
+      code("merge " + (dir / "s2.json") + " " + (dir / "s1.json") + " --json " + (dir / "m.json"),
+           dir / "m.txt"),
+      0)
+      << slurp(dir / "m.txt");
+  const nlohmann::json all = nlohmann::json::parse(slurp(dir / "all.json"));
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir / "m.json"));
+  const nlohmann::json s1 = nlohmann::json::parse(slurp(dir / "s1.json"));
+  auto cases = [](const nlohmann::json& j) {
+    std::vector<std::string> out;
+    for (const auto& r : j.at("results"))
+      out.push_back(fs::path(r.at("scene").get<std::string>()).filename().string() + " " +
+                    r.at("backend").get<std::string>() + " " + r.at("preset").get<std::string>());
+    return out;
+  };
+  EXPECT_EQ(cases(m), cases(all));
+  EXPECT_EQ(cases(s1).size(), 8u);                   // scenes 1 and 3: 2 backends x 2 presets each
+  EXPECT_EQ(m.at("results")[4].at("shard"), "2/2");  // scene 2
+  ASSERT_EQ(m.at("shards").size(), 2u);
+  EXPECT_EQ(m.at("shards")[0].at("context"), s1.at("context"));
+  EXPECT_FALSE(m.contains("context"));
+  EXPECT_EQ(
+      code(common + "--baseline " + (dir / "m.json") + " --max-slowdown 1000000%", dir / "g.txt"),
+      0)
+      << slurp(dir / "g.txt");
+  EXPECT_NE(slurp(dir / "g.txt").find("gate: 0 of 12 cases"), std::string::npos)
+      << slurp(dir / "g.txt");
+  nlohmann::json twice = s1;
+  twice["shard"] = "2/2";
+  std::ofstream(dir / "twice.json") << twice.dump();
+  EXPECT_EQ(code("merge " + (dir / "s1.json") + " " + (dir / "twice.json"), dir / "t.txt"), 4);
+  EXPECT_NE(slurp(dir / "t.txt").find("in another shard too"), std::string::npos)
+      << slurp(dir / "t.txt");
+  EXPECT_EQ(code(common + "--shard 1/3 --scale 10", dir / "u.txt"), 64) << slurp(dir / "u.txt");
 }
 
 // The --scale child's line reads back as the point it printed; any other line is not a point.

@@ -26,7 +26,7 @@ namespace {
 // The flags' texts, before they are checked into a bench::BenchCommand.
 struct Texts {
   std::vector<std::string> backends;
-  std::string maxSlowdown = "10%", seed, scale, camera = "static", layout = "field";
+  std::string maxSlowdown = "10%", seed, scale, camera = "static", layout = "field", shard;
 };
 
 void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
@@ -42,6 +42,10 @@ void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
   app.add_option("--runs", c.runs, "timed frames per variant (default 15, as the thesis)")->check(CLI::Range(1, 10000));
   app.add_option("--warmup", c.warmup, "warm-up frames per variant (default 2)")->check(CLI::Range(0, 1000));
   app.add_flag("!--no-flip", c.flip, "skip the FLIP metric (faster)");
+  app.add_option(
+      "--shard", t.shard,
+      "K/N: only the scenes whose index (SCENES, or with --budget the scenes then the "
+      "--spheres) is K-1 mod N (a CI matrix; join the --json files with twintrace merge)");
   app.add_option("--camera", t.camera, "static (default) | orbit: the timed frames turn once about the target")
       ->check(CLI::IsMember({"static", "orbit"}));
 }
@@ -63,6 +67,9 @@ void addOutputOptions(CLI::App& app, bench::BenchOutputs& o, Texts& t) {
   app.add_option("--baseline", o.baselinePath, "compare with an earlier --json run case by case; exit 5 when a "
                                                "case is slower by more than --max-slowdown (Mann-Whitney U, p < 0.05)");
   app.add_option("--max-slowdown", t.maxSlowdown, "the gate's threshold, in percent (default 10%)");
+  app.add_option(
+      "--junit", o.junit,
+      "with --baseline: the gate as JUnit XML, a testcase per case, a slower one failing");
   app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
 }
 
@@ -108,6 +115,7 @@ void parseTexts(const Texts& t, bench::BenchCommand& c) {
   c.scale.layout = *layout;
   c.outputs.maxSlowdown = slowdownFraction(t.maxSlowdown);
   c.orbit = t.camera == "orbit";
+  c.shard = shardOption("--shard", t.shard);
   c.backends = flatten(t.backends);
   for (const std::string& b : c.backends) requireBackend("--backends", b);
 }
@@ -121,7 +129,12 @@ void checkCombinations(const bench::BenchCommand& c) {
       if (!value->empty() && !(value == &o.report && !c.thesis))  // --scale plots go to --report
         throw UsageError(std::string(flag) + " is not supported with " + mode);
     if (!o.baselinePath.empty()) throw UsageError(std::string("--baseline is not supported with ") + mode);
+    if (!c.shard.whole()) throw UsageError(std::string("--shard is not supported with ") + mode);
   }
+  if (!o.junit.empty() && o.baselinePath.empty())
+    throw UsageError("--junit needs --baseline (the gate)");
+  if (!c.budget.budgets.empty() && !o.baselinePath.empty())
+    throw UsageError("--baseline is not supported with --budget");
   if (!c.presetNames.empty() && c.presetNames != std::vector<std::string>{"all"}) {
     const std::vector<Preset> presets = loadPresets(util::findDataFile(c.presetsFile));
     for (const std::string& n : c.presetNames)

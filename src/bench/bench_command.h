@@ -27,6 +27,7 @@ nlohmann::json readBaseline(const std::string& path);
 struct BenchOutputs {
   std::string json, csv, report;  // "" for none
   std::string baselinePath;       // an earlier --json run to gate against, "" for none
+  std::string junit;              // the gate as JUnit XML (needs a baseline), "" for none
   nlohmann::json baseline;        // its contents (readBaseline)
   double maxSlowdown = 0.10;      // the gate's threshold, a fraction
 };
@@ -49,6 +50,7 @@ struct BenchCommand {
   ScaleRequest scale;     // --scale (scale.sizes empty: not asked)
   int scalePoint = -1;    // >= 0: the child side of --scale
   BudgetRequest budget;   // --budget (budget.budgets empty: not asked)
+  util::Shard shard;      // --shard K/N: the scenes whose index is K-1 mod N (plain and --budget)
 };
 
 // Runs the mode `command` asks for, printing to `out` (progress lines to `progress`, may be
