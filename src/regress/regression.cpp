@@ -19,6 +19,7 @@
 #include "scene/image_size.h"
 #include "scene/loader.h"
 #include "util/files.h"
+#include "util/interrupt.h"
 #include "util/strings.h"
 
 namespace tt::regress {
@@ -279,6 +280,10 @@ Summary run(const Options& o, std::FILE* out) {
   const std::vector<std::pair<int, const Case*>> mine = selectCases(man, o, &s.total);
   const int total = int(mine.size());
   for (const auto& [index, cp] : mine) {
+    if (util::interrupted()) {  // Ctrl-C: the cases judged so far are the result, marked partial
+      s.stoppedBy = util::signalName(util::interruptSignal());
+      break;
+    }
     const Case& c = *cp;
     ++s.cases;
     if (o.progress) {
@@ -378,7 +383,9 @@ Summary run(const Options& o, std::FILE* out) {
     }
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.progress && total > 0) o.progress("done", total, total, s.seconds);
+  if (o.progress && total > 0 && s.stoppedBy.empty()) o.progress("done", total, total, s.seconds);
+  if (!s.stoppedBy.empty())
+    std::fprintf(out, "PARTIAL RUN: %s stopped it after %d of %d cases\n", s.stoppedBy.c_str(), s.cases, total);
   std::fprintf(
       out,
       "regress: %d passed, %d failed, %zu reference%s updated (%d case%s from %s%s) in %.2f s\n",

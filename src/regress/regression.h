@@ -131,6 +131,7 @@ struct Summary {
   util::Shard shard;
   nlohmann::json context;  // where it ran (bench::runContext()), null when not known
   nlohmann::json shards;   // a merged summary: each shard's {shard, context, seconds, cases}
+  std::string stoppedBy;   // the signal that stopped the run ("" for a whole run)
 };
 
 // Runs the regression, printing one line per (case, backend) to `out`. Throws InputError on a

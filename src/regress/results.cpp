@@ -199,6 +199,7 @@ json summaryJson(const Summary& s) {
             {"updated", s.updated},    {"outcomes", outcomes}};
   if (!s.context.is_null()) j["context"] = s.context;
   if (!s.shards.is_null()) j["shards"] = s.shards;
+  j["partial"] = s.stoppedBy.empty() ? json() : json(s.stoppedBy + " stopped the run");
   return j;
 }
 
