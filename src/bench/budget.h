@@ -113,6 +113,7 @@ struct BudgetOptions {
 // The lossy rungs' error, measured once per (scene, resolution) on the reference backend.
 struct ErrorSet {
   std::string scene, resolution;
+  std::string truth;  // what the errors are measured against (truthDescription)
   std::vector<std::pair<std::string, ErrorMetrics>> errors;  // lossy rung name -> error
 };
 
@@ -167,10 +168,14 @@ struct BudgetRun {
   double seconds = 0.0;
 };
 
-// The reference image every error is measured against: the thesis backend with preset `none`
-// (above 1000 spheres through its BVH, which gives the same image bit for bit). One function, so
-// the reference backend of the accuracy issue can take its place.
+// The truth every error of one (scene, resolution) is measured against (issue 22): the
+// reference backend (double precision, brute force) while spheres x pixels <= kTruthWork (about
+// 25 s a frame on a 2-core machine), else the thesis backend with preset `none` through its BVH
+// (the flat loop's image bit for bit), since the brute force would take minutes a frame there.
+constexpr double kTruthWork = 3e8;
 Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none);
+// Which of the two referenceImage used, for the JSON's errors[].truth and the report.
+std::string truthDescription(const Scene& scene, const Config& cellConfig);
 std::string referenceDescription();
 
 // Measures everything `options` asks; stops at --max-minutes with what it has (complete=false).

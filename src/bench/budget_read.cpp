@@ -95,7 +95,8 @@ void readOptions(const json& j, BudgetOptions& o) {
 
 void readErrors(const json& j, BudgetRun& run) {
   for (const json& e : j) {
-    ErrorSet set{e.at("scene").get<std::string>(), e.at("resolution").get<std::string>(), {}};
+    ErrorSet set{e.at("scene").get<std::string>(), e.at("resolution").get<std::string>(),
+                 e.value("truth", std::string()), {}};
     for (const auto& [name, m] : e.at("rungs").items()) {
       ErrorMetrics em;
       em.flip = number(m.at("flip"));

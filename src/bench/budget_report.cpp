@@ -172,7 +172,7 @@ Json errorsJson(const BudgetRun& run) {
     for (const auto& [name, m] : e.errors)
       rungs[name] =
           Json{{"flip", m.flip}, {"pixels_over_1_255", m.pixelsOver}, {"mae", m.meanAbs}, {"psnr", m.psnr}};
-    out.push_back(Json{{"scene", e.scene}, {"resolution", e.resolution}, {"rungs", rungs}});
+    out.push_back(Json{{"scene", e.scene}, {"resolution", e.resolution}, {"truth", e.truth}, {"rungs", rungs}});
   }
   return out;
 }

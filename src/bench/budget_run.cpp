@@ -289,7 +289,7 @@ class CellMeasurer {
     for (const Rung& r : lossy_) {
       ctx_.checkTime();
       Config c = configFor(referenceBase(), ctx_.none, r);
-      if (sc_.spheres > 200) c.setStructure(Structure::Bvh, "budget reference");
+      if (sc_.spheres > 200) c.setStructure(Structure::Bvh, "budget rung image");
       const Image img = Pipeline(sc_.scene, c).render();
       images_.errors.errors.push_back({r.name, errorMetrics(images_.reference, img, ctx_.o.flip)});
       ctx_.tick();  // a frame and its FLIP: counted as one frame of progress
@@ -414,7 +414,10 @@ CellResult measureCell(Context& ctx, const SceneCase& sc, const Resolution& r, c
     return cell;
   }
   const Config base = cellBase(ctx.o, sc, r, backend);
-  if (images.reference.width() == 0) images.reference = referenceImage(sc.scene, base, ctx.none);
+  if (images.reference.width() == 0) {
+    images.reference = referenceImage(sc.scene, base, ctx.none);
+    images.errors.truth = truthDescription(sc.scene, base);
+  }
   CellMeasurer m(ctx, sc, r, base, images, lossy);
   const std::vector<Rung> candidates = distinctFor(lossless, base, ctx.none);
   const MeasureFn measure = [&](const std::vector<Rung>& rs) { return m.measure(rs); };
@@ -518,17 +521,35 @@ std::vector<std::string> budgetSceneLabels(const BudgetOptions& o) {
   return labels;
 }
 
+namespace {
+bool truthIsReference(const Scene& scene, const Config& c) {
+  const RenderOptions& r = c.options().render;
+  return double(scene.spheres.size()) * double(r.width) * double(r.height) <= kTruthWork;
+}
+}  // namespace
+
 Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset& none) {
   Config c = cellConfig;
   applyPreset(c, none);
-  c.setBackend(defaultBackend().name, "budget reference");
-  if (scene.spheres.size() > 200) c.setStructure(Structure::Bvh, "budget reference");
+  if (truthIsReference(scene, c)) {
+    c.setBackend(referenceBackend().name, "budget truth");
+  } else {
+    c.setBackend(defaultBackend().name, "budget truth");
+    c.setStructure(Structure::Bvh, "budget truth");
+  }
   return Pipeline(scene, c).render();
 }
 
+std::string truthDescription(const Scene& scene, const Config& cellConfig) {
+  if (truthIsReference(scene, cellConfig)) return "backend " + referenceBackend().name + " (double precision)";
+  return "backend " + defaultBackend().name + ", preset none, hierarchy.type=bvh (spheres x pixels over " +
+         std::to_string(int64_t(kTruthWork)) + ": the brute-force reference would take minutes a frame)";
+}
+
 std::string referenceDescription() {
-  return "backend thesis, preset none (above 200 spheres through hierarchy.type=bvh, which the lossless "
-         "tests show gives the same image bit for bit); the double-precision reference backend is not in yet";
+  return "per scene and resolution (errors[].truth): backend " + referenceBackend().name +
+         " (double precision) while spheres x pixels <= " + std::to_string(int64_t(kTruthWork)) + ", else backend " +
+         defaultBackend().name + ", preset none through its BVH (the flat loop's image bit for bit)";
 }
 
 BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets,
