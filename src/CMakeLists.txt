@@ -58,7 +58,10 @@ macro(tt_engine)
   # layer, beneath core.
   tt_library(tt_util util)
   target_link_libraries(tt_util${TT_SFX} PUBLIC ${CMAKE_DL_LIBS})
-  target_compile_definitions(tt_util${TT_SFX} PRIVATE ${TT_MODULE_DEFS} TT_DATA_SUBDIR="${TT_DATA_SUBDIR}")
+  # The data lookup (util::findDataFile): the install layout, and this build's source tree for
+  # binaries that run from this build folder, wherever it is (issue 23).
+  target_compile_definitions(tt_util${TT_SFX} PRIVATE ${TT_MODULE_DEFS} TT_DATA_SUBDIR="${TT_DATA_SUBDIR}"
+                             TT_SOURCE_TREE="${PROJECT_SOURCE_DIR}" TT_BUILD_TREE="${PROJECT_BINARY_DIR}")
 
   tt_library(tt_core core)
   target_link_libraries(tt_core${TT_SFX} PUBLIC glm::glm tt_util${TT_SFX} PRIVATE PNG::PNG OpenEXR::OpenEXR)

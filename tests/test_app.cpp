@@ -108,6 +108,20 @@ TEST(App, AutoPresetPicksALosslessPresetAndKeepsTheImage) {
   EXPECT_NE(run("render " + common + "--preset nosuch -o " + (d / "x.png")).code, 0);
 }
 
+// Issue 23: from a folder with no project data in it (and no $TWINTRACE_DATA), wherever the
+// build folder is, the presets come from the build's own source tree (util::findDataFile).
+TEST(App, PresetsAreFoundFromAnyWorkingFolder) {
+  TempDir d("app_elsewhere");
+  const std::string in = "cd " + d.str() + " && env -u TWINTRACE_DATA " + kBin + " ";
+  const Result fast = tt::testing::runShell(in + "render " + kScenes + "scene2.xml --width 32 --height 24 "
+                                            "--preset fast -o fast.png");
+  ASSERT_EQ(fast.code, 0) << fast.out;
+  EXPECT_TRUE(fs::exists(d / "fast.png"));
+  const Result presets = tt::testing::runShell(in + "bench --list-presets");
+  EXPECT_EQ(presets.code, 0) << presets.out;
+  EXPECT_NE(presets.out.find("fast"), std::string::npos) << presets.out;
+}
+
 TEST(App, ExplainAndStatsReportTheThesisCounts) {
   TempDir d("app");
   const Result r =

@@ -1,9 +1,11 @@
-// src/util: string helpers (trim, split, key=value, escaping, unsigned numbers) and the atomic
-// file writer; and the util layer's place in tools/check_layers.py.
+// src/util: string helpers (trim, split, key=value, escaping, unsigned numbers), the atomic
+// file writer and the data-file lookup; and the util layer's place in tools/check_layers.py.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,6 +132,68 @@ TEST(UtilFiles, TempPathKeepsFolderAndExtension) {
   EXPECT_EQ(t.parent_path(), "out/dir");
   EXPECT_EQ(t.extension(), ".png");
   EXPECT_EQ(t.filename().string().rfind(".image.tmp", 0), 0u);
+}
+
+// ---- data files (issue 23): any build folder, any working folder --------------------------------
+
+namespace {
+
+// Runs the test body in another working folder, without $TWINTRACE_DATA (or with it set to
+// `data`); both are restored afterwards.
+class Elsewhere {
+ public:
+  explicit Elsewhere(const std::filesystem::path& cwd, const char* data = nullptr)
+      : cwd_(std::filesystem::current_path()) {
+    if (const char* d = std::getenv("TWINTRACE_DATA")) data_ = d;
+    data ? ::setenv("TWINTRACE_DATA", data, 1) : ::unsetenv("TWINTRACE_DATA");
+    std::filesystem::current_path(cwd);
+  }
+  ~Elsewhere() {
+    std::filesystem::current_path(cwd_);
+    data_ ? ::setenv("TWINTRACE_DATA", data_->c_str(), 1) : ::unsetenv("TWINTRACE_DATA");
+  }
+  Elsewhere(const Elsewhere&) = delete;
+  Elsewhere& operator=(const Elsewhere&) = delete;
+
+ private:
+  std::filesystem::path cwd_;
+  std::optional<std::string> data_;
+};
+
+bool sameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+// A test binary runs from its build folder, wherever that is (in the source tree or outside it):
+// from an empty working folder the build's own source tree supplies the data.
+TEST(UtilDataFiles, FoundInTheBuildsSourceTreeFromAnyWorkingFolder) {
+  TempDir empty("util_data_cwd");
+  Elsewhere here(empty.path());
+  for (const std::string f : {"tools/presets.txt", "tools/thesis_tables.txt", "scenes/scene1.xml",
+                              "reference/manifest.txt"}) {
+    const std::string found = util::findDataFile(f);
+    EXPECT_TRUE(std::filesystem::path(found).is_absolute()) << f << ": " << found;
+    EXPECT_TRUE(sameFile(found, std::string(TT_SOURCE_DIR) + "/" + f)) << f << ": " << found;
+  }
+}
+
+// The working folder comes first, then $TWINTRACE_DATA, then the source tree; a file found
+// nowhere comes back as given.
+TEST(UtilDataFiles, WorkingFolderThenTwintraceDataThenTheSourceTree) {
+  TempDir cwd("util_data_here"), data("util_data_env");
+  std::filesystem::create_directories(cwd.path() / "tools");
+  std::filesystem::create_directories(data.path() / "tools");
+  std::ofstream(cwd / "tools/presets.txt") << "here";
+  std::ofstream(data / "tools/presets.txt") << "env";
+  std::ofstream(data / "tools/thesis_tables.txt") << "env";
+  Elsewhere here(cwd.path(), data.str().c_str());
+  EXPECT_EQ(util::findDataFile("tools/presets.txt"), "tools/presets.txt");
+  EXPECT_TRUE(sameFile(util::findDataFile("tools/thesis_tables.txt"), data / "tools/thesis_tables.txt"));
+  EXPECT_TRUE(sameFile(util::findDataFile("scenes/scene2.xml"), std::string(TT_SOURCE_DIR) + "/scenes/scene2.xml"));
+  EXPECT_EQ(util::findDataFile("tools/no_such_file.txt"), "tools/no_such_file.txt");
 }
 
 // util is the bottom layer: it includes only itself; every layer may include it.

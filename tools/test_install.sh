@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs a build to a temporary prefix and runs the installed twintrace from another folder:
 # the data (scenes, references + manifest, presets, thesis tables) must come from
-# PREFIX/share/twintrace, found relative to the executable, with no source tree in reach.
+# PREFIX/share/twintrace, found relative to the executable, with no source tree in reach (and
+# none consulted: the build's record of its source tree is not used by an installed binary).
 #   tools/test_install.sh BUILD_DIR
 set -euo pipefail
 build=$(cd "${1:?usage: test_install.sh BUILD_DIR}" && pwd)
@@ -32,4 +33,14 @@ oiiotool x.png -o x.tif
 opened=$(LD_DEBUG=files "$tt" diff x.tif x.tif 2>&1 >/dev/null)
 grep -q "file=$prefix/lib/twintrace/libtwintrace_oiio.so" <<<"$opened" ||
   { echo "test_install: diff did not open $prefix/lib/twintrace/libtwintrace_oiio.so" >&2; exit 1; }
+# The installed binary never reaches back into the source tree it was built from (the build's
+# record of it serves only binaries in their build folder): without its installed presets file,
+# the presets are missing.
+rm "$prefix/share/twintrace/tools/presets.txt"
+if out=$(env -u TWINTRACE_DATA "$tt" bench --list-presets 2>&1); then
+  echo "test_install: the installed binary found presets without share/twintrace/tools/presets.txt:" >&2
+  echo "$out" >&2
+  exit 1
+fi
+grep -q "cannot read the presets file" <<<"$out" || { echo "test_install: $out" >&2; exit 1; }
 echo "test_install: ok"

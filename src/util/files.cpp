@@ -11,6 +11,7 @@
 #ifndef TT_DATA_SUBDIR  // set by CMake (the install layout); the fuzzers build without it
 #define TT_DATA_SUBDIR "share/twintrace"
 #endif
+// TT_SOURCE_TREE and TT_BUILD_TREE (set by CMake): this build's source and build folders.
 
 namespace tt::util {
 
@@ -57,20 +58,61 @@ void writeTextAtomically(const std::string& path, std::string_view text) {
   });
 }
 
+namespace {
+
+// The running executable's folder ("" when /proc/self/exe cannot be read).
+fs::path executableFolder() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+// True when `dir` is `tree` or lies beneath it (both made canonical as far as they exist).
+bool isWithin(const fs::path& dir, const fs::path& tree) {
+  std::error_code ec;
+  const fs::path d = fs::weakly_canonical(dir, ec), t = fs::weakly_canonical(tree, ec);
+  if (ec || d.empty() || t.empty()) return false;
+  const fs::path rel = d.lexically_relative(t);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+// The build's record of its source tree (TT_SOURCE_TREE), consulted only by an executable that
+// still runs from that build's folder (TT_BUILD_TREE), wherever the build folder is: an
+// installed or copied binary uses its share/twintrace instead.
+std::optional<fs::path> inSourceTree(const std::string& relative, const fs::path& exeDir) {
+#if defined(TT_SOURCE_TREE) && defined(TT_BUILD_TREE)
+  std::error_code ec;
+  const fs::path p = fs::path(TT_SOURCE_TREE) / relative;
+  if (isWithin(exeDir, TT_BUILD_TREE) && fs::exists(p, ec)) return p;
+#else
+  (void)relative, (void)exeDir;
+#endif
+  return std::nullopt;
+}
+
+// From the executable up: a source tree (build/<preset>/src/twintrace) or an install prefix
+// (bin/twintrace beside share/twintrace).
+std::optional<fs::path> aboveExecutable(const std::string& relative, fs::path dir) {
+  std::error_code ec;
+  for (int i = 0; i < 6 && !dir.empty(); ++i) {
+    if (fs::exists(dir / relative, ec)) return dir / relative;
+    if (fs::exists(dir / TT_DATA_SUBDIR / relative, ec)) return dir / TT_DATA_SUBDIR / relative;
+    if (dir == dir.parent_path()) break;
+    dir = dir.parent_path();
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::string findDataFile(const std::string& relative) {
   if (fs::exists(relative) || fs::path(relative).is_absolute()) return relative;
   std::error_code ec;
   if (const char* root = std::getenv("TWINTRACE_DATA"); root && fs::exists(fs::path(root) / relative, ec))
     return (fs::path(root) / relative).string();
-  // From the executable up: a source tree (build/<preset>/src/twintrace) or an install prefix
-  // (bin/twintrace beside share/twintrace).
-  fs::path dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  for (int i = 0; i < 6 && !ec && !dir.empty(); ++i) {
-    if (fs::exists(dir / relative, ec)) return (dir / relative).string();
-    if (fs::exists(dir / TT_DATA_SUBDIR / relative, ec)) return (dir / TT_DATA_SUBDIR / relative).string();
-    if (dir == dir.parent_path()) break;
-    dir = dir.parent_path();
-  }
+  const fs::path exeDir = executableFolder();
+  if (const auto p = inSourceTree(relative, exeDir)) return p->string();
+  if (const auto p = aboveExecutable(relative, exeDir)) return p->string();
   return relative;
 }
 

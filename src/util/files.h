@@ -25,9 +25,11 @@ void writeAtomically(const std::string& path, const std::function<void(const std
 // std::runtime_error("PATH: cannot write") when it cannot.
 void writeTextAtomically(const std::string& path, std::string_view text);
 
-// Finds a project data file (tools/presets.txt, scenes/...): as given, else under $TWINTRACE_DATA,
-// else under the parents of the executable's folder, each also as PARENT/share/twintrace/... (an
-// installed tree). Returns `relative` unchanged when not found.
+// Finds a project data file (tools/presets.txt, scenes/...): as given (the working folder), else
+// under $TWINTRACE_DATA, else in the source tree of the build the executable runs from (any build
+// folder, in the tree or outside it; not for an installed binary), else under the parents of the
+// executable's folder, each also as PARENT/share/twintrace/... (an installed tree). Returns
+// `relative` unchanged when not found.
 std::string findDataFile(const std::string& relative);
 
 }  // namespace tt::util
