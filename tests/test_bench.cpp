@@ -690,6 +690,123 @@ TEST(BenchGate, FlagsASignificantSlowdownOnly) {
   EXPECT_THROW(bench::compareRuns({{"tool", "x"}}, runsDoc(base), 0.1, "b.json"), tt::InputError);
 }
 
+// ---- the gate's small-sample rule (issue 23): 1-4 runs on either side --------------------------
+
+namespace {
+
+// n runs of a steady case: 10 ms, 10.01 ms, ... (times scale)
+std::vector<double> steady(size_t n, double scale = 1.0) {
+  std::vector<double> v;
+  for (size_t i = 0; i < n; ++i) v.push_back((10.0 + 0.01 * double(i)) * scale);
+  return v;
+}
+
+// n runs whose median is far slower than steady()'s (24.5 ms or more) but whose lower half (9 ms)
+// is faster than every steady run: the U test alone never calls them slower.
+std::vector<double> slowMedianOverlapping(size_t n) {
+  std::vector<double> v;
+  for (size_t i = 0; i < n; ++i) v.push_back(i < n / 2 ? 9.0 : 40.0);
+  return v;
+}
+
+bench::CaseChange gateCase(const std::vector<double>& base, const std::vector<double>& now) {
+  const bench::GateResult g = bench::compareRuns(runsDoc(base), runsDoc(now), 0.10, "b.json");
+  EXPECT_EQ(g.cases.size(), 1u);
+  return g.cases.empty() ? bench::CaseChange{} : g.cases.front();
+}
+
+std::string printedGate(const std::vector<double>& base, const std::vector<double>& now) {
+  char* text = nullptr;
+  size_t size = 0;
+  std::FILE* out = open_memstream(&text, &size);
+  bench::printGate(bench::compareRuns(runsDoc(base), runsDoc(now), 0.10, "b.json"), 0.10, out);
+  std::fclose(out);
+  const std::string s(text, size);
+  std::free(text);
+  return s;
+}
+
+// Every pair of run counts with 1-4 runs on one side: (small, other) and (other, small).
+std::vector<std::pair<size_t, size_t>> smallSamplePairs() {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  for (size_t small = 1; small < bench::kMinRunsForTest; ++small)
+    for (size_t other : {1, 2, 3, 4, 5, 9, 20}) pairs.insert(pairs.end(), {{small, other}, {other, small}});
+  return pairs;
+}
+
+}  // namespace
+
+// The planted mutant of issue 23 never flagged a slowdown with fewer than 5 runs on a side: with
+// too few runs a median change past the gate is SLOWER, though the U test alone would pass it.
+TEST(BenchGateSmallSamples, FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide) {
+  for (const auto& [nb, nn] : smallSamplePairs()) {
+    const bench::CaseChange c = gateCase(steady(nb), slowMedianOverlapping(nn));
+    ASSERT_GT(c.change, 1.0) << nb << " and " << nn;
+    ASSERT_GE(c.pValue, bench::kAlpha) << nb << " and " << nn;  // the U test would not flag it
+    EXPECT_FALSE(c.tested) << nb << " and " << nn;
+    EXPECT_TRUE(c.slower) << nb << " and " << nn;
+    EXPECT_EQ(c.baseRuns, nb);
+    EXPECT_EQ(c.newRuns, nn);
+  }
+}
+
+// ... and a change within the gate passes, however clean the separation (every new run slower).
+TEST(BenchGateSmallSamples, PassesAChangeWithinTheGateWithOneToFourRuns) {
+  for (const auto& [nb, nn] : smallSamplePairs()) {
+    const bench::CaseChange c = gateCase(steady(nb), steady(nn, 1.05));
+    ASSERT_LT(c.change, 0.10) << nb << " and " << nn;
+    EXPECT_FALSE(c.tested) << nb << " and " << nn;
+    EXPECT_FALSE(c.slower) << nb << " and " << nn;
+  }
+}
+
+// The output says why: the verdict names the rule and the counts, p is "-", and a note follows.
+TEST(BenchGateSmallSamples, SaysTooFewRunsForTheUTest) {
+  for (const auto& [nb, nn] : smallSamplePairs()) {
+    const std::string text = printedGate(steady(nb), slowMedianOverlapping(nn));
+    const std::string counts = std::to_string(nb) + " and " + std::to_string(nn);
+    EXPECT_NE(text.find("SLOWER (too few runs for the U test: " + counts + ", need 5 each; median only)"),
+              std::string::npos) << text;
+    EXPECT_NE(text.find("%       -  SLOWER"), std::string::npos) << text;
+    EXPECT_NE(text.find("note: 1 of 1 cases have too few runs for the U test"), std::string::npos) << text;
+    EXPECT_NE(text.find("gate: 1 of 1 cases slower than +10.0%: FAIL"), std::string::npos) << text;
+    EXPECT_NE(printedGate(steady(nb), steady(nn, 1.05)).find("ok (too few runs for the U test: " + counts),
+              std::string::npos) << counts;
+  }
+  const std::string tested = printedGate(steady(5), slowMedianOverlapping(5));
+  EXPECT_EQ(tested.find("too few runs"), std::string::npos) << tested;
+  EXPECT_NE(tested.find("noise (not significant)"), std::string::npos) << tested;
+}
+
+// From 5 runs on each side the U test decides: a wholly overlapping slowdown of the median is
+// noise, a clean one is SLOWER, at 5 and 5 as at more.
+TEST(BenchGateSmallSamples, UsesTheUTestFromFiveRunsOnEachSide) {
+  for (const auto& [nb, nn] : std::vector<std::pair<size_t, size_t>>{{5, 5}, {5, 9}, {9, 5}, {5, 20}, {20, 5}}) {
+    const bench::CaseChange noise = gateCase(steady(nb), slowMedianOverlapping(nn));
+    EXPECT_TRUE(noise.tested) << nb << " and " << nn;
+    EXPECT_GT(noise.change, 1.0) << nb << " and " << nn;
+    EXPECT_FALSE(noise.slower) << nb << " and " << nn;
+    const bench::CaseChange clean = gateCase(steady(nb), steady(nn, 1.5));
+    EXPECT_TRUE(clean.tested) << nb << " and " << nn;
+    EXPECT_LT(clean.pValue, bench::kAlpha) << nb << " and " << nn;
+    EXPECT_TRUE(clean.slower) << nb << " and " << nn;
+  }
+}
+
+// Why 5: the U test's p with k of the new runs below some base runs (U = n*n - k). At 2 a side it
+// never reaches alpha; at 3 one run out of order, at 4 two, hide the slowdown; at 5 four do not.
+TEST(BenchGateSmallSamples, TheMinimumIsWhereTheUTestSurvivesRunsOutOfOrder) {
+  auto pWithInversions = [](size_t n, size_t k) {
+    std::vector<double> now = steady(n, 2.0);
+    if (k) now[0] = steady(n)[n - k] - 0.005;  // below the k slowest base runs
+    return bench::mannWhitneyGreater(steady(n), now);
+  };
+  EXPECT_GE(pWithInversions(2, 0), bench::kAlpha);
+  EXPECT_GE(pWithInversions(3, 1), bench::kAlpha);
+  EXPECT_GE(pWithInversions(4, 2), bench::kAlpha);
+  EXPECT_LT(pWithInversions(bench::kMinRunsForTest, 4), bench::kAlpha);
+}
+
 // The exit code of `twintrace ARGS > out`.
 int code(const std::string& args, const std::string& out) {
   const int status = run(args, out);

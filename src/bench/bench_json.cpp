@@ -95,6 +95,7 @@ CaseChange compareCase(const json& base, const json& now, double maxSlowdown) {
   c.baseMedianMs = median(a);
   c.newMedianMs = median(b);
   c.change = c.newMedianMs / c.baseMedianMs - 1.0;
+  c.baseRuns = a.size(), c.newRuns = b.size();
   c.tested = a.size() >= kMinRunsForTest && b.size() >= kMinRunsForTest;
   c.pValue = mannWhitneyGreater(a, b);
   c.slower = c.change > maxSlowdown && (!c.tested || c.pValue < kAlpha);
@@ -178,17 +179,42 @@ GateResult compareRuns(const json& base, const json& now, double maxSlowdown, co
   return g;
 }
 
+std::string verdictOf(const CaseChange& c, double maxSlowdown) {
+  std::string v = c.slower ? "SLOWER" : (c.change > maxSlowdown ? "noise (not significant)" : "ok");
+  if (!c.tested)
+    v += " (too few runs for the U test: " + std::to_string(c.baseRuns) + " and " + std::to_string(c.newRuns) +
+         ", need " + std::to_string(kMinRunsForTest) + " each; median only)";
+  return v;
+}
+
+namespace {
+
+// One row of the gate's table: p is "-" for a case with too few runs for the U test.
+void printCase(const CaseChange& c, double maxSlowdown, std::FILE* out) {
+  char p[16] = "-";
+  if (c.tested) std::snprintf(p, sizeof p, "%.4f", c.pValue);
+  std::fprintf(out, "%-28s %-13s %-16s %10.3f %10.3f %+7.1f%% %7s  %s\n",
+               std::filesystem::path(c.scene).filename().c_str(), c.backend.c_str(), c.preset.c_str(),
+               c.baseMedianMs, c.newMedianMs, c.change * 100, p, verdictOf(c, maxSlowdown).c_str());
+}
+
+}  // namespace
+
 void printGate(const GateResult& g, double maxSlowdown, std::FILE* out) {
   std::fprintf(out, "\nbaseline comparison (median change; one-sided Mann-Whitney U p, alpha %.2f; gate +%.1f%%):\n",
                kAlpha, maxSlowdown * 100);
   std::fprintf(out, "%-28s %-13s %-16s %10s %10s %8s %7s  %s\n", "scene", "backend", "preset", "base ms", "new ms",
                "change", "p", "verdict");
-  for (const CaseChange& c : g.cases)
-    std::fprintf(out, "%-28s %-13s %-16s %10.3f %10.3f %+7.1f%% %7.4f  %s\n",
-                 std::filesystem::path(c.scene).filename().c_str(), c.backend.c_str(),
-                 c.preset.c_str(), c.baseMedianMs, c.newMedianMs, c.change * 100, c.pValue,
-                 c.slower ? "SLOWER" : (c.change > maxSlowdown ? "noise (not significant)" : "ok"));
+  size_t untested = 0;
+  for (const CaseChange& c : g.cases) {
+    printCase(c, maxSlowdown, out);
+    untested += !c.tested;
+  }
   for (const std::string& m : g.missing) std::fprintf(out, "%s: not in the baseline\n", m.c_str());
+  if (untested)
+    std::fprintf(out, "note: %zu of %zu cases have too few runs for the U test (fewer than %zu on a side): judged "
+                 "on the median change alone; --runs %zu or more on both sides tests them\n",
+                 untested, g.cases.size(), kMinRunsForTest, kMinRunsForTest);
   std::fprintf(out, "gate: %d of %zu cases slower than +%.1f%%: %s\n", g.slower, g.cases.size(), maxSlowdown * 100,
                g.slower ? "FAIL" : "PASS");
 }
