@@ -726,10 +726,11 @@ std::string printedGate(const std::vector<double>& base, const std::vector<doubl
   return s;
 }
 
-// Every pair of run counts with 1-4 runs on one side: (small, other) and (other, small).
+// Every pair of run counts with 1-4 runs on one side: (small, other) and (other, small). Written
+// out, not from kMinRunsForTest, so that lowering the minimum fails these tests.
 std::vector<std::pair<size_t, size_t>> smallSamplePairs() {
   std::vector<std::pair<size_t, size_t>> pairs;
-  for (size_t small = 1; small < bench::kMinRunsForTest; ++small)
+  for (size_t small : {1, 2, 3, 4})
     for (size_t other : {1, 2, 3, 4, 5, 9, 20}) pairs.insert(pairs.end(), {{small, other}, {other, small}});
   return pairs;
 }

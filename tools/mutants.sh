@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mutation check, run on demand (not in CI): applies each source mutation below, one at a time,
 # rebuilds the test that claims to catch it and expects that test to FAIL; the source is restored
-# after each. Exit 1 if any mutant survives. Uses the ci preset's build folder.
+# after each. Exit 1 if any mutant survives. Uses the ci preset's build folder, or BUILD=DIR (an
+# already configured build folder anywhere, e.g. one outside the source tree).
 #   tools/mutants.sh            (ONLY=TEXT tools/mutants.sh: the mutants whose test filter has TEXT)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,19 @@ MUTANTS=(
   "src/scene/loader.cpp|require(ctx, el, seen, \"normal\");|(void)seen;|test_loader|LoaderClass.EveryRequiredChildIsRequiredAndNoOtherIs"
   "src/scene/loader.cpp|require(ctx, el, seen, \"eye\");|(void)seen;|test_loader|LoaderClass.EveryRequiredChildIsRequiredAndNoOtherIs"
   "src/scene/settings.cpp|v > s.hi)|v >= s.hi)|test_settings|SettingsClass.EveryBoundIsAcceptedAndOneStepPastRefused"
+  # The gate's small-sample rule (issue 23): fewer than 5 runs on either side is judged on the median.
+  # The gate's small-sample rule (issue 23): fewer than 5 runs on either side is judged on the
+  # median change (the planted mutant: the U test alone, which cannot flag such a case), and says so.
+  "src/bench/bench_json.cpp|&& (!c.tested |&& (false |test_bench|BenchGateSmallSamples.FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide"
+  "src/bench/bench_json.cpp|c.tested = a.size() >= kMinRunsForTest && b.size() >= kMinRunsForTest;|c.tested = std::max(a.size(), b.size()) >= kMinRunsForTest;|test_bench|BenchGateSmallSamples.FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide"
+  "src/bench/bench_json.cpp| && b.size() >= kMinRunsForTest;|;|test_bench|BenchGateSmallSamples.FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide"
+  "src/bench/bench_json.cpp|c.tested = a.size() >= kMinRunsForTest && |c.tested = |test_bench|BenchGateSmallSamples.FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide"
+  "src/bench/bench_json.cpp|c.tested = a.size() >= kMinRunsForTest|c.tested = a.size() > kMinRunsForTest|test_bench|BenchGateSmallSamples.UsesTheUTestFromFiveRunsOnEachSide"
+  "src/bench/bench_json.h|constexpr size_t kMinRunsForTest = 5;|constexpr size_t kMinRunsForTest = 4;|test_bench|BenchGateSmallSamples.FlagsAMedianSlowdownWithOneToFourRunsOnEitherSide"
+  "src/bench/bench_json.h|constexpr size_t kMinRunsForTest = 5;|constexpr size_t kMinRunsForTest = 6;|test_bench|BenchGateSmallSamples.UsesTheUTestFromFiveRunsOnEachSide"
+  "src/bench/bench_json.cpp|c.slower = c.change > maxSlowdown && (|c.slower = (!c.tested ? true : c.change > maxSlowdown) && (|test_bench|BenchGateSmallSamples.PassesAChangeWithinTheGateWithOneToFourRuns"
+  "src/bench/bench_json.cpp|if (!c.tested)|if (false)|test_bench|BenchGateSmallSamples.SaysTooFewRunsForTheUTest"
+  "src/bench/bench_json.cpp|if (c.tested) std::snprintf(p|std::snprintf(p|test_bench|BenchGateSmallSamples.SaysTooFewRunsForTheUTest"
   "src/bench/plot.cpp|for (const Box& b : placed) free = free && !overlaps(b, c);|for (const Box& b : placed) (void)b;|test_bench|BenchReport.TimeVsErrorLabelsNeverOverlap"
   "src/bench/plot.cpp|f.r2 = sbb > 0 ? 1.0 - ssRes / sbb : kNaN;|f.r2 = sbb > 0 ? 1.0 - ssRes / (sbb + ssRes) : kNaN;|test_plot|PowerFit.HandComputedExponentAndR2"
   "src/bench/bench_report.cpp|return flip ? r->truth.flip : r->truth.meanAbs;|return flip ? r->error.flip : r->error.meanAbs;|test_bench|BenchReport.TimeVsErrorPlotsTheErrorAgainstTheReference"
@@ -42,7 +56,8 @@ open(path, "w").write(text.replace(old, new))
 PY
 }
 
-cmake --preset ci >/dev/null
+build=${BUILD:-build/ci}
+[ -n "${BUILD:-}" ] || cmake --preset ci >/dev/null
 survivors=0
 broken=0
 tried=0
@@ -53,10 +68,10 @@ for m in "${MUTANTS[@]}"; do
   cp "$file" "$file.orig"
   trap 'mv -f "$file.orig" "$file"; touch "$file"' EXIT
   mutate "$file" "$old" "$new"
-  if ! cmake --build --preset ci -j "$JOBS" --target "$binary" >"build/ci/mutant_build.log" 2>&1; then
-    echo "NOBUILD   $file: '$old' -> '$new' (the mutant does not compile: build/ci/mutant_build.log)"
+  if ! cmake --build "$build" -j "$JOBS" --target "$binary" >"$build/mutant_build.log" 2>&1; then
+    echo "NOBUILD   $file: '$old' -> '$new' (the mutant does not compile: $build/mutant_build.log)"
     broken=$((broken + 1))
-  elif "build/ci/tests/$binary" --gtest_filter="$filter" >/dev/null 2>&1; then
+  elif "$build/tests/$binary" --gtest_filter="$filter" >/dev/null 2>&1; then
     echo "SURVIVED  $file: '$old' -> '$new' ($filter passed)"
     survivors=$((survivors + 1))
   else
@@ -66,6 +81,6 @@ for m in "${MUTANTS[@]}"; do
   touch "$file"  # newer than the mutant's objects, so the next build recompiles it
   trap - EXIT
 done
-cmake --build --preset ci -j "$JOBS" >/dev/null  # the unmutated build again
+cmake --build "$build" -j "$JOBS" >/dev/null  # the unmutated build again
 echo "mutants: $tried tried, $survivors survived, $broken did not compile"
 [ "$survivors" -eq 0 ] && [ "$broken" -eq 0 ]
