@@ -465,10 +465,11 @@ bool haveXvfb() {
 }
 
 // xvfb-run -a searches a free display from -n: start each test elsewhere, so that tests run in
-// parallel by CTest do not race for the same display.
+// parallel by CTest do not race for the same display. The timeout only ends a hung test: it is
+// far above what a starved machine needs (40 s under nice 19 against two busy loops).
 tt::testing::CmdResult underXvfb(const std::string& script, int display) {
   const std::string first = std::to_string(100 + (::getpid() % 400) * 2 + display);
-  return runShell("timeout 120 xvfb-run -a -n " + first + " -s '-screen 0 1280x800x24' sh -c '" + script +
+  return runShell("timeout 900 xvfb-run -a -n " + first + " -s '-screen 0 1280x800x24' sh -c '" + script +
                   "'");
 }
 
@@ -489,24 +490,35 @@ TEST(ViewWindow, ScreenshotEqualsRender) {
 }
 
 // C prints the camera; W flies; a drag orbits; the window shrunk to 1x1 keeps running; Esc quits.
+// No sleeps paced to the machine (under load a key sent before the window had the focus was
+// lost): the script waits for the window to be visible, and after each step presses C until a
+// new camera is printed (`shown`), so every step is seen by the viewer before the next is sent.
+// A C pressed twice prints the same camera twice: the test compares the distinct cameras in turn.
 TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
   if (!haveXvfb()) return;  // failed above
-  const std::string script = std::string(TT_BINARY) + " view " + kScene1 +
-                             " --width 160 --height 120 & pid=$!; "
-                             "wid=$(xdotool search --sync --name \"twintrace view\" | head -1); "
-                             "xdotool windowfocus --sync $wid; sleep 1; xdotool key c; sleep 0.5; "
-                             "xdotool key w; sleep 0.5; xdotool key c; sleep 0.5; "
-                             "xdotool mousemove --window $wid 140 100; sleep 0.2; xdotool mousedown 1; sleep 0.2; "
-                             "xdotool mousemove --window $wid 100 80; sleep 0.2; xdotool mouseup 1; sleep 0.3; "
-                             "xdotool key c; sleep 0.3; "
-                             "xdotool windowsize $wid 1 1; sleep 0.5; xdotool windowsize $wid 300 200; sleep 0.3; "
-                             "xdotool key Escape; wait $pid";
+  TempDir dir("view_keys");
+  const std::string out = dir / "view.txt";
+  const std::string script =
+      std::string(TT_BINARY) + " view " + kScene1 + " --width 160 --height 120 >" + out + " 2>&1 & pid=$!; "
+      "prints() { grep -c \"<camera>\" " + out + "; }; "
+      "shown() { n=$(prints); while [ \"$(prints)\" -le \"$n\" ]; do xdotool windowfocus $wid 2>/dev/null; "
+      "xdotool key c; i=0; while [ $i -lt 40 ] && [ \"$(prints)\" -le \"$n\" ]; do sleep 0.05; i=$((i+1)); done; "
+      "done; }; "
+      "wid=$(xdotool search --sync --onlyvisible --name \"twintrace view\" | head -1); "
+      "xdotool windowfocus --sync $wid; shown; "
+      "xdotool key w; shown; "
+      "xdotool mousemove --window $wid 140 100; shown; "
+      "xdotool mousedown 1; xdotool mousemove --window $wid 100 80; xdotool mouseup 1; shown; "
+      "xdotool windowsize $wid 1 1; shown; xdotool windowsize $wid 300 200; shown; "
+      "xdotool key Escape; wait $pid; rc=$?; cat " + out + "; exit $rc";
   const auto r = underXvfb(script, 1);
   ASSERT_EQ(r.code, 0) << r.out;
-  std::vector<std::string> eyes;  // each printed <eye .../>
-  for (size_t at = r.out.find("<eye "); at != std::string::npos; at = r.out.find("<eye ", at + 1))
-    eyes.push_back(r.out.substr(at, r.out.find("/>", at) + 2 - at));
-  ASSERT_EQ(eyes.size(), 3u) << r.out;
+  std::vector<std::string> eyes;  // each distinct <eye .../> in turn
+  for (size_t at = r.out.find("<eye "); at != std::string::npos; at = r.out.find("<eye ", at + 1)) {
+    const std::string eye = r.out.substr(at, r.out.find("/>", at) + 2 - at);
+    if (eyes.empty() || eyes.back() != eye) eyes.push_back(eye);
+  }
+  ASSERT_EQ(eyes.size(), 3u) << r.out;  // the start, after the key, after the drag (resizes: none)
   EXPECT_EQ(eyes[0], "<eye x=\"150\" y=\"120\" z=\"-280\"/>");
   EXPECT_NE(eyes[0], eyes[1]);  // the key
   EXPECT_NE(eyes[1], eyes[2]);  // the drag
