@@ -11,7 +11,10 @@
 #ifndef TT_DATA_SUBDIR  // set by CMake (the install layout); the fuzzers build without it
 #define TT_DATA_SUBDIR "share/twintrace"
 #endif
-// TT_SOURCE_TREE and TT_BUILD_TREE (set by CMake): this build's source and build folders.
+#ifndef TT_SOURCE_TREE  // this build's source and build folders, set by CMake; "" for the fuzzers
+#define TT_SOURCE_TREE ""
+#define TT_BUILD_TREE ""
+#endif
 
 namespace tt::util {
 
@@ -69,9 +72,9 @@ fs::path executableFolder() {
 
 // True when `dir` is `tree` or lies beneath it (both made canonical as far as they exist).
 bool isWithin(const fs::path& dir, const fs::path& tree) {
-  std::error_code ec;
-  const fs::path d = fs::weakly_canonical(dir, ec), t = fs::weakly_canonical(tree, ec);
-  if (ec || d.empty() || t.empty()) return false;
+  std::error_code ed, et;
+  const fs::path d = fs::weakly_canonical(dir, ed), t = fs::weakly_canonical(tree, et);
+  if (ed || et || d.empty() || t.empty()) return false;
   const fs::path rel = d.lexically_relative(t);
   return !rel.empty() && *rel.begin() != "..";
 }
@@ -80,13 +83,10 @@ bool isWithin(const fs::path& dir, const fs::path& tree) {
 // still runs from that build's folder (TT_BUILD_TREE), wherever the build folder is: an
 // installed or copied binary uses its share/twintrace instead.
 std::optional<fs::path> inSourceTree(const std::string& relative, const fs::path& exeDir) {
-#if defined(TT_SOURCE_TREE) && defined(TT_BUILD_TREE)
+  const fs::path source(TT_SOURCE_TREE), build(TT_BUILD_TREE);
+  if (source.empty() || build.empty() || !isWithin(exeDir, build)) return std::nullopt;
   std::error_code ec;
-  const fs::path p = fs::path(TT_SOURCE_TREE) / relative;
-  if (isWithin(exeDir, TT_BUILD_TREE) && fs::exists(p, ec)) return p;
-#else
-  (void)relative, (void)exeDir;
-#endif
+  if (fs::exists(source / relative, ec)) return source / relative;
   return std::nullopt;
 }
 
