@@ -41,18 +41,18 @@ DiffVerdict diffImages(const DiffRequest& o, std::FILE* out, std::FILE* err) {
     return DiffVerdict::Unreadable;
   }
   if (a.width != b.width || a.height != b.height) {
-    std::fprintf(err, "twintrace diff: sizes differ: %dx%d vs %dx%d\n", a.width, a.height,
-                 b.width, b.height);
+    std::fprintf(err, "twintrace diff: sizes differ: %dx%d vs %dx%d\n", a.width, a.height, b.width,
+                 b.height);
     return DiffVerdict::SizesDiffer;
   }
   const PixelDiff r = diffPixels(a, b, o.fail, o.warn);
   const double pixels = double(a.width) * a.height;
   std::fprintf(out, "%s vs %s: %dx%d\n", o.a.c_str(), o.b.c_str(), a.width, a.height);
   std::fprintf(out, "  mean error %.6g, max error %.6g at (%d, %d), RMS %.6g, PSNR %.2f dB\n",
-              r.meanError, r.maxError, r.maxX, r.maxY, r.rmsError, r.psnr);
+               r.meanError, r.maxError, r.maxX, r.maxY, r.rmsError, r.psnr);
   std::fprintf(out, "  pixels over warn %g: %llu (%.4f%%), over fail %g: %llu (%.4f%%)\n", o.warn,
-              (unsigned long long)r.overWarn, 100.0 * double(r.overWarn) / pixels, o.fail,
-              (unsigned long long)r.overFail, 100.0 * double(r.overFail) / pixels);
+               (unsigned long long)r.overWarn, 100.0 * double(r.overWarn) / pixels, o.fail,
+               (unsigned long long)r.overFail, 100.0 * double(r.overFail) / pixels);
   if (o.flip) std::fprintf(out, "  mean FLIP %.6f\n", meanFlip(rgbOf(a), rgbOf(b)));
   if (!o.output.empty()) writeDiffImage(a, b, o, float(r.maxError));
   const bool failed = 100.0 * double(r.overFail) / pixels > o.failPercent;

@@ -12,7 +12,7 @@ struct DiffRequest {
   std::string a, b, output;  // output: "" for no difference image
   float warn = 1e-6f, fail = 1e-6f;
   double warnPercent = 0.0, failPercent = 0.0;
-  float scale = 0.0f;  // 0: scale so the largest difference is white
+  float scale = 0.0f;       // 0: scale so the largest difference is white
   std::string map = "abs";  // what `output` shows: abs | flip
   bool flip = false;        // also the mean FLIP error
 };

@@ -23,8 +23,8 @@ std::string resolveScenePath(const std::string& configFile, const std::string& n
   return (dir / name).lexically_normal().string();
 }
 
-void applySetting(const Source& src, const XMLElement* el, const char* attribute,
-                  std::string value, Config& config) {
+void applySetting(const Source& src, const XMLElement* el, const char* attribute, std::string value,
+                  Config& config) {
   const std::string key = std::string(el->Name()) + "." + attribute;
   if (!config.has(key)) {
     warnAt(src, el, "unknown setting '" + key + "' ignored");
@@ -78,7 +78,8 @@ void parseConfig(const std::string& xml, const std::string& nameForMessages, Con
                  const WarningSink& warn) {
   const Source src{nameForMessages, warn};
   XMLDocument doc;
-  configFromRoot(parseRoot(doc, xml, src, {"rayman", "config"}, "<rayman> or <config>"), src, config);
+  configFromRoot(parseRoot(doc, xml, src, {"rayman", "config"}, "<rayman> or <config>"), src,
+                 config);
 }
 
 void loadConfig(const std::string& path, Config& config, const WarningSink& warn) {
@@ -107,7 +108,8 @@ SceneInput loadSceneOrConfig(const std::string& path, const WarningSink& warn) {
   });
   SceneInput in;
   if (isOneOf(root->Name(), {"scene"})) {
-    in.scene = guardMemory(path, xml, [&] { return sceneFromRoot(root, path, warn); }, 0);
+    in.scene = guardMemory(
+        path, xml, [&] { return sceneFromRoot(root, path, warn); }, 0);
     in.scene.path = path;
     return in;
   }

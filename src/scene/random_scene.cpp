@@ -85,15 +85,20 @@ void makeField(Scene& s, SplitMix64& rng, int spheres, int lights) {
 }
 
 // Half the cube's side: 1000 spheres in a cube of side 60, the same density at every N.
-double cubeRoot(double v) { return std::pow(v, 1.0 / 3.0); }  // pow: the same libm call as Python's **
-double cubeHalf(int spheres) { return 30.0 * cubeRoot(std::max(spheres, 1) / 1000.0); }
+double cubeRoot(double v) {
+  return std::pow(v, 1.0 / 3.0);
+}  // pow: the same libm call as Python's **
+double cubeHalf(int spheres) {
+  return 30.0 * cubeRoot(std::max(spheres, 1) / 1000.0);
+}
 
 void makeCube(Scene& s, SplitMix64& rng, int spheres, int lights) {
   const double h = cubeHalf(spheres);
   setCamera(s, vec3(0.0f, float(h * 1.8 + 3.0), float(-3.2 * h)), vec3(0.0f, float(h + 3.0), 0.0f));
   addLights(s, lights, 2.0 * h, 3.0 * h + 3.0);
   for (int i = 0; i < spheres; ++i) {
-    const double x = rng.uniform(-h, h), y = rng.uniform(3.0, 2.0 * h + 3.0), z = rng.uniform(-h, h);
+    const double x = rng.uniform(-h, h), y = rng.uniform(3.0, 2.0 * h + 3.0),
+                 z = rng.uniform(-h, h);
     addSphere(s, rng, x, y, z, rng.uniform(0.5, 3.0));
   }
   addFloor(s, 0.0);
@@ -106,7 +111,8 @@ struct Cluster {
 
 void makeClusters(Scene& s, SplitMix64& rng, int spheres, int lights) {
   const double h = 3.0 * cubeHalf(spheres);  // the stadium
-  const int k = std::max(2, int(cubeRoot(double(std::max(spheres, 1))) + 0.5));  // about N^(1/3) clusters
+  const int k =
+      std::max(2, int(cubeRoot(double(std::max(spheres, 1))) + 0.5));  // about N^(1/3) clusters
   std::vector<Cluster> clusters;
   std::vector<double> cumulative;  // the clusters' weights, summed in order
   double total = 0.0;
@@ -123,11 +129,13 @@ void makeClusters(Scene& s, SplitMix64& rng, int spheres, int lights) {
   const int big = std::min(spheres, 4);  // the teapots: large spheres among the small
   for (int i = 0; i < spheres - big; ++i) {
     const double pick = rng.uniform(0.0, total);
-    const size_t at = size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
+    const size_t at =
+        size_t(std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
     const Cluster& c = clusters[std::min(at, clusters.size() - 1)];
     double d[3];
     for (double& v : d) {  // a bell from three draws, taken in order
-      const double a = rng.uniform(-1.0, 1.0), b = rng.uniform(-1.0, 1.0), e = rng.uniform(-1.0, 1.0);
+      const double a = rng.uniform(-1.0, 1.0), b = rng.uniform(-1.0, 1.0),
+                   e = rng.uniform(-1.0, 1.0);
       v = (a + b + e) / 3.0;
     }
     const double r = c.spread * 0.0002 * std::pow(10.0, 3.0 * std::pow(rng.uniform(0.0, 1.0), 3.0));
@@ -144,9 +152,12 @@ void makeClusters(Scene& s, SplitMix64& rng, int spheres, int lights) {
 
 const char* layoutName(Layout layout) {
   switch (layout) {
-    case Layout::Field: return "field";
-    case Layout::Cube: return "cube";
-    case Layout::Clusters: return "clusters";
+    case Layout::Field:
+      return "field";
+    case Layout::Cube:
+      return "cube";
+    case Layout::Clusters:
+      return "clusters";
   }
   return "field";
 }
@@ -157,19 +168,28 @@ std::optional<Layout> parseLayout(const std::string& name) {
   return std::nullopt;
 }
 
-const char* layoutNames() { return "field | cube | clusters"; }
+const char* layoutNames() {
+  return "field | cube | clusters";
+}
 
 Scene makeRandomScene(int spheres, int lights, uint64_t seed, Layout layout) {
   SplitMix64 rng{seed};
   Scene s;
   s.background = Color(0.05f, 0.05f, 0.1f);
-  s.materials = {material("red", Color(0.7f, 0.15f, 0.1f), 0.0f), material("green", Color(0.2f, 0.6f, 0.2f), 0.2f),
+  s.materials = {material("red", Color(0.7f, 0.15f, 0.1f), 0.0f),
+                 material("green", Color(0.2f, 0.6f, 0.2f), 0.2f),
                  material("blue", Color(0.2f, 0.3f, 0.7f), 0.4f),
                  material("floor", Color(0.5f, 0.5f, 0.45f), 0.2f)};
   switch (layout) {
-    case Layout::Field: makeField(s, rng, spheres, lights); break;
-    case Layout::Cube: makeCube(s, rng, spheres, lights); break;
-    case Layout::Clusters: makeClusters(s, rng, spheres, lights); break;
+    case Layout::Field:
+      makeField(s, rng, spheres, lights);
+      break;
+    case Layout::Cube:
+      makeCube(s, rng, spheres, lights);
+      break;
+    case Layout::Clusters:
+      makeClusters(s, rng, spheres, lights);
+      break;
   }
   return s;
 }

@@ -19,7 +19,9 @@ std::string where(const Source& src, const XMLElement* el) {
   return src.file + ":" + std::to_string(el->GetLineNum());
 }
 
-std::string tag(const XMLElement* el) { return std::string("<") + el->Name() + ">"; }
+std::string tag(const XMLElement* el) {
+  return std::string("<") + el->Name() + ">";
+}
 
 [[noreturn]] void fail(const Source& src, const XMLElement* el, const std::string& message) {
   throw InputError(where(src, el) + ": " + tag(el) + ": " + message);
@@ -85,7 +87,8 @@ const XMLElement* parseRoot(XMLDocument& doc, const std::string& xml, const Sour
                      ": malformed XML: " + doc.ErrorStr());
   const XMLElement* root = doc.RootElement();
   if (!root) throw InputError(src.file + ":1: no root element, expected " + expected);
-  if (!isOneOf(root->Name(), roots)) fail(src, root, std::string("root element must be ") + expected);
+  if (!isOneOf(root->Name(), roots))
+    fail(src, root, std::string("root element must be ") + expected);
   for (const XMLElement* e = root->NextSiblingElement(); e; e = e->NextSiblingElement())
     warnAt(src, e, "unknown element " + tag(e) + " after the root element");
   return root;
@@ -100,7 +103,8 @@ void checkSphereCount(const std::string& xml, const std::string& file) {
     if (!std::strchr(" \t\r\n/>", next) || ++count <= kMaxSpheres) continue;
     const auto line = 1 + std::count(xml.begin(), xml.begin() + long(at), '\n');
     throw InputError(file + ":" + std::to_string(line) +
-                     ": <sphere>: too many spheres (the limit is " + std::to_string(kMaxSpheres) + ")");
+                     ": <sphere>: too many spheres (the limit is " + std::to_string(kMaxSpheres) +
+                     ")");
   }
 }
 
@@ -156,8 +160,9 @@ Color readRgb(const Source& src, const XMLElement* el) {
   for (int i = 0; i < 3; ++i) {
     c[i] = number(src, el, names[i]);
     if (c[i] < 0.0f)
-      fail(src, el, "colour component '" + std::string(names[i]) + "' must be >= 0 (got " +
-                        shown(c[i]) + ")");
+      fail(src, el,
+           "colour component '" + std::string(names[i]) + "' must be >= 0 (got " + shown(c[i]) +
+               ")");
   }
   return c;
 }
@@ -187,8 +192,6 @@ bool readFlag(const Source& src, const XMLElement* el, const char* name) {
   return v != 0.0f;
 }
 
-
-
 // The name of the first element of an XML text (after a BOM, the declaration, comments and
 // DOCTYPE), without parsing the document; "" when there is none.
 std::string firstElementName(const std::string& xml) {
@@ -210,6 +213,5 @@ std::string firstElementName(const std::string& xml) {
     }
   }
 }
-
 
 }  // namespace tt::xml

@@ -31,7 +31,7 @@ struct Source {
 
 // Messages
 std::string where(const Source& src, const XMLElement* el);  // "file:line"
-std::string tag(const XMLElement* el);                        // "<name>"
+std::string tag(const XMLElement* el);                       // "<name>"
 [[noreturn]] void fail(const Source& src, const XMLElement* el, const std::string& message);
 void warnAt(const Source& src, const XMLElement* el, const std::string& message);
 void warnUnknownElement(const Source& src, const XMLElement* el, const XMLElement* parent);
@@ -53,7 +53,7 @@ std::string firstElementName(const std::string& xml);
 
 // Attributes
 const char* text(const Source& src, const XMLElement* el, const char* name);  // required
-float number(const Source& src, const XMLElement* el, const char* name);      // required, finite float
+float number(const Source& src, const XMLElement* el, const char* name);  // required, finite float
 float number(const Source& src, const XMLElement* el, const char* name, float fallback);
 vec3 readXyz(const Source& src, const XMLElement* el);
 // A position: the float, and the file's digits in double (Scene's exactPosition).
@@ -66,7 +66,8 @@ bool readFlag(const Source& src, const XMLElement* el, const char* name);
 
 // The two documents: a parsed <scene> root (loader.cpp) and a <rayman>/<config> root
 // (config_loader.cpp).
-Scene sceneFromRoot(const XMLElement* root, const std::string& nameForMessages, const WarningSink& warn);
+Scene sceneFromRoot(const XMLElement* root, const std::string& nameForMessages,
+                    const WarningSink& warn);
 void configFromRoot(const XMLElement* root, const Source& src, Config& config);
 
 // What parsing `bytes` of XML takes at its peak: tinyxml2's document and the scene, measured at
@@ -80,8 +81,8 @@ template <class Parse>
 auto guardMemory(const std::string& path, const std::string& xml, Parse&& parse,
                  uint64_t perByte = kLoadBytesPerFileByte) {
   const uint64_t needed = perByte * xml.size(), headroom = util::memoryHeadroom();
-  const std::string what = path + ": out of memory loading " + util::megabytes(xml.size()) + " of XML (about " +
-                           util::megabytes(needed) + " needed, ";
+  const std::string what = path + ": out of memory loading " + util::megabytes(xml.size()) +
+                           " of XML (about " + util::megabytes(needed) + " needed, ";
   if (needed > headroom) throw InputError(what + util::megabytes(headroom) + " available)");
   try {
     return parse();

@@ -31,15 +31,22 @@ void catchInterrupts() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-int interruptSignal() { return gSignal; }
+int interruptSignal() {
+  return gSignal;
+}
 
-const std::atomic<bool>* interruptFlag() { return &gFlag; }
+const std::atomic<bool>* interruptFlag() {
+  return &gFlag;
+}
 
 std::string signalName(int signal) {
   switch (signal) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    default: return "signal " + std::to_string(signal);
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "signal " + std::to_string(signal);
   }
 }
 

@@ -15,7 +15,9 @@ void catchInterrupts();
 
 // The signal that arrived, 0 for none.
 int interruptSignal();
-inline bool interrupted() { return interruptSignal() != 0; }
+inline bool interrupted() {
+  return interruptSignal() != 0;
+}
 
 // True once a signal arrived: a frame's cancel flag (render/renderer.h FrameControl).
 const std::atomic<bool>* interruptFlag();
@@ -25,7 +27,8 @@ std::string signalName(int signal);
 
 // Thrown where a run stops for a signal; main() turns it into exit 128 + signal.
 struct Interrupted : std::runtime_error {
-  explicit Interrupted(int sig) : std::runtime_error("interrupted by " + signalName(sig)), signal(sig) {}
+  explicit Interrupted(int sig)
+      : std::runtime_error("interrupted by " + signalName(sig)), signal(sig) {}
   int signal;
 };
 

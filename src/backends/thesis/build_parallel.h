@@ -92,5 +92,4 @@ Array<T> unsetArray(size_t n) {
   return a;
 }
 
-
 }  // namespace tt::bvh

@@ -98,9 +98,10 @@ class Collapser {
   Node4* out_;
 };
 
-
 }  // namespace
 
-CollapseResult collapse(const BNode* bin, Node4* out) { return Collapser(bin, out).collapse(0, 0, 0); }
+CollapseResult collapse(const BNode* bin, Node4* out) {
+  return Collapser(bin, out).collapse(0, 0, 0);
+}
 
 }  // namespace tt::bvh
