@@ -71,12 +71,12 @@ std::string stopCause() {
   return util::interrupted() ? util::signalName(util::interruptSignal()) : std::string("--max-minutes");
 }
 
-double frameMs(Context& ctx, const Pipeline& p, const Camera& camera, Image* keep) {
+double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
   ctx.checkTime();
   RenderStats st;
   FrameControl control;
   control.cancel = util::interruptFlag();  // a signal stops the frame at its next tile
-  Image img = p.render(camera, &st, control);
+  Image img = p.render(&st, control);  // the scene's own camera, as before
   ctx.checkTime();  // before the frame, cut short by a signal, counts
   if (keep && keep->width() == 0) *keep = std::move(img);
   ctx.tick();
@@ -105,7 +105,7 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
   }
   for (size_t i = 0; i < n; ++i) {
     if (!live[i]) continue;
-    const double probe = frameMs(ctx, *live[i], scene.camera, &b.images[i]);
+    const double probe = frameMs(ctx, *live[i], &b.images[i]);
     if (probe <= ctx.farMs()) continue;
     b.timings[i] = timingOf({probe}, b.timings[i].buildMs);
     b.timings[i].skipped = "one frame took " + msText(probe) + ", far over budget: not timed further";
@@ -116,7 +116,7 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
   for (int round = 0; round < warm + ctx.o.runs; ++round)
     for (size_t i = 0; i < n; ++i)
       if (live[i]) {
-        const double t = frameMs(ctx, *live[i], scene.camera, nullptr);
+        const double t = frameMs(ctx, *live[i], nullptr);
         if (round >= warm) ms[i].push_back(t);
       }
   for (size_t i = 0; i < n; ++i)

@@ -17,6 +17,7 @@
 #include "render/analysis.h"
 #include "render/pipeline.h"
 #include "scene/settings.h"
+#include "util/interrupt.h"
 #include "util/progress.h"
 
 namespace tt {
@@ -150,8 +151,11 @@ uint64_t renderFrames(const Scene& scene, const Config& config, const RenderRequ
   std::vector<RenderStats> frames;  // for --profile: the median frame's split
   const util::Progress progress = util::stderrProgress("render");
   double elapsed = 0.0;
+  FrameControl control;
+  control.cancel = util::interruptFlag();  // Ctrl-C: the frame stops at its next tile, no file
   for (int i = 0; i < o.repeat; ++i) {
-    img = pipeline.render(&st);
+    img = pipeline.render(&st, control);
+    util::checkInterrupt();
     ms.push_back(st.seconds * 1e3);
     if (o.profile) frames.push_back(st);
     elapsed += st.seconds;

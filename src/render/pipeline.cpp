@@ -45,6 +45,10 @@ bool Pipeline::farFromOrigin(const Camera& camera) const {
 
 Image Pipeline::render(RenderStats* stats) const { return renderLocal(scene_.camera, stats, nullptr); }
 
+Image Pipeline::render(RenderStats* stats, const FrameControl& control) const {
+  return renderLocal(scene_.camera, stats, &control);
+}
+
 Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return renderLocal(relativeTo(camera, origin_), stats, nullptr);
 }

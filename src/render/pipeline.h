@@ -36,6 +36,8 @@ class Pipeline {
   Image render(const Camera& camera, RenderStats* stats = nullptr) const;
   // The viewer's frame: cancellable, tile by tile (see tt::FrameControl).
   Image render(const Camera& camera, RenderStats* stats, const FrameControl& control) const;
+  // The scene's camera, cancellable (a signal: util/interrupt.h), the same image as render().
+  Image render(RenderStats* stats, const FrameControl& control) const;
 
   // Re-centres the scene on `origin` (a camera that moved far from the one the pipeline was
   // built for) and rebuilds the backend.
