@@ -512,7 +512,8 @@ TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
       "xdotool windowfocus --sync $wid; shown; "
       "xdotool key w; shown; "
       "xdotool mousemove --window $wid 140 100; shown; "
-      "xdotool mousedown 1; xdotool mousemove --window $wid 100 80; xdotool mouseup 1; shown; "
+      "kill -STOP $pid; xdotool mousedown 1; xdotool mousemove --window $wid 100 80; xdotool mouseup 1; "
+      "kill -CONT $pid; shown; "
       "xdotool windowsize $wid 1 1; shown; xdotool windowsize $wid 300 200; shown; "
       "xdotool key Escape; wait $pid; rc=$?; cat " + out + "; exit $rc";
   const auto r = underXvfb(script, 1);

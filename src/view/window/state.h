@@ -31,7 +31,9 @@ struct WindowState {
   std::string pendingScreenshot;  // written at the next draw
   Rect imageRect;
   bool draggingDivider = false, orbiting = false;
+  // The pointer as of the last cursor event (not a query of the server: see onMouseButton).
   double mouseX = 0, mouseY = 0;
+  bool cursorSeen = false;
   bool fullscreen = false;
   int windowedX = 0, windowedY = 0, windowedW = 0, windowedH = 0;
   bool quit = false;

@@ -88,7 +88,10 @@ static void onMouseButton(GLFWwindow* w, int button, int action, int) {
     return;
   }
   if (ImGui::GetIO().WantCaptureMouse) return;
-  glfwGetCursorPos(w, &s.mouseX, &s.mouseY);
+  // The press happened where the last cursor event left the pointer. Asking the X server instead
+  // (glfwGetCursorPos) gives where the pointer is now: a viewer busy on a frame gets press, move
+  // and release in one poll, and would see a drag of length zero.
+  if (!s.cursorSeen) glfwGetCursorPos(w, &s.mouseX, &s.mouseY);
   const bool split = s.loop.model()->b && s.compose.mode == ViewMode::Split;
   s.draggingDivider = split && std::abs(s.mouseX - dividerX(s)) < 8;
   s.orbiting = !s.draggingDivider;
@@ -97,7 +100,7 @@ static void onMouseButton(GLFWwindow* w, int button, int action, int) {
 static void onCursor(GLFWwindow* w, double x, double y) {
   WindowState& s = stateOf(w);
   const double dx = x - s.mouseX, dy = y - s.mouseY;
-  s.mouseX = x, s.mouseY = y;
+  s.mouseX = x, s.mouseY = y, s.cursorSeen = true;
   if (s.draggingDivider && s.imageRect.w > 0)
     s.compose.divider = std::clamp(float(x - s.imageRect.x) / float(s.imageRect.w), 0.0f, 1.0f);
   else if (s.orbiting)
