@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "bench/budget.h"
+#include "bench/eta.h"
 #include "core/error.h"
 
 namespace fs = std::filesystem;
@@ -300,6 +301,81 @@ TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
   EXPECT_TRUE(fs::exists(dir / "r" / "index.html"));
   EXPECT_NE(slurp((dir / "out.txt").string()).find("PARTIAL RUN"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// ---- the machine, the answer and the ETA (issue 22) ------------------------------------------
+
+namespace {
+std::string tablesOf(const BudgetRun& run) {
+  char* buf = nullptr;
+  size_t len = 0;
+  std::FILE* mem = open_memstream(&buf, &len);
+  printBudgetTables(run, mem);
+  std::fclose(mem);
+  const std::string text(buf, len);
+  std::free(buf);
+  return text;
+}
+}  // namespace
+
+TEST(BudgetMachine, LoadedAboveHalfALoadPerCoreBeforeOrAfter) {
+  Machine m;
+  m.cores = 2;
+  m.loadBefore = "0.99 0.50 0.40 1/200 300", m.loadAfter = "0.20 0.50 0.40 1/200 300";
+  EXPECT_FALSE(loadedMachine(m));
+  EXPECT_EQ(loadText(m).rfind("idle (load 0.99 before, 0.20 after, 2 cores)", 0), 0u) << loadText(m);
+  m.loadBefore = "1.01 0.50 0.40 1/200 300";
+  EXPECT_TRUE(loadedMachine(m));
+  EXPECT_NE(loadText(m).find("LOADED"), std::string::npos);
+  m.loadBefore = "0.10 3.00 3.00 1/200 300", m.loadAfter = "1.50 0.50 0.40 1/200 300";
+  EXPECT_TRUE(loadedMachine(m)) << "the 1-minute average after the run counts too";
+  m.cores = 4;
+  EXPECT_FALSE(loadedMachine(m)) << "half a load per core: 2.0 on 4 cores";
+
+  BudgetRun run = handMadeRun();
+  run.machine = m;
+  run.machine.loadAfter = "7.00 1 1 1/2 3";
+  EXPECT_TRUE(nlohmann::json::parse(budgetJson(run)).at("machine").at("loaded").get<bool>());
+  EXPECT_NE(tablesOf(run).find("LOADED (load 0.10 before, 7.00 after, 4 cores"), std::string::npos)
+      << tablesOf(run);
+}
+
+TEST(BudgetOutput, TheAnswerSaysPerResolutionWhatFitsOnTheBestBackend) {
+  BudgetRun run = handMadeRun();  // N=10 at 320x240: lossless on thesis, no fit on embree
+  run.options.resolutions.push_back({640, 480});
+  CellResult lossy = run.cells[0];
+  lossy.scene = "N=1000", lossy.spheres = 1000;
+  lossy.answers[0].fit = Fit::Lossy, lossy.answers[0].rung = rung("fast+sub8", true, 0.0512);
+  CellResult lossier = lossy;  // the same on embree at more error: the best backend is thesis
+  lossier.backend = "embree", lossier.answers[0].rung.flip = 0.2;
+  CellResult named = run.cells[0];
+  named.scene = "scene3", named.spheres = 121;
+  CellResult wide = run.cells[1];  // 640x480: nothing fits
+  wide.resolution = {640, 480};
+  run.cells.insert(run.cells.begin(), named);
+  run.cells.push_back(lossy), run.cells.push_back(lossier), run.cells.push_back(wide);
+  const std::string text = tablesOf(run);
+  EXPECT_NE(text.find("At 16.7 ms (60 fps) fits 320x240: scene3, N=10 lossless, N=1000 lossy (F0.051); "
+                      "640x480: nothing."),
+            std::string::npos)
+      << text;
+  run.cells.back().answers[0].fit = Fit::Lossless;
+  EXPECT_NE(tablesOf(run).find("640x480: N=10 lossless."), std::string::npos) << tablesOf(run);
+}
+
+TEST(BudgetEta, EachCellFromTheMeasuredOnesAtItsResolution) {
+  CostModel m;
+  const int64_t small = 320 * 240, big = 1280 * 720;
+  EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, small}), 1.0);  // nothing measured yet
+  m.measured({"thesis", 10, small}, 2.0);
+  m.measured({"thesis", 100, small}, 4.0);                    // cost ~ N^0.301
+  m.measured({"embree", 100, small}, 1.0);
+  EXPECT_NEAR(m.predict({"thesis", 1000, small}), 8.0, 1e-9);  // the power law on
+  EXPECT_NEAR(m.predict({"embree", 1000, small}), 10.0, 1e-9);  // one point: linear in N
+  EXPECT_NEAR(m.predict({"other", 100, small}), 2.5, 1e-9);     // no such backend: the mean of both
+  EXPECT_NEAR(m.predict({"thesis", 1000, big}), 8.0 * 12, 1e-9) << "a new resolution scales by pixels";
+  EXPECT_NEAR(m.left({{"thesis", 1000, small}, {"embree", 1000, small}}, 3.0), 5.0 + 10.0, 1e-9);
+  EXPECT_NEAR(m.left({{"thesis", 1000, small}}, 9.0), 0.0, 1e-9) << "a cell over its prediction: 0 left";
 }
 
 // ---- shards (issue 23): bench --budget --shard K/N, joined by twintrace merge ------------------

@@ -262,7 +262,7 @@ int runBudgetCommand(const BudgetRequest& q) {
   o.thesisScenes = q.scenes;
   if (o.thesisScenes.empty()) o.thesisScenes = thesisScenePaths();
   const std::vector<Preset> presets = loadPresets(util::findDataFile(q.presetsFile));
-  const util::Progress progress = util::stderrProgress("budget");
+  const util::Progress progress = util::stderrProgress("budget", "cell");
   const BudgetRun run = runBudget(o, presets, &progress);
   printBudgetTables(run, stdout);
   if (!q.json.empty()) writeBudgetJson(run, q.json);

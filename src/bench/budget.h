@@ -130,6 +130,7 @@ struct CellResult {
   std::vector<Measured> measured;  // every configuration timed (or pruned) in the cell
   std::vector<Answer> answers;     // one per budget
   int64_t losslessPixelsOver = -1; // the lossless choice's first frame against the reference, -1: not checked
+  double seconds = 0.0;            // the cell's wall time, its error measurement included (the ETA's data)
 };
 
 // The thesis's Tab C.1 rows rerun today at 320x240.
@@ -142,8 +143,16 @@ struct ThesisRow {
 struct Machine {
   std::string cpu;
   int cores = 0, threads = 0;
-  std::string loadBefore, loadAfter;
+  std::string loadBefore, loadAfter;  // /proc/loadavg as read
+  std::string date, commit, march;    // when, what was built, for what (-march)
 };
+
+// Above this 1-minute load average per core, before or after the run, its timings are marked as
+// taken on a loaded machine (pessimistic: other work shared the cores).
+constexpr double kLoadedPerCore = 0.5;
+bool loadedMachine(const Machine& m);
+// "idle (load 0.12 before, 0.30 after, 2 cores)" or "LOADED (...): timings pessimistic".
+std::string loadText(const Machine& m);
 
 // One shard of a merged run (twintrace merge): where its scenes were measured.
 struct BudgetShard {

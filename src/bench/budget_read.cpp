@@ -71,12 +71,16 @@ CellResult cellFrom(const json& j) {
     c.answers.push_back(ans);
   }
   c.losslessPixelsOver = j.at("lossless_image_pixels_over_reference").get<int64_t>();
+  c.seconds = j.value("seconds", 0.0);  // since issue 22's ETA
   return c;
 }
 
 Machine machineFrom(const json& j) {
-  return {j.at("cpu").get<std::string>(), j.at("cores").get<int>(), j.at("threads").get<int>(),
-          j.at("loadavg_before").get<std::string>(), j.at("loadavg_after").get<std::string>()};
+  // date, commit and march came in with issue 22: a JSON from before lacks them
+  return {j.at("cpu").get<std::string>(),       j.at("cores").get<int>(),
+          j.at("threads").get<int>(),           j.at("loadavg_before").get<std::string>(),
+          j.at("loadavg_after").get<std::string>(), j.value("date", std::string()),
+          j.value("commit", std::string()),     j.value("march", std::string())};
 }
 
 void readOptions(const json& j, BudgetOptions& o) {

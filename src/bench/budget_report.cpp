@@ -2,6 +2,7 @@
 // (heatmaps per backend and budget, time-vs-error Pareto fronts per scene with the budget lines).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -121,6 +122,61 @@ void printComparison(const BudgetRun& run, std::FILE* out) {
   }
 }
 
+// The best answer of any backend for one scene, resolution and budget: lossless first, then the
+// lossy one of least FLIP; nullptr when none fits.
+const Answer* bestFit(const BudgetRun& run, const std::string& scene, const Resolution& r, size_t k) {
+  const Answer* best = nullptr;
+  auto rank = [](const Answer* a) { return a->fit == Fit::Lossless ? -1.0 : a->rung.flip; };
+  for (const std::string& b : run.options.backends) {
+    const Answer* a = answerFor(findCell(run, scene, r, b), k);
+    if (a && (a->fit == Fit::Lossless || a->fit == Fit::Lossy) && (!best || rank(a) < rank(best))) best = a;
+  }
+  return best;
+}
+
+int spheresOf(const BudgetRun& run, const std::string& scene) {
+  for (const CellResult& c : run.cells)
+    if (c.scene == scene) return c.spheres;
+  return 0;
+}
+
+// What fits one resolution at budget k: "scene1, scene3 and N=1000 lossless, N=100000 lossy (F0.117)".
+std::string fitsAt(const BudgetRun& run, const Resolution& r, size_t k) {
+  std::vector<std::string> named;
+  int losslessN = 0, lossyN = 0;
+  double lossyFlip = 0.0;
+  for (const std::string& s : rowsOf(run)) {
+    const Answer* a = bestFit(run, s, r, k);
+    if (!a) continue;
+    const bool lossless = a->fit == Fit::Lossless;
+    const int n = spheresOf(run, s);
+    if (s.rfind("N=", 0) != 0) {
+      named.push_back(lossless ? s : s + " (lossy)");
+    } else if (lossless) {
+      losslessN = std::max(losslessN, n);
+    } else if (n > lossyN) {
+      lossyN = n, lossyFlip = a->rung.flip;
+    }
+  }
+  std::vector<std::string> parts = named;
+  if (losslessN > 0) parts.push_back("N=" + std::to_string(losslessN) + " lossless");
+  if (lossyN > losslessN) parts.push_back("N=" + std::to_string(lossyN) + " lossy (" + fmt("F%.3f", lossyFlip) + ")");
+  return r.label() + ": " + (parts.empty() ? std::string("nothing") : util::join(parts, ", "));
+}
+
+// The answer in one sentence per budget, best backend per cell, largest generated scene that fits.
+void printAnswer(const BudgetRun& run, std::FILE* out) {
+  std::fprintf(out, "\nthe answer (any backend; N=: the most spheres that fit%s):\n",
+               run.complete ? "" : "; a partial run: unmeasured cells count as no fit");
+  for (size_t k = 0; k < run.options.budgetsMs.size(); ++k) {
+    const double ms = run.options.budgetsMs[k];
+    std::vector<std::string> parts;
+    for (const Resolution& r : run.options.resolutions) parts.push_back(fitsAt(run, r, k));
+    std::fprintf(out, "At %s ms (%s fps) fits %s.\n", fmt("%.1f", ms).c_str(), fmt("%.0f", 1000.0 / ms).c_str(),
+                 util::join(parts, "; ").c_str());
+  }
+}
+
 void printThesis(const BudgetRun& run, std::FILE* out) {
   if (run.thesis.empty()) return;
   std::fprintf(out,
@@ -162,7 +218,7 @@ Json cellJson(const CellResult& c) {
                            {"timing", timingJson(a.timing)}, {"straddles", a.straddles}, {"note", a.note}});
   return Json{{"scene", c.scene},        {"spheres", c.spheres},     {"resolution", c.resolution.label()},
               {"backend", c.backend},    {"answers", answers},       {"measured", measured},
-              {"lossless_image_pixels_over_reference", c.losslessPixelsOver}};
+              {"lossless_image_pixels_over_reference", c.losslessPixelsOver}, {"seconds", c.seconds}};
 }
 
 Json errorsJson(const BudgetRun& run) {
@@ -182,7 +238,11 @@ Json machineJson(const Machine& m) {
               {"cores", m.cores},
               {"threads", m.threads},
               {"loadavg_before", m.loadBefore},
-              {"loadavg_after", m.loadAfter}};
+              {"loadavg_after", m.loadAfter},
+              {"loaded", loadedMachine(m)},
+              {"date", m.date},
+              {"commit", m.commit},
+              {"march", m.march}};
 }
 
 Json shardsJson(const BudgetRun& run) {
@@ -224,17 +284,19 @@ namespace {
 
 void printMachine(const Machine& m, const BudgetRun& run, std::FILE* out) {
   std::fprintf(out,
-               "bench --budget: %s, %d cores, %d render threads; load average %s before, %s after; %d "
-               "timed runs after %d warm-up, interleaved, medians; error vs %s\n",
-               m.cpu.c_str(), m.cores, m.threads, m.loadBefore.c_str(), m.loadAfter.c_str(), run.options.runs,
-               run.options.warmup, run.reference.c_str());
+               "bench --budget: %s%s, %d cores, %d render threads%s; %s; %d timed runs after %d warm-up, "
+               "interleaved, medians; error vs %s\n",
+               m.cpu.c_str(), m.march.empty() ? "" : (" (" + m.march + ")").c_str(), m.cores, m.threads,
+               m.date.empty() ? "" : ("; measured " + m.date + ", commit " + m.commit).c_str(),
+               loadText(m).c_str(), run.options.runs, run.options.warmup, run.reference.c_str());
 }
 
 }  // namespace
 
 void printBudgetTables(const BudgetRun& run, std::FILE* out) {
-  if (run.shards.empty()) printMachine(run.machine, run, out);
+  if (run.shards.size() <= 1) printMachine(run.shards.empty() ? run.machine : run.shards[0].machine, run, out);
   for (const BudgetShard& s : run.shards) {  // a merged run: each row's cells come from one shard
+    if (run.shards.size() == 1) break;       // a whole run read back
     std::fprintf(out, "shard %s (%s): ", s.shard.c_str(), util::join(s.scenes, ", ").c_str());
     printMachine(s.machine, run, out);
   }
@@ -250,6 +312,25 @@ void printBudgetTables(const BudgetRun& run, std::FILE* out) {
                "lossiest setting, with the time that setting needs\n");
   printComparison(run, out);
   printThesis(run, out);
+  printAnswer(run, out);
+}
+
+namespace {
+double firstLoad(const std::string& loadavg) {  // "0.42 0.50 0.61 1/234 567": the 1-minute average
+  return std::strtod(loadavg.c_str(), nullptr);
+}
+}  // namespace
+
+bool loadedMachine(const Machine& m) {
+  const double limit = kLoadedPerCore * std::max(1, m.cores);
+  return firstLoad(m.loadBefore) > limit || firstLoad(m.loadAfter) > limit;
+}
+
+std::string loadText(const Machine& m) {
+  const std::string loads = "load " + fmt("%.2f", firstLoad(m.loadBefore)) + " before, " +
+                            fmt("%.2f", firstLoad(m.loadAfter)) + " after, " + std::to_string(m.cores) + " cores";
+  if (!loadedMachine(m)) return "idle (" + loads + ")";
+  return "LOADED (" + loads + ", over " + fmt("%.1f", kLoadedPerCore) + " a core): timings pessimistic";
 }
 
 std::string budgetJson(const BudgetRun& run) { return runJson(run).dump(1) + "\n"; }
@@ -397,8 +478,9 @@ std::string headerHtml(const BudgetRun& run) {
        " caption{font-weight:bold;text-align:left}"
        " .row{display:flex;flex-wrap:wrap;gap:8px;align-items:flex-start}</style></head><body>\n"
        "<h1>What has to be given up to ray trace in real time on this computer</h1>\n<p>"
-    << htmlEscape(m.cpu) << ", " << m.cores << " cores, " << m.threads << " render threads; load average "
-    << htmlEscape(m.loadBefore) << " before, " << htmlEscape(m.loadAfter) << " after (a shared machine). "
+    << htmlEscape(m.cpu) << " " << htmlEscape(m.march) << ", " << m.cores << " cores, " << m.threads
+    << " render threads; measured " << htmlEscape(m.date) << ", commit " << htmlEscape(m.commit) << "; "
+    << (loadedMachine(m) ? "<b style='color:#b71c1c'>" : "<b>") << htmlEscape(loadText(m)) << "</b>. "
     << run.options.runs << " timed frames after " << run.options.warmup
     << " warm-up per configuration, interleaved; budgets compared with medians. Error: mean FLIP and "
        "pixels over 1/255 against "

@@ -9,8 +9,11 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <thread>
 
+#include "bench/bench_json.h"
+#include "bench/eta.h"
 #include "core/error.h"
 #include "metrics/statistics.h"
 #include "render/pipeline.h"
@@ -48,6 +51,9 @@ struct Context {
   Clock::time_point start = Clock::now();
   double deadlineS = 0.0;  // 0: none
   int frames = 0, cellsDone = 0, cellsTotal = 0;
+  std::vector<CellCost> order;  // every cell, in measuring order
+  CostModel cost;               // the seconds of the cells done: the ETA
+  double cellStartS = 0.0;
   std::string label;
   std::map<std::string, Series> byN, byPixels;  // prediction history per (backend, res|N, rung)
   std::map<std::string, Series> lossiestByN, buildByN;
@@ -59,10 +65,10 @@ struct Context {
   }
   void tick() {
     ++frames;
-    if (!progress || !progress->report) return;
-    const double perCell = cellsDone > 0 ? double(frames) / cellsDone : 2.0 * frames + 10;
-    const int total = std::max(frames + 1, int(frames + perCell * (cellsTotal - cellsDone)));
-    progress->report(label, frames, total, elapsed());
+    if (!progress || !progress->reportLeft) return;
+    const size_t at = std::min(size_t(cellsDone), order.size());
+    const std::vector<CellCost> rest(order.begin() + long(at), order.end());
+    progress->reportLeft(label, cellsDone, cellsTotal, elapsed(), cost.left(rest, elapsed() - cellStartS));
   }
 };
 
@@ -475,6 +481,10 @@ Machine machine(const BudgetOptions& o) {
   m.threads = c.options().render.threads > 0 ? c.options().render.threads : m.cores;
   std::ifstream f("/proc/loadavg");
   std::getline(f, m.loadBefore);
+  const nlohmann::json context = runContext();
+  m.date = context.at("date").get<std::string>();
+  m.commit = context.at("git_commit").get<std::string>();
+  m.march = context.at("march").get<std::string>();
   return m;
 }
 
@@ -495,7 +505,10 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
         CellResult cell = emptyCell(sc, r, b);
         if (!stopped) {
           try {
+            ctx.cellStartS = ctx.elapsed();
             cell = measureCell(ctx, sc, r, b, images, lossless, lossy);
+            cell.seconds = ctx.elapsed() - ctx.cellStartS;
+            ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], cell.seconds);
             learnFromCell(ctx, sc, cell);
           } catch (const OutOfTime&) {
             stopped = true;
@@ -565,7 +578,11 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
   const std::vector<SceneCase> cases = sceneCases(options);
   Context ctx(options, *none, progress);
   ctx.deadlineS = options.maxMinutes * 60.0;
-  ctx.cellsTotal = int(cases.size() * options.resolutions.size() * options.backends.size());
+  for (const SceneCase& sc : cases)
+    for (const Resolution& r : options.resolutions)
+      for (const std::string& b : options.backends)
+        ctx.order.push_back({b, sc.spheres, int64_t(r.width) * r.height});
+  ctx.cellsTotal = int(ctx.order.size());
   measureAll(ctx, run, cases, presets);
   std::ifstream f("/proc/loadavg");
   std::getline(f, run.machine.loadAfter);
