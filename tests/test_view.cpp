@@ -46,7 +46,9 @@ Camera testCamera() {
   return c;
 }
 
-float distance(const Camera& c) { return glm::length(c.eye - c.target); }
+float distance(const Camera& c) {
+  return glm::length(c.eye - c.target);
+}
 
 bool samePixels(const Image& a, const Image& b) {
   return a.width() == b.width() && a.height() == b.height() && a.pixels() == b.pixels();
@@ -168,7 +170,7 @@ TEST(ViewFrames, ComposeSplitDiffAndDifferingPixels) {
   EXPECT_TRUE(samePixels(view::compose(a, Image(), o), a));  // not comparing: A
   o.mode = view::ViewMode::Flip;
   const Image flip = view::compose(a, b, o);
-  EXPECT_GT(flip.at(3, 0).r, 0.0f);  // the differing pixel glows
+  EXPECT_GT(flip.at(3, 0).r, 0.0f);                              // the differing pixel glows
   EXPECT_TRUE(samePixels(view::compose(a, a, o), Image(4, 1)));  // equal images: black
 }
 
@@ -334,8 +336,9 @@ TEST(ViewFrames, ReloadWatchesTheConfigsScene) {
   const std::string scene = dir / "s.xml", config = dir / "c.xml";
   const std::string good = *util::readText(kScene1);
   writeFile(scene, good);
-  writeFile(config, "<rayman><system><resolution width=\"40\" height=\"30\"/><scene name=\"s.xml\"/>"
-                    "</system></rayman>\n");
+  writeFile(config,
+            "<rayman><system><resolution width=\"40\" height=\"30\"/><scene name=\"s.xml\"/>"
+            "</system></rayman>\n");
   view::FrameLoop loop(specFor(config));
   EXPECT_EQ(loop.model()->files.size(), 2u);
   std::string broken = good;
@@ -381,9 +384,10 @@ TEST(ViewFrames, BenchmarkFollowsThePath) {
 TEST(ViewCommand, HeadlessScreenshotEqualsRender) {
   TempDir dir("view_cmd");
   for (const std::string backend : {"thesis", "embree"}) {
-    const std::string flags = " --backend " + backend + " --width 80 --height 60 --set shadow.caching=1";
-    const auto v =
-        runTwintrace("view " + kScene1 + " --headless --frames 2 --screenshot " + (dir / "v.png") + flags);
+    const std::string flags =
+        " --backend " + backend + " --width 80 --height 60 --set shadow.caching=1";
+    const auto v = runTwintrace("view " + kScene1 + " --headless --frames 2 --screenshot " +
+                                (dir / "v.png") + flags);
     ASSERT_EQ(v.code, 0) << v.out;
     const auto r = runTwintrace("render " + kScene1 + " -o " + (dir / "r.png") + flags);
     ASSERT_EQ(r.code, 0) << r.out;
@@ -398,18 +402,20 @@ TEST(ViewCommand, BenchmarkPrintsTheSummary) {
   EXPECT_NE(text.out.find("path orbit, 1 warm-up + 3 frames"), std::string::npos) << text.out;
   double v[5];
   EXPECT_EQ(std::sscanf(lineWith(text.out, "frame: ").c_str(),
-                        "frame: min %lf ms, median %lf ms, max %lf ms; %lf fps; %lf Mrays/s", &v[0], &v[1], &v[2],
-                        &v[3], &v[4]),
+                        "frame: min %lf ms, median %lf ms, max %lf ms; %lf fps; %lf Mrays/s", &v[0],
+                        &v[1], &v[2], &v[3], &v[4]),
             5)
       << text.out;
-  EXPECT_EQ(std::sscanf(lineWith(text.out, "CPU time: ").c_str(),
-                        "CPU time: primary %lf%%, shadow %lf%%, reflection %lf%%, shading+rest %lf%%", &v[0], &v[1],
-                        &v[2], &v[3]),
-            4)
+  EXPECT_EQ(
+      std::sscanf(lineWith(text.out, "CPU time: ").c_str(),
+                  "CPU time: primary %lf%%, shadow %lf%%, reflection %lf%%, shading+rest %lf%%",
+                  &v[0], &v[1], &v[2], &v[3]),
+      4)
       << text.out;
   const auto json = runTwintrace(base + " --json");
   ASSERT_EQ(json.code, 0) << json.out;
-  for (const char* key : {"\"median_ms\": ", "\"fps\": ", "\"mrays_per_s\": ", "\"path\": \"static\""})
+  for (const char* key :
+       {"\"median_ms\": ", "\"fps\": ", "\"mrays_per_s\": ", "\"path\": \"static\""})
     EXPECT_NE(json.out.find(key), std::string::npos) << key << "\n" << json.out;
   const std::string ms = json.out.substr(json.out.find("\"ms\": ["));
   EXPECT_EQ(std::count(ms.begin(), ms.end(), ','), 2) << json.out;  // three frame times
@@ -419,7 +425,8 @@ TEST(ViewCommand, BenchmarkPrintsTheSummary) {
 // bench's moving-camera case beside the static one: the same image kept (the scene's camera), the
 // header says which.
 TEST(ViewCommand, BenchOrbitCase) {
-  const std::string base = "bench " + kScene1 + " --width 32 --height 24 --runs 2 --warmup 0 --backends thesis "
+  const std::string base = "bench " + kScene1 +
+                           " --width 32 --height 24 --runs 2 --warmup 0 --backends thesis "
                            "--presets none --no-flip";
   for (const std::string camera : {"static", "orbit"}) {
     const auto r = runTwintrace(base + " --camera " + camera);
@@ -433,7 +440,8 @@ TEST(ViewCommand, PathFileAndItsErrors) {
   TempDir dir("view_path");
   writeFile(dir / "path.txt", "# eye target\n150 120 -280 0 0 0\n100 120 -280 0 0 0\n");
   const std::string small = " --width 32 --height 24";
-  const auto ok = runTwintrace("view " + kScene1 + small + " --benchmark 0 2 --path " + (dir / "path.txt"));
+  const auto ok =
+      runTwintrace("view " + kScene1 + small + " --benchmark 0 2 --path " + (dir / "path.txt"));
   EXPECT_EQ(ok.code, 0) << ok.out;
   writeFile(dir / "bad.txt", "150 120 -280 0 0\n");
   const auto bad = runTwintrace("view " + kScene1 + " --benchmark 0 2 --path " + (dir / "bad.txt"));
@@ -443,8 +451,9 @@ TEST(ViewCommand, PathFileAndItsErrors) {
 
 TEST(ViewCommand, RefusesBadOptions) {
   for (const std::string args :
-       {"--frames -1", "--benchmark 0 0", "--json", "--compare embree --compare-preset bvh", "--view sideways",
-        "--preset nosuch", "--set nosuch.key=1", "--width 0", "--compare nosuch"}) {
+       {"--frames -1", "--benchmark 0 0", "--json", "--compare embree --compare-preset bvh",
+        "--view sideways", "--preset nosuch", "--set nosuch.key=1", "--width 0",
+        "--compare nosuch"}) {
     const auto r = runTwintrace("view " + kScene1 + " --headless " + args);
     EXPECT_NE(r.code, 0) << args << "\n" << r.out;
     EXPECT_EQ(r.out.find("Segmentation"), std::string::npos) << r.out;
@@ -452,7 +461,8 @@ TEST(ViewCommand, RefusesBadOptions) {
 }
 
 TEST(ViewCommand, NoDisplayNamesHeadless) {
-  const auto r = runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TT_BINARY) + " view " + kScene1);
+  const auto r =
+      runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TT_BINARY) + " view " + kScene1);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("--headless"), std::string::npos) << r.out;
 }
@@ -461,7 +471,8 @@ TEST(ViewCommand, NoDisplayNamesHeadless) {
 
 namespace {
 
-// The window tests need xvfb-run and xdotool (tools/setup.sh installs them): without them they fail.
+// The window tests need xvfb-run and xdotool (tools/setup.sh installs them): without them they
+// fail.
 bool haveXvfb() {
   const bool have = runShell("command -v xvfb-run && command -v xdotool").code == 0;
   EXPECT_TRUE(have) << "xvfb-run or xdotool missing; run tools/setup.sh";
@@ -473,8 +484,8 @@ bool haveXvfb() {
 // far above what a starved machine needs (40 s under nice 19 against two busy loops).
 tt::testing::CmdResult underXvfb(const std::string& script, int display) {
   const std::string first = std::to_string(100 + (::getpid() % 400) * 2 + display);
-  return runShell("timeout 900 xvfb-run -a -n " + first + " -s '-screen 0 1280x800x24' sh -c '" + script +
-                  "'");
+  return runShell("timeout 900 xvfb-run -a -n " + first + " -s '-screen 0 1280x800x24' sh -c '" +
+                  script + "'");
 }
 
 }  // namespace
@@ -483,8 +494,8 @@ TEST(ViewWindow, ScreenshotEqualsRender) {
   if (!haveXvfb()) return;  // failed above
   TempDir dir("view_window");
   const std::string flags = " --width 120 --height 90";
-  const auto w = underXvfb(std::string(TT_BINARY) + " view " + kScene1 + flags + " --frames 3 --screenshot " +
-                               (dir / "w.png"),
+  const auto w = underXvfb(std::string(TT_BINARY) + " view " + kScene1 + flags +
+                               " --frames 3 --screenshot " + (dir / "w.png"),
                            0);
   ASSERT_EQ(w.code, 0) << w.out;
   EXPECT_NE(w.out.find("read back from the window"), std::string::npos) << w.out;
@@ -503,19 +514,26 @@ TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
   TempDir dir("view_keys");
   const std::string out = dir / "view.txt";
   const std::string script =
-      std::string(TT_BINARY) + " view " + kScene1 + " --width 160 --height 120 >" + out + " 2>&1 & pid=$!; "
-      "prints() { grep -c \"<camera>\" " + out + "; }; "
-      "shown() { n=$(prints); while [ \"$(prints)\" -le \"$n\" ]; do xdotool windowfocus $wid 2>/dev/null; "
-      "xdotool key c; i=0; while [ $i -lt 40 ] && [ \"$(prints)\" -le \"$n\" ]; do sleep 0.05; i=$((i+1)); done; "
+      std::string(TT_BINARY) + " view " + kScene1 + " --width 160 --height 120 >" + out +
+      " 2>&1 & pid=$!; "
+      "prints() { grep -c \"<camera>\" " +
+      out +
+      "; }; "
+      "shown() { n=$(prints); while [ \"$(prints)\" -le \"$n\" ]; do xdotool windowfocus $wid "
+      "2>/dev/null; "
+      "xdotool key c; i=0; while [ $i -lt 40 ] && [ \"$(prints)\" -le \"$n\" ]; do sleep 0.05; "
+      "i=$((i+1)); done; "
       "done; }; "
       "wid=$(xdotool search --sync --onlyvisible --name \"twintrace view\" | head -1); "
       "xdotool windowfocus --sync $wid; shown; "
       "xdotool key w; shown; "
       "xdotool mousemove --window $wid 140 100; shown; "
-      "kill -STOP $pid; xdotool mousedown 1; xdotool mousemove --window $wid 100 80; xdotool mouseup 1; "
+      "kill -STOP $pid; xdotool mousedown 1; xdotool mousemove --window $wid 100 80; xdotool "
+      "mouseup 1; "
       "kill -CONT $pid; shown; "
       "xdotool windowsize $wid 1 1; shown; xdotool windowsize $wid 300 200; shown; "
-      "xdotool key Escape; wait $pid; rc=$?; cat " + out + "; exit $rc";
+      "xdotool key Escape; wait $pid; rc=$?; cat " +
+      out + "; exit $rc";
   const auto r = underXvfb(script, 1);
   ASSERT_EQ(r.code, 0) << r.out;
   std::vector<std::string> eyes;  // each distinct <eye .../> in turn
@@ -527,4 +545,30 @@ TEST(ViewWindow, KeySentWithXdotoolMovesTheCamera) {
   EXPECT_EQ(eyes[0], "<eye x=\"150\" y=\"120\" z=\"-280\"/>");
   EXPECT_NE(eyes[0], eyes[1]);  // the key
   EXPECT_NE(eyes[1], eyes[2]);  // the drag
+}
+
+// Without --width/--height the render follows the window: the image area is the window less the
+// panel beside it (340 px wide at scale 1, Xvfb's), and Tab hides the panel, giving the image the
+// whole width. The script presses Space (a screenshot of the window's pixels) until the newest
+// screenshot has the size asked for; `file` reads a PNG's size.
+TEST(ViewWindow, TheRenderFollowsTheWindowAndThePanelSitsBesideIt) {
+  if (!haveXvfb()) return;  // failed above
+  TempDir dir("view_resize");
+  const std::string waitFor =
+      "waitsize() { n=0; while [ $n -lt 300 ]; do xdotool key space; sleep 0.1; n=$((n+1)); "
+      "f=$(ls twintrace_view_*.png 2>/dev/null | tail -1); "
+      "[ -n \"$f\" ] && file \"$f\" | grep -q \"$1\" && echo \"size $1\" && return; done; echo "
+      "\"never $1\"; }; ";
+  const std::string script =
+      "cd " + dir.str() + "; " + std::string(TT_BINARY) + " view " + kScene1 +
+      " >view.txt 2>&1 & pid=$!; " + waitFor +
+      "wid=$(xdotool search --sync --onlyvisible --name \"twintrace view\" | head -1); "
+      "xdotool windowsize $wid 540 150; waitsize \"200 x 150\"; "
+      "xdotool key Tab; waitsize \"540 x 150\"; "
+      "xdotool key Escape; wait $pid; rc=$?; cat view.txt; exit $rc";
+  const auto r = underXvfb(script, 2);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("size 200 x 150"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("size 540 x 150"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("never"), std::string::npos) << r.out;
 }

@@ -21,7 +21,9 @@ constexpr const char* kViewAbout =
     "equals render's image for the same camera, size and switches). Keys: WASD/arrows fly, Q/E\n"
     "down/up, mouse drag orbits the target, wheel dollies, R resets the camera, C prints it as a\n"
     "<camera> element, Space (or P) writes a screenshot, V cycles the compare views, F (or F11)\n"
-    "toggles fullscreen, Esc quits. Saving the scene or config file reloads it.";
+    "toggles fullscreen, Tab hides the panel, Esc quits. The panel sits beside the image;\n"
+    "resizing the window resizes the render unless --width/--height fix its size (then it is\n"
+    "scaled to fit, its aspect kept). Saving the scene or config file reloads it.";
 
 struct ViewArgs {
   view::ModelSpec spec;
@@ -95,6 +97,8 @@ int runView(int argc, char** argv) {
   addViewOptions(app, v);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
   v.spec.sets = switches.sets(app);
+  for (const std::string& kv : v.spec.sets)  // --width/--height (or --set): the render keeps its size
+    if (kv.rfind("resolution.width=", 0) == 0 || kv.rfind("resolution.height=", 0) == 0) v.window.fixedSize = true;
   checkViewArgs(v);
   view::FrameLoop loop = [&] {
     try {

@@ -159,9 +159,15 @@ bool FrameLoop::checkReload() {
 }
 
 bool FrameLoop::setOverride(const std::string& key, const std::string& value) {
+  return setOverrides({{key, value}});
+}
+
+bool FrameLoop::setOverrides(const std::vector<std::pair<std::string, std::string>>& keyValues) {
   ModelSpec next = spec_;
-  std::erase_if(next.overrides, [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
-  next.overrides.push_back(key + "=" + value);
+  for (const auto& [key, value] : keyValues) {
+    std::erase_if(next.overrides, [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
+    next.overrides.push_back(key + "=" + value);
+  }
   return rebuild(next);
 }
 

@@ -93,6 +93,8 @@ class FrameLoop {
   bool checkReload();
   // Adds or replaces key=value (the panel's switches) and rebuilds; false (error() set) if refused.
   bool setOverride(const std::string& key, const std::string& value);
+  // Several at once, one rebuild (the window's size: resolution.width and .height).
+  bool setOverrides(const std::vector<std::pair<std::string, std::string>>& keyValues);
   bool setPreset(const std::string& preset);
   // The last load or switch error ("" none): the last good model keeps rendering meanwhile.
   const std::string& error() const { return error_; }

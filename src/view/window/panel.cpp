@@ -13,20 +13,26 @@
 
 namespace tt::view {
 
-static uint64_t rays(const RenderStats& s) { return s.primaryRays + s.shadowRays + s.reflectionRays; }
+static uint64_t rays(const RenderStats& s) {
+  return s.primaryRays + s.shadowRays + s.reflectionRays;
+}
 
 static void drawFigures(const WindowState& s) {
   const Frame& f = *s.frame;
-  const double mrays = f.statsA.seconds > 0 ? double(rays(f.statsA)) / f.statsA.seconds * 1e-6 : 0.0;
-  ImGui::Text("%.1f fps   %.2f ms/frame   %.2f Mrays/s", s.fps, f.msA(), mrays);
-  ImGui::Text("rays: primary %llu, shadow %llu, reflection %llu", (unsigned long long)f.statsA.primaryRays,
-              (unsigned long long)f.statsA.shadowRays, (unsigned long long)f.statsA.reflectionRays);
+  const double mrays =
+      f.statsA.seconds > 0 ? double(rays(f.statsA)) / f.statsA.seconds * 1e-6 : 0.0;
+  ImGui::Text("%.1f fps  %.2f ms/frame  %.2f Mrays/s", s.fps, f.msA(), mrays);
+  ImGui::TextWrapped(
+      "rays: primary %llu, shadow %llu, reflection %llu", (unsigned long long)f.statsA.primaryRays,
+      (unsigned long long)f.statsA.shadowRays, (unsigned long long)f.statsA.reflectionRays);
   const TimeSplit t = timeSplit(f.statsA);
-  ImGui::Text("CPU time: primary %.0f%%, shadow %.0f%%, reflection %.0f%%, shading+rest %.0f%%", t.primary,
-              t.shadow, t.reflection, t.rest);
+  ImGui::TextWrapped(
+      "CPU time: primary %.0f%%, shadow %.0f%%, reflection %.0f%%, shading+rest %.0f%%", t.primary,
+      t.shadow, t.reflection, t.rest);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("batched traversal calls; rays traced one by one (shadow caching, sub-sampling,\n"
-                      "deeper reflections) count in shading+rest");
+    ImGui::SetTooltip(
+        "batched traversal calls; rays traced one by one (shadow caching, sub-sampling,\n"
+        "deeper reflections) count in shading+rest");
   const std::vector<float> ms(s.frameMs.begin(), s.frameMs.end());
   const float top = ms.empty() ? 1.0f : *std::max_element(ms.begin(), ms.end()) * 1.2f;
   ImGui::PlotLines("ms", ms.data(), int(ms.size()), 0, nullptr, 0.0f, top, ImVec2(0, 50));
@@ -38,25 +44,27 @@ static void drawCompare(WindowState& s) {
   ImGui::Separator();
   const ModelSpec& spec = s.loop.spec();
   const std::string a = sideLabel(*f.model, f.model->a->backend().name(), spec.preset);
-  const std::string b = sideLabel(*f.model, f.model->b->backend().name(),
-                                  spec.comparePreset.empty() ? spec.preset : spec.preset + "+" + spec.comparePreset);
-  ImGui::Text("A: %s", a.c_str());
-  ImGui::Text("B: %s", b.c_str());
-  for (ViewMode m :
-       {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff, ViewMode::Flip}) {
-    if (m != ViewMode::A) ImGui::SameLine();
+  const std::string b =
+      sideLabel(*f.model, f.model->b->backend().name(),
+                spec.comparePreset.empty() ? spec.preset : spec.preset + "+" + spec.comparePreset);
+  for (ViewMode m : {ViewMode::A, ViewMode::B, ViewMode::Split, ViewMode::Flicker, ViewMode::Diff,
+                     ViewMode::Flip}) {
+    if (m != ViewMode::A && m != ViewMode::Flicker) ImGui::SameLine();  // two rows of three
     if (ImGui::RadioButton(viewModeName(m), s.compose.mode == m)) s.compose.mode = m;
   }
-  if (s.compose.mode == ViewMode::Split) ImGui::SliderFloat("divider", &s.compose.divider, 0.0f, 1.0f);
-  if (s.compose.mode == ViewMode::Diff) ImGui::SliderFloat("gain", &s.compose.gain, 1.0f, 256.0f, "%.0f");
+  if (s.compose.mode == ViewMode::Split)
+    ImGui::SliderFloat("divider", &s.compose.divider, 0.0f, 1.0f);
+  if (s.compose.mode == ViewMode::Diff)
+    ImGui::SliderFloat("gain", &s.compose.gain, 1.0f, 256.0f, "%.0f");
   const double total = double(f.a.width()) * f.a.height();
   ImGui::Text("differing pixels: %llu (%.3f%%)", (unsigned long long)s.differing,
               100.0 * double(s.differing) / total);
-  ImGui::Text("A %.2f ms | B %.2f ms (A takes %.2fx B's time)", f.msA(), f.msB(),
-              f.msB() > 0 ? f.msA() / f.msB() : 0.0);
+  // Each side named with what it runs: "A thesis (config switches): 972.95 ms | B embree ...".
+  ImGui::TextWrapped("A %s: %.2f ms | B %s: %.2f ms", a.c_str(), f.msA(), b.c_str(), f.msB());
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("each side's own switches, as named above: a config file's thesis switches\n"
-                      "can make A far slower than B's backend at the same image");
+    ImGui::SetTooltip(
+        "each side's own switches, as named above: a config file's thesis switches\n"
+        "can make A far slower than B's backend at the same image");
 }
 
 static void drawError(const WindowState& s) {
@@ -74,12 +82,14 @@ static std::string label(const Setting& k) {
 }
 
 static void tooltip(const Setting& k) {
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s\n%s", k.help.c_str(), describeValues(k).c_str());
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("%s\n%s", k.help.c_str(), describeValues(k).c_str());
 }
 
 // One widget for a setting; returns true with the new value when the user changed it.
 static bool settingWidget(const Setting& k, const std::string& current, std::string& value) {
-  static std::map<std::string, std::pair<std::string, std::vector<char>>> texts;  // synced value, edit
+  static std::map<std::string, std::pair<std::string, std::vector<char>>>
+      texts;  // synced value, edit
   const std::string name = label(k);
   switch (k.type) {
     case SettingType::Bool: {
@@ -90,7 +100,8 @@ static bool settingWidget(const Setting& k, const std::string& current, std::str
     }
     case SettingType::Int: {
       int v = std::stoi(current);
-      if (!ImGui::InputInt(name.c_str(), &v, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) return false;
+      if (!ImGui::InputInt(name.c_str(), &v, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue))
+        return false;
       value = std::to_string(std::clamp(v, int(k.lo), int(k.hi)));  // past the limits: clamped
       return true;
     }
@@ -109,7 +120,8 @@ static bool settingWidget(const Setting& k, const std::string& current, std::str
         buf.assign(current.begin(), current.end());
         buf.resize(256, '\0');
       }
-      if (!ImGui::InputText(name.c_str(), buf.data(), buf.size(), ImGuiInputTextFlags_EnterReturnsTrue))
+      if (!ImGui::InputText(name.c_str(), buf.data(), buf.size(),
+                            ImGuiInputTextFlags_EnterReturnsTrue))
         return false;
       value = buf.data();
       return true;
@@ -119,12 +131,22 @@ static bool settingWidget(const Setting& k, const std::string& current, std::str
 
 static void settingRow(WindowState& s, const Setting& k) {
   std::string value;
-  if (settingWidget(k, s.loop.model()->config.str(k.key), value) && s.loop.setOverride(k.key, value))
+  if (settingWidget(k, s.loop.model()->config.str(k.key), value) &&
+      s.loop.setOverride(k.key, value))
     s.loop.request();
   tooltip(k);
 }
 
+// A config file keeps its own (thesis) switches; the fastest lossless set is one click away.
+static void drawFastestLossless(WindowState& s) {
+  if (!s.loop.model()->fromConfig || !s.loop.spec().preset.empty()) return;
+  ImGui::TextWrapped(
+      "The config file's own switches. The fastest lossless set (same image as preset none):");
+  if (ImGui::Button("use preset fast") && s.loop.setPreset("fast")) s.loop.request();
+}
+
 static void drawPresets(WindowState& s) {
+  drawFastestLossless(s);
   const std::string& current = s.loop.spec().preset;
   if (!ImGui::BeginCombo("preset", current.empty() ? "(none)" : current.c_str())) return;
   std::vector<std::string> names = presetNames();
@@ -152,19 +174,29 @@ static void drawSettings(WindowState& s) {
   }
 }
 
+// The panel docks at the window's right edge, beside the image, never over it; Tab hides it.
 void drawPanel(WindowState& s) {
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowBgAlpha(0.75f);
   const ImVec2 size = ImGui::GetIO().DisplaySize;
-  // A small window shows the image, the panel folded.
-  ImGui::SetNextWindowCollapsed(size.x < 640 || size.y < 480, ImGuiCond_FirstUseEver);
-  ImGui::Begin("twintrace", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  if (!s.panelOpen) {
+    ImGui::GetForegroundDrawList()->AddText(ImVec2(size.x - 90 * ImGui::GetIO().FontGlobalScale, 4),
+                                            IM_COL32(200, 200, 200, 160), "Tab: panel");
+    return;
+  }
+  const float w = std::min(float(s.panelW), size.x);
+  ImGui::SetNextWindowPos(ImVec2(size.x - w, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(w, size.y), ImGuiCond_Always);
+  ImGui::Begin("twintrace", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoTitleBar);
   drawFigures(s);
   drawCompare(s);
   drawError(s);
   drawSettings(s);
-  ImGui::TextDisabled("WASD/arrows fly, QE down/up, drag orbit, wheel dolly, R reset, C camera,");
-  ImGui::TextDisabled("Space screenshot, V view, F fullscreen, Esc quit");
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+  ImGui::TextWrapped(
+      "WASD/arrows fly, QE down/up, drag orbit, wheel dolly, R reset, C camera, "
+      "Space screenshot, V view, F fullscreen, Tab panel, Esc quit");
+  ImGui::PopStyleColor();
   ImGui::End();
 }
 

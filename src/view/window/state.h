@@ -30,6 +30,10 @@ struct WindowState {
   int framesShown = 0, screenshots = 0;
   std::string pendingScreenshot;  // written at the next draw
   Rect imageRect;
+  bool panelOpen = true;  // the panel beside the image (Tab hides it: the image takes the width)
+  int panelW = 0;         // its width in framebuffer pixels (HiDPI: scaled)
+  int sizedW = 0, sizedH = 0;  // the render size asked for last (it follows the window)
+  double sizeChangedAt = 0;    // when the image area last changed size
   bool draggingDivider = false, orbiting = false;
   // The pointer as of the last cursor event (not a query of the server: see onMouseButton).
   double mouseX = 0, mouseY = 0;

@@ -73,6 +73,7 @@ static void onKey(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_P: s.pendingScreenshot = numberedScreenshotName(++s.screenshots); break;
     case GLFW_KEY_F: case GLFW_KEY_F11: toggleFullscreen(s); break;
     case GLFW_KEY_V: cycleView(s); break;
+    case GLFW_KEY_TAB: s.panelOpen = !s.panelOpen; break;
   }
 }
 
@@ -167,8 +168,11 @@ static void takeFrame(WindowState& s, Frame f) {
     s.pendingScreenshot = numberedScreenshotName(++s.screenshots);
 }
 
+static void followWindowSize(WindowState& s);
+
 static void stepLoop(WindowState& s, float dt) {
   flyHeldKeys(s, dt);
+  followWindowSize(s);
   const double now = glfwGetTime();
   s.compose.flickerShowsB = std::fmod(now, 1.0) >= 0.5;
   if (now - s.lastReloadCheck > 0.2) {
@@ -187,15 +191,43 @@ static void stepLoop(WindowState& s, float dt) {
 
 // ---- drawing ----------------------------------------------------------------------------------
 
-static Rect fitRect(int fbW, int fbH, int imgW, int imgH) {
-  if (fbW >= imgW && fbH >= imgH) return {(fbW - imgW) / 2, (fbH - imgH) / 2, imgW, imgH};  // 1:1
-  const double scale = std::min(double(fbW) / imgW, double(fbH) / imgH);
+// The framebuffer left of the panel: where the image goes.
+static Rect imageArea(const WindowState& s, int fbW, int fbH) {
+  const int panel = s.panelOpen ? std::min(s.panelW, fbW - 1) : 0;
+  return {0, 0, std::max(1, fbW - panel), fbH};
+}
+
+// The image in `area`: 1:1 and centred when it fits, else scaled down with its aspect kept.
+static Rect fitRect(const Rect& area, int imgW, int imgH) {
+  if (area.w >= imgW && area.h >= imgH) return {area.x + (area.w - imgW) / 2, area.y + (area.h - imgH) / 2, imgW, imgH};
+  const double scale = std::min(double(area.w) / imgW, double(area.h) / imgH);
   const int w = std::max(1, int(imgW * scale)), h = std::max(1, int(imgH * scale));
-  return {(fbW - w) / 2, (fbH - h) / 2, w, h};
+  return {area.x + (area.w - w) / 2, area.y + (area.h - h) / 2, w, h};
+}
+
+// Without --width/--height the render takes the image area's size, once it has held still for
+// 0.2 s (a drag of the window's border asks for one frame, not one per pixel).
+static void followWindowSize(WindowState& s) {
+  if (s.options.fixedSize) return;
+  int fbW = 0, fbH = 0;
+  glfwGetFramebufferSize(s.window, &fbW, &fbH);
+  if (fbW < 16 || fbH < 16) return;  // minimised or shrunk to nothing: keep the render
+  const Rect area = imageArea(s, fbW, fbH);
+  const double now = glfwGetTime();
+  if (area.w != s.sizedW || area.h != s.sizedH) {
+    if (s.sizeChangedAt == 0) s.sizeChangedAt = now;
+    if (now - s.sizeChangedAt < 0.2) return;
+    s.sizedW = area.w, s.sizedH = area.h, s.sizeChangedAt = 0;
+    if (s.loop.model()->config.options().render.width == area.w &&
+        s.loop.model()->config.options().render.height == area.h)
+      return;
+    if (s.loop.setOverrides({{"resolution.width", std::to_string(area.w)}, {"resolution.height", std::to_string(area.h)}}))
+      s.loop.request();
+  }
 }
 
 static void drawImage(WindowState& s, int fbW, int fbH) {
-  s.imageRect = fitRect(fbW, fbH, s.textureW, s.textureH);
+  s.imageRect = fitRect(imageArea(s, fbW, fbH), s.textureW, s.textureH);
   const Rect& r = s.imageRect;
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -281,14 +313,19 @@ static void drawWindow(WindowState& s) {
 
 // ---- setup ------------------------------------------------------------------------------------
 
-static GLFWwindow* openWindow(const Pipeline& a, bool fullscreen) {
-  glfwSetErrorCallback(onGlfwError);
-  if (!glfwInit())
-    throw std::runtime_error("cannot open a window (" + glfwMessage +
-                             "): no display? use --headless to render without one");
+// The panel's width at the monitor's content scale (HiDPI: 2 on a 4K laptop), and the font scale.
+static float contentScale() {
+  float xs = 1, ys = 1;
+  if (GLFWmonitor* m = glfwGetPrimaryMonitor()) glfwGetMonitorContentScale(m, &xs, &ys);
+  return std::clamp(std::max(xs, ys), 1.0f, 4.0f);
+}
+constexpr int kPanelWidth = 340;  // at scale 1
+
+// The window: the image's size, and the panel beside it.
+static GLFWwindow* openWindow(const Pipeline& a, bool fullscreen, int panelW) {
   GLFWmonitor* monitor = fullscreen ? glfwGetPrimaryMonitor() : nullptr;
   const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
-  const int w = mode ? mode->width : std::clamp(a.settings().width, 64, 16384);
+  const int w = mode ? mode->width : std::clamp(a.settings().width, 64, 16384) + panelW;
   const int h = mode ? mode->height : std::clamp(a.settings().height, 64, 16384);
   const std::string title = "twintrace view: " + a.backend().name();
   GLFWwindow* window = glfwCreateWindow(w, h, title.c_str(), monitor, nullptr);
@@ -312,6 +349,9 @@ static void installInput(WindowState& s) {
   ImGui::CreateContext();
   ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
   ImGui::StyleColorsDark();
+  const float scale = contentScale();
+  ImGui::GetStyle().ScaleAllSizes(scale);
+  ImGui::GetIO().FontGlobalScale = scale;
   ImGui_ImplGlfw_InitForOpenGL(s.window, true);
   ImGui_ImplOpenGL2_Init();
   glGenTextures(1, &s.texture);
@@ -342,7 +382,13 @@ static void updateTitle(WindowState& s, double& lastTitle) {
 int runWindow(FrameLoop& loop, const WindowOptions& options) {
   const bool fullscreen = options.fullscreen || loop.model()->config.options().view.fullscreen;
   WindowState s(loop, options);
-  s.window = openWindow(*loop.model()->a, fullscreen);
+  glfwSetErrorCallback(onGlfwError);
+  if (!glfwInit())
+    throw std::runtime_error("cannot open a window (" + glfwMessage +
+                             "): no display? use --headless to render without one");
+  s.panelW = int(float(kPanelWidth) * contentScale());
+  s.window = openWindow(*loop.model()->a, fullscreen, s.panelW);
+  s.sizedW = loop.model()->a->settings().width, s.sizedH = loop.model()->a->settings().height;
   s.fullscreen = fullscreen;
   s.compose = options.loop.compose;
   installInput(s);

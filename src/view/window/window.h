@@ -11,6 +11,7 @@ struct WindowOptions {
   LoopOptions loop;
   bool fullscreen = false;  // also resolution.fullscreen
   bool doloop = false;      // render continuously (also misc.doloop and --frames)
+  bool fixedSize = false;   // --width/--height given: the render keeps its size, scaled to the window
 };
 
 // Runs until Esc, the close button or --frames. Throws std::runtime_error naming --headless when
