@@ -363,19 +363,63 @@ TEST(BudgetOutput, TheAnswerSaysPerResolutionWhatFitsOnTheBestBackend) {
   EXPECT_NE(tablesOf(run).find("640x480: N=10 lossless."), std::string::npos) << tablesOf(run);
 }
 
-TEST(BudgetEta, EachCellFromTheMeasuredOnesAtItsResolution) {
+TEST(BudgetEta, EachCellFromTheMeasuredOnesOfItsKindAtItsResolution) {
   CostModel m;
   const int64_t small = 320 * 240, big = 1280 * 720;
-  EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, small}), 1.0);  // nothing measured yet
-  m.measured({"thesis", 10, small}, 2.0);
-  m.measured({"thesis", 100, small}, 4.0);                    // cost ~ N^0.301
-  m.measured({"embree", 100, small}, 1.0);
-  EXPECT_NEAR(m.predict({"thesis", 1000, small}), 8.0, 1e-9);  // the power law on
-  EXPECT_NEAR(m.predict({"embree", 1000, small}), 10.0, 1e-9);  // one point: linear in N
-  EXPECT_NEAR(m.predict({"other", 100, small}), 2.5, 1e-9);     // no such backend: the mean of both
-  EXPECT_NEAR(m.predict({"thesis", 1000, big}), 8.0 * 12, 1e-9) << "a new resolution scales by pixels";
-  EXPECT_NEAR(m.left({{"thesis", 1000, small}, {"embree", 1000, small}}, 3.0), 5.0 + 10.0, 1e-9);
-  EXPECT_NEAR(m.left({{"thesis", 1000, small}}, 9.0), 0.0, 1e-9) << "a cell over its prediction: 0 left";
+  EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, small, true}), 1.0);  // nothing measured yet
+  m.measured({"thesis", 37, small, false}, 3.0);                   // a thesis scene
+  EXPECT_NEAR(m.predict({"thesis", 10, small, true}), 3.0, 1e-9) << "no generated one yet: the scenes'";
+  m.measured({"thesis", 10, small, true}, 2.0);
+  EXPECT_NEAR(m.predict({"thesis", 40, small, true}), 4.0, 1e-9) << "one point: the square root";
+  m.measured({"thesis", 100, small, true}, 4.0);  // cost ~ N^0.301
+  m.measured({"embree", 100, small, true}, 1.0);
+  EXPECT_NEAR(m.predict({"thesis", 1000, small, true}), 8.0, 1e-9);   // the power law on
+  EXPECT_NEAR(m.predict({"embree", 10000, small, true}), 10.0, 1e-9);  // its backend's one point
+  EXPECT_NEAR(m.predict({"other", 100, small, true}), 2.5, 1e-9) << "no such backend: the mean of both";
+  EXPECT_NEAR(m.predict({"thesis", 1000, big, true}), 8.0 * 12, 1e-9) << "a new resolution scales by pixels";
+  EXPECT_NEAR(m.left({{"thesis", 1000, small, true}, {"embree", 10000, small, true}}, 3.0), 5.0 + 10.0, 1e-9);
+  EXPECT_NEAR(m.left({{"thesis", 1000, small, true}}, 9.0), 0.0, 1e-9) << "a cell over its prediction: 0 left";
+  m.measured({"thesis", 1000, small, true}, 1000.0);  // steeper than N^1.5: clamped
+  EXPECT_NEAR(m.predict({"thesis", 10000, small, true}), 1000.0 * std::pow(10.0, 1.5), 1e-6);
+}
+
+// The estimate replayed on a real sweep (README's, committed): at every cell boundary from a tenth
+// of the run to its last tenth, the time left predicted from the cells before is within 30% of
+// the time the run really took from there. Before the first cell the run measured the thesis's
+// Tab C.1 rows, which count as done.
+TEST(BudgetEta, WithinThirtyPercentOfTheTruthOnTheCommittedSweep) {
+  const std::string path = std::getenv("TT_BUDGET_JSON") ? std::getenv("TT_BUDGET_JSON")
+                                                          : std::string(TT_SOURCE_DIR) + "/reference/budget/budget.json";
+  const BudgetRun run = budgetFromJson(slurp(path), path);
+  ASSERT_GE(run.cells.size(), 20u) << path;
+  std::vector<CellCost> order;
+  double cells = 0.0;
+  for (const CellResult& c : run.cells) {
+    order.push_back({c.backend, c.spheres, int64_t(c.resolution.width) * c.resolution.height,
+                     c.scene.rfind("N=", 0) == 0});
+    cells += c.seconds;
+  }
+  ASSERT_GT(cells, 0.0) << "the JSON has no cell times";
+  double elapsed = run.seconds - cells, worst = 0.0;
+  int checked = 0;
+  CostModel model;
+  for (size_t i = 0; i < run.cells.size(); ++i) {
+    const double truth = run.seconds - elapsed;
+    if (elapsed >= 0.1 * run.seconds && truth >= 0.1 * run.seconds) {
+      const std::vector<CellCost> rest(order.begin() + long(i), order.end());
+      const double error = model.left(rest, 0.0) / truth - 1.0;
+      worst = std::max(worst, std::abs(error));
+      ++checked;
+      EXPECT_LE(std::abs(error), 0.3) << "at cell " << i << " (" << run.cells[i].scene << " "
+                                      << run.cells[i].resolution.label() << " " << run.cells[i].backend
+                                      << "), " << elapsed << " s of " << run.seconds << " s: predicted "
+                                      << model.left(rest, 0.0) << " s left, truth " << truth << " s";
+    }
+    model.measured(order[i], run.cells[i].seconds);
+    elapsed += run.cells[i].seconds;
+  }
+  EXPECT_GT(checked, 5);
+  std::printf("ETA replay on %s: %d checkpoints, worst error %.0f%%\n", path.c_str(), checked, 100 * worst);
 }
 
 // ---- shards (issue 23): bench --budget --shard K/N, joined by twintrace merge ------------------

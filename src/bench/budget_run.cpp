@@ -581,7 +581,7 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
   for (const SceneCase& sc : cases)
     for (const Resolution& r : options.resolutions)
       for (const std::string& b : options.backends)
-        ctx.order.push_back({b, sc.spheres, int64_t(r.width) * r.height});
+        ctx.order.push_back({b, sc.spheres, int64_t(r.width) * r.height, sc.generated});
   ctx.cellsTotal = int(ctx.order.size());
   measureAll(ctx, run, cases, presets);
   std::ifstream f("/proc/loadavg");
