@@ -54,7 +54,7 @@ void addPlanOptions(CLI::App& app, bench::BenchCommand& c, Texts& t) {
 void addBudgetOptions(CLI::App& app, bench::BudgetRequest& b) {
   app.add_option("--budget", b.budgets, "frame budgets in ms, e.g. 16.7,33.3: what fits (see below)");
   app.add_option("--resolutions", b.resolutions, "with --budget: WxH,... (default 320x240,640x480,1280x720,1920x1080)");
-  app.add_option("--spheres", b.spheres, "with --budget: generated scenes of N1,N2,... spheres");
+  app.add_option("--spheres", b.spheres, "with --budget: generated scenes of N1,N2,... spheres (default 10,100,1000,10000,100000,1000000)");
   app.add_option("--max-minutes", b.maxMinutes, "with --budget: stop after M minutes, writing what was measured");
 }
 
