@@ -39,3 +39,8 @@ set_tests_properties(flip_nvidia PROPERTIES TIMEOUT 600)
 # --version's commit (cmake/git_commit.cmake): HEAD at build time, rewritten only when HEAD
 # moves, and from cmake/commit.txt in a `git archive` tarball.
 add_test(NAME version_commit COMMAND bash ${PROJECT_SOURCE_DIR}/tools/test_version.sh)
+
+# README's budget answer (issue 22) is made from reference/budget/budget.json by
+# tools/budget_readme.sh; it fails when the section and the JSON disagree (rerun with --write).
+add_test(NAME readme_budget
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/budget_readme.sh --check $<TARGET_FILE:twintrace>)

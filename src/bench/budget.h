@@ -147,8 +147,8 @@ struct Machine {
   std::string date, commit, march;    // when, what was built, for what (-march)
 };
 
-// Above this 1-minute load average per core, before or after the run, its timings are marked as
-// taken on a loaded machine (pessimistic: other work shared the cores).
+// Above this 1-minute load average per core, before the run or after it less its own render
+// threads, its timings are marked as taken on a loaded machine (other work shared the cores).
 constexpr double kLoadedPerCore = 0.5;
 bool loadedMachine(const Machine& m);
 // "idle (load 0.12 before, 0.30 after, 2 cores)" or "LOADED (...): timings pessimistic".

@@ -321,14 +321,18 @@ double firstLoad(const std::string& loadavg) {  // "0.42 0.50 0.61 1/234 567": t
 }
 }  // namespace
 
+// The load after the run less the run's own render threads (they were the load of its last minute).
+static double otherLoadAfter(const Machine& m) { return std::max(0.0, firstLoad(m.loadAfter) - m.threads); }
+
 bool loadedMachine(const Machine& m) {
   const double limit = kLoadedPerCore * std::max(1, m.cores);
-  return firstLoad(m.loadBefore) > limit || firstLoad(m.loadAfter) > limit;
+  return firstLoad(m.loadBefore) > limit || otherLoadAfter(m) > limit;
 }
 
 std::string loadText(const Machine& m) {
   const std::string loads = "load " + fmt("%.2f", firstLoad(m.loadBefore)) + " before, " +
-                            fmt("%.2f", firstLoad(m.loadAfter)) + " after, " + std::to_string(m.cores) + " cores";
+                            fmt("%.2f", firstLoad(m.loadAfter)) + " after with its " + std::to_string(m.threads) +
+                            " threads, " + std::to_string(m.cores) + " cores";
   if (!loadedMachine(m)) return "idle (" + loads + ")";
   return "LOADED (" + loads + ", over " + fmt("%.1f", kLoadedPerCore) + " a core): timings pessimistic";
 }

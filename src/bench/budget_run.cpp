@@ -488,6 +488,15 @@ Machine machine(const BudgetOptions& o) {
   return m;
 }
 
+// The cells still to run that the driver will skip, as it now predicts (for the ETA).
+void markSkips(Context& ctx, const std::vector<SceneCase>& cases) {
+  size_t i = 0;
+  for (const SceneCase& sc : cases)
+    for (const Resolution& r : ctx.o.resolutions)
+      for (const std::string& b : ctx.o.backends)
+        if (i++ >= size_t(ctx.cellsDone)) ctx.order[i - 1].skipped = !predictedCellSkip(ctx, sc, r, b).empty();
+}
+
 void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases,
                 const std::vector<Preset>& presets) {
   const std::vector<Rung> lossless = losslessRungs(presets), lossy = lossyRungs(presets);
@@ -508,8 +517,10 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
             ctx.cellStartS = ctx.elapsed();
             cell = measureCell(ctx, sc, r, b, images, lossless, lossy);
             cell.seconds = ctx.elapsed() - ctx.cellStartS;
-            ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], cell.seconds);
             learnFromCell(ctx, sc, cell);
+            ctx.order[size_t(ctx.cellsDone)].skipped = !cell.answers.empty() && cell.answers[0].fit == Fit::Skipped;
+            ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], cell.seconds);
+            markSkips(ctx, cases);
           } catch (const OutOfTime&) {
             stopped = true;
           }
@@ -581,7 +592,7 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
   for (const SceneCase& sc : cases)
     for (const Resolution& r : options.resolutions)
       for (const std::string& b : options.backends)
-        ctx.order.push_back({b, sc.spheres, int64_t(r.width) * r.height, sc.generated});
+        ctx.order.push_back({b, sc.spheres, int64_t(r.width) * r.height, false});
   ctx.cellsTotal = int(ctx.order.size());
   measureAll(ctx, run, cases, presets);
   std::ifstream f("/proc/loadavg");

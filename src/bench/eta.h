@@ -1,9 +1,10 @@
-// bench --budget's estimate of the time left (issue 22). Counting frames was off by 4x: a cell of
-// 1e6 spheres at 1920x1080 costs a thousand times one of 10 spheres at 320x240. Every cell still to
-// run is predicted from the cells measured of its kind (the thesis scenes; the generated ones) at
-// its resolution, its backend's if it ran: a power law in the sphere count through the two largest
-// measured. A generated scene before any was measured costs what the thesis scenes did; a
-// resolution not yet measured scales the largest one measured by its pixels.
+// bench --budget's estimate of the time left (issue 22). Counting frames was off by 4x. What a
+// cell costs, measured on the default sweep (reference/budget/budget.json): its resolution and
+// its place among the backends (the first one renders the truth and the lossy rungs' errors), and
+// hardly its sphere count, since the search stops timing whatever is far over budget. So a cell
+// still to run costs the mean of the cells measured at its resolution on its backend (any
+// backend's before its own ran; a resolution not yet measured: the largest one measured, scaled
+// by pixels), and one the driver will skip (predicted far over budget) costs nothing.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +17,7 @@ struct CellCost {
   std::string backend;
   int spheres = 0;
   int64_t pixels = 0;
-  bool generated = false;  // N random spheres (bench --budget --spheres), not a scene file
+  bool skipped = false;  // the driver's prediction: it will not be measured
 };
 
 class CostModel {
@@ -32,16 +33,9 @@ class CostModel {
     CellCost cell;
     double seconds = 0.0;
   };
-  // (spheres, seconds) of the cells like `cell` at `pixels` (its backend's only when `sameBackend`),
-  // sphere counts ascending, repeated counts averaged.
-  void series(int64_t pixels, const CellCost& cell, bool sameBackend, std::vector<double>& xs,
-              std::vector<double>& ys) const;
-  double predictAt(int64_t pixels, const CellCost& cell) const;  // NaN: nothing like it at `pixels`
+  // The mean seconds of the measured cells at `pixels` (of `backend` unless empty); NaN if none.
+  double meanAt(int64_t pixels, const std::string& backend) const;
   std::vector<Done> done_;
 };
-
-// y at x from points (xs ascending): a power law through the last two, its exponent clamped to
-// [0, 1.5]; the square root from one point. NaN without points.
-double powerLawFrom(const std::vector<double>& xs, const std::vector<double>& ys, double x);
 
 }  // namespace tt::bench
