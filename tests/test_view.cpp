@@ -572,3 +572,31 @@ TEST(ViewWindow, TheRenderFollowsTheWindowAndThePanelSitsBesideIt) {
   EXPECT_NE(r.out.find("size 540 x 150"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("never"), std::string::npos) << r.out;
 }
+
+// A rebuild never freezes the window (issue 22): the watched scene file is replaced by one of 1e6
+// spheres (seconds to parse and build), and while it builds on its own thread the window still
+// takes a Space (the screenshot is written by the next redraw) and a C (the camera printed), both
+// before the viewer says the rebuild is done. Built on the window's thread, they would come after.
+TEST(ViewWindow, ARebuildRunsOffTheWindowsThreadAndTheWindowKeepsDrawing) {
+  if (!haveXvfb()) return;  // failed above
+  TempDir dir("view_build");
+  const std::string make = "python3 " + kSource + "/tools/make_random_scene.py ";
+  const std::string waitFor =  // until view.txt has TEXT: polls for 2.5 minutes at most
+      "waitfor() { n=0; while ! grep -q \"$1\" view.txt && [ $n -lt 3000 ]; do sleep 0.05; n=$((n+1)); done; }; ";
+  const std::string script =
+      "cd " + dir.str() + "; " + make + "100 watched.xml >/dev/null && " + make +
+      "1000000 big.xml --layout field >/dev/null || exit 9; " + waitFor + std::string(TT_BINARY) +
+      " view watched.xml --width 160 --height 120 >view.txt 2>&1 & pid=$!; "
+      "wid=$(xdotool search --sync --onlyvisible --name \"twintrace view\" | head -1); "
+      "mv big.xml watched.xml && touch watched.xml; waitfor reloading; "
+      "xdotool key space; waitfor screenshot:; xdotool key c; waitfor \"<camera>\"; waitfor \"rebuilt in\"; "
+      "xdotool key Escape; wait $pid; rc=$?; cat view.txt; exit $rc";
+  const auto r = underXvfb(script, 3);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const size_t reloading = r.out.find("reloading"), shot = r.out.find("screenshot:"),
+               camera = r.out.find("<camera>"), rebuilt = r.out.find("rebuilt in");
+  ASSERT_NE(rebuilt, std::string::npos) << r.out;
+  EXPECT_LT(reloading, shot) << r.out;
+  EXPECT_LT(shot, rebuilt) << "no redraw while building:\n" << r.out;
+  EXPECT_LT(camera, rebuilt) << "a key waited for the build:\n" << r.out;
+}

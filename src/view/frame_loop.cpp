@@ -4,6 +4,9 @@
 
 #include <chrono>
 #include <exception>
+#include <future>
+
+#include "util/progress.h"
 
 namespace tt::view {
 
@@ -130,31 +133,72 @@ void FrameLoop::requestIfChanged() {
   request();
 }
 
-bool FrameLoop::rebuild(const ModelSpec& next) {
+void FrameLoop::adopt(std::shared_ptr<const Model> model, const ModelSpec& next, bool reload) {
+  const Camera oldHome = model_->scene.camera;
+  model_ = std::move(model);
+  spec_ = next;
+  error_.clear();
+  if (reload && !sameCamera(oldHome, model_->scene.camera)) {
+    controller_.setHome(model_->scene.camera);  // the file's camera changed: show it
+    controller_.reset();
+  }
+}
+
+void FrameLoop::refuse(const std::string& error, bool reload) {
+  error_ = error;
+  if (reload)  // on stderr too: the window may have its panel folded
+    std::fprintf(stderr, "reload: %s (keeping the last good frame)\n", error_.c_str());
+}
+
+bool FrameLoop::rebuild(const ModelSpec& next, bool reload) {
+  if (background_) {
+    if (build_) queued_ = std::make_pair(next, reload);
+    else startBuild(next, reload);
+    return true;
+  }
   try {
-    model_ = loadModel(next);
-    spec_ = next;
-    error_.clear();
+    adopt(loadModel(next), next, reload);
     return true;
   } catch (const std::exception& e) {
-    error_ = e.what();
+    refuse(e.what(), reload);
     return false;
   }
+}
+
+void FrameLoop::startBuild(const ModelSpec& next, bool reload) {
+  if (reload) util::progressNote("[view] reloading " + next.input + " (the window keeps running)");
+  build_ = Build{next, reload, std::chrono::steady_clock::now(),
+                 std::async(std::launch::async, [next] { return loadModel(next); })};
+}
+
+bool FrameLoop::finishBuild() {
+  if (!build_ || build_->model.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  Build b = std::move(*build_);
+  build_.reset();
+  try {
+    adopt(b.model.get(), b.spec, b.reload);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - b.started).count();
+    if (s > 0.5) {
+      char line[160];
+      std::snprintf(line, sizeof line, "[view] rebuilt in %.1f s (the window kept running)", s);
+      util::progressNote(line);
+    }
+  } catch (const std::exception& e) {
+    refuse(e.what(), b.reload);
+  }
+  if (queued_) {
+    auto [next, reload] = std::move(*queued_);
+    queued_.reset();
+    startBuild(next, reload);
+  }
+  return true;
 }
 
 bool FrameLoop::checkReload() {
   const auto stamp = newestChange(model_->files);
   if (stamp == stamp_) return false;
   stamp_ = stamp;
-  const Camera oldHome = model_->scene.camera;
-  if (!rebuild(spec_)) {  // on stderr too: the window may have its panel folded
-    std::fprintf(stderr, "reload: %s (keeping the last good frame)\n", error_.c_str());
-    return true;
-  }
-  if (!sameCamera(oldHome, model_->scene.camera)) {
-    controller_.setHome(model_->scene.camera);  // the file's camera changed: show it
-    controller_.reset();
-  }
+  rebuild(target(), true);
   return true;
 }
 
@@ -162,8 +206,13 @@ bool FrameLoop::setOverride(const std::string& key, const std::string& value) {
   return setOverrides({{key, value}});
 }
 
+const ModelSpec& FrameLoop::target() const {
+  if (queued_) return queued_->first;
+  return build_ ? build_->spec : spec_;
+}
+
 bool FrameLoop::setOverrides(const std::vector<std::pair<std::string, std::string>>& keyValues) {
-  ModelSpec next = spec_;
+  ModelSpec next = target();
   for (const auto& [key, value] : keyValues) {
     std::erase_if(next.overrides, [&](const std::string& s) { return s.rfind(key + "=", 0) == 0; });
     next.overrides.push_back(key + "=" + value);
@@ -172,7 +221,7 @@ bool FrameLoop::setOverrides(const std::vector<std::pair<std::string, std::strin
 }
 
 bool FrameLoop::setPreset(const std::string& preset) {
-  ModelSpec next = spec_;
+  ModelSpec next = target();
   next.preset = preset;
   return rebuild(next);
 }

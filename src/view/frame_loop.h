@@ -4,13 +4,16 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "core/image.h"
 #include "render/renderer.h"
@@ -99,8 +102,32 @@ class FrameLoop {
   // The last load or switch error ("" none): the last good model keeps rendering meanwhile.
   const std::string& error() const { return error_; }
 
+  // The window's mode (issue 22): a rebuild (switch, preset, size, reload) runs on a thread of its
+  // own, the calls above return at once (true: accepted) and the last model keeps rendering. A
+  // rebuild asked for while one runs waits for it; only the newest waits. Off (headless, tests):
+  // they build before returning.
+  void buildInBackground(bool on) { background_ = on; }
+  bool building() const { return build_.has_value(); }
+  // Takes a finished background build (called by the UI loop every step): true when the model or
+  // error() changed. A slow one (over half a second) says how long it took on stderr.
+  bool finishBuild();
+
  private:
-  bool rebuild(const ModelSpec& next);
+  bool rebuild(const ModelSpec& next, bool reload = false);
+  void adopt(std::shared_ptr<const Model> model, const ModelSpec& next, bool reload);
+  void refuse(const std::string& error, bool reload);
+
+  struct Build {
+    ModelSpec spec;
+    bool reload = false;
+    std::chrono::steady_clock::time_point started;
+    std::future<std::shared_ptr<const Model>> model;
+  };
+  bool background_ = false;
+  std::optional<Build> build_;
+  std::optional<std::pair<ModelSpec, bool>> queued_;  // asked for during build_ (spec, reload)
+  void startBuild(const ModelSpec& next, bool reload);
+  const ModelSpec& target() const;  // what the model will be: the newest asked for
 
   ModelSpec spec_;
   std::shared_ptr<const Model> model_;

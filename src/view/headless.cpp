@@ -11,6 +11,7 @@ Image screenshotImage(const Frame& frame, const ComposeOptions& compose) {
 void writeScreenshot(const Frame& frame, const ComposeOptions& compose, const std::string& path) {
   writeImage(screenshotImage(frame, compose), path);
   std::printf("screenshot: %s\n", path.c_str());
+  std::fflush(stdout);
 }
 
 std::string numberedScreenshotName(int n) {

@@ -172,6 +172,7 @@ static void followWindowSize(WindowState& s);
 
 static void stepLoop(WindowState& s, float dt) {
   flyHeldKeys(s, dt);
+  s.loop.finishBuild();  // a rebuild done off this thread: its model renders next
   followWindowSize(s);
   const double now = glfwGetTime();
   s.compose.flickerShowsB = std::fmod(now, 1.0) >= 0.5;
@@ -275,18 +276,22 @@ static void writePendingScreenshot(WindowState& s, int fbH) {
     }
   writeImage(img, path);
   std::printf("screenshot: %s (read back from the window)\n", path.c_str());
+  std::fflush(stdout);  // seen at once by whoever reads the output (a pipe, a file)
 }
 
-// A reload error over the image's top-left corner, whether the panel is open or folded.
+// A reload error over the image's top-left corner, whether the panel is open or folded; while a
+// rebuild runs, "building..." (the last frame stays).
 static void drawErrorOverImage(const WindowState& s) {
-  if (s.loop.error().empty()) return;
-  const std::string text = s.loop.error() + " (showing the last good frame)";
+  if (s.loop.error().empty() && !s.loop.building()) return;
+  const std::string text = s.loop.building() ? std::string("building... (showing the last frame)")
+                                             : s.loop.error() + " (showing the last good frame)";
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   const ImVec2 at(float(s.imageRect.x) + 8.0f, float(s.imageRect.y) + 8.0f);
   const float wrap = std::max(100.0f, float(s.imageRect.w) - 16.0f);
   const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
   dl->AddRectFilled(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + size.x + 4, at.y + size.y + 4), IM_COL32(0, 0, 0, 200));
-  dl->AddText(nullptr, 0.0f, at, IM_COL32(255, 110, 110, 255), text.c_str(), nullptr, wrap);
+  const ImU32 colour = s.loop.building() ? IM_COL32(255, 220, 120, 255) : IM_COL32(255, 110, 110, 255);
+  dl->AddText(nullptr, 0.0f, at, colour, text.c_str(), nullptr, wrap);
 }
 
 static void drawWindow(WindowState& s) {
@@ -393,6 +398,7 @@ int runWindow(FrameLoop& loop, const WindowOptions& options) {
   s.compose = options.loop.compose;
   installInput(s);
   loop.trackProgress(true);
+  loop.buildInBackground(true);
   loop.request();
   s.frame = loop.wait();  // the first frame before the window shows anything
   if (!s.frame) throw std::runtime_error("the first frame did not finish");
