@@ -2,6 +2,7 @@
 // does not fit, pruning, straddling), the ladder's order, prediction, the table/JSON/HTML shape,
 // and a --max-minutes run that still writes its partial output. No timing assertions anywhere.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "bench/budget.h"
 #include "bench/eta.h"
@@ -54,7 +53,8 @@ struct Fake {
   LadderFn ladder() {
     return [this](const Rung& base) {
       ++ladderCalls;
-      return std::vector<Rung>{onTop(base, rung("a", true, 0.01)), onTop(base, rung("b", true, 0.02)),
+      return std::vector<Rung>{onTop(base, rung("a", true, 0.01)),
+                               onTop(base, rung("b", true, 0.02)),
                                onTop(base, rung("c", true, 0.05))};
     };
   }
@@ -155,8 +155,9 @@ TEST(BudgetSearch, PrunedConfigurationsNeverFit) {
 }
 
 TEST(BudgetLadder, OrderedByTierThenFlipThenPixels) {
-  std::vector<Rung> r = {rung("noshadow", true, 0.01, 1), rung("big", true, 0.09), rung("small", true, 0.001),
-                         rung("tie-more", true, 0.02), rung("tie-less", true, 0.02)};
+  std::vector<Rung> r = {rung("noshadow", true, 0.01, 1), rung("big", true, 0.09),
+                         rung("small", true, 0.001), rung("tie-more", true, 0.02),
+                         rung("tie-less", true, 0.02)};
   r[3].pixelsOver = 50;
   r[4].pixelsOver = 10;
   orderLadder(r);
@@ -173,7 +174,8 @@ TEST(BudgetLadder, LossyPresetsWithoutTheirLosslessSwitchesThenTheLastResorts) {
   for (const Rung& r : rs) {
     EXPECT_TRUE(r.lossy);
     ++seen[r.name];
-    for (const auto& kv : r.sets) EXPECT_NE(kv.first, "hierarchy.type") << r.name;  // lossless parts removed
+    for (const auto& kv : r.sets)
+      EXPECT_NE(kv.first, "hierarchy.type") << r.name;  // lossless parts removed
   }
   EXPECT_TRUE(seen.count("skipnext") && seen.count("subsample") && seen.count("lossy"));
   EXPECT_FALSE(seen.count("all")) << "'all' is 'lossy' once its lossless switches are gone";
@@ -186,8 +188,8 @@ TEST(BudgetPredict, LinearFromOnePointPowerLawFromTwo) {
   EXPECT_TRUE(std::isnan(predictMs({}, {}, 10)));
   EXPECT_DOUBLE_EQ(predictMs({100}, {2}, 1000), 20);
   EXPECT_NEAR(predictMs({10, 100}, {1, 100}, 1000), 10000, 1e-6);  // exponent 2
-  EXPECT_NEAR(predictMs({10, 100}, {5, 5}, 1000), 5, 1e-9);         // flat: exponent 0
-  EXPECT_NEAR(predictMs({10, 100}, {1, 1e6}, 1000), 1e8, 1e-3);     // clamped to 2
+  EXPECT_NEAR(predictMs({10, 100}, {5, 5}, 1000), 5, 1e-9);        // flat: exponent 0
+  EXPECT_NEAR(predictMs({10, 100}, {1, 1e6}, 1000), 1e8, 1e-3);    // clamped to 2
 }
 
 TEST(BudgetParse, ListsAndTheirErrors) {
@@ -255,7 +257,8 @@ TEST(BudgetOutput, TableJsonAndReportShape) {
   EXPECT_NE(text.find("bvh 6.0"), std::string::npos);
   EXPECT_NE(text.find("NO FIT: 90.0 ms needed"), std::string::npos);
 
-  const fs::path dir = fs::temp_directory_path() / ("tt_budget_report_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("tt_budget_report_" + std::to_string(::getpid()));
   writeBudgetReport(run, dir.string());
   const std::string html = slurp((dir / "index.html").string());
   EXPECT_NE(html.find("<svg"), std::string::npos);
@@ -280,18 +283,21 @@ TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
     ASSERT_EQ(c.answers.size(), 2u);
     EXPECT_EQ(c.answers[0].fit, Fit::NoFit) << c.scene;
     EXPECT_EQ(c.answers[1].fit, Fit::Lossless) << c.scene;
-    EXPECT_EQ(c.losslessPixelsOver, 0) << c.scene << ": a lossless image differs from the reference";
+    EXPECT_EQ(c.losslessPixelsOver, 0)
+        << c.scene << ": a lossless image differs from the reference";
   }
   ASSERT_EQ(run.errors.size(), 2u);  // the ladder's error, once per (scene, resolution)
 }
 
 TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
-  const fs::path dir = fs::temp_directory_path() / ("tt_budget_partial_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("tt_budget_partial_" + std::to_string(::getpid()));
   const std::string json = (dir / "b.json").string();
-  const std::string cmd = std::string(TT_BINARY) +
-                          " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 --backends thesis" +
-                          " --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json +
-                          " --report " + (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
+  const std::string cmd =
+      std::string(TT_BINARY) +
+      " bench --budget 16.7 --resolutions 16x12 --spheres 10,20 --backends thesis" +
+      " --runs 1 --warmup 0 --max-minutes 0.000001 --no-flip --json " + json + " --report " +
+      (dir / "r").string() + " > " + (dir / "out.txt").string() + " 2>&1";
   fs::create_directories(dir);
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp((dir / "out.txt").string());
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
@@ -323,7 +329,8 @@ TEST(BudgetMachine, LoadedAboveHalfALoadPerCoreBeforeOrAfter) {
   m.cores = 2;
   m.loadBefore = "0.99 0.50 0.40 1/200 300", m.loadAfter = "0.20 0.50 0.40 1/200 300";
   EXPECT_FALSE(loadedMachine(m));
-  EXPECT_EQ(loadText(m).rfind("idle (load 0.99 before, 0.20 after with its 0 threads, 2 cores)", 0), 0u)
+  EXPECT_EQ(loadText(m).rfind("idle (load 0.99 before, 0.20 after with its 0 threads, 2 cores)", 0),
+            0u)
       << loadText(m);
   m.loadBefore = "1.01 0.50 0.40 1/200 300";
   EXPECT_TRUE(loadedMachine(m));
@@ -361,9 +368,10 @@ TEST(BudgetOutput, TheAnswerSaysPerResolutionWhatFitsOnTheBestBackend) {
   run.cells.insert(run.cells.begin(), named);
   run.cells.push_back(lossy), run.cells.push_back(lossier), run.cells.push_back(wide);
   const std::string text = tablesOf(run);
-  EXPECT_NE(text.find("At 16.7 ms (60 fps) fits 320x240: scene3, N=10 lossless, N=1000 lossy (F0.051); "
-                      "640x480: nothing."),
-            std::string::npos)
+  EXPECT_NE(
+      text.find("At 16.7 ms (60 fps) fits 320x240: scene3, N=10 lossless, N=1000 lossy (F0.051); "
+                "640x480: nothing."),
+      std::string::npos)
       << text;
   run.cells.back().answers[0].fit = Fit::Lossless;
   EXPECT_NE(tablesOf(run).find("640x480: N=10 lossless."), std::string::npos) << tablesOf(run);
@@ -376,16 +384,19 @@ TEST(BudgetEta, EachCellCostsTheMeanOfItsResolutionOnItsBackend) {
   m.measured({"thesis", 37, small}, 3.0);
   m.measured({"thesis", 10, small}, 5.0);
   EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0, 1e-9) << "the mean, whatever N";
-  EXPECT_NEAR(m.predict({"embree", 100, small}), 4.0, 1e-9) << "its backend not run yet: any backend's";
+  EXPECT_NEAR(m.predict({"embree", 100, small}), 4.0, 1e-9)
+      << "its backend not run yet: any backend's";
   m.measured({"embree", 100, small}, 1.0);
   EXPECT_NEAR(m.predict({"embree", 100, small}), 1.0, 1e-9);
-  EXPECT_NEAR(m.predict({"thesis", 10, big}), 4.0 * 12, 1e-9) << "a new resolution scales by pixels";
+  EXPECT_NEAR(m.predict({"thesis", 10, big}), 4.0 * 12, 1e-9)
+      << "a new resolution scales by pixels";
   EXPECT_NEAR(m.predict({"embree", 10, big}), 1.0 * 12, 1e-9);
   EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, big, true}), 0.0) << "a cell the driver will skip";
   m.measured({"thesis", 10, small, true}, 0.001);  // a skipped cell teaches nothing
   EXPECT_NEAR(m.predict({"thesis", 10, small}), 4.0, 1e-9);
   EXPECT_NEAR(m.left({{"thesis", 5, small}, {"embree", 5, small}}, 3.0), 1.0 + 1.0, 1e-9);
-  EXPECT_NEAR(m.left({{"thesis", 5, small}}, 9.0), 0.0, 1e-9) << "a cell over its prediction: 0 left";
+  EXPECT_NEAR(m.left({{"thesis", 5, small}}, 9.0), 0.0, 1e-9)
+      << "a cell over its prediction: 0 left";
 }
 
 // The estimate replayed on a real sweep (README's, committed): at every cell boundary from a tenth
@@ -395,8 +406,9 @@ TEST(BudgetEta, EachCellCostsTheMeanOfItsResolutionOnItsBackend) {
 // Before the first cell the run measured the thesis's Tab C.1 rows, which count as done. (The
 // frames-counted estimate this replaced was off by 4x; counted in cells it is off by 78% here.)
 TEST(BudgetEta, WithinThirtyPercentOfTheTruthOnTheCommittedSweep) {
-  const std::string path = std::getenv("TT_BUDGET_JSON") ? std::getenv("TT_BUDGET_JSON")
-                                                          : std::string(TT_SOURCE_DIR) + "/reference/budget/budget.json";
+  const std::string path = std::getenv("TT_BUDGET_JSON")
+                               ? std::getenv("TT_BUDGET_JSON")
+                               : std::string(TT_SOURCE_DIR) + "/reference/budget/budget.json";
   const BudgetRun run = budgetFromJson(slurp(path), path);
   ASSERT_GE(run.cells.size(), 20u) << path;
   std::vector<CellCost> order;
@@ -419,17 +431,17 @@ TEST(BudgetEta, WithinThirtyPercentOfTheTruthOnTheCommittedSweep) {
       const bool tail = truth < 0.2 * run.seconds;
       if (!tail) worst = std::max(worst, std::abs(error));
       ++checked;
-      EXPECT_LE(std::abs(error), tail ? 0.5 : 0.3) << "at cell " << i << " (" << run.cells[i].scene << " "
-                                      << run.cells[i].resolution.label() << " " << run.cells[i].backend
-                                      << "), " << elapsed << " s of " << run.seconds << " s: predicted "
-                                      << model.left(rest, 0.0) << " s left, truth " << truth << " s";
+      EXPECT_LE(std::abs(error), tail ? 0.5 : 0.3)
+          << "at cell " << i << " (" << run.cells[i].scene << " " << run.cells[i].resolution.label()
+          << " " << run.cells[i].backend << "), " << elapsed << " s of " << run.seconds
+          << " s: predicted " << model.left(rest, 0.0) << " s left, truth " << truth << " s";
     }
     model.measured(order[i], run.cells[i].seconds);
     elapsed += run.cells[i].seconds;
   }
   EXPECT_GT(checked, 5);
-  std::printf("ETA replay on %s: %d checkpoints, worst error %.0f%% before the last fifth\n", path.c_str(),
-              checked, 100 * worst);
+  std::printf("ETA replay on %s: %d checkpoints, worst error %.0f%% before the last fifth\n",
+              path.c_str(), checked, 100 * worst);
 }
 
 // ---- shards (issue 23): bench --budget --shard K/N, joined by twintrace merge ------------------

@@ -77,10 +77,14 @@ CellResult cellFrom(const json& j) {
 
 Machine machineFrom(const json& j) {
   // date, commit and march came in with issue 22: a JSON from before lacks them
-  return {j.at("cpu").get<std::string>(),       j.at("cores").get<int>(),
-          j.at("threads").get<int>(),           j.at("loadavg_before").get<std::string>(),
-          j.at("loadavg_after").get<std::string>(), j.value("date", std::string()),
-          j.value("commit", std::string()),     j.value("march", std::string())};
+  return {j.at("cpu").get<std::string>(),
+          j.at("cores").get<int>(),
+          j.at("threads").get<int>(),
+          j.at("loadavg_before").get<std::string>(),
+          j.at("loadavg_after").get<std::string>(),
+          j.value("date", std::string()),
+          j.value("commit", std::string()),
+          j.value("march", std::string())};
 }
 
 void readOptions(const json& j, BudgetOptions& o) {
@@ -99,8 +103,10 @@ void readOptions(const json& j, BudgetOptions& o) {
 
 void readErrors(const json& j, BudgetRun& run) {
   for (const json& e : j) {
-    ErrorSet set{e.at("scene").get<std::string>(), e.at("resolution").get<std::string>(),
-                 e.value("truth", std::string()), {}};
+    ErrorSet set{e.at("scene").get<std::string>(),
+                 e.at("resolution").get<std::string>(),
+                 e.value("truth", std::string()),
+                 {}};
     for (const auto& [name, m] : e.at("rungs").items()) {
       ErrorMetrics em;
       em.flip = number(m.at("flip"));

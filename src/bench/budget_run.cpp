@@ -1,7 +1,5 @@
 // The frame-budget driver (bench --budget): every scene, resolution and backend measured in turn,
 // what each measurement teaches about the next (predictions from smaller ones), and the run.
-#include "bench/budget.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include <thread>
 
 #include "bench/bench_json.h"
+#include "bench/budget.h"
 #include "bench/eta.h"
 #include "core/error.h"
 #include "metrics/statistics.h"
@@ -24,7 +23,6 @@
 #include "util/strings.h"
 
 namespace tt::bench {
-
 
 namespace {
 
@@ -68,13 +66,15 @@ struct Context {
     if (!progress || !progress->reportLeft) return;
     const size_t at = std::min(size_t(cellsDone), order.size());
     const std::vector<CellCost> rest(order.begin() + long(at), order.end());
-    progress->reportLeft(label, cellsDone, cellsTotal, elapsed(), cost.left(rest, elapsed() - cellStartS));
+    progress->reportLeft(label, cellsDone, cellsTotal, elapsed(),
+                         cost.left(rest, elapsed() - cellStartS));
   }
 };
 
 // Why a run stopped early: the signal that arrived, else --max-minutes.
 std::string stopCause() {
-  return util::interrupted() ? util::signalName(util::interruptSignal()) : std::string("--max-minutes");
+  return util::interrupted() ? util::signalName(util::interruptSignal())
+                             : std::string("--max-minutes");
 }
 
 double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
@@ -82,8 +82,8 @@ double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
   RenderStats st;
   FrameControl control;
   control.cancel = util::interruptFlag();  // a signal stops the frame at its next tile
-  Image img = p.render(&st, control);  // the scene's own camera, as before
-  ctx.checkTime();  // before the frame, cut short by a signal, counts
+  Image img = p.render(&st, control);      // the scene's own camera, as before
+  ctx.checkTime();                         // before the frame, cut short by a signal, counts
   if (keep && keep->width() == 0) *keep = std::move(img);
   ctx.tick();
   return st.seconds * 1e3;
@@ -114,7 +114,8 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
     const double probe = frameMs(ctx, *live[i], &b.images[i]);
     if (probe <= ctx.farMs()) continue;
     b.timings[i] = timingOf({probe}, b.timings[i].buildMs);
-    b.timings[i].skipped = "one frame took " + msText(probe) + ", far over budget: not timed further";
+    b.timings[i].skipped =
+        "one frame took " + msText(probe) + ", far over budget: not timed further";
     live[i].reset();
   }
   std::vector<std::vector<double>> ms(n);
@@ -141,7 +142,8 @@ Config configFor(const Config& cellBase, const Preset& none, const Rung& r) {
 
 // The lossless candidates that differ for this backend: switches the registry says do not apply
 // to it are reset to none's value, and configurations that then coincide are timed once.
-std::vector<Rung> distinctFor(const std::vector<Rung>& rungs, const Config& cellBase, const Preset& none) {
+std::vector<Rung> distinctFor(const std::vector<Rung>& rungs, const Config& cellBase,
+                              const Preset& none) {
   std::vector<Rung> out;
   std::vector<std::map<std::string, std::string>> seen;
   const Config plain = configFor(cellBase, none, Rung{});
@@ -186,8 +188,8 @@ struct ImageSet {  // per (scene, resolution): the reference and the lossy rungs
 
 class CellMeasurer {
  public:
-  CellMeasurer(Context& ctx, const SceneCase& sc, const Resolution& res, const Config& base, ImageSet& images,
-               const std::vector<Rung>& lossy)
+  CellMeasurer(Context& ctx, const SceneCase& sc, const Resolution& res, const Config& base,
+               ImageSet& images, const std::vector<Rung>& lossy)
       : ctx_(ctx), sc_(sc), res_(res), base_(base), images_(images), lossy_(lossy) {}
 
   // Cached timings are reused; a configuration predicted far over budget is not measured (its
@@ -211,14 +213,16 @@ class CellMeasurer {
         continue;
       }
       predicted[i] = p;
-      out[i].skipped = "predicted " + msText(p) + " from smaller scenes or resolutions: not measured";
+      out[i].skipped =
+          "predicted " + msText(p) + " from smaller scenes or resolutions: not measured";
       out[i].predictedMs = p;
       if (least == rungs.size() || p < predicted[least]) least = i;
     }
     const bool probeLeast = least < rungs.size() && rungs.size() > 1 && !anyTimed &&
                             (todo.empty() || predicted[least] < 2 * ctx_.farMs());
     for (size_t i = 0; i < rungs.size(); ++i)
-      if (std::isfinite(predicted[i]) && !(probeLeast && i == least)) addToHistory(rungs[i], predicted[i]);
+      if (std::isfinite(predicted[i]) && !(probeLeast && i == least))
+        addToHistory(rungs[i], predicted[i]);
     if (probeLeast) {
       out[least].skipped.clear();
       todo.push_back(least);
@@ -234,7 +238,8 @@ class CellMeasurer {
     std::vector<Rung> rungs;
     for (Rung r : lossy_) {
       for (const auto& [name, e] : images_.errors.errors)
-        if (name == r.name) r.flip = std::isfinite(e.flip) ? e.flip : e.meanAbs, r.pixelsOver = e.pixelsOver;
+        if (name == r.name)
+          r.flip = std::isfinite(e.flip) ? e.flip : e.meanAbs, r.pixelsOver = e.pixelsOver;
       rungs.push_back(onTop(base, r));
     }
     orderLadder(rungs);
@@ -251,7 +256,8 @@ class CellMeasurer {
     return nullptr;
   }
 
-  void measureNew(const std::vector<Rung>& rungs, const std::vector<size_t>& todo, std::vector<Timing>& out) {
+  void measureNew(const std::vector<Rung>& rungs, const std::vector<size_t>& todo,
+                  std::vector<Timing>& out) {
     std::vector<Config> configs;
     for (size_t i : todo) configs.push_back(configFor(base_, ctx_.none, rungs[i]));
     Batch b = measureConfigs(ctx_, sc_.scene, configs);
@@ -265,7 +271,8 @@ class CellMeasurer {
   // resolution): NaN when neither has enough points.
   double predict(const Rung& r) const {
     const std::string b = backendName(base_.options());
-    double p = predictFrom(ctx_.byPixels, key3(b, sc_.label, r.name), double(res_.width) * res_.height, 1);
+    double p =
+        predictFrom(ctx_.byPixels, key3(b, sc_.label, r.name), double(res_.width) * res_.height, 1);
     if (sc_.generated) {
       const double q = predictFrom(ctx_.byN, key3(b, res_.label(), r.name), sc_.spheres, 2);
       p = std::isfinite(p) ? (std::isfinite(q) ? std::min(p, q) : p) : q;
@@ -373,7 +380,8 @@ std::string predictedCellSkip(const Context& ctx, const SceneCase& sc, const Res
            " at the lossiest setting (extrapolated from smaller N): not measured";
   const double build = predictFrom(ctx.buildByN, b, sc.spheres, 2);
   if (std::isfinite(build) && build > ctx.o.maxBuildMs)
-    return "backend build predicted " + msText(build) + " (extrapolated from smaller N): not measured";
+    return "backend build predicted " + msText(build) +
+           " (extrapolated from smaller N): not measured";
   return "";
 }
 
@@ -401,8 +409,10 @@ void learnFromCell(Context& ctx, const SceneCase& sc, const CellResult& cell) {
   if (!sc.generated) return;
   double build = kUnmeasured;
   for (const Measured& m : cell.measured)
-    if (!m.rung.lossy && m.timing.buildMs > 0 && !(m.timing.buildMs >= build)) build = m.timing.buildMs;
-  if (std::isfinite(build)) ctx.buildByN[cell.backend].push_back({double(sc.spheres), std::max(build, 1e-3)});
+    if (!m.rung.lossy && m.timing.buildMs > 0 && !(m.timing.buildMs >= build))
+      build = m.timing.buildMs;
+  if (std::isfinite(build))
+    ctx.buildByN[cell.backend].push_back({double(sc.spheres), std::max(build, 1e-3)});
   for (const Answer& a : cell.answers)
     if (a.fit == Fit::NoFit && std::isfinite(a.timing.medianMs) && a.rung.lossy) {
       const std::string key = key3(cell.backend, cell.resolution.label(), "");
@@ -411,8 +421,9 @@ void learnFromCell(Context& ctx, const SceneCase& sc, const CellResult& cell) {
     }
 }
 
-CellResult measureCell(Context& ctx, const SceneCase& sc, const Resolution& r, const std::string& backend,
-                       ImageSet& images, const std::vector<Rung>& lossless, const std::vector<Rung>& lossy) {
+CellResult measureCell(Context& ctx, const SceneCase& sc, const Resolution& r,
+                       const std::string& backend, ImageSet& images,
+                       const std::vector<Rung>& lossless, const std::vector<Rung>& lossy) {
   CellResult cell = emptyCell(sc, r, backend);
   const std::string skip = predictedCellSkip(ctx, sc, r, backend);
   if (!skip.empty()) {
@@ -494,7 +505,8 @@ void markSkips(Context& ctx, const std::vector<SceneCase>& cases) {
   for (const SceneCase& sc : cases)
     for (const Resolution& r : ctx.o.resolutions)
       for (const std::string& b : ctx.o.backends)
-        if (i++ >= size_t(ctx.cellsDone)) ctx.order[i - 1].skipped = !predictedCellSkip(ctx, sc, r, b).empty();
+        if (i++ >= size_t(ctx.cellsDone))
+          ctx.order[i - 1].skipped = !predictedCellSkip(ctx, sc, r, b).empty();
 }
 
 void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& cases,
@@ -518,7 +530,8 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
             cell = measureCell(ctx, sc, r, b, images, lossless, lossy);
             cell.seconds = ctx.elapsed() - ctx.cellStartS;
             learnFromCell(ctx, sc, cell);
-            ctx.order[size_t(ctx.cellsDone)].skipped = !cell.answers.empty() && cell.answers[0].fit == Fit::Skipped;
+            ctx.order[size_t(ctx.cellsDone)].skipped =
+                !cell.answers.empty() && cell.answers[0].fit == Fit::Skipped;
             ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], cell.seconds);
             markSkips(ctx, cases);
           } catch (const OutOfTime&) {
@@ -532,8 +545,8 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
       if (images.haveErrors) run.errors.push_back(images.errors);
     }
   if (stopped)
-    run.complete = false,
-    run.stopReason = util::interrupted() ? stopCause() + " stopped the run" : "--max-minutes reached";
+    run.complete = false, run.stopReason = util::interrupted() ? stopCause() + " stopped the run"
+                                                               : "--max-minutes reached";
 }
 
 }  // namespace
@@ -565,15 +578,19 @@ Image referenceImage(const Scene& scene, const Config& cellConfig, const Preset&
 }
 
 std::string truthDescription(const Scene& scene, const Config& cellConfig) {
-  if (truthIsReference(scene, cellConfig)) return "backend " + referenceBackend().name + " (double precision)";
-  return "backend " + defaultBackend().name + ", preset none, hierarchy.type=bvh (spheres x pixels over " +
-         std::to_string(int64_t(kTruthWork)) + ": the brute-force reference would take minutes a frame)";
+  if (truthIsReference(scene, cellConfig))
+    return "backend " + referenceBackend().name + " (double precision)";
+  return "backend " + defaultBackend().name +
+         ", preset none, hierarchy.type=bvh (spheres x pixels over " +
+         std::to_string(int64_t(kTruthWork)) +
+         ": the brute-force reference would take minutes a frame)";
 }
 
 std::string referenceDescription() {
   return "per scene and resolution (errors[].truth): backend " + referenceBackend().name +
-         " (double precision) while spheres x pixels <= " + std::to_string(int64_t(kTruthWork)) + ", else backend " +
-         defaultBackend().name + ", preset none through its BVH (the flat loop's image bit for bit)";
+         " (double precision) while spheres x pixels <= " + std::to_string(int64_t(kTruthWork)) +
+         ", else backend " + defaultBackend().name +
+         ", preset none through its BVH (the flat loop's image bit for bit)";
 }
 
 BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& presets,

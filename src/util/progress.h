@@ -12,7 +12,8 @@ struct Progress {
   std::function<void(const std::string& what, int done, int total, double elapsed)> report;
   // The same with the seconds left estimated by the caller (bench --budget: from each step's cost)
   // rather than from the count of steps.
-  std::function<void(const std::string& what, int done, int total, double elapsed, double left)> reportLeft;
+  std::function<void(const std::string& what, int done, int total, double elapsed, double left)>
+      reportLeft;
 };
 
 // A progress line on stderr: "\r" updates on a terminal, a line every few seconds otherwise.

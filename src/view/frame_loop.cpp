@@ -1,8 +1,7 @@
 #include "view/frame_loop.h"
 
-#include <cstdio>
-
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <future>
 
@@ -40,7 +39,8 @@ std::optional<Frame> RenderWorker::take() {
 
 std::optional<Frame> RenderWorker::wait(double seconds) {
   std::unique_lock lock(mutex_);
-  done_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return finished_.has_value(); });
+  done_.wait_for(lock, std::chrono::duration<double>(seconds),
+                 [this] { return finished_.has_value(); });
   std::optional<Frame> f = std::move(finished_);
   finished_.reset();
   return f;
@@ -152,8 +152,10 @@ void FrameLoop::refuse(const std::string& error, bool reload) {
 
 bool FrameLoop::rebuild(const ModelSpec& next, bool reload) {
   if (background_) {
-    if (build_) queued_ = std::make_pair(next, reload);
-    else startBuild(next, reload);
+    if (build_)
+      queued_ = std::make_pair(next, reload);
+    else
+      startBuild(next, reload);
     return true;
   }
   try {
@@ -172,12 +174,14 @@ void FrameLoop::startBuild(const ModelSpec& next, bool reload) {
 }
 
 bool FrameLoop::finishBuild() {
-  if (!build_ || build_->model.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+  if (!build_ || build_->model.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return false;
   Build b = std::move(*build_);
   build_.reset();
   try {
     adopt(b.model.get(), b.spec, b.reload);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - b.started).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - b.started).count();
     if (s > 0.5) {
       char line[160];
       std::snprintf(line, sizeof line, "[view] rebuilt in %.1f s (the window kept running)", s);

@@ -41,7 +41,7 @@ class RenderWorker {
   RenderWorker(const RenderWorker&) = delete;
   RenderWorker& operator=(const RenderWorker&) = delete;
   void submit(std::shared_ptr<const Model> model, const Camera& camera, uint64_t id);
-  std::optional<Frame> take();             // a finished frame, if one is ready
+  std::optional<Frame> take();                // a finished frame, if one is ready
   std::optional<Frame> wait(double seconds);  // waits for one
   bool busy() const;
   // The image being rendered, its finished tiles over the last frame's pixels: a copy when tiles

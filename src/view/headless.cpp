@@ -28,7 +28,8 @@ std::optional<Frame> runHeadless(FrameLoop& loop, const LoopOptions& options) {
     loop.request();
     if (std::optional<Frame> f = loop.wait()) last = std::move(f);
   }
-  if (last && !options.screenshot.empty()) writeScreenshot(*last, options.compose, options.screenshot);
+  if (last && !options.screenshot.empty())
+    writeScreenshot(*last, options.compose, options.screenshot);
   if (last && last->model->config.options().view.screenshot)
     writeScreenshot(*last, options.compose, numberedScreenshotName(1));
   return last;

@@ -24,8 +24,8 @@ struct WindowState {
   GLFWwindow* window = nullptr;
   std::optional<Frame> frame;  // the newest finished frame
   ComposeOptions compose;
-  uint64_t differing = 0;      // A vs B, of the newest frame
-  std::deque<float> frameMs;   // the last frames' times (graph)
+  uint64_t differing = 0;     // A vs B, of the newest frame
+  std::deque<float> frameMs;  // the last frames' times (graph)
   double fps = 0, lastFrameAt = 0, lastReloadCheck = 0;
   int framesShown = 0, screenshots = 0;
   std::string pendingScreenshot;  // written at the next draw

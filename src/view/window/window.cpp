@@ -17,9 +17,13 @@ namespace tt::view {
 
 static std::string glfwMessage;
 
-static void onGlfwError(int, const char* description) { glfwMessage = description; }
+static void onGlfwError(int, const char* description) {
+  glfwMessage = description;
+}
 
-static WindowState& stateOf(GLFWwindow* w) { return *static_cast<WindowState*>(glfwGetWindowUserPointer(w)); }
+static WindowState& stateOf(GLFWwindow* w) {
+  return *static_cast<WindowState*>(glfwGetWindowUserPointer(w));
+}
 
 // ---- input ------------------------------------------------------------------------------------
 
@@ -51,12 +55,28 @@ static void cycleView(WindowState& s) {
 static bool flyStep(WindowState& s, int key, float step) {
   CameraController& c = s.loop.controller();
   switch (key) {
-    case GLFW_KEY_W: case GLFW_KEY_UP: c.fly(step, 0, 0); return true;
-    case GLFW_KEY_S: case GLFW_KEY_DOWN: c.fly(-step, 0, 0); return true;
-    case GLFW_KEY_D: case GLFW_KEY_RIGHT: c.fly(0, step, 0); return true;
-    case GLFW_KEY_A: case GLFW_KEY_LEFT: c.fly(0, -step, 0); return true;
-    case GLFW_KEY_E: c.fly(0, 0, step); return true;
-    case GLFW_KEY_Q: c.fly(0, 0, -step); return true;
+    case GLFW_KEY_W:
+    case GLFW_KEY_UP:
+      c.fly(step, 0, 0);
+      return true;
+    case GLFW_KEY_S:
+    case GLFW_KEY_DOWN:
+      c.fly(-step, 0, 0);
+      return true;
+    case GLFW_KEY_D:
+    case GLFW_KEY_RIGHT:
+      c.fly(0, step, 0);
+      return true;
+    case GLFW_KEY_A:
+    case GLFW_KEY_LEFT:
+      c.fly(0, -step, 0);
+      return true;
+    case GLFW_KEY_E:
+      c.fly(0, 0, step);
+      return true;
+    case GLFW_KEY_Q:
+      c.fly(0, 0, -step);
+      return true;
   }
   return false;
 }
@@ -66,14 +86,29 @@ static void onKey(GLFWwindow* w, int key, int, int action, int) {
   if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
   if (flyStep(s, key, 0.02f)) return;
   switch (key) {
-    case GLFW_KEY_ESCAPE: s.quit = true; break;
-    case GLFW_KEY_R: s.loop.controller().reset(); break;
-    case GLFW_KEY_C: printCamera(s); break;
+    case GLFW_KEY_ESCAPE:
+      s.quit = true;
+      break;
+    case GLFW_KEY_R:
+      s.loop.controller().reset();
+      break;
+    case GLFW_KEY_C:
+      printCamera(s);
+      break;
     case GLFW_KEY_SPACE:
-    case GLFW_KEY_P: s.pendingScreenshot = numberedScreenshotName(++s.screenshots); break;
-    case GLFW_KEY_F: case GLFW_KEY_F11: toggleFullscreen(s); break;
-    case GLFW_KEY_V: cycleView(s); break;
-    case GLFW_KEY_TAB: s.panelOpen = !s.panelOpen; break;
+    case GLFW_KEY_P:
+      s.pendingScreenshot = numberedScreenshotName(++s.screenshots);
+      break;
+    case GLFW_KEY_F:
+    case GLFW_KEY_F11:
+      toggleFullscreen(s);
+      break;
+    case GLFW_KEY_V:
+      cycleView(s);
+      break;
+    case GLFW_KEY_TAB:
+      s.panelOpen = !s.panelOpen;
+      break;
   }
 }
 
@@ -115,15 +150,16 @@ static void onScroll(GLFWwindow* w, double, double dy) {
 
 static void flyHeldKeys(WindowState& s, float dt) {
   if (ImGui::GetIO().WantCaptureKeyboard) return;
-  for (int key : {GLFW_KEY_W, GLFW_KEY_UP, GLFW_KEY_S, GLFW_KEY_DOWN, GLFW_KEY_A, GLFW_KEY_LEFT, GLFW_KEY_D,
-                  GLFW_KEY_RIGHT, GLFW_KEY_Q, GLFW_KEY_E})
+  for (int key : {GLFW_KEY_W, GLFW_KEY_UP, GLFW_KEY_S, GLFW_KEY_DOWN, GLFW_KEY_A, GLFW_KEY_LEFT,
+                  GLFW_KEY_D, GLFW_KEY_RIGHT, GLFW_KEY_Q, GLFW_KEY_E})
     if (glfwGetKey(s.window, key) == GLFW_PRESS) flyStep(s, key, 0.5f * dt);
 }
 
 // ---- frames -----------------------------------------------------------------------------------
 
 static bool sameCompose(const ComposeOptions& a, const ComposeOptions& b) {
-  return a.mode == b.mode && a.divider == b.divider && a.flickerShowsB == b.flickerShowsB && a.gain == b.gain;
+  return a.mode == b.mode && a.divider == b.divider && a.flickerShowsB == b.flickerShowsB &&
+         a.gain == b.gain;
 }
 
 static void uploadImage(WindowState& s, const Image& img) {
@@ -181,8 +217,10 @@ static void stepLoop(WindowState& s, float dt) {
     if (s.loop.checkReload()) s.loop.request();
   }
   const bool continuous = s.options.doloop || s.frame->model->config.options().view.loop;
-  if (continuous && !s.loop.rendering()) s.loop.request();
-  else s.loop.requestIfChanged();
+  if (continuous && !s.loop.rendering())
+    s.loop.request();
+  else
+    s.loop.requestIfChanged();
   if (std::optional<Frame> f = s.loop.poll()) takeFrame(s, std::move(*f));
   if (s.options.loop.frames > 0 && s.framesShown >= s.options.loop.frames) {
     if (!s.options.loop.screenshot.empty()) s.pendingScreenshot = s.options.loop.screenshot;
@@ -200,7 +238,8 @@ static Rect imageArea(const WindowState& s, int fbW, int fbH) {
 
 // The image in `area`: 1:1 and centred when it fits, else scaled down with its aspect kept.
 static Rect fitRect(const Rect& area, int imgW, int imgH) {
-  if (area.w >= imgW && area.h >= imgH) return {area.x + (area.w - imgW) / 2, area.y + (area.h - imgH) / 2, imgW, imgH};
+  if (area.w >= imgW && area.h >= imgH)
+    return {area.x + (area.w - imgW) / 2, area.y + (area.h - imgH) / 2, imgW, imgH};
   const double scale = std::min(double(area.w) / imgW, double(area.h) / imgH);
   const int w = std::max(1, int(imgW * scale)), h = std::max(1, int(imgH * scale));
   return {area.x + (area.w - w) / 2, area.y + (area.h - h) / 2, w, h};
@@ -222,7 +261,8 @@ static void followWindowSize(WindowState& s) {
     if (s.loop.model()->config.options().render.width == area.w &&
         s.loop.model()->config.options().render.height == area.h)
       return;
-    if (s.loop.setOverrides({{"resolution.width", std::to_string(area.w)}, {"resolution.height", std::to_string(area.h)}}))
+    if (s.loop.setOverrides({{"resolution.width", std::to_string(area.w)},
+                             {"resolution.height", std::to_string(area.h)}}))
       s.loop.request();
   }
 }
@@ -289,8 +329,10 @@ static void drawErrorOverImage(const WindowState& s) {
   const ImVec2 at(float(s.imageRect.x) + 8.0f, float(s.imageRect.y) + 8.0f);
   const float wrap = std::max(100.0f, float(s.imageRect.w) - 16.0f);
   const ImVec2 size = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
-  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + size.x + 4, at.y + size.y + 4), IM_COL32(0, 0, 0, 200));
-  const ImU32 colour = s.loop.building() ? IM_COL32(255, 220, 120, 255) : IM_COL32(255, 110, 110, 255);
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + size.x + 4, at.y + size.y + 4),
+                    IM_COL32(0, 0, 0, 200));
+  const ImU32 colour =
+      s.loop.building() ? IM_COL32(255, 220, 120, 255) : IM_COL32(255, 110, 110, 255);
   dl->AddText(nullptr, 0.0f, at, colour, text.c_str(), nullptr, wrap);
 }
 
