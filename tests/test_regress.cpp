@@ -160,7 +160,8 @@ TEST(Regress, ManifestCoversTheThesisScenesOnBothBackends) {
     EXPECT_EQ(ref.height(), c.height);
   }
   uintmax_t bytes = 0;
-  for (const auto& e : fs::directory_iterator(kSource + "/reference")) bytes += e.file_size();
+  for (const auto& e : fs::recursive_directory_iterator(kSource + "/reference"))  // budget/ too
+    if (e.is_regular_file()) bytes += e.file_size();
   EXPECT_LT(bytes, 2u << 20) << "keep reference/ small";
 }
 
