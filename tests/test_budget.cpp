@@ -232,6 +232,21 @@ BudgetRun handMadeRun() {
 
 }  // namespace
 
+namespace {
+
+// What printBudgetTables prints.
+std::string tablesOf(const BudgetRun& run) {
+  char* buf = nullptr;
+  size_t len = 0;
+  std::FILE* mem = open_memstream(&buf, &len);
+  printBudgetTables(run, mem);
+  std::fclose(mem);
+  const std::string text(buf, len);
+  std::free(buf);
+  return text;
+}
+}  // namespace
+
 TEST(BudgetOutput, TableJsonAndReportShape) {
   const BudgetRun run = handMadeRun();
   const nlohmann::json j = nlohmann::json::parse(budgetJson(run));
@@ -245,13 +260,7 @@ TEST(BudgetOutput, TableJsonAndReportShape) {
   EXPECT_EQ(j.at("cells")[1].at("answers")[0].at("fit"), "does not fit");
   EXPECT_EQ(j.at("machine").at("threads"), 2);
 
-  char* buf = nullptr;
-  size_t len = 0;
-  std::FILE* mem = open_memstream(&buf, &len);
-  printBudgetTables(run, mem);
-  std::fclose(mem);
-  const std::string text(buf, len);
-  std::free(buf);
+  const std::string text = tablesOf(run);
   EXPECT_NE(text.find("backend thesis"), std::string::npos);
   EXPECT_NE(text.find("backend embree"), std::string::npos);
   EXPECT_NE(text.find("bvh 6.0"), std::string::npos);
@@ -310,19 +319,6 @@ TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
 }
 
 // ---- the machine, the answer and the ETA (issue 22) ------------------------------------------
-
-namespace {
-std::string tablesOf(const BudgetRun& run) {
-  char* buf = nullptr;
-  size_t len = 0;
-  std::FILE* mem = open_memstream(&buf, &len);
-  printBudgetTables(run, mem);
-  std::fclose(mem);
-  const std::string text(buf, len);
-  std::free(buf);
-  return text;
-}
-}  // namespace
 
 TEST(BudgetMachine, LoadedAboveHalfALoadPerCoreBeforeOrAfter) {
   Machine m;
