@@ -14,6 +14,7 @@
 #include <fstream>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/image.h"
 #include "regress/regression.h"
@@ -367,6 +368,54 @@ TEST(ViewFrames, LiveSwitchRebuildsAndABadOneKeepsTheModel) {
   EXPECT_EQ(loop.model(), before);
 }
 
+// The window's background builds (issue 22): the calls return at once, finishBuild adopts the
+// model, and a change asked for during a build is built on top of it, not on the model showing.
+TEST(ViewFrames, BackgroundBuildsKeepEveryChangeAskedFor) {
+  view::FrameLoop loop(specFor(kScene1, {"resolution.width=48", "resolution.height=36"}));
+  loop.buildInBackground(true);
+  const auto before = loop.model();
+  ASSERT_TRUE(loop.setOverride("shadow.use", "0"));
+  EXPECT_TRUE(loop.building());
+  ASSERT_TRUE(loop.setPreset("bvh"));  // asked during the first build: queued on top of it
+  ASSERT_TRUE(loop.setOverride("reflection.depth", "0"));  // replaces the queued one, keeps both
+  EXPECT_EQ(loop.model(), before) << "the model showing changes only in finishBuild";
+  for (int i = 0; i < 6000 && loop.building(); ++i) {
+    loop.finishBuild();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_FALSE(loop.building());
+  const Config& c = loop.model()->config;
+  EXPECT_EQ(c.str("shadow.use"), "0");
+  EXPECT_EQ(c.str("hierarchy.type"), "bvh");
+  EXPECT_EQ(c.str("reflection.depth"), "0");
+  EXPECT_TRUE(loop.error().empty()) << loop.error();
+  ASSERT_TRUE(loop.setOverride("reflection.depth", "-5"));  // accepted now, refused when built
+  while (!loop.finishBuild()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_NE(loop.error().find("reflection.depth"), std::string::npos) << loop.error();
+  EXPECT_EQ(loop.model()->config.str("reflection.depth"), "0") << "the last good model stays";
+}
+
+// A config file opened without a preset: the panel's "preset fast" offer comes with its time.
+TEST(ViewFrames, AConfigFileMeasuresItsFastestLosslessPreset) {
+  view::FrameLoop scene(specFor(kScene1, {"resolution.width=32", "resolution.height=24"}));
+  EXPECT_TRUE(std::isnan(scene.fastestLosslessMs())) << "a scene file has it already";
+  view::FrameLoop config(specFor(kSource + "/scenes/scene1_config.xml",
+                                 {"resolution.width=32", "resolution.height=24"}));
+  double ms = config.fastestLosslessMs();
+  for (int i = 0; i < 12000 && std::isnan(ms); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ms = config.fastestLosslessMs();
+  }
+  EXPECT_GT(ms, 0.0);
+  EXPECT_TRUE(std::isnan(view::FrameLoop([] {
+                           view::ModelSpec s = specFor(kSource + "/scenes/scene1_config.xml", {});
+                           s.preset = "fast";
+                           return s;
+                         }())
+                             .fastestLosslessMs()))
+      << "with a preset there is nothing to offer";
+}
+
 TEST(ViewFrames, BenchmarkFollowsThePath) {
   view::FrameLoop loop(specFor(kScene1, {"resolution.width=32", "resolution.height=24"}));
   const view::CameraPath orbit("orbit", loop.controller().home());
@@ -582,14 +631,16 @@ TEST(ViewWindow, ARebuildRunsOffTheWindowsThreadAndTheWindowKeepsDrawing) {
   TempDir dir("view_build");
   const std::string make = "python3 " + kSource + "/tools/make_random_scene.py ";
   const std::string waitFor =  // until view.txt has TEXT: polls for 2.5 minutes at most
-      "waitfor() { n=0; while ! grep -q \"$1\" view.txt && [ $n -lt 3000 ]; do sleep 0.05; n=$((n+1)); done; }; ";
+      "waitfor() { n=0; while ! grep -q \"$1\" view.txt && [ $n -lt 3000 ]; do sleep 0.05; "
+      "n=$((n+1)); done; }; ";
   const std::string script =
       "cd " + dir.str() + "; " + make + "100 watched.xml >/dev/null && " + make +
       "1000000 big.xml --layout field >/dev/null || exit 9; " + waitFor + std::string(TT_BINARY) +
       " view watched.xml --width 160 --height 120 >view.txt 2>&1 & pid=$!; "
       "wid=$(xdotool search --sync --onlyvisible --name \"twintrace view\" | head -1); "
       "mv big.xml watched.xml && touch watched.xml; waitfor reloading; "
-      "xdotool key space; waitfor screenshot:; xdotool key c; waitfor \"<camera>\"; waitfor \"rebuilt in\"; "
+      "xdotool key space; waitfor screenshot:; xdotool key c; waitfor \"<camera>\"; waitfor "
+      "\"rebuilt in\"; "
       "xdotool key Escape; wait $pid; rc=$?; cat view.txt; exit $rc";
   const auto r = underXvfb(script, 3);
   ASSERT_EQ(r.code, 0) << r.out;

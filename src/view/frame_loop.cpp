@@ -1,9 +1,13 @@
 #include "view/frame_loop.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <future>
+#include <limits>
+#include <vector>
 
 #include "util/progress.h"
 
@@ -196,6 +200,38 @@ bool FrameLoop::finishBuild() {
     startBuild(next, reload);
   }
   return true;
+}
+
+double FrameLoop::fastestLosslessMs() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!model_->fromConfig || !spec_.preset.empty()) return nan;
+  const bool stale = fastMs_ && fastFor_ != spec_.overrides;
+  if (stale && (fastMsValue_ >= 0 || std::isnan(fastMsValue_)))
+    fastMs_.reset(), fastMsValue_ = -1.0;
+  if (!fastMs_) {
+    fastFor_ = spec_.overrides;
+    ModelSpec fast = spec_;
+    fast.preset = "fast", fast.compareBackend.clear(), fast.comparePreset.clear();
+    fastMs_ = std::async(std::launch::async, [fast, camera = controller_.camera()] {
+      const std::shared_ptr<const Model> m = loadModel(fast);
+      std::vector<double> ms;
+      for (int i = 0; i < 3; ++i) {
+        RenderStats stats;
+        m->a->render(camera, &stats);
+        ms.push_back(stats.seconds * 1e3);
+      }
+      std::sort(ms.begin(), ms.end());
+      return ms[1];
+    });
+  }
+  if (fastMsValue_ < 0 && fastMs_->wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    try {
+      fastMsValue_ = fastMs_->get();
+    } catch (const std::exception&) {
+      fastMsValue_ = nan;  // e.g. the config's switches refuse the preset: nothing to offer
+    }
+  }
+  return fastMsValue_ < 0 ? nan : fastMsValue_;
 }
 
 bool FrameLoop::checkReload() {

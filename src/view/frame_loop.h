@@ -112,6 +112,12 @@ class FrameLoop {
   // error() changed. A slow one (over half a second) says how long it took on stderr.
   bool finishBuild();
 
+  // A config file opened without a preset keeps its own switches; the panel offers the fastest
+  // lossless set (preset fast) with its frame time: the median of 3 frames at the camera of the
+  // first call, measured on a thread of its own, again when the switches or the size changed. NaN
+  // until it is ready, when it failed, and for a scene file or a model with a preset.
+  double fastestLosslessMs();
+
  private:
   bool rebuild(const ModelSpec& next, bool reload = false);
   void adopt(std::shared_ptr<const Model> model, const ModelSpec& next, bool reload);
@@ -123,6 +129,9 @@ class FrameLoop {
     std::chrono::steady_clock::time_point started;
     std::future<std::shared_ptr<const Model>> model;
   };
+  std::optional<std::future<double>> fastMs_;
+  double fastMsValue_ = -1.0;         // -1: not ready
+  std::vector<std::string> fastFor_;  // the overrides it was measured with
   bool background_ = false;
   std::optional<Build> build_;
   std::optional<std::pair<ModelSpec, bool>> queued_;  // asked for during build_ (spec, reload)

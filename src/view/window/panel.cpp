@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -140,8 +141,16 @@ static void settingRow(WindowState& s, const Setting& k) {
 // A config file keeps its own (thesis) switches; the fastest lossless set is one click away.
 static void drawFastestLossless(WindowState& s) {
   if (!s.loop.model()->fromConfig || !s.loop.spec().preset.empty()) return;
-  ImGui::TextWrapped(
-      "The config file's own switches. The fastest lossless set (same image as preset none):");
+  const double fast = s.loop.fastestLosslessMs();
+  if (std::isnan(fast))
+    ImGui::TextWrapped(
+        "The config file's own switches. Measuring the fastest lossless set (preset fast, the "
+        "same image as preset none)...");
+  else
+    ImGui::TextWrapped(
+        "The config file's own switches: %.2f ms. The fastest lossless set (preset fast, the "
+        "same image as preset none): %.2f ms.",
+        s.frame->msA(), fast);
   if (ImGui::Button("use preset fast") && s.loop.setPreset("fast")) s.loop.request();
 }
 
