@@ -20,23 +20,15 @@
 #include "backends/table.h"
 #include "bench/bench.h"
 #include "metrics/image_metrics.h"
+#include "scene/ladder.h"
 
 namespace tt::bench {
+
+using ::tt::Rung;
 
 constexpr double kUnmeasured = std::numeric_limits<double>::quiet_NaN();
 
 // ---- the search (pure) -----------------------------------------------------------------------
-// One configuration: a lossless preset, or a lossless base with lossy switches on top.
-struct Rung {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> sets;  // applied over the cell's config + none
-  bool lossy = false;
-  int tier = 0;  // lossy: 0 = the thesis's lossy switches, 1 = last resorts (less reflection, no shadows)
-  bool probeFirst = false;  // lossy: the cheapest rung by construction, timed first (see searchCell)
-  double flip = 0.0;        // mean FLIP against the reference image (0 for lossless)
-  uint64_t pixelsOver = 0;  // pixels with a channel over 1/255 against the reference
-};
-
 struct Timing {
   std::vector<double> ms;  // timed frames (a pruned configuration: its one probe frame)
   double medianMs = kUnmeasured, minMs = kUnmeasured, maxMs = kUnmeasured, buildMs = 0.0;
@@ -71,15 +63,8 @@ using LadderFn = std::function<std::vector<Rung>(const Rung& base)>;
 Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, double budgetMs,
                   const MeasureFn& measure);
 
-// The lossy ladder on top of `base`: base's switches, then the rung's (name "base+rung").
-Rung onTop(const Rung& base, const Rung& lossy);
-// Orders lossy rungs: tier, then FLIP, then pixels over 1/255, then name (stable).
-void orderLadder(std::vector<Rung>& rungs);
-// The lossy rungs: the lossy presets of `presets` with their lossless switches removed
-// (duplicates dropped), then larger sub-sampling grids and thresholds, then the last resorts.
-std::vector<Rung> lossyRungs(const std::vector<Preset>& presets);
-// The lossless presets that load (their switches exist), as rungs.
-std::vector<Rung> losslessRungs(const std::vector<Preset>& presets);
+// The ladder itself (Rung, onTop, orderLadder, lossyRungs, losslessRungs): scene/ladder.h, shared
+// with view --budget.
 
 // y at x extrapolated from measured (xs, ys) (x ascending, ys > 0): a power law through the last
 // two points (exponent clamped to [0, 2]), linear in x from one point; NaN without points.
