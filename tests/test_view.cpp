@@ -12,7 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -24,6 +26,7 @@
 #include "support.h"
 #include "util/files.h"
 #include "view/benchmark.h"
+#include "view/budget.h"
 #include "view/camera_control.h"
 #include "view/compose.h"
 #include "view/frame_loop.h"
@@ -514,6 +517,98 @@ TEST(ViewCommand, NoDisplayNamesHeadless) {
       runShell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TT_BINARY) + " view " + kScene1);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("--headless"), std::string::npos) << r.out;
+}
+
+// ---- view --budget (issue 22): the rung picker over injected times, then the verb --------------
+
+namespace {
+// Feeds `picker` frames of `msAt(rung)` each, moving, on a clock of the frames' own times.
+std::vector<int> rungsFor(view::RungPicker& picker, int frames,
+                          const std::function<double(int)>& msAt, double& clock) {
+  std::vector<int> rungs;
+  for (int i = 0; i < frames; ++i) {
+    const int r = picker.rung();
+    rungs.push_back(r);
+    clock += msAt(r) / 1000.0;
+    picker.frame(r, msAt(r), true, clock);
+  }
+  return rungs;
+}
+}  // namespace
+
+TEST(ViewBudget, OverBudgetClimbsARungASecondAndASmallSceneStaysLossless) {
+  double clock = 0.0;
+  view::RungPicker slow(16.7, 5);
+  const std::vector<int> r = rungsFor(
+      slow, 60, [](int) { return 200.0; }, clock);  // 5 frames a second
+  for (size_t i = 1; i < r.size(); ++i) EXPECT_LE(r[i] - r[i - 1], 1) << i;
+  int changes = 0;
+  for (size_t i = 1; i < r.size(); ++i) changes += r[i] != r[i - 1];
+  EXPECT_EQ(r.back(), 4) << "over budget everywhere: the lossiest rung";
+  EXPECT_EQ(changes, 4);
+  for (size_t i = 5; i < r.size(); ++i)  // at most one change in any 5 frames (1 s)
+    EXPECT_LE(std::set<int>(r.begin() + long(i) - 5, r.begin() + long(i) + 1).size(), 2u) << i;
+  clock = 0.0;
+  view::RungPicker fast(16.7, 5);
+  for (int rung : rungsFor(
+           fast, 200, [](int) { return 2.0; }, clock))
+    EXPECT_EQ(rung, 0);
+}
+
+TEST(ViewBudget, SettlesOnTheFirstRungThatFitsAndDoesNotFlap) {
+  double clock = 0.0;
+  view::RungPicker p(16.7, 6);
+  const auto msAt = [](int rung) { return 40.0 / (rung + 1); };  // 40, 20, 13.3, 10, 8, 6.7 ms
+  const std::vector<int> r = rungsFor(p, 2000, msAt, clock);
+  EXPECT_EQ(r.back(), 2);
+  const auto firstAt2 = std::find(r.begin(), r.end(), 2);
+  for (auto it = firstAt2; it != r.end(); ++it)
+    ASSERT_EQ(*it, 2) << "flapped at frame " << (it - r.begin());
+  // the same times give the same rungs, frame for frame
+  double again = 0.0;
+  view::RungPicker q(16.7, 6);
+  EXPECT_EQ(rungsFor(q, 2000, msAt, again), r);
+}
+
+TEST(ViewBudget, AtRestItRefinesToLosslessAndResumesItsRungWhenMoving) {
+  view::RungPicker p(16.7, 4);
+  double t = 0.0;
+  for (int i = 0; i < 40; ++i) t += 0.1, p.frame(p.rung(), 50.0, true, t);  // climbs to 3
+  ASSERT_EQ(p.rung(), 3);
+  p.frame(3, 10.0, false, t += 0.1);
+  EXPECT_EQ(p.rung(), 3) << "still for less than 0.5 s";
+  p.frame(3, 10.0, false, t += 0.5);
+  EXPECT_TRUE(p.resting());
+  EXPECT_EQ(p.rung(), 0) << "at rest: lossless";
+  p.frame(0, 90.0, false, t += 0.1);  // the lossless frame, slow: no matter at rest
+  EXPECT_EQ(p.rung(), 0);
+  p.frame(0, 90.0, true, t += 0.1);  // moving again: the refining frame's time is not rung 3's
+  EXPECT_EQ(p.rung(), 3);
+}
+
+// The verb, headless along an orbit: a backend slowed by the test hook (20 ms a tile) walks the
+// ladder lossier; scene 1 at 32x24 keeps rung 0 (fast, lossless) on any machine.
+TEST(ViewBudget, HeadlessSlowedBackendGoesLossierSmallSceneStaysLossless) {
+  const std::string args =
+      " --headless --budget 16.7 --path orbit --frames 30 --width 32 --height 24 -q";
+  const auto slow = runShell("TWINTRACE_TEST_TILE_DELAY_US=20000 " + std::string(TT_BINARY) +
+                             " view " + kScene1 + args);
+  ASSERT_EQ(slow.code, 0) << slow.out;
+  std::vector<int> rungs;  // "frame K: budget 16.7 ms: rung R/N ...", in order
+  for (size_t at = slow.out.find(" rung "); at != std::string::npos;
+       at = slow.out.find(" rung ", at + 1))
+    rungs.push_back(std::atoi(slow.out.c_str() + at + 6));
+  ASSERT_EQ(rungs.size(), 30u) << slow.out;
+  EXPECT_EQ(rungs.front(), 0);
+  EXPECT_GE(rungs.back(), 1) << "a slow backend: lossier\n" << slow.out;
+  for (size_t i = 1; i < rungs.size(); ++i)
+    EXPECT_GE(rungs[i], rungs[i - 1]) << "over budget: never back";
+  const auto small = runTwintrace("view " + kScene1 + args);
+  ASSERT_EQ(small.code, 0) << small.out;
+  EXPECT_EQ(small.out.find(" rung 1/"), std::string::npos) << small.out;
+  EXPECT_NE(small.out.find("frame 29: budget 16.7 ms: rung 0/"), std::string::npos) << small.out;
+  EXPECT_NE(runTwintrace("view " + kScene1 + " --headless --budget 16.7 --fps 60").code, 0);
+  EXPECT_NE(runTwintrace("view " + kScene1 + " --headless --budget 16.7 --compare embree").code, 0);
 }
 
 // ---- the real window, under Xvfb with Mesa's llvmpipe ----------------------------------------

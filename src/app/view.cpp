@@ -8,6 +8,7 @@
 #include "app/cli.h"
 #include "app/verbs.h"
 #include "view/benchmark.h"
+#include "view/budget.h"
 #include "view/frame_loop.h"
 #include "view/headless.h"
 #include "view/window/window.h"
@@ -32,6 +33,7 @@ struct ViewArgs {
   std::vector<int> benchmark;  // N warm-up, M timed
   std::string path = "static", mode;
   int warmup = -1, timed = 0;
+  double budgetMs = 0.0, fps = 0.0;  // --budget MS / --fps N: hold a frame budget (0: off)
 };
 
 view::ViewMode parseMode(const std::string& m) {
@@ -46,22 +48,42 @@ view::ViewMode parseMode(const std::string& m) {
 void addViewOptions(CLI::App& app, ViewArgs& v) {
   app.add_option("input", v.spec.input, "scene or config file")->type_name("SCENE|CONFIG");
   app.add_option("--preset", v.spec.preset, "apply a preset of tools/presets.txt");
-  app.add_option("--compare", v.spec.compareBackend, "also render with backend B2: A|B split, flicker, diff, FLIP");
-  app.add_option("--compare-preset", v.spec.comparePreset, "also render with preset P on top of A's switches");
-  app.add_option("--view", v.mode, "a | b | split | flicker | diff | flip (what screenshots show when comparing)")
+  app.add_option("--compare", v.spec.compareBackend,
+                 "also render with backend B2: A|B split, flicker, diff, FLIP");
+  app.add_option("--compare-preset", v.spec.comparePreset,
+                 "also render with preset P on top of A's switches");
+  app.add_option("--view", v.mode,
+                 "a | b | split | flicker | diff | flip (what screenshots show when comparing)")
       ->check(CLI::IsMember({"a", "b", "split", "flicker", "diff", "flip"}));
-  app.add_flag("--fullscreen", v.window.fullscreen, "start fullscreen (config: resolution.fullscreen)");
-  app.add_flag("--loop", v.window.doloop, "render continuously, not only on change (config: misc.doloop)");
-  app.add_option("--frames", v.window.loop.frames, "quit after N finished frames (renders continuously)")
+  app.add_flag("--fullscreen", v.window.fullscreen,
+               "start fullscreen (config: resolution.fullscreen)");
+  app.add_flag("--loop", v.window.doloop,
+               "render continuously, not only on change (config: misc.doloop)");
+  app.add_option("--frames", v.window.loop.frames,
+                 "quit after N finished frames (renders continuously)")
       ->check(CLI::Range(0, 1000000));
-  app.add_option("--screenshot", v.window.loop.screenshot, "write the last frame to F (.png | .exr) on quit");
-  app.add_flag("--headless", v.headless, "the same frame loop without a window (no display needed)");
-  app.add_option("--benchmark", v.benchmark, "N warm-up and M timed frames along --path (no window): min/median/"
-                                             "max ms, fps, Mrays/s, where the CPU time went")
-      ->expected(2)->type_name("N M");
-  app.add_option("--path", v.path, "static (default) | orbit | FILE (a camera a line: eye xyz target xyz)");
+  app.add_option("--screenshot", v.window.loop.screenshot,
+                 "write the last frame to F (.png | .exr) on quit");
+  app.add_flag("--headless", v.headless,
+               "the same frame loop without a window (no display needed)");
+  app.add_option("--benchmark", v.benchmark,
+                 "N warm-up and M timed frames along --path (no window): min/median/"
+                 "max ms, fps, Mrays/s, where the CPU time went")
+      ->expected(2)
+      ->type_name("N M");
+  app.add_option("--path", v.path,
+                 "static (default) | orbit | FILE (a camera a line: eye xyz target xyz)");
   app.add_flag("--json", v.json, "print the benchmark as JSON");
-  app.add_flag("-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
+  app.add_option("--budget", v.budgetMs,
+                 "hold each frame within MS ms, walking the quality ladder of bench --budget "
+                 "(rung 0 preset fast, then lossy rungs by measured error; lossless at rest)")
+      ->check(CLI::Range(0.1, 1e6))
+      ->type_name("MS");
+  app.add_option("--fps", v.fps, "the same as --budget 1000/N")
+      ->check(CLI::Range(0.1, 1e4))
+      ->type_name("N");
+  app.add_flag(
+      "-q,--quiet", [](int64_t) { setQuiet(true); }, "no progress lines on stderr");
 }
 
 void checkViewArgs(ViewArgs& v) {
@@ -74,7 +96,14 @@ void checkViewArgs(ViewArgs& v) {
     if (v.warmup < 0 || v.timed < 1 || v.warmup > 100000 || v.timed > 100000)
       throw UsageError("--benchmark N M needs N >= 0 warm-up and M >= 1 timed frames");
   }
-  if (v.warmup == -1 && (v.json || v.path != "static")) throw UsageError("--json and --path need --benchmark");
+  if (v.fps > 0) {
+    if (v.budgetMs > 0) throw UsageError("--budget and --fps exclude each other");
+    v.budgetMs = 1000.0 / v.fps;
+  }
+  if (v.budgetMs > 0 && (v.warmup >= 0 || v.spec.comparing()))
+    throw UsageError("--budget holds one side's frame time: not with --benchmark or --compare");
+  if (v.warmup == -1 && v.budgetMs == 0 && (v.json || v.path != "static"))
+    throw UsageError("--json and --path need --benchmark (or --path with --budget --headless)");
   if (!v.mode.empty()) v.window.loop.compose.mode = parseMode(v.mode);
   if (v.window.loop.frames > 0) v.window.doloop = true;
 }
@@ -97,8 +126,10 @@ int runView(int argc, char** argv) {
   addViewOptions(app, v);
   if (auto rc = parseArgs(app, argc, argv)) return *rc;
   v.spec.sets = switches.sets(app);
-  for (const std::string& kv : v.spec.sets)  // --width/--height (or --set): the render keeps its size
-    if (kv.rfind("resolution.width=", 0) == 0 || kv.rfind("resolution.height=", 0) == 0) v.window.fixedSize = true;
+  for (const std::string& kv :
+       v.spec.sets)  // --width/--height (or --set): the render keeps its size
+    if (kv.rfind("resolution.width=", 0) == 0 || kv.rfind("resolution.height=", 0) == 0)
+      v.window.fixedSize = true;
   checkViewArgs(v);
   view::FrameLoop loop = [&] {
     try {
@@ -108,6 +139,13 @@ int runView(int argc, char** argv) {
     }
   }();
   if (v.warmup >= 0) return runBenchmark(loop, v);
+  if (v.budgetMs > 0 && v.headless) {
+    const int frames = v.window.loop.frames > 0 ? v.window.loop.frames : 30;
+    view::runBudgetHeadless(loop, v.budgetMs, frames,
+                            view::CameraPath(v.path, loop.controller().home()));
+    return 0;
+  }
+  v.window.budgetMs = v.budgetMs;
   if (!v.headless) return view::runWindow(loop, v.window);
   return view::runHeadless(loop, v.window.loop) ? 0 : 3;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <future>
 #include <limits>
@@ -71,12 +72,24 @@ void RenderWorker::copyTile(const Image& img, int x0, int y0, int x1, int y1) {
   ++previewVersion_;
 }
 
+// A test hook (issue 22's view --budget tests): TWINTRACE_TEST_TILE_DELAY_US makes every tile
+// this long, a slow backend on any machine.
+static int tileDelayUs() {
+  static const int us = [] {
+    const char* v = std::getenv("TWINTRACE_TEST_TILE_DELAY_US");
+    return v ? std::max(0, std::atoi(v)) : 0;
+  }();
+  return us;
+}
+
 Image RenderWorker::renderTracked(const Pipeline& p, const Camera& camera, RenderStats& stats) {
   FrameControl control;
   control.cancel = &cancel_;
-  if (track_)
-    control.tileDone = [this](const Image& img, int x0, int y0, int x1, int y1) {
-      copyTile(img, x0, y0, x1, y1);
+  const int delay = tileDelayUs();
+  if (track_ || delay > 0)
+    control.tileDone = [this, delay](const Image& img, int x0, int y0, int x1, int y1) {
+      if (delay > 0) std::this_thread::sleep_for(std::chrono::microseconds(delay));
+      if (track_) copyTile(img, x0, y0, x1, y1);
     };
   return p.render(camera, &stats, control);
 }

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "view/budget.h"
 #include "view/compose.h"
 #include "view/frame_loop.h"
 #include "view/window/window.h"
@@ -47,6 +48,13 @@ struct WindowState {
   uint64_t progressSeen = 0;
   bool showingTiles = false;  // the texture holds the frame in flight
   int textureW = 0, textureH = 0;
+  // view --budget: the ladder, the picker, the rung the model has and the one being built
+  std::vector<Rung> ladder;
+  std::optional<RungPicker> picker;
+  Config budgetBase;  // the model's switches before any rung
+  int appliedRung = 0, pendingRung = -1;
+  double budgetHeardAt = 0;  // when the picker last heard a time
+  std::optional<Camera> lastStepCamera;
 };
 
 void drawPanel(WindowState& s);

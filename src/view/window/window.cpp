@@ -206,9 +206,39 @@ static void takeFrame(WindowState& s, Frame f) {
 
 static void followWindowSize(WindowState& s);
 
+static bool sameView(const Camera& a, const Camera& b) {
+  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
+}
+
+// view --budget, each step: the picker hears of the new frame (its rung's, when its model is the
+// rung's) and of whether the camera moved; a rung it asks for is built in the background.
+static void holdBudget(WindowState& s, const Frame* fresh) {
+  if (!s.picker) return;
+  const Camera& cam = s.loop.controller().camera();
+  const bool moving = s.lastStepCamera && !sameView(cam, *s.lastStepCamera);
+  s.lastStepCamera = cam;
+  const bool ofApplied = fresh && s.pendingRung < 0 && fresh->model == s.loop.model();
+  const double now = glfwGetTime(), waited = (now - std::max(s.lastFrameAt, s.budgetHeardAt)) * 1e3;
+  if (ofApplied) {
+    s.picker->frame(s.appliedRung, fresh->msA(), moving, now);
+  } else if (moving && s.pendingRung < 0 && waited > 2 * s.options.budgetMs) {
+    // flying cancels every frame that outlasts a step: no frame finishes, and the time waited
+    // for one is what this rung costs at least
+    s.picker->frame(s.appliedRung, waited, true, now);
+  } else {
+    s.picker->frame(-1, 0.0, moving, now);
+  }
+  if (ofApplied || waited > 2 * s.options.budgetMs) s.budgetHeardAt = now;
+  const int want = s.picker->rung();
+  if (want == s.appliedRung || s.pendingRung >= 0) return;
+  if (s.loop.setOverrides(rungSwitches(s.ladder, size_t(want), s.budgetBase))) s.pendingRung = want;
+}
+
 static void stepLoop(WindowState& s, float dt) {
   flyHeldKeys(s, dt);
-  s.loop.finishBuild();  // a rebuild done off this thread: its model renders next
+  if (s.loop.finishBuild() &&
+      s.pendingRung >= 0)  // a rebuild done off this thread: its model renders next
+    s.appliedRung = s.pendingRung, s.pendingRung = -1;
   followWindowSize(s);
   const double now = glfwGetTime();
   s.compose.flickerShowsB = std::fmod(now, 1.0) >= 0.5;
@@ -221,7 +251,9 @@ static void stepLoop(WindowState& s, float dt) {
     s.loop.request();
   else
     s.loop.requestIfChanged();
-  if (std::optional<Frame> f = s.loop.poll()) takeFrame(s, std::move(*f));
+  std::optional<Frame> f = s.loop.poll();
+  holdBudget(s, f ? &*f : nullptr);
+  if (f) takeFrame(s, std::move(*f));
   if (s.options.loop.frames > 0 && s.framesShown >= s.options.loop.frames) {
     if (!s.options.loop.screenshot.empty()) s.pendingScreenshot = s.options.loop.screenshot;
     s.quit = true;
@@ -336,6 +368,20 @@ static void drawErrorOverImage(const WindowState& s) {
   dl->AddText(nullptr, 0.0f, at, colour, text.c_str(), nullptr, wrap);
 }
 
+// view --budget: the rung held, its frame time and its FLIP, at the image's bottom-left.
+static void drawBudget(const WindowState& s) {
+  if (!s.picker || !s.frame) return;
+  std::string text = budgetLine(s.options.budgetMs, s.ladder, s.appliedRung, s.frame->msA());
+  if (s.picker->resting()) text += "  (at rest: lossless)";
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+  const ImVec2 at(float(s.imageRect.x) + 8.0f,
+                  float(s.imageRect.y + s.imageRect.h) - size.y - 8.0f);
+  dl->AddRectFilled(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + size.x + 4, at.y + size.y + 4),
+                    IM_COL32(0, 0, 0, 200));
+  dl->AddText(at, IM_COL32(140, 230, 140, 255), text.c_str());
+}
+
 static void drawWindow(WindowState& s) {
   int fbW = 0, fbH = 0;
   glfwGetFramebufferSize(s.window, &fbW, &fbH);
@@ -353,6 +399,7 @@ static void drawWindow(WindowState& s) {
   ImGui::NewFrame();
   drawPanel(s);
   drawErrorOverImage(s);
+  drawBudget(s);
   ImGui::Render();
   ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
   glfwSwapBuffers(s.window);
@@ -440,6 +487,13 @@ int runWindow(FrameLoop& loop, const WindowOptions& options) {
   s.compose = options.loop.compose;
   installInput(s);
   loop.trackProgress(true);
+  if (options.budgetMs > 0) {  // the ladder measured and rung 0 applied before the first frame
+    s.ladder = measuredLadder(loop);
+    s.budgetBase = loop.model()->config;
+    s.picker.emplace(options.budgetMs, int(s.ladder.size()));
+    if (!loop.setOverrides(rungSwitches(s.ladder, 0, s.budgetBase)))
+      throw std::runtime_error(loop.error());
+  }
   loop.buildInBackground(true);
   loop.request();
   s.frame = loop.wait();  // the first frame before the window shows anything

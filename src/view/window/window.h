@@ -11,7 +11,8 @@ struct WindowOptions {
   LoopOptions loop;
   bool fullscreen = false;  // also resolution.fullscreen
   bool doloop = false;      // render continuously (also misc.doloop and --frames)
-  bool fixedSize = false;   // --width/--height given: the render keeps its size, scaled to the window
+  bool fixedSize = false;
+  double budgetMs = 0.0;  // view --budget: the rung of the quality ladder that holds it (0: off)   // --width/--height given: the render keeps its size, scaled to the window
 };
 
 // Runs until Esc, the close button or --frames. Throws std::runtime_error naming --headless when
