@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/table.h"
 #include "scene/settings.h"
 #include "view/window/state.h"
 
@@ -131,10 +132,12 @@ static bool settingWidget(const Setting& k, const std::string& current, std::str
 }
 
 static void settingRow(WindowState& s, const Setting& k) {
+  const Config& c = s.loop.model()->config;
+  std::string current = c.str(k.key);
+  if (current.empty() && k.key == "backend.name")
+    current = defaultBackend().name;  // none named: the default
   std::string value;
-  if (settingWidget(k, s.loop.model()->config.str(k.key), value) &&
-      s.loop.setOverride(k.key, value))
-    s.loop.request();
+  if (settingWidget(k, current, value) && s.loop.setOverride(k.key, value)) s.loop.request();
   tooltip(k);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <deque>
+#include <future>
 #include <optional>
 #include <string>
 
@@ -54,6 +55,12 @@ struct WindowState {
   Config budgetBase;  // the model's switches before any rung
   int appliedRung = 0, pendingRung = -1;
   double budgetHeardAt = 0;  // when the picker last heard a time
+  // At rest, the rung's error where the camera stopped: its last frame against the lossless one
+  // (FLIP on a thread of its own); -1 until measured, reset by moving.
+  std::optional<Frame> lastRungFrame;
+  std::optional<std::future<double>> restFlipJob;
+  double restFlip = -1.0;
+  int lastRungRung = 0;
   std::optional<Camera> lastStepCamera;
 };
 

@@ -6,11 +6,14 @@
 #include <imgui_impl_opengl2.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <stdexcept>
 #include <string>
 
+#include "metrics/image_metrics.h"
 #include "view/window/state.h"
 
 namespace tt::view {
@@ -210,6 +213,28 @@ static bool sameView(const Camera& a, const Camera& b) {
   return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
 }
 
+// The error of the rung held, measured where the camera stopped: when the lossless frame at rest
+// arrives at the camera of the rung's last frame, FLIP between them runs on its own thread.
+static void measureAtRest(WindowState& s, const Frame* fresh, bool moving) {
+  if (moving) s.restFlip = -1.0;
+  if (s.restFlipJob &&
+      s.restFlipJob->wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    s.restFlip = s.restFlipJob->get();
+    s.restFlipJob.reset();
+  }
+  if (!fresh) return;
+  if (s.appliedRung > 0) {
+    s.lastRungFrame = *fresh, s.lastRungRung = s.appliedRung;
+  } else if (s.picker->resting() && s.lastRungFrame && !s.restFlipJob && s.restFlip < 0 &&
+             sameView(fresh->camera, s.lastRungFrame->camera) &&
+             fresh->a.width() == s.lastRungFrame->a.width() &&
+             fresh->a.height() == s.lastRungFrame->a.height()) {
+    s.restFlipJob = std::async(
+        std::launch::async,
+        [lossless = fresh->a, rung = s.lastRungFrame->a] { return meanFlip(lossless, rung); });
+  }
+}
+
 // view --budget, each step: the picker hears of the new frame (its rung's, when its model is the
 // rung's) and of whether the camera moved; a rung it asks for is built in the background.
 static void holdBudget(WindowState& s, const Frame* fresh) {
@@ -229,6 +254,7 @@ static void holdBudget(WindowState& s, const Frame* fresh) {
     s.picker->frame(-1, 0.0, moving, now);
   }
   if (ofApplied || waited > 2 * s.options.budgetMs) s.budgetHeardAt = now;
+  measureAtRest(s, ofApplied ? fresh : nullptr, moving);
   const int want = s.picker->rung();
   if (want == s.appliedRung || s.pendingRung >= 0) return;
   if (s.loop.setOverrides(rungSwitches(s.ladder, size_t(want), s.budgetBase))) s.pendingRung = want;
@@ -372,7 +398,15 @@ static void drawErrorOverImage(const WindowState& s) {
 static void drawBudget(const WindowState& s) {
   if (!s.picker || !s.frame) return;
   std::string text = budgetLine(s.options.budgetMs, s.ladder, s.appliedRung, s.frame->msA());
-  if (s.picker->resting()) text += "  (at rest: lossless)";
+  if (s.picker->resting()) {
+    char at[120];
+    if (s.restFlip >= 0)
+      std::snprintf(at, sizeof at, "  (at rest: lossless; rung %d measured F%.3f here)",
+                    s.lastRungRung, s.restFlip);
+    else
+      std::snprintf(at, sizeof at, "  (at rest: lossless)");
+    text += at;
+  }
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   const ImVec2 size = ImGui::CalcTextSize(text.c_str());
   const ImVec2 at(float(s.imageRect.x) + 8.0f,
@@ -476,6 +510,13 @@ static void updateTitle(WindowState& s, double& lastTitle) {
 int runWindow(FrameLoop& loop, const WindowOptions& options) {
   const bool fullscreen = options.fullscreen || loop.model()->config.options().view.fullscreen;
   WindowState s(loop, options);
+  if (options.budgetMs > 0) {  // the ladder measured and rung 0 applied before the window opens
+    s.ladder = measuredLadder(loop);
+    s.budgetBase = loop.model()->config;
+    s.picker.emplace(options.budgetMs, int(s.ladder.size()));
+    if (!loop.setOverrides(rungSwitches(s.ladder, 0, s.budgetBase)))
+      throw std::runtime_error(loop.error());
+  }
   glfwSetErrorCallback(onGlfwError);
   if (!glfwInit())
     throw std::runtime_error("cannot open a window (" + glfwMessage +
@@ -487,13 +528,6 @@ int runWindow(FrameLoop& loop, const WindowOptions& options) {
   s.compose = options.loop.compose;
   installInput(s);
   loop.trackProgress(true);
-  if (options.budgetMs > 0) {  // the ladder measured and rung 0 applied before the first frame
-    s.ladder = measuredLadder(loop);
-    s.budgetBase = loop.model()->config;
-    s.picker.emplace(options.budgetMs, int(s.ladder.size()));
-    if (!loop.setOverrides(rungSwitches(s.ladder, 0, s.budgetBase)))
-      throw std::runtime_error(loop.error());
-  }
   loop.buildInBackground(true);
   loop.request();
   s.frame = loop.wait();  // the first frame before the window shows anything
