@@ -133,3 +133,15 @@ TEST(Seams, AMisspeltSettingDoesNotCompile) {
   EXPECT_TRUE(compiles("render.width"));
   EXPECT_FALSE(compiles("render.widht"));
 }
+
+// Issue 21: files stay small enough to read (no source file over 600 lines).
+TEST(Seams, NoSourceFileIsOver600Lines) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(TT_SOURCE_DIR) + "/src")) {
+    const std::string ext = e.path().extension().string();
+    if (!e.is_regular_file() || (ext != ".cpp" && ext != ".h" && ext != ".hpp")) continue;
+    std::ifstream in(e.path());
+    int lines = 0;
+    for (std::string line; std::getline(in, line);) ++lines;
+    EXPECT_LE(lines, 600) << e.path().string() << ": split it";
+  }
+}
