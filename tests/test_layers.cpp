@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "backends/table.h"
-
 #include "support.h"
 
 namespace {
@@ -28,7 +27,9 @@ int checkOneFile(const TempDir& dir, const std::string& file, const std::string&
 
 }  // namespace
 
-TEST(Layers, TheTreePasses) { EXPECT_EQ(runShell(kCheck + TT_SOURCE_DIR).code, 0); }
+TEST(Layers, TheTreePasses) {
+  EXPECT_EQ(runShell(kCheck + TT_SOURCE_DIR).code, 0);
+}
 
 TEST(Layers, UpwardIncludeFails) {
   TempDir dir("layers_up");
@@ -56,7 +57,10 @@ TEST(Layers, BenchMayNotIncludeEmbree) {
 
 TEST(Layers, DownwardIncludesPass) {
   TempDir dir("layers_down");
-  EXPECT_EQ(checkOneFile(dir, "bench/x.cpp", "#include \"render/renderer.h\"\n#include \"metrics/statistics.h\"\n#include \"backends/backend.h\""), 0);
+  EXPECT_EQ(checkOneFile(dir, "bench/x.cpp",
+                         "#include \"render/renderer.h\"\n#include "
+                         "\"metrics/statistics.h\"\n#include \"backends/backend.h\""),
+            0);
 }
 
 TEST(Layers, SiblingsAboveMetricsStayApart) {
@@ -79,13 +83,15 @@ struct Spelling {
 
 // Lines of src/ files outside `skip` (a folder of src) that match `re`, less those marked
 // `exempt`.
-std::vector<Spelling> grepSrc(const std::regex& re, const std::string& skip, const std::string& exempt) {
+std::vector<Spelling> grepSrc(const std::regex& re, const std::string& skip,
+                              const std::string& exempt) {
   std::vector<Spelling> out;
   const std::filesystem::path src = std::filesystem::path(TT_SOURCE_DIR) / "src";
   for (const auto& e : std::filesystem::recursive_directory_iterator(src)) {
     const std::string rel = std::filesystem::relative(e.path(), src).generic_string();
     const std::string ext = e.path().extension().string();
-    if (!e.is_regular_file() || (ext != ".cpp" && ext != ".h") || rel.rfind(skip + "/", 0) == 0) continue;
+    if (!e.is_regular_file() || (ext != ".cpp" && ext != ".h") || rel.rfind(skip + "/", 0) == 0)
+      continue;
     std::ifstream f(e.path());
     std::string line;
     for (int no = 1; std::getline(f, line); ++no)
@@ -105,7 +111,8 @@ std::string listed(const std::vector<Spelling>& found) {
 
 TEST(Seams, NoBackendIsNamedOutsideSrcBackends) {
   std::string names;
-  for (const tt::BackendEntry& e : tt::builtinBackends()) names += (names.empty() ? "" : "|") + e.name;
+  for (const tt::BackendEntry& e : tt::builtinBackends())
+    names += (names.empty() ? "" : "|") + e.name;
   const std::regex quoted("\"(" + names + ")\"");
   const auto found = grepSrc(quoted, "backends", "not a backend name");
   EXPECT_TRUE(found.empty()) << "backend names spelt outside src/backends:" << listed(found);
@@ -114,7 +121,8 @@ TEST(Seams, NoBackendIsNamedOutsideSrcBackends) {
 }
 
 TEST(Seams, NoSettingIsReadByItsKeyOutsideSrcScene) {
-  const std::regex read(R"(\.(flag|str|integer|number|choice|isDefault|set|origin)\(\s*"[a-z]+\.[a-z]+")");
+  const std::regex read(
+      R"(\.(flag|str|integer|number|choice|isDefault|set|origin)\(\s*"[a-z]+\.[a-z]+")");
   const auto found = grepSrc(read, "scene", "\x01");
   EXPECT_TRUE(found.empty()) << "string-literal key reads outside src/scene:" << listed(found);
   EXPECT_FALSE(grepSrc(read, "none", "\x01").empty());  // src/scene's own set("backend.name", ...)
@@ -123,20 +131,23 @@ TEST(Seams, NoSettingIsReadByItsKeyOutsideSrcScene) {
 // A misspelt setting is a build error: options are struct fields, not keys.
 TEST(Seams, AMisspeltSettingDoesNotCompile) {
   TempDir dir("seams_compile");
-  auto compiles = [&](const std::string& field) {
-    std::ofstream(dir / "t.cpp") << "#include \"scene/options.h\"\nint f(const tt::Options& o) { return o." << field
-                                 << "; }\n";
-    return runShell("c++ -std=c++20 -fsyntax-only -I" + std::string(TT_SOURCE_DIR) + "/src " + (dir / "t.cpp") +
-                    " 2>/dev/null")
-               .code == 0;
-  };
+  auto compiles =
+      [&](const std::string& field) {
+        std::ofstream(dir / "t.cpp")
+            << "#include \"scene/options.h\"\nint f(const tt::Options& o) { return o." << field
+            << "; }\n";
+        return runShell("c++ -std=c++20 -fsyntax-only -I" + std::string(TT_SOURCE_DIR) + "/src " +
+                        (dir / "t.cpp") + " 2>/dev/null")
+                   .code == 0;
+      };
   EXPECT_TRUE(compiles("render.width"));
   EXPECT_FALSE(compiles("render.widht"));
 }
 
 // Issue 21: files stay small enough to read (no source file over 600 lines).
 TEST(Seams, NoSourceFileIsOver600Lines) {
-  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(TT_SOURCE_DIR) + "/src")) {
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(std::string(TT_SOURCE_DIR) + "/src")) {
     const std::string ext = e.path().extension().string();
     if (!e.is_regular_file() || (ext != ".cpp" && ext != ".h" && ext != ".hpp")) continue;
     std::ifstream in(e.path());

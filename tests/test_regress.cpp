@@ -16,10 +16,10 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "junit_support.h"
 #include "metrics/image_metrics.h"
 #include "regress/regression.h"
 #include "regress/results.h"
-#include "junit_support.h"
 #include "support.h"
 
 namespace fs = std::filesystem;
@@ -63,8 +63,8 @@ regress::Case realCase(const std::string& name) {
 
 // Replaces the number in attribute `attr` (e.g. `x="`) of the `which`-th (from the end when
 // negative) occurrence of `element` with f(old).
-std::string editNumber(std::string xml, const std::string& element, int which, const std::string& attr,
-                       const std::function<double(double)>& f) {
+std::string editNumber(std::string xml, const std::string& element, int which,
+                       const std::string& attr, const std::function<double(double)>& f) {
   size_t at = 0;
   if (which < 0) {
     at = xml.size();
@@ -175,17 +175,20 @@ TEST(Regress, ManifestErrorsNameFileAndLine) {
     }
     return "(no error)";
   };
-  EXPECT_NE(message("# c\n\nok " + scene + " colour=red\n").find("/x/m.txt:3: unknown key 'colour'"),
-            std::string::npos);
-  EXPECT_NE(message("a " + scene + " shadow.cachng=1\n").find("/x/m.txt:1: unknown setting 'shadow.cachng'"),
+  EXPECT_NE(
+      message("# c\n\nok " + scene + " colour=red\n").find("/x/m.txt:3: unknown key 'colour'"),
+      std::string::npos);
+  EXPECT_NE(message("a " + scene + " shadow.cachng=1\n")
+                .find("/x/m.txt:1: unknown setting 'shadow.cachng'"),
             std::string::npos);
   EXPECT_NE(message("a " + scene + "\na " + scene + "\n").find("/x/m.txt:2: duplicate case 'a'"),
             std::string::npos);
   EXPECT_NE(message("a no_such.xml\n").find("/x/m.txt:1: no such file"), std::string::npos);
   EXPECT_NE(message("defaults backends=thesis,optix\n").find("/x/m.txt:1: unknown backend 'optix'"),
             std::string::npos);
-  EXPECT_NE(message("a " + scene + " fail=lots\n").find("/x/m.txt:1: fail needs a non-negative number"),
-            std::string::npos);
+  EXPECT_NE(
+      message("a " + scene + " fail=lots\n").find("/x/m.txt:1: fail needs a non-negative number"),
+      std::string::npos);
   EXPECT_NE(message("a\n").find("/x/m.txt:1: case 'a' needs an input file"), std::string::npos);
   EXPECT_NE(message("a/b " + scene + "\n").find("/x/m.txt:1: case name"), std::string::npos);
   // Defaults carry to later cases only; relative paths resolve against the manifest's folder.
@@ -204,7 +207,8 @@ TEST(Regress, ManifestErrorsNameFileAndLine) {
 // range of their own.
 TEST(Regress, ManifestSizesFollowTheRegistry) {
   const std::string scene = kSource + "/scenes/scene2.xml";
-  const regress::Manifest m = regress::parseManifestText("a " + scene + " width=16384 height=9000\n", "/x/m.txt");
+  const regress::Manifest m =
+      regress::parseManifestText("a " + scene + " width=16384 height=9000\n", "/x/m.txt");
   ASSERT_EQ(m.cases.size(), 1u);
   EXPECT_EQ(m.cases[0].width, 16384);
   EXPECT_EQ(m.cases[0].height, 9000);
@@ -212,7 +216,8 @@ TEST(Regress, ManifestSizesFollowTheRegistry) {
     regress::parseManifestText("a " + scene + " width=16385\n", "/x/m.txt");
     ADD_FAILURE() << "width=16385 taken";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("width must be a whole number in [1, 16384]"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("width must be a whole number in [1, 16384]"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -224,8 +229,8 @@ TEST(Regress, UnchangedRerenderPassesOnAnyThreadCount) {
     const Image ref = regress::readReference(c.reference);
     for (const std::string& backend : c.backends)
       for (int threads : {1, 2}) {
-        const regress::Comparison r =
-            regress::compareToReference(ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
+        const regress::Comparison r = regress::compareToReference(
+            ref, regress::renderCase(c, backend, {}, threads), c.thresholds);
         EXPECT_TRUE(r.pass) << c.name << " " << backend << " threads " << threads;
         // Exact on the backends that share the ray/sphere function; Embree's own sphere
         // (embree-native) has its own, looser case thresholds, and the truth-* cases compare
@@ -283,7 +288,8 @@ TEST(Regress, MovingAnySphereOneUnitFails) {
     c.input = writePerturbed(dir, scene, xml);
     const Image ref = regress::renderCase(c, "embree", {}, 0);
     int spheres = 0;
-    for (size_t at = xml.find("<sphere>"); at != std::string::npos; at = xml.find("<sphere>", at + 1))
+    for (size_t at = xml.find("<sphere>"); at != std::string::npos;
+         at = xml.find("<sphere>", at + 1))
       ++spheres;
     for (int i = 0; i < spheres; i += scene == 3 ? 4 : 1) {
       c.input = writePerturbed(dir, scene, moveSphere(xml, i));
@@ -325,7 +331,8 @@ TEST(Regress, ProjectManifestPassesWithOneLinePerCaseAndBackend) {
     }
   EXPECT_NE(r.out.find("PSNR"), std::string::npos);
   EXPECT_NE(r.out.find(" ms"), std::string::npos);
-  const Result one = run("regress --manifest reference/manifest.txt --filter scene2 --backend embree", kSource);
+  const Result one =
+      run("regress --manifest reference/manifest.txt --filter scene2 --backend embree", kSource);
   EXPECT_EQ(one.code, 0) << one.out;
   EXPECT_EQ(one.out.find("scene1"), std::string::npos) << one.out;
   EXPECT_EQ(one.out.find("thesis "), std::string::npos) << one.out;
@@ -346,8 +353,10 @@ TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
   TempDir dir("report");
   fs::create_directories(dir / "ref");
   const std::string xml = readText(kSource + "/scenes/scene1.xml");
-  const std::string same = "same " + kSource + "/scenes/scene2_config.xml shadow.use=1 reflection.depth=1\n";
-  const std::string moved = "moved " + (dir / "scene1_config.xml") + " shadow.use=1 reflection.depth=1\n";
+  const std::string same =
+      "same " + kSource + "/scenes/scene2_config.xml shadow.use=1 reflection.depth=1\n";
+  const std::string moved =
+      "moved " + (dir / "scene1_config.xml") + " shadow.use=1 reflection.depth=1\n";
   writePerturbed(dir, 1, xml);  // references of the unchanged scenes, made by --update
   writeText(dir / "ref/manifest.txt", same + moved);
   ASSERT_EQ(run("regress --manifest ref/manifest.txt --update", dir.str()).code, 0);
@@ -363,7 +372,8 @@ TEST(Regress, PerturbedSceneFailsAndTheReportShowsItFirst) {
   ASSERT_NE(fail, std::string::npos);
   ASSERT_NE(pass, std::string::npos);
   EXPECT_LT(fail, pass) << "failing cases come first";
-  EXPECT_NE(page.find("regress --manifest ref/manifest.txt --filter moved --update"), std::string::npos);
+  EXPECT_NE(page.find("regress --manifest ref/manifest.txt --filter moved --update"),
+            std::string::npos);
   for (const char* img : {"img/0_moved_thesis_new.png", "img/0_moved_thesis_ref.png",
                           "img/0_moved_thesis_diff.png", "img/0_moved_thesis_flip.png"}) {
     EXPECT_NE(page.find(img), std::string::npos) << img;
@@ -400,12 +410,17 @@ TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
   TempDir dir("update");
   const std::string s1 = kSource + "/scenes/scene1_config.xml";
   const std::string s2 = kSource + "/scenes/scene2_config.xml";
-  writeText(dir / "manifest.txt", "same " + s2 + " shadow.use=1 reflection.depth=1\nother " + s1 + "\n");
+  writeText(dir / "manifest.txt",
+            "same " + s2 + " shadow.use=1 reflection.depth=1\nother " + s1 + "\n");
   ASSERT_EQ(run("regress --manifest " + (dir / "manifest.txt") + " --update").code, 0);
   fs::rename(dir / "other.png", dir / "stale.png");  // same size, wrong image
-  writeText(dir / "manifest.txt", "same " + s2 + " shadow.use=1 reflection.depth=1\n"
-                                  "stale " + s2 + " shadow.use=1 reflection.depth=1\n"
-                                  "fresh " + s2 + " shadow.use=1 reflection.depth=1\n");
+  writeText(dir / "manifest.txt", "same " + s2 +
+                                      " shadow.use=1 reflection.depth=1\n"
+                                      "stale " +
+                                      s2 +
+                                      " shadow.use=1 reflection.depth=1\n"
+                                      "fresh " +
+                                      s2 + " shadow.use=1 reflection.depth=1\n");
   const auto sameTime = fs::last_write_time(dir / "same.png");
   const std::string sameBytes = readText(dir / "same.png");
   const std::string m = "regress --manifest " + (dir / "manifest.txt");
@@ -423,7 +438,8 @@ TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
   EXPECT_NE(up.out.find("2 references updated"), std::string::npos) << up.out;
   EXPECT_EQ(fs::last_write_time(dir / "same.png"), sameTime);
   EXPECT_EQ(readText(dir / "same.png"), sameBytes);
-  EXPECT_EQ(readText(dir / "stale.png"), sameBytes) << "the stale reference now holds the real image";
+  EXPECT_EQ(readText(dir / "stale.png"), sameBytes)
+      << "the stale reference now holds the real image";
 
   const Result after = run(m + " --update");
   EXPECT_EQ(after.code, 0) << after.out;
@@ -434,10 +450,16 @@ TEST(Regress, UpdateRewritesOnlyFailingAndNewReferences) {
 TEST(Regress, SharedReferenceCatchesALossySwitchAndUpdateNeverRewritesIt) {
   TempDir d("shared");
   const std::string scene = kSource + "/scenes/scene2.xml";
-  writeText(d / "manifest.txt", "defaults width=64 height=48 backends=thesis\n"
-                                "base " + scene + "\n"
-                                "same " + scene + " image=base primary.precompute=1\n"
-                                "lossy " + scene + " image=base shadow.skipnext=1\n");
+  writeText(d / "manifest.txt",
+            "defaults width=64 height=48 backends=thesis\n"
+            "base " +
+                scene +
+                "\n"
+                "same " +
+                scene +
+                " image=base primary.precompute=1\n"
+                "lossy " +
+                scene + " image=base shadow.skipnext=1\n");
   const std::string manifest = d / "manifest.txt";
   ASSERT_EQ(run("regress --manifest " + manifest + " --filter base --update").code, 0);
   const auto written = fs::last_write_time(d / "base.png");
@@ -468,7 +490,8 @@ TEST(Regress, ReportEscapesBothQuoteKinds) {
   regress::Options o;
   o.manifest = "m'anifest.txt";
   const std::string html = readText(regress::writeReport(dir.str(), s, o));
-  EXPECT_NE(html.find("it&#39;s &lt;b&gt;&quot;bad&quot;&lt;/b&gt; &amp; worse"), std::string::npos) << html;
+  EXPECT_NE(html.find("it&#39;s &lt;b&gt;&quot;bad&quot;&lt;/b&gt; &amp; worse"), std::string::npos)
+      << html;
   EXPECT_NE(html.find("m&#39;anifest.txt"), std::string::npos);
   EXPECT_EQ(html.find("it's"), std::string::npos);
 }

@@ -29,11 +29,16 @@ Timing timingOf(std::vector<double> ms, double buildMs) {
 
 const char* fitName(Fit fit) {
   switch (fit) {
-    case Fit::Lossless: return "lossless";
-    case Fit::Lossy: return "lossy";
-    case Fit::NoFit: return "does not fit";
-    case Fit::Skipped: return "skipped";
-    case Fit::NotMeasured: return "not measured";
+    case Fit::Lossless:
+      return "lossless";
+    case Fit::Lossy:
+      return "lossy";
+    case Fit::NoFit:
+      return "does not fit";
+    case Fit::Skipped:
+      return "skipped";
+    case Fit::NotMeasured:
+      return "not measured";
   }
   return "?";
 }
@@ -46,7 +51,8 @@ static bool straddles(const Timing& t, double budgetMs) {
   return std::isfinite(t.minMs) && t.ms.size() > 1 && t.minMs <= budgetMs && t.maxMs > budgetMs;
 }
 
-static Answer answer(double budgetMs, Fit fit, const Rung& rung, const Timing& timing, std::string note) {
+static Answer answer(double budgetMs, Fit fit, const Rung& rung, const Timing& timing,
+                     std::string note) {
   Answer a;
   a.budgetMs = budgetMs;
   a.fit = fit;
@@ -54,7 +60,8 @@ static Answer answer(double budgetMs, Fit fit, const Rung& rung, const Timing& t
   a.timing = timing;
   a.straddles = straddles(timing, budgetMs);
   a.note = std::move(note);
-  if (a.straddles) a.note += std::string(a.note.empty() ? "" : "; ") + "min..max spread straddles the budget";
+  if (a.straddles)
+    a.note += std::string(a.note.empty() ? "" : "; ") + "min..max spread straddles the budget";
   return a;
 }
 
@@ -68,13 +75,15 @@ std::string msText(double ms) {
 static int fastest(const std::vector<Timing>& t) {
   int best = -1;
   for (size_t i = 0; i < t.size(); ++i)
-    if (std::isfinite(t[i].medianMs) && (best < 0 || t[i].medianMs < t[size_t(best)].medianMs)) best = int(i);
+    if (std::isfinite(t[i].medianMs) && (best < 0 || t[i].medianMs < t[size_t(best)].medianMs))
+      best = int(i);
   return best;
 }
 
 Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, double budgetMs,
                   const MeasureFn& measure) {
-  if (lossless.empty()) return answer(budgetMs, Fit::NotMeasured, Rung{}, Timing{}, "no lossless candidate");
+  if (lossless.empty())
+    return answer(budgetMs, Fit::NotMeasured, Rung{}, Timing{}, "no lossless candidate");
   const std::vector<Timing> t = measure(lossless);
   const int best = fastest(t);
   if (best < 0) {
@@ -82,11 +91,13 @@ Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, dou
     return answer(budgetMs, Fit::Skipped, lossless.front(), t.front(), why);
   }
   const Rung& base = lossless[size_t(best)];
-  if (fits(t[size_t(best)], budgetMs)) return answer(budgetMs, Fit::Lossless, base, t[size_t(best)], "");
+  if (fits(t[size_t(best)], budgetMs))
+    return answer(budgetMs, Fit::Lossless, base, t[size_t(best)], "");
   const std::vector<Rung> rungs = ladder(base);
   if (rungs.empty()) return answer(budgetMs, Fit::NoFit, base, t[size_t(best)], "no lossy rung");
   // The cheapest rung first: when even it does not fit, nothing on the ladder is worth timing.
-  const auto flagged = std::find_if(rungs.begin(), rungs.end(), [](const Rung& r) { return r.probeFirst; });
+  const auto flagged =
+      std::find_if(rungs.begin(), rungs.end(), [](const Rung& r) { return r.probeFirst; });
   const Rung& cheapest = flagged != rungs.end() ? *flagged : rungs.back();
   const Timing lossiest = measure({cheapest}).front();
   if (!fits(lossiest, budgetMs))
@@ -97,9 +108,9 @@ Answer searchCell(const std::vector<Rung>& lossless, const LadderFn& ladder, dou
     const Timing rt = measure({r}).front();
     if (fits(rt, budgetMs)) return answer(budgetMs, Fit::Lossy, r, rt, "");
   }
-  return answer(budgetMs, Fit::Lossy, cheapest, lossiest, "");  // not reached: the cheapest one fits
+  return answer(budgetMs, Fit::Lossy, cheapest, lossiest,
+                "");  // not reached: the cheapest one fits
 }
-
 
 double predictMs(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
   const size_t n = std::min(xs.size(), ys.size());
@@ -159,11 +170,15 @@ std::vector<int> parseSpheres(const std::string& text) {
 // ---- the verb --------------------------------------------------------------------------------
 
 const char* budgetHelp() {
-  return "  --budget MS[,MS]   frame budget(s) in ms (16.7 = 60 fps, 33.3 = 30 fps): per scene, resolution\n"
-         "                     and backend the fastest lossless preset that fits, else the first lossy\n"
+  return "  --budget MS[,MS]   frame budget(s) in ms (16.7 = 60 fps, 33.3 = 30 fps): per scene, "
+         "resolution\n"
+         "                     and backend the fastest lossless preset that fits, else the first "
+         "lossy\n"
          "                     setting (ordered by FLIP against the thesis/none image) that fits\n"
-         "  --resolutions L    with --budget: WxH list (default 320x240,640x480,1280x720,1920x1080)\n"
-         "  --spheres L        with --budget: generated scenes (default 10,...,1000000); the thesis\n"
+         "  --resolutions L    with --budget: WxH list (default "
+         "320x240,640x480,1280x720,1920x1080)\n"
+         "  --spheres L        with --budget: generated scenes (default 10,...,1000000); the "
+         "thesis\n"
          "                     scenes 1-3 (or the SCENES given) are measured too\n"
          "  --max-minutes M    with --budget: stop after M minutes and write what was measured\n";
 }

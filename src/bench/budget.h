@@ -33,7 +33,8 @@ struct Timing {
   std::vector<double> ms;  // timed frames (a pruned configuration: its one probe frame)
   double medianMs = kUnmeasured, minMs = kUnmeasured, maxMs = kUnmeasured, buildMs = 0.0;
   double predictedMs = kUnmeasured;  // set when skipped on a prediction
-  std::string skipped;  // non-empty: not timed in full, and why (predicted or probed far over budget)
+  std::string
+      skipped;  // non-empty: not timed in full, and why (predicted or probed far over budget)
 };
 Timing timingOf(std::vector<double> ms, double buildMs);  // median/min/max of the frames
 
@@ -43,9 +44,9 @@ const char* fitName(Fit fit);
 struct Answer {
   double budgetMs = 0.0;
   Fit fit = Fit::NotMeasured;
-  Rung rung;                  // the configuration that fits (NoFit: the lossiest one measured)
-  Timing timing;              // its timing
-  bool straddles = false;     // its min..max spread contains the budget
+  Rung rung;               // the configuration that fits (NoFit: the lossiest one measured)
+  Timing timing;           // its timing
+  bool straddles = false;  // its min..max spread contains the budget
   std::string note;
 };
 
@@ -84,15 +85,16 @@ struct BudgetOptions {
   std::vector<int> spheres{10, 100, 1000, 10000, 100000, 1000000};
   std::vector<std::string> thesisScenes;  // config files of the thesis scenes (may be empty)
   std::vector<std::string> backends = defaultPair();
-  std::vector<std::string> sets;          // --set/--threads ... applied to every cell
+  std::vector<std::string> sets;  // --set/--threads ... applied to every cell
   int runs = 5, warmup = 1, lights = 3;
   uint64_t seed = 1;
   double maxMinutes = 0.0;  // 0: no limit
-  double farFactor = 3.0;   // "far over budget": predicted or probed above farFactor x the largest budget
+  double farFactor =
+      3.0;  // "far over budget": predicted or probed above farFactor x the largest budget
   double maxBuildMs = 60000.0;  // skip a cell whose backend build is predicted longer
   bool flip = true;
-  std::string command;      // the command line, for the report
-  util::Shard shard;        // --shard K/N: the scenes (thesis scenes, then spheres) K-1 mod N
+  std::string command;  // the command line, for the report
+  util::Shard shard;    // --shard K/N: the scenes (thesis scenes, then spheres) K-1 mod N
 };
 
 // The lossy rungs' error, measured once per (scene, resolution) on the reference backend.
@@ -114,8 +116,9 @@ struct CellResult {
   std::string backend;
   std::vector<Measured> measured;  // every configuration timed (or pruned) in the cell
   std::vector<Answer> answers;     // one per budget
-  int64_t losslessPixelsOver = -1; // the lossless choice's first frame against the reference, -1: not checked
-  double seconds = 0.0;            // the cell's wall time, its error measurement included (the ETA's data)
+  int64_t losslessPixelsOver =
+      -1;                // the lossless choice's first frame against the reference, -1: not checked
+  double seconds = 0.0;  // the cell's wall time, its error measurement included (the ETA's data)
 };
 
 // The thesis's Tab C.1 rows rerun today at 320x240.
@@ -152,7 +155,7 @@ struct BudgetRun {
   std::vector<std::string> allScenes;  // every scene's label before --shard, in measuring order
   std::vector<BudgetShard> shards;     // a merged run: each shard's machine (else empty)
   Machine machine;
-  std::string reference;  // how the reference image was made
+  std::string reference;     // how the reference image was made
   std::vector<Rung> ladder;  // the lossy rungs, unordered
   std::vector<ErrorSet> errors;
   std::vector<CellResult> cells;
@@ -183,7 +186,7 @@ std::string budgetJson(const BudgetRun& run);
 BudgetRun budgetFromJson(const std::string& text, const std::string& where);
 // The scene labels of `o` in measuring order (thesis scenes "scene1", then "N=10", ...).
 std::vector<std::string> budgetSceneLabels(const BudgetOptions& o);
-void writeBudgetJson(const BudgetRun& run, const std::string& path);  // atomically
+void writeBudgetJson(const BudgetRun& run, const std::string& path);   // atomically
 void writeBudgetReport(const BudgetRun& run, const std::string& dir);  // DIR/index.html, atomically
 
 // ---- the verb --------------------------------------------------------------------------------

@@ -153,7 +153,8 @@ BudgetRun mergeBudgetShards(const std::vector<std::pair<std::string, std::string
   for (const auto& [file, text] : files) {
     runs.emplace_back(file, budgetFromJson(text, file));
     if (files.size() == 1 && runs.back().second.options.shard.whole())
-      return runs.back().second;  // one whole run (merged before, or never sharded): read back as is
+      return runs.back()
+          .second;  // one whole run (merged before, or never sharded): read back as is
     if (!runs.back().second.shards.empty())
       throw InputError(file + ": already a merged result; merge the shards' own files");
     shards.emplace_back(file, runs.back().second.options.shard);

@@ -12,7 +12,8 @@ struct WindowOptions {
   bool fullscreen = false;  // also resolution.fullscreen
   bool doloop = false;      // render continuously (also misc.doloop and --frames)
   bool fixedSize = false;
-  double budgetMs = 0.0;  // view --budget: the rung of the quality ladder that holds it (0: off)   // --width/--height given: the render keeps its size, scaled to the window
+  double budgetMs = 0.0;  // view --budget: the rung of the quality ladder that holds it (0: off) //
+                          // --width/--height given: the render keeps its size, scaled to the window
 };
 
 // Runs until Esc, the close button or --frames. Throws std::runtime_error naming --headless when
