@@ -64,10 +64,8 @@ struct Context {
   void tick() {
     ++frames;
     if (!progress || !progress->reportLeft) return;
-    const size_t at = std::min(size_t(cellsDone), order.size());
-    const std::vector<CellCost> rest(order.begin() + long(at), order.end());
     progress->reportLeft(label, cellsDone, cellsTotal, elapsed(),
-                         cost.left(rest, elapsed() - cellStartS));
+                         cost.left(order, size_t(cellsDone), elapsed() - cellStartS));
   }
 };
 

@@ -32,11 +32,11 @@ double CostModel::predict(const CellCost& cell) const {
   return 1.0;
 }
 
-double CostModel::left(const std::vector<CellCost>& toRun, double spentOnFirst) const {
+double CostModel::left(const std::vector<CellCost>& cells, size_t from, double spentOnFirst) const {
   double s = 0.0;
-  for (size_t i = 0; i < toRun.size(); ++i) {
-    const double p = predict(toRun[i]);
-    s += i == 0 ? std::max(0.0, p - spentOnFirst) : p;
+  for (size_t i = from; i < cells.size(); ++i) {
+    const double p = predict(cells[i]);
+    s += i == from ? std::max(0.0, p - spentOnFirst) : p;
   }
   return s;
 }

@@ -26,7 +26,11 @@ class CostModel {
   // Seconds `cell` is expected to take; 1 s before anything was measured.
   double predict(const CellCost& cell) const;
   // Seconds left: the cells to run predicted, less what the one running has spent already.
-  double left(const std::vector<CellCost>& toRun, double spentOnFirst) const;
+  double left(const std::vector<CellCost>& toRun, double spentOnFirst) const {
+    return left(toRun, 0, spentOnFirst);
+  }
+  // The same for cells[from..] (the driver's whole order, no copy).
+  double left(const std::vector<CellCost>& cells, size_t from, double spentOnFirst) const;
 
  private:
   struct Done {

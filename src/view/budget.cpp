@@ -89,10 +89,6 @@ std::string budgetLine(double budgetMs, const std::vector<Rung>& ladder, int run
   return line;
 }
 
-static bool sameView(const Camera& a, const Camera& b) {
-  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
-}
-
 std::vector<int> runBudgetHeadless(FrameLoop& loop, double budgetMs, int frames,
                                    const CameraPath& path) {
   const std::vector<Rung> ladder = measuredLadder(loop);
@@ -113,7 +109,7 @@ std::vector<int> runBudgetHeadless(FrameLoop& loop, double budgetMs, int frames,
     if (!f) throw std::runtime_error("view --budget: a frame did not finish");
     rungs.push_back(applied);
     clock += f->msA() / 1000.0;
-    picker.frame(applied, f->msA(), i > 0 && !sameView(cam, last), clock);
+    picker.frame(applied, f->msA(), i > 0 && !sameCamera(cam, last), clock);
     last = cam;
     std::printf("frame %d: %s\n", i, budgetLine(budgetMs, ladder, applied, f->msA()).c_str());
   }

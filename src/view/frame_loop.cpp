@@ -123,7 +123,7 @@ void RenderWorker::run() {
   }
 }
 
-static bool sameCamera(const Camera& a, const Camera& b) {
+bool sameCamera(const Camera& a, const Camera& b) {
   return a.eye == b.eye && a.target == b.target && a.up == b.up && a.nearPlane == b.nearPlane &&
          a.farPlane == b.farPlane && a.fovDegrees == b.fovDegrees;
 }

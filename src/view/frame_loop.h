@@ -73,6 +73,9 @@ class RenderWorker {
   std::thread thread_;
 };
 
+// The same camera: eye, target, up, planes and field of view (the frame loop's test for "moved").
+bool sameCamera(const Camera& a, const Camera& b);
+
 class FrameLoop {
  public:
   explicit FrameLoop(ModelSpec spec);  // throws on a bad first load

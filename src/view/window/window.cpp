@@ -209,10 +209,6 @@ static void takeFrame(WindowState& s, Frame f) {
 
 static void followWindowSize(WindowState& s);
 
-static bool sameView(const Camera& a, const Camera& b) {
-  return a.eye == b.eye && a.target == b.target && a.up == b.up && a.fovDegrees == b.fovDegrees;
-}
-
 // The error of the rung held, measured where the camera stopped: when the lossless frame at rest
 // arrives at the camera of the rung's last frame, FLIP between them runs on its own thread.
 static void measureAtRest(WindowState& s, const Frame* fresh, bool moving) {
@@ -226,7 +222,7 @@ static void measureAtRest(WindowState& s, const Frame* fresh, bool moving) {
   if (s.appliedRung > 0) {
     s.lastRungFrame = *fresh, s.lastRungRung = s.appliedRung;
   } else if (s.picker->resting() && s.lastRungFrame && !s.restFlipJob && s.restFlip < 0 &&
-             sameView(fresh->camera, s.lastRungFrame->camera) &&
+             sameCamera(fresh->camera, s.lastRungFrame->camera) &&
              fresh->a.width() == s.lastRungFrame->a.width() &&
              fresh->a.height() == s.lastRungFrame->a.height()) {
     s.restFlipJob = std::async(
@@ -240,7 +236,7 @@ static void measureAtRest(WindowState& s, const Frame* fresh, bool moving) {
 static void holdBudget(WindowState& s, const Frame* fresh) {
   if (!s.picker) return;
   const Camera& cam = s.loop.controller().camera();
-  const bool moving = s.lastStepCamera && !sameView(cam, *s.lastStepCamera);
+  const bool moving = s.lastStepCamera && !sameCamera(cam, *s.lastStepCamera);
   s.lastStepCamera = cam;
   const bool ofApplied = fresh && s.pendingRung < 0 && fresh->model == s.loop.model();
   const double now = glfwGetTime(), waited = (now - std::max(s.lastFrameAt, s.budgetHeardAt)) * 1e3;
