@@ -373,34 +373,58 @@ TEST(BudgetOutput, TheAnswerSaysPerResolutionWhatFitsOnTheBestBackend) {
   EXPECT_NE(tablesOf(run).find("640x480: N=10 lossless."), std::string::npos) << tablesOf(run);
 }
 
+namespace {
+CellSpent took(double seconds, int builds = 0, double buildSeconds = 0.0) {
+  return {seconds, builds, buildSeconds};
+}
+}  // namespace
+
 TEST(BudgetEta, EachCellCostsTheMeanOfItsResolutionOnItsBackend) {
   CostModel m;
   const int64_t small = 320 * 240, big = 1280 * 720;
   EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, small}), 1.0);  // nothing measured yet
-  m.measured({"thesis", 37, small}, 3.0);
-  m.measured({"thesis", 10, small}, 5.0);
-  EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0, 1e-9) << "the mean, whatever N";
+  m.measured({"thesis", 37, small}, took(3.0));
+  m.measured({"thesis", 10, small}, took(5.0));
+  EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0, 1e-9)
+      << "no builds: the mean, whatever N";
   EXPECT_NEAR(m.predict({"embree", 100, small}), 4.0, 1e-9)
       << "its backend not run yet: any backend's";
-  m.measured({"embree", 100, small}, 1.0);
+  m.measured({"embree", 100, small}, took(1.0));
   EXPECT_NEAR(m.predict({"embree", 100, small}), 1.0, 1e-9);
   EXPECT_NEAR(m.predict({"thesis", 10, big}), 4.0 * 12, 1e-9)
       << "a new resolution scales by pixels";
   EXPECT_NEAR(m.predict({"embree", 10, big}), 1.0 * 12, 1e-9);
   EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, big, true}), 0.0) << "a cell the driver will skip";
-  m.measured({"thesis", 10, small, true}, 0.001);  // a skipped cell teaches nothing
+  m.measured({"thesis", 10, small, true}, took(0.001));  // a skipped cell teaches nothing
   EXPECT_NEAR(m.predict({"thesis", 10, small}), 4.0, 1e-9);
   EXPECT_NEAR(m.left({{"thesis", 5, small}, {"embree", 5, small}}, 3.0), 1.0 + 1.0, 1e-9);
   EXPECT_NEAR(m.left({{"thesis", 5, small}}, 9.0), 0.0, 1e-9)
       << "a cell over its prediction: 0 left";
 }
 
+TEST(BudgetEta, BuildsGrowWithSpheresFromTheLargestSceneBuilt) {
+  CostModel m;
+  const int64_t small = 320 * 240, big = 1280 * 720;
+  m.measured({"thesis", 1000, small}, took(4.0, 10, 0.005));  // 0.5 ms a build: overhead
+  EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0 - 0.005, 1e-9)
+      << "builds under 1 ms are not scaled up";
+  m.measured({"thesis", 10000, small}, took(4.0, 10, 0.05));  // 5 ms a build
+  m.measured({"thesis", 10000, big}, took(20.0, 2, 0.01));
+  const double frames = (3.995 + 3.95) / 2;
+  EXPECT_NEAR(m.predict({"thesis", 100000, small}), frames + 10 * 0.05, 1e-9)
+      << "as many builds as the last cell at its resolution, each 10x the 1e4 one";
+  EXPECT_NEAR(m.predict({"thesis", 100000, big}), 19.99 + 2 * 0.05, 1e-9);
+  EXPECT_NEAR(m.predict({"thesis", 5000, small}), frames + 10 * 0.005, 1e-9) << "never scaled down";
+  EXPECT_NEAR(m.predict({"embree", 100000, small}), frames, 1e-9)
+      << "another backend's builds say nothing about this one's";
+}
+
 // The estimate replayed on a real sweep (README's, committed): at every cell boundary from a tenth
 // of the run on, the time left predicted from the cells before is within 30% of the time the run
-// really took from there, until its last fifth; in the last fifth (here the 1e6-sphere cells,
-// whose BVH builds the mean of a resolution does not foresee) within 50%, until its last tenth.
+// really took from there, until its last tenth (where a few seconds' error is a large fraction).
 // Before the first cell the run measured the thesis's Tab C.1 rows, which count as done. (The
-// frames-counted estimate this replaced was off by 4x; counted in cells it is off by 78% here.)
+// frames-counted estimate this replaced was off by 4x; counted in cells it is off by 78% here;
+// the mean per resolution without the builds term by 45%, on the 1e6-sphere cells.)
 TEST(BudgetEta, WithinThirtyPercentOfTheTruthOnTheCommittedSweep) {
   const std::string path = std::getenv("TT_BUDGET_JSON")
                                ? std::getenv("TT_BUDGET_JSON")
@@ -424,20 +448,19 @@ TEST(BudgetEta, WithinThirtyPercentOfTheTruthOnTheCommittedSweep) {
     if (elapsed >= 0.1 * run.seconds && truth >= 0.1 * run.seconds) {
       const std::vector<CellCost> rest(order.begin() + long(i), order.end());
       const double error = model.left(rest, 0.0) / truth - 1.0;
-      const bool tail = truth < 0.2 * run.seconds;
-      if (!tail) worst = std::max(worst, std::abs(error));
+      worst = std::max(worst, std::abs(error));
       ++checked;
-      EXPECT_LE(std::abs(error), tail ? 0.5 : 0.3)
+      EXPECT_LE(std::abs(error), 0.3)
           << "at cell " << i << " (" << run.cells[i].scene << " " << run.cells[i].resolution.label()
           << " " << run.cells[i].backend << "), " << elapsed << " s of " << run.seconds
           << " s: predicted " << model.left(rest, 0.0) << " s left, truth " << truth << " s";
     }
-    model.measured(order[i], run.cells[i].seconds);
+    model.measured(order[i], spentOf(run.cells[i]));
     elapsed += run.cells[i].seconds;
   }
   EXPECT_GT(checked, 5);
-  std::printf("ETA replay on %s: %d checkpoints, worst error %.0f%% before the last fifth\n",
-              path.c_str(), checked, 100 * worst);
+  std::printf("ETA replay on %s: %d checkpoints, worst error %.0f%%\n", path.c_str(), checked,
+              100 * worst);
 }
 
 // ---- shards (issue 23): bench --budget --shard K/N, joined by twintrace merge ------------------

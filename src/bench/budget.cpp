@@ -210,4 +210,12 @@ int runBudgetCommand(const BudgetRequest& q) {
   return 0;
 }
 
+CellSpent spentOf(const CellResult& cell) {
+  CellSpent s;
+  s.seconds = cell.seconds;
+  for (const Measured& m : cell.measured)
+    if (m.timing.buildMs > 0) ++s.builds, s.buildSeconds += m.timing.buildMs / 1000.0;
+  return s;
+}
+
 }  // namespace tt::bench

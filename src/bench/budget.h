@@ -19,6 +19,7 @@
 
 #include "backends/table.h"
 #include "bench/bench.h"
+#include "bench/eta.h"
 #include "metrics/image_metrics.h"
 #include "scene/ladder.h"
 
@@ -120,6 +121,8 @@ struct CellResult {
       -1;                // the lossless choice's first frame against the reference, -1: not checked
   double seconds = 0.0;  // the cell's wall time, its error measurement included (the ETA's data)
 };
+
+CellSpent spentOf(const CellResult& cell);  // its seconds and the pipeline builds its timings made
 
 // The thesis's Tab C.1 rows rerun today at 320x240.
 struct ThesisRow {

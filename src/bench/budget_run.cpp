@@ -530,7 +530,7 @@ void measureAll(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
             learnFromCell(ctx, sc, cell);
             ctx.order[size_t(ctx.cellsDone)].skipped =
                 !cell.answers.empty() && cell.answers[0].fit == Fit::Skipped;
-            ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], cell.seconds);
+            ctx.cost.measured(ctx.order[size_t(ctx.cellsDone)], spentOf(cell));
             markSkips(ctx, cases);
           } catch (const OutOfTime&) {
             stopped = true;

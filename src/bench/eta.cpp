@@ -6,8 +6,12 @@
 
 namespace tt::bench {
 
-void CostModel::measured(const CellCost& cell, double seconds) {
-  if (!cell.skipped) done_.push_back({cell, seconds});
+namespace {
+constexpr double kScalableBuildS = 1e-3;  // a build this long is work, not overhead
+}
+
+void CostModel::measured(const CellCost& cell, const CellSpent& spent) {
+  if (!cell.skipped) done_.push_back({cell, spent});
 }
 
 double CostModel::meanAt(int64_t pixels, const std::string& backend) const {
@@ -15,21 +19,41 @@ double CostModel::meanAt(int64_t pixels, const std::string& backend) const {
   int n = 0;
   for (const Done& d : done_)
     if (d.cell.pixels == pixels && (backend.empty() || d.cell.backend == backend))
-      sum += d.seconds, ++n;
+      sum += d.frameSeconds(), ++n;
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+double CostModel::framesOf(const CellCost& cell) const {
+  for (const std::string& b : {cell.backend, std::string()})
+    if (const double m = meanAt(cell.pixels, b); std::isfinite(m)) return std::max(0.0, m);
+  int64_t largest = 0;  // a resolution not measured yet: the largest one measured, by pixels
+  for (const Done& d : done_) largest = std::max(largest, d.cell.pixels);
+  for (const std::string& b : {cell.backend, std::string()})
+    if (const double m = meanAt(largest, b); std::isfinite(m))
+      return std::max(0.0, m) * double(cell.pixels) / double(largest);
+  return 1.0;
+}
+
+double CostModel::buildsOf(const CellCost& cell) const {
+  const Done* like = nullptr;     // the last cell at this resolution on this backend
+  const Done* largest = nullptr;  // this backend's largest scene with builds worth scaling
+  for (const Done& d : done_) {
+    if (d.cell.backend != cell.backend) continue;
+    if (d.cell.pixels == cell.pixels) like = &d;
+    const bool scalable =
+        d.spent.builds > 0 && d.spent.buildSeconds >= kScalableBuildS * d.spent.builds;
+    if (scalable && (!largest || d.cell.spheres >= largest->cell.spheres)) largest = &d;
+  }
+  if (!largest) return 0.0;
+  const int builds = like ? like->spent.builds : largest->spent.builds;
+  const double each = largest->spent.buildSeconds / largest->spent.builds;
+  return builds * each * std::max(1.0, double(cell.spheres) / largest->cell.spheres);
 }
 
 double CostModel::predict(const CellCost& cell) const {
   if (cell.skipped) return 0.0;
   if (done_.empty()) return 1.0;
-  for (const std::string& b : {cell.backend, std::string()})
-    if (const double m = meanAt(cell.pixels, b); std::isfinite(m)) return m;
-  int64_t largest = 0;  // a resolution not measured yet: the largest one measured, by pixels
-  for (const Done& d : done_) largest = std::max(largest, d.cell.pixels);
-  for (const std::string& b : {cell.backend, std::string()})
-    if (const double m = meanAt(largest, b); std::isfinite(m))
-      return m * double(cell.pixels) / double(largest);
-  return 1.0;
+  return framesOf(cell) + buildsOf(cell);
 }
 
 double CostModel::left(const std::vector<CellCost>& cells, size_t from, double spentOnFirst) const {

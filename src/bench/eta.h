@@ -1,10 +1,15 @@
 // bench --budget's estimate of the time left (issue 22). Counting frames was off by 4x. What a
-// cell costs, measured on the default sweep (reference/budget/budget.json): its resolution and
-// its place among the backends (the first one renders the truth and the lossy rungs' errors), and
-// hardly its sphere count, since the search stops timing whatever is far over budget. So a cell
-// still to run costs the mean of the cells measured at its resolution on its backend (any
-// backend's before its own ran; a resolution not yet measured: the largest one measured, scaled
-// by pixels), and one the driver will skip (predicted far over budget) costs nothing.
+// cell costs, measured on the default sweep (reference/budget/budget.json), is two parts:
+// - its frames: set by its resolution and its place among the backends (the first one renders
+//   the truth), and hardly by its sphere count, since the search stops timing whatever is far
+//   over budget. A cell still to run spends the mean of the cells measured at its resolution on
+//   its backend (any backend's before its own ran; a resolution not measured yet: the largest
+//   one measured, scaled by pixels);
+// - its pipeline builds, which grow with N (1e6 spheres: 0.3-1.3 s each, a third of the 1e6
+//   cells' time): as many as the last cell at its resolution on its backend made, each taking
+//   what its backend's largest scene took per build, scaled up by spheres. Builds under 1 ms are
+//   fixed overhead and say nothing about growth, so they are not scaled.
+// A cell the driver will skip (predicted far over budget) costs nothing.
 #pragma once
 
 #include <cstdint>
@@ -20,9 +25,15 @@ struct CellCost {
   bool skipped = false;  // the driver's prediction: it will not be measured
 };
 
+struct CellSpent {  // what a measured cell took
+  double seconds = 0.0;
+  int builds = 0;             // pipelines built
+  double buildSeconds = 0.0;  // their total
+};
+
 class CostModel {
  public:
-  void measured(const CellCost& cell, double seconds);
+  void measured(const CellCost& cell, const CellSpent& spent);
   // Seconds `cell` is expected to take; 1 s before anything was measured.
   double predict(const CellCost& cell) const;
   // Seconds left: the cells to run predicted, less what the one running has spent already.
@@ -35,9 +46,13 @@ class CostModel {
  private:
   struct Done {
     CellCost cell;
-    double seconds = 0.0;
+    CellSpent spent;
+    double frameSeconds() const { return spent.seconds - spent.buildSeconds; }
   };
-  // The mean seconds of the measured cells at `pixels` (of `backend` unless empty); NaN if none.
+  double framesOf(const CellCost& cell) const;
+  double buildsOf(const CellCost& cell) const;
+  // The mean frame seconds of the measured cells at `pixels` (of `backend` unless empty); NaN if
+  // none.
   double meanAt(int64_t pixels, const std::string& backend) const;
   std::vector<Done> done_;
 };
