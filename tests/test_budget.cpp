@@ -298,6 +298,30 @@ TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
   ASSERT_EQ(run.errors.size(), 2u);  // the ladder's error, once per (scene, resolution)
 }
 
+// A probe frame far over budget stops at the first tile past farFactor x the budget: a flat
+// `none` frame of many spheres that no smaller N predicted does not run to its end.
+TEST(BudgetRun, AProbeFrameStopsOnceFarOverBudget) {
+  BudgetOptions o;
+  o.budgetsMs = {1.0};  // far over: past 3 ms
+  o.resolutions = {{320, 240}};
+  o.spheres = {4000};  // flat: 76800 pixels x 4 rays x 4000 spheres; the truth through a BVH
+  o.backends = {"thesis"};
+  o.runs = 1;
+  o.warmup = 0;
+  o.flip = false;
+  const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
+  const BudgetRun run = runBudget(o, presets, nullptr);
+  ASSERT_EQ(run.cells.size(), 1u);
+  const CellResult& cell = run.cells[0];
+  const Measured* none = nullptr;
+  for (const Measured& m : cell.measured)
+    if (m.rung.name == "none") none = &m;
+  ASSERT_NE(none, nullptr) << "the first lossless candidate is probed";
+  EXPECT_EQ(none->timing.skipped.rfind("one frame stopped at ", 0), 0u) << none->timing.skipped;
+  EXPECT_GE(none->timing.medianMs, 3.0) << "it stopped past 3 ms, not before";
+  EXPECT_EQ(cell.answers[0].fit, Fit::NoFit);
+}
+
 TEST(BudgetRun, MaxMinutesStopsAndStillWritesItsPartialOutput) {
   const fs::path dir =
       fs::temp_directory_path() / ("tt_budget_partial_" + std::to_string(::getpid()));

@@ -1,6 +1,7 @@
 // The frame-budget driver (bench --budget): every scene, resolution and backend measured in turn,
 // what each measurement teaches about the next (predictions from smaller ones), and the run.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -75,14 +76,32 @@ std::string stopCause() {
                              : std::string("--max-minutes");
 }
 
-double frameMs(Context& ctx, const Pipeline& p, Image* keep) {
+// One frame's milliseconds. A signal stops the frame at its next tile. With `cutMs` > 0 the frame
+// also stops at the first tile that ends past cutMs (*cut is set, the image is not kept): a
+// probe need not finish to be far over budget (a flat `none` frame of 1e5 spheres took minutes
+// when no smaller N had predicted it).
+double frameMs(Context& ctx, const Pipeline& p, Image* keep, double cutMs = 0.0,
+               bool* cut = nullptr) {
   ctx.checkTime();
   RenderStats st;
   FrameControl control;
-  control.cancel = util::interruptFlag();  // a signal stops the frame at its next tile
-  Image img = p.render(&st, control);      // the scene's own camera, as before
-  ctx.checkTime();                         // before the frame, cut short by a signal, counts
-  if (keep && keep->width() == 0) *keep = std::move(img);
+  std::atomic<bool> stop{false};
+  const auto start = Clock::now();
+  if (cutMs > 0) {
+    control.cancel = &stop;
+    control.tileDone = [&](const Image&, int, int, int, int) {
+      if (util::interrupted() ||
+          std::chrono::duration<double, std::milli>(Clock::now() - start).count() > cutMs)
+        stop = true;
+    };
+  } else {
+    control.cancel = util::interruptFlag();
+  }
+  Image img = p.render(&st, control);  // the scene's own camera, as before
+  ctx.checkTime();                     // before the frame, cut short by a signal, counts
+  const bool stopped = stop.load();
+  if (cut) *cut = stopped;
+  if (keep && keep->width() == 0 && !stopped) *keep = std::move(img);
   ctx.tick();
   return st.seconds * 1e3;
 }
@@ -109,11 +128,13 @@ Batch measureConfigs(Context& ctx, const Scene& scene, const std::vector<Config>
   }
   for (size_t i = 0; i < n; ++i) {
     if (!live[i]) continue;
-    const double probe = frameMs(ctx, *live[i], &b.images[i]);
-    if (probe <= ctx.farMs()) continue;
+    bool cut = false;
+    const double probe = frameMs(ctx, *live[i], &b.images[i], ctx.farMs(), &cut);
+    if (probe <= ctx.farMs() && !cut) continue;
     b.timings[i] = timingOf({probe}, b.timings[i].buildMs);
     b.timings[i].skipped =
-        "one frame took " + msText(probe) + ", far over budget: not timed further";
+        cut ? "one frame stopped at " + msText(probe) + ", far over budget: not timed further"
+            : "one frame took " + msText(probe) + ", far over budget: not timed further";
     live[i].reset();
   }
   std::vector<std::vector<double>> ms(n);
@@ -287,7 +308,7 @@ class CellMeasurer {
   void remember(const Rung& r, const Timing& t, Image& img) {
     if (!std::isfinite(t.medianMs)) return;
     addToHistory(r, t.medianMs);
-    if (r.lossy || (bestImage_.width() > 0 && t.medianMs >= bestMs_)) return;
+    if (r.lossy || img.width() == 0 || (bestImage_.width() > 0 && t.medianMs >= bestMs_)) return;
     bestImage_ = std::move(img);
     bestMs_ = t.medianMs;
   }
