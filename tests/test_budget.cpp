@@ -403,25 +403,26 @@ CellSpent took(double seconds, int builds = 0, double buildSeconds = 0.0) {
 }
 }  // namespace
 
-TEST(BudgetEta, EachCellCostsTheMeanOfItsResolutionOnItsBackend) {
+TEST(BudgetEta, EachCellCostsItsResolutionOnItsBackendAtTheNearestN) {
   CostModel m;
   const int64_t small = 320 * 240, big = 1280 * 720;
   EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, small}), 1.0);  // nothing measured yet
   m.measured({"thesis", 37, small}, took(3.0));
   m.measured({"thesis", 10, small}, took(5.0));
-  EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0, 1e-9)
-      << "no builds: the mean, whatever N";
-  EXPECT_NEAR(m.predict({"embree", 100, small}), 4.0, 1e-9)
+  m.measured({"thesis", 10, small}, took(4.0));
+  EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 3.0, 1e-9) << "no builds: the nearest N's";
+  EXPECT_NEAR(m.predict({"thesis", 10, small}), 4.5, 1e-9) << "the mean of the cells at that N";
+  EXPECT_NEAR(m.predict({"embree", 100, small}), 3.0, 1e-9)
       << "its backend not run yet: any backend's";
   m.measured({"embree", 100, small}, took(1.0));
   EXPECT_NEAR(m.predict({"embree", 100, small}), 1.0, 1e-9);
-  EXPECT_NEAR(m.predict({"thesis", 10, big}), 4.0 * 12, 1e-9)
+  EXPECT_NEAR(m.predict({"thesis", 10, big}), 4.5 * 12, 1e-9)
       << "a new resolution scales by pixels";
   EXPECT_NEAR(m.predict({"embree", 10, big}), 1.0 * 12, 1e-9);
   EXPECT_DOUBLE_EQ(m.predict({"thesis", 10, big, true}), 0.0) << "a cell the driver will skip";
   m.measured({"thesis", 10, small, true}, took(0.001));  // a skipped cell teaches nothing
-  EXPECT_NEAR(m.predict({"thesis", 10, small}), 4.0, 1e-9);
-  EXPECT_NEAR(m.left({{"thesis", 5, small}, {"embree", 5, small}}, 3.0), 1.0 + 1.0, 1e-9);
+  EXPECT_NEAR(m.predict({"thesis", 10, small}), 4.5, 1e-9);
+  EXPECT_NEAR(m.left({{"thesis", 5, small}, {"embree", 5, small}}, 3.0), 1.5 + 1.0, 1e-9);
   EXPECT_NEAR(m.left({{"thesis", 5, small}}, 9.0), 0.0, 1e-9)
       << "a cell over its prediction: 0 left";
 }
@@ -429,17 +430,18 @@ TEST(BudgetEta, EachCellCostsTheMeanOfItsResolutionOnItsBackend) {
 TEST(BudgetEta, BuildsGrowWithSpheresFromTheLargestSceneBuilt) {
   CostModel m;
   const int64_t small = 320 * 240, big = 1280 * 720;
-  m.measured({"thesis", 1000, small}, took(4.0, 10, 0.005));  // 0.5 ms a build: overhead
+  m.measured({"thesis", 500, small}, took(4.0, 10, 0.005));  // 0.5 ms a build: overhead
   EXPECT_NEAR(m.predict({"thesis", 1000000, small}), 4.0 - 0.005, 1e-9)
-      << "builds under 1 ms are not scaled up";
+      << "builds under 1 ms of a scene under 1000 spheres are not scaled up";
+  m.measured({"thesis", 1000, big}, took(20.0, 2, 0.001));  // 0.5 ms too, but of 1000 spheres
+  EXPECT_NEAR(m.predict({"thesis", 100000, big}), 19.999 + 2 * 0.05, 1e-9);
   m.measured({"thesis", 10000, small}, took(4.0, 10, 0.05));  // 5 ms a build
   m.measured({"thesis", 10000, big}, took(20.0, 2, 0.01));
-  const double frames = (3.995 + 3.95) / 2;
-  EXPECT_NEAR(m.predict({"thesis", 100000, small}), frames + 10 * 0.05, 1e-9)
+  EXPECT_NEAR(m.predict({"thesis", 100000, small}), 3.95 + 10 * 0.05, 1e-9)
       << "as many builds as the last cell at its resolution, each 10x the 1e4 one";
   EXPECT_NEAR(m.predict({"thesis", 100000, big}), 19.99 + 2 * 0.05, 1e-9);
-  EXPECT_NEAR(m.predict({"thesis", 5000, small}), frames + 10 * 0.005, 1e-9) << "never scaled down";
-  EXPECT_NEAR(m.predict({"embree", 100000, small}), frames, 1e-9)
+  EXPECT_NEAR(m.predict({"thesis", 5000, small}), 3.95 + 10 * 0.005, 1e-9) << "never scaled down";
+  EXPECT_NEAR(m.predict({"embree", 100000, small}), 3.95, 1e-9)
       << "another backend's builds say nothing about this one's";
 }
 

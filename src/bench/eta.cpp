@@ -7,29 +7,39 @@
 namespace tt::bench {
 
 namespace {
-constexpr double kScalableBuildS = 1e-3;  // a build this long is work, not overhead
-}
+constexpr double kScalableBuildS = 1e-3;  // a build this long is work, not overhead,
+constexpr int kScalableSpheres = 1000;    // and so is one of this many spheres
+}  // namespace
 
 void CostModel::measured(const CellCost& cell, const CellSpent& spent) {
   if (!cell.skipped) done_.push_back({cell, spent});
 }
 
-double CostModel::meanAt(int64_t pixels, const std::string& backend) const {
+double CostModel::meanAt(int64_t pixels, const std::string& backend, int spheres) const {
+  const auto far = [spheres](const Done& d) {  // how unlike `spheres` the cell's scene is
+    return std::abs(std::log(double(std::max(1, d.cell.spheres)) / std::max(1, spheres)));
+  };
+  const auto matches = [&](const Done& d) {
+    return d.cell.pixels == pixels && (backend.empty() || d.cell.backend == backend);
+  };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Done& d : done_)
+    if (matches(d)) nearest = std::min(nearest, far(d));
   double sum = 0.0;
   int n = 0;
   for (const Done& d : done_)
-    if (d.cell.pixels == pixels && (backend.empty() || d.cell.backend == backend))
-      sum += d.frameSeconds(), ++n;
+    if (matches(d) && far(d) == nearest) sum += d.frameSeconds(), ++n;
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
 double CostModel::framesOf(const CellCost& cell) const {
   for (const std::string& b : {cell.backend, std::string()})
-    if (const double m = meanAt(cell.pixels, b); std::isfinite(m)) return std::max(0.0, m);
+    if (const double m = meanAt(cell.pixels, b, cell.spheres); std::isfinite(m))
+      return std::max(0.0, m);
   int64_t largest = 0;  // a resolution not measured yet: the largest one measured, by pixels
   for (const Done& d : done_) largest = std::max(largest, d.cell.pixels);
   for (const std::string& b : {cell.backend, std::string()})
-    if (const double m = meanAt(largest, b); std::isfinite(m))
+    if (const double m = meanAt(largest, b, cell.spheres); std::isfinite(m))
       return std::max(0.0, m) * double(cell.pixels) / double(largest);
   return 1.0;
 }
@@ -41,7 +51,8 @@ double CostModel::buildsOf(const CellCost& cell) const {
     if (d.cell.backend != cell.backend) continue;
     if (d.cell.pixels == cell.pixels) like = &d;
     const bool scalable =
-        d.spent.builds > 0 && d.spent.buildSeconds >= kScalableBuildS * d.spent.builds;
+        d.spent.builds > 0 && (d.cell.spheres >= kScalableSpheres ||
+                               d.spent.buildSeconds >= kScalableBuildS * d.spent.builds);
     if (scalable && (!largest || d.cell.spheres >= largest->cell.spheres)) largest = &d;
   }
   if (!largest) return 0.0;

@@ -1,14 +1,14 @@
 // bench --budget's estimate of the time left (issue 22). Counting frames was off by 4x. What a
 // cell costs, measured on the default sweep (reference/budget/budget.json), is two parts:
 // - its frames: set by its resolution and its place among the backends (the first one renders
-//   the truth), and hardly by its sphere count, since the search stops timing whatever is far
-//   over budget. A cell still to run spends the mean of the cells measured at its resolution on
-//   its backend (any backend's before its own ran; a resolution not measured yet: the largest
-//   one measured, scaled by pixels);
+//   the truth), less by its sphere count, since the search stops timing whatever is far over
+//   budget. A cell still to run spends the mean of the cells measured at its resolution on its
+//   backend whose sphere count is nearest its own (any backend's before its own ran; a
+//   resolution not measured yet: the largest one measured, scaled by pixels);
 // - its pipeline builds, which grow with N (1e6 spheres: 0.3-1.3 s each, a third of the 1e6
 //   cells' time): as many as the last cell at its resolution on its backend made, each taking
-//   what its backend's largest scene took per build, scaled up by spheres. Builds under 1 ms are
-//   fixed overhead and say nothing about growth, so they are not scaled.
+//   what its backend's largest scene took per build, scaled up by spheres. Builds under 1 ms of
+//   scenes under 1000 spheres are fixed overhead and say nothing about growth: not scaled.
 // A cell the driver will skip (predicted far over budget) costs nothing.
 #pragma once
 
@@ -51,9 +51,9 @@ class CostModel {
   };
   double framesOf(const CellCost& cell) const;
   double buildsOf(const CellCost& cell) const;
-  // The mean frame seconds of the measured cells at `pixels` (of `backend` unless empty); NaN if
-  // none.
-  double meanAt(int64_t pixels, const std::string& backend) const;
+  // The mean frame seconds of the measured cells at `pixels` (of `backend` unless empty) whose
+  // sphere count is nearest `spheres` (by ratio); NaN if none.
+  double meanAt(int64_t pixels, const std::string& backend, int spheres) const;
   std::vector<Done> done_;
 };
 
