@@ -2,7 +2,6 @@
 
 #include <chrono>
 
-
 namespace tt {
 
 dvec3 Pipeline::originFor(const Scene& scene, const Config& config) {
@@ -27,7 +26,11 @@ Pipeline::Pipeline(const Scene& scene, Config config, const dvec3& origin)
 void Pipeline::build() {
   const auto t0 = std::chrono::steady_clock::now();
   backend_ = buildBackend(*entry_, scene_, config_.options());
-  buildMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  buildMs_ =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // The scene is static: which lights reach which object (§3.3) once, not every frame (on 1e5
+  // spheres it was 8 ms of a 19 ms frame).
+  reach_ = settings_.lightRangeChecking ? std::make_unique<LightReach>(scene_) : nullptr;
 }
 
 void Pipeline::rebase(const dvec3& origin) {
@@ -43,7 +46,9 @@ bool Pipeline::farFromOrigin(const Camera& camera) const {
   return glm::length(eye - origin_) > kRebaseFactor * view;
 }
 
-Image Pipeline::render(RenderStats* stats) const { return renderLocal(scene_.camera, stats, nullptr); }
+Image Pipeline::render(RenderStats* stats) const {
+  return renderLocal(scene_.camera, stats, nullptr);
+}
 
 Image Pipeline::render(RenderStats* stats, const FrameControl& control) const {
   return renderLocal(scene_.camera, stats, &control);
@@ -53,13 +58,17 @@ Image Pipeline::render(const Camera& camera, RenderStats* stats) const {
   return renderLocal(relativeTo(camera, origin_), stats, nullptr);
 }
 
-Image Pipeline::render(const Camera& camera, RenderStats* stats, const FrameControl& control) const {
+Image Pipeline::render(const Camera& camera, RenderStats* stats,
+                       const FrameControl& control) const {
   return renderLocal(relativeTo(camera, origin_), stats, &control);
 }
 
 // `camera` is eye-centred like scene_.
-Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats, const FrameControl* control) const {
-  return integrator_->render(scene_, camera, *backend_, settings_, stats, control);
+Image Pipeline::renderLocal(const Camera& camera, RenderStats* stats,
+                            const FrameControl* control) const {
+  FrameControl c = control ? *control : FrameControl{};
+  c.reach = reach_.get();
+  return integrator_->render(scene_, camera, *backend_, settings_, stats, &c);
 }
 
 }  // namespace tt

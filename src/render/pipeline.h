@@ -7,9 +7,9 @@
 
 #include "backends/table.h"
 #include "core/image.h"
-#include "backends/table.h"
 #include "render/analysis.h"
 #include "render/integrator.h"
+#include "render/lighting.h"
 #include "render/renderer.h"
 #include "scene/config.h"
 #include "scene/scene.h"
@@ -79,6 +79,7 @@ class Pipeline {
   Analysis analysis_;
   std::unique_ptr<Integrator> integrator_;
   std::unique_ptr<Backend> backend_;
+  std::unique_ptr<const LightReach> reach_;  // with light.rangechecking, built with the backend
   double buildMs_ = 0.0;
 };
 

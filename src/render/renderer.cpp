@@ -207,7 +207,9 @@ Image render(const Scene& scene, const Camera& camera, const Backend& backend,
   Image img(settings.width, settings.height);
   const CameraFrame cam(camera, settings.width, settings.height);
   const std::unique_ptr<FrameData> frameData = backend.beginFrame(cam.view());
-  const LightReach reach = settings.lightRangeChecking ? LightReach(scene) : LightReach();
+  const bool reuse = settings.lightRangeChecking && control && control->reach;
+  const LightReach own = settings.lightRangeChecking && !reuse ? LightReach(scene) : LightReach();
+  const LightReach& reach = reuse ? *control->reach : own;
   const FrameShared frame{scene, backend, *frameData, settings, reach};
   tbb::enumerable_thread_specific<Tracer> tracers(std::cref(frame));
   const std::atomic<bool>* cancel = control ? control->cancel : nullptr;

@@ -59,6 +59,7 @@ struct FrameProfile {
 FrameProfile frameProfile(const RenderStats& s, double writeSeconds = 0.0);
 
 class CameraFrame;
+class LightReach;
 // The primary rays of the pixels [x0, x1) x [y0, y1) (at most 256), row by row, into rays; their
 // count. With `steps` (camera.steps, thesis §3.2) each row adds the right step in double, four
 // rows side by side; else the per-pixel formula (CameraFrame::primary).
@@ -68,9 +69,12 @@ int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1,
 // skipped (checked once per tile): the frame returns early and is incomplete. `tileDone` is called
 // after each tile, on the render thread that drew it, with the image and the tile's pixels
 // [x0, x1) x [y0, y1), which no other thread writes (the rest of the image is being written).
+// `reach`: the scene's light reach (§3.3) when computed once for the scene (Pipeline does), else
+// render computes it for the frame.
 struct FrameControl {
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const Image& img, int x0, int y0, int x1, int y1)> tileDone;
+  const LightReach* reach = nullptr;
 };
 
 // One frame of `scene` seen from `camera` (render through a Pipeline: it runs the analysis and
