@@ -338,6 +338,10 @@ class BvhBackend final : public StructureBackend {
   }
 
   // The lanes of `all` a casting sphere blocks: any-hit traversal, a lane leaving once blocked.
+  // Children are visited nearest entry first (a blocker near the shaded point ends a lane
+  // soonest), and a packet thinned to kScalarLanes lanes goes on ray by ray from its node (a
+  // 16-lane slab test for one or two lanes costs eight 4-wide ones). The blocked lanes are the
+  // same in any order: any casting sphere in (tMin, tMax) blocks.
   template <bool kSameSigns>
   unsigned blocked16(const Lanes16& packet, const Ray* r, unsigned all, const simd::f16& TMAX,
                      uint64_t& boxTests, uint64_t& objectTests) const {
@@ -345,10 +349,11 @@ class BvhBackend final : public StructureBackend {
     struct Entry {
       uint32_t code;
       unsigned mask;
+      float t;
     };
     Entry stack[kStackSize];
     int sp = 0;
-    stack[sp++] = {0, all};
+    stack[sp++] = {0, all, 0.0f};
     while (sp > 0) {
       Entry e = stack[--sp];
       e.mask &= ~done;
@@ -358,17 +363,29 @@ class BvhBackend final : public StructureBackend {
         if (done == all) break;
         continue;
       }
+      if (__builtin_popcount(e.mask) <= kScalarLanes) {
+        for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
+          const int i = __builtin_ctz(lanes);
+          uint32_t object;
+          if (anyHitFrom(r[i], e.code, object, boxTests, objectTests)) done |= 1u << i;
+        }
+        if (done == all) break;
+        continue;
+      }
       const Node4& n = nodes_[e.code];
-      for (int c = 3; c >= 0; --c) {
+      Entry kids[4];
+      int nk = 0;
+      for (int c = 0; c < 4; ++c) {
         if (n.child[c] == kEmpty) continue;
         simd::f16 entry;
         const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
-        if (hit) {
-          prefetchNode(nodes_, n.child[c]);
-          stack[sp++] = {n.child[c], hit};
-        }
+        if (hit) insertFarToNear(kids, nk, Entry{n.child[c], hit, simd::minOf(hit, entry)});
       }
       boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+      for (int i = 0; i < nk; ++i) {
+        prefetchNode(nodes_, kids[i].code);
+        stack[sp++] = kids[i];
+      }
     }
     return done;
   }
@@ -406,25 +423,33 @@ class BvhBackend final : public StructureBackend {
   // Any casting sphere in (tMin, tMax); `object` names it.
   bool anyHit(const Ray& ray, uint32_t& object, TraceCounters* counters) const {
     if (nodes_.empty()) return false;
+    uint64_t boxTests = 0, objectTests = 0;
+    const bool hit = anyHitFrom(ray, 0, object, boxTests, objectTests);
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    return hit;
+  }
+
+  // The same below the node (or leaf) `root`.
+  bool anyHitFrom(const Ray& ray, uint32_t root, uint32_t& object, uint64_t& boxTests,
+                  uint64_t& objectTests) const {
     const RayPre p = prepare(ray);
     const simd::f4 tmin = simd::splat(ray.tMin), tmax = simd::splat(ray.tMax);
     uint32_t stack[kStackSize];
     int sp = 0;
-    stack[sp++] = 0;
-    uint64_t boxTests = 0, objectTests = 0;
-    bool hit = false;
-    while (sp > 0 && !hit) {
+    stack[sp++] = root;
+    while (sp > 0) {
       const uint32_t code = stack[--sp];
       if (isLeaf(code)) {
         const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
         for (uint32_t k = s0; k < s1; ++k) {
           if (!casts_[k]) continue;
           ++objectTests;
-          const SphereData& s = spheres_[k];
-          if (prims_.hitSphere(ids_[k], s, ray, ray.tMin, ray.tMax) < kInf) {
+          if (prims_.hitSphere(ids_[k], spheres_[k], ray, ray.tMin, ray.tMax) < kInf) {
             object = ids_[k];
-            hit = true;
-            break;
+            return true;
           }
         }
         continue;
@@ -448,11 +473,7 @@ class BvhBackend final : public StructureBackend {
       }
       for (int i = 0; i < nk; ++i) stack[sp++] = kids[i].code;
     }
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
-    }
-    return hit;
+    return false;
   }
 
   bvh::Array<Node4> nodes_;
