@@ -159,6 +159,18 @@ class BvhBackend final : public StructureBackend {
  private:
   bool closest(const Ray& ray, Hit& best, TraceCounters* counters) const {
     if (nodes_.empty()) return false;
+    uint64_t boxTests = 0, objectTests = 0;
+    const bool found = closestFrom(ray, 0, best, boxTests, objectTests);
+    if (counters) {
+      counters->boundTests += boxTests;
+      counters->objectTests += objectTests;
+    }
+    return found;
+  }
+
+  // The closest hit below the node (or leaf) `root` nearer than best.t, into best.
+  bool closestFrom(const Ray& ray, uint32_t root, Hit& best, uint64_t& boxTests,
+                   uint64_t& objectTests) const {
     const RayPre p = prepare(ray);
     const simd::f4 tmin = simd::splat(ray.tMin);
     struct Entry {
@@ -167,9 +179,8 @@ class BvhBackend final : public StructureBackend {
     };
     Entry stack[kStackSize];
     int sp = 0;
-    stack[sp++] = {0, ray.tMin};
+    stack[sp++] = {root, ray.tMin};
     bool found = false;
-    uint64_t boxTests = 0, objectTests = 0;
     while (sp > 0) {
       const Entry e = stack[--sp];
       if (e.t > best.t) continue;
@@ -199,10 +210,6 @@ class BvhBackend final : public StructureBackend {
         insertFarToNear(hits, nh, Entry{n.child[i], te[i]});
       }
       for (int i = 0; i < nh; ++i) stack[sp++] = hits[i];
-    }
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
     }
     return found;
   }
@@ -292,6 +299,14 @@ class BvhBackend final : public StructureBackend {
       if (isLeaf(e.code)) {
         objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
         leafClosest(packet, r, e.code, e.mask, best, obj);
+        continue;
+      }
+      if (__builtin_popcount(e.mask) <= kScalarLanes) {  // a thin packet: ray by ray from here
+        for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
+          const int i = __builtin_ctz(lanes);
+          Hit h{best[i], obj[i]};
+          if (closestFrom(r[i], e.code, h, boxTests, objectTests)) best[i] = h.t, obj[i] = h.object;
+        }
         continue;
       }
       const Node4& n = nodes_[e.code];
