@@ -218,6 +218,8 @@ class BvhBackend final : public StructureBackend {
   // lanes want it: one 16-lane test pays a full-width sqrt and division (incoherent packets of
   // big scenes reach leaves with a lane or two).
   static constexpr int kScalarLanes = 2;
+  // An inner node reached by this few lanes is traversed ray by ray from there.
+  static constexpr int kThinLanes = 4;
 
   // The leaf's spheres against the lanes in `mask`, one sphere on all lanes at a time (a precise
   // sphere lane by lane, in double), keeping each lane's closest hit in best/obj.
@@ -301,7 +303,7 @@ class BvhBackend final : public StructureBackend {
         leafClosest(packet, r, e.code, e.mask, best, obj);
         continue;
       }
-      if (__builtin_popcount(e.mask) <= kScalarLanes) {  // a thin packet: ray by ray from here
+      if (__builtin_popcount(e.mask) <= kThinLanes) {  // a thin packet: ray by ray from here
         for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           Hit h{best[i], obj[i]};
@@ -378,7 +380,7 @@ class BvhBackend final : public StructureBackend {
         if (done == all) break;
         continue;
       }
-      if (__builtin_popcount(e.mask) <= kScalarLanes) {
+      if (__builtin_popcount(e.mask) <= kThinLanes) {
         for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           uint32_t object;
