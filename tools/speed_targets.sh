@@ -1,16 +1,28 @@
 #!/usr/bin/env bash
-# Issue 13's speed targets, measured in one run and printed as one table (target, figure, met):
+# The speed targets (issues 13 and 20), measured in one run and printed as one table (target,
+# figure, met):
 #   1a thesis best lossless preset / Embree best, scenes 1-3 at 640x480 and 1280x720 (<= 0.8)
-#   1b the same at 1e5 and 1e6 random spheres, 160x120 (<= 1.0); 1c BVH build / embree-native (<= 1.5)
-#   2  scene 3 with preset fast on 2 threads (<= 16 ms at 640x480, <= 33 ms at 1280x720)
-#   3  render --profile's shading share of the frame (<= 30%), also given of the render alone
+#   1b the same at 1e5 and 1e6 random spheres (layout field), 160x120 (<= 1.0)
+#   1c BVH build / embree-native at 1e5 and 1e6 (<= 1.0)
+#   1d thesis / best Embree, switches of preset fast, layouts cube and clusters at 1e5 and 1e6,
+#      160x120 and 640x480 (<= 0.9); the seed is SEED (default 1: try others, the targets hold
+#      for the class of layout)
+#   2  scene 3 with preset fast on 2 threads: 640x480 <= 8 ms; 1280x720 <= 16.7 ms with AVX-512,
+#      <= 25 ms without
+#   3  render --profile's shading share of the render (setup + rays + shading, no output; <= 35%)
 #   4  start-up, whole process: render 16x16 (<= 40 ms), --help (<= 10 ms)
 #   5  view --benchmark along an orbit / static (<= 1.1)
-#   6  with a dispatch build's binary: each ISA path's frame time against BINARY's (tools/isa_cost.sh;
-#      a cost to state, no bound)
+#   6  with a dispatch build's binary: each ISA path's frame time against BINARY's
+#      (tools/isa_cost.sh): sse4.2 and avx2 <= 1.25, sse2 <= 1.6
+#   7  the thesis's lossless switches on top of preset fast (§3.1 primary.precompute, §5.3
+#      viewfrustumculling.use, §6.1 projectionextents.value), scenes 1-3 at 640x480: time / fast's
+#      (<= 1.05, the run's noise)
+#   8  the default: render SCENE with no preset against --preset fast (<= 1.05) and its image
+#      against --preset none's (identical)
 # Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
 #   tools/speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]
-#   (defaults 9 and 3; with RUNS 15 and 5 rounds, DISPATCH_BINARY included, about 75 s on 2 cores)
+#   (defaults 9 and 3; with RUNS 15 and 5 rounds, DISPATCH_BINARY included, several minutes on 2
+#   cores: the 1e6-sphere scenes at 640x480 take about half a second a frame)
 set -euo pipefail
 bin=$(realpath "${1:?usage: speed_targets.sh BINARY [RUNS] [SCALE_ROUNDS] [DISPATCH_BINARY]}")
 runs=${2:-9}
@@ -19,9 +31,11 @@ dispatch=${4:+$(realpath "$4")}
 root=$(cd "$(dirname "$0")/.." && pwd)
 tmp=$(mktemp -d /tmp/tt_targets.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
-python3 - "$bin" "$root" "$tmp" "$runs" "$rounds" "$dispatch" <<'PY'
-import json, re, statistics, subprocess, sys
-bin, root, tmp, runs, rounds, dispatch = sys.argv[1:4] + [sys.argv[4], int(sys.argv[5]), sys.argv[6]]
+python3 - "$bin" "$root" "$tmp" "$runs" "$rounds" "$dispatch" "${SEED:-1}" <<'PY'
+import filecmp, json, re, statistics, subprocess, sys
+bin, root, tmp, runs, rounds, dispatch, seed = sys.argv[1:4] + [sys.argv[4], int(sys.argv[5]), sys.argv[6],
+                                                               sys.argv[7]]
+FAST = ["--set", "hierarchy.type=bvh", "--set", "light.rangechecking=1", "--set", "camera.steps=1"]
 med = statistics.median
 rows = []  # (target, figure, met)
 
@@ -35,7 +49,16 @@ def note(target, figure, met):
     rows.append((target, figure, "met" if met else "MISSED"))
     print(f"  {target}: {figure}", file=sys.stderr, flush=True)
 
+def render_ms(args):
+    """The median frame time `render` prints for ARGS."""
+    err = subprocess.run([bin, "render", *args], capture_output=True, text=True)
+    m = re.search(r", ([\d.]+) ms \(median of", err.stdout + err.stderr)
+    if err.returncode != 0 or not m:
+        sys.exit(f"twintrace render {' '.join(args)}: exit {err.returncode}\n{err.stderr}")
+    return float(m[1])
+
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+avx512 = " avx512f" in open("/proc/cpuinfo").read()
 print(f"machine: {cpu}, {len(open('/proc/cpuinfo').read().split('processor')) - 1} logical CPUs; "
       f"load {open('/proc/loadavg').read().split()[0]}; {', '.join(run(['--version']).splitlines()[:2])}")
 
@@ -58,7 +81,9 @@ for w, h in ((640, 480), (1280, 720)):
              th / em <= 0.8)
         if name == "scene3":
             fast = t[("thesis", "fast")]
-            note(f"2 scene3 {w}x{h} fast", f"{fast:.2f} ms", fast <= (16 if w == 640 else 33))
+            bound = 8 if w == 640 else (16.7 if avx512 else 25)
+            note(f"2 scene3 {w}x{h} fast", f"{fast:.2f} ms (bound {bound} ms, {'AVX-512' if avx512 else 'no AVX-512'})",
+                 fast <= bound)
 
 # 1b and 1c: random spheres, one child process per point, `rounds` rounds for the build times.
 frame, build = {}, {}
@@ -77,7 +102,26 @@ for n in (100000, 1000000):
     th, em = med(frame[("thesis", n)]), min(med(frame[("embree", n)]), med(frame[("embree-native", n)]))
     note(f"1b {n} spheres 160x120 thesis/Embree", f"{th / em:.2f} ({th:.2f} / {em:.2f} ms)", th / em <= 1.0)
     tb, nb = med(build[("thesis", n)]), med(build[("embree-native", n)])
-    note(f"1c {n} spheres BVH build / embree-native", f"{tb / nb:.2f} ({tb:.1f} / {nb:.1f} ms)", tb / nb <= 1.5)
+    note(f"1c {n} spheres BVH build / embree-native", f"{tb / nb:.2f} ({tb:.1f} / {nb:.1f} ms)", tb / nb <= 1.0)
+
+# 1d: the layouts nobody tuned for, with preset fast's switches on every backend.
+for layout in ("cube", "clusters"):
+    for w, h in ((160, 120), (640, 480)):
+        print(f"[1d] bench --scale --layout {layout} {w}x{h} ...", file=sys.stderr, flush=True)
+        frame = {}
+        for k in range(max(1, rounds - 1)):
+            out = run(["bench", "--scale", "100000,1000000", "--layout", layout, "--seed", seed,
+                       "--backends", "thesis,embree,embree-native", *FAST, "--width", str(w), "--height", str(h),
+                       "--runs", runs if w == 160 else "3", "--warmup", "1", "--threads", "2", "-q"])
+            for line in out.splitlines():
+                m = re.match(r"(thesis|embree|embree-native)\s+(\d+)\s+([\d.]+)", line)
+                if m:
+                    frame.setdefault((m[1], int(m[2])), []).append(float(m[3]))
+        for n in (100000, 1000000):
+            th = med(frame[("thesis", n)])
+            (eb, em) = min(((b, med(frame[(b, n)])) for b in ("embree", "embree-native")), key=lambda kv: kv[1])
+            note(f"1d {layout} {n} {w}x{h} thesis/Embree", f"{th / em:.2f} ({th:.2f} / {eb} {em:.2f} ms, seed {seed})",
+                 th / em <= 0.9)
 
 # 3: the profile of scene 3's median frame.
 print("[3] render --profile ...", file=sys.stderr, flush=True)
@@ -87,9 +131,9 @@ p = json.loads(out)["profile"]
 parts = ("setup", "primary", "shadow", "reflection", "shading", "output")
 total = sum(p[f"{x}_ms"] for x in parts)
 rendered = total - p["output_ms"]
-share = p["shading_ms"] / total
-note("3 scene3 shading share of the frame", f"{100 * share:.1f}% ({p['shading_ms']:.2f} of {total:.2f} ms; "
-     f"{100 * p['shading_ms'] / rendered:.1f}% of the {rendered:.2f} ms without output)", share <= 0.30)
+share = p["shading_ms"] / rendered
+note("3 scene3 shading share of the render", f"{100 * share:.1f}% ({p['shading_ms']:.2f} of the {rendered:.2f} ms "
+     f"without output; {100 * p['shading_ms'] / total:.1f}% of {total:.2f} ms with it)", share <= 0.35)
 
 # 4: start-up (tools/startup_times.sh's cases, fewer of them).
 print("[4] start-up ...", file=sys.stderr, flush=True)
@@ -117,7 +161,40 @@ if dispatch:
     if out.returncode != 0:
         sys.exit(f"isa_cost.sh: exit {out.returncode}\n{out.stderr}")
     paths = re.findall(r"^\s+(avx512|avx2|sse4\.2|sse2)\s+[\d.]+ ms\s+ratio to native ([\d.]+)", out.stdout, re.M)
-    note("6 ISA path / native (scene 3 640x480 fast)", ", ".join(f"{p} {r}" for p, r in paths), bool(paths))
+    bounds = {"avx512": 1.25, "avx2": 1.25, "sse4.2": 1.25, "sse2": 1.6}
+    for p, r in paths:
+        note(f"6 ISA path {p} / native (scene 3 640x480 fast)", f"{r} (bound {bounds[p]})", float(r) <= bounds[p])
+    if not paths:
+        note("6 ISA paths", "isa_cost.sh printed no path", False)
+
+# 7: the thesis's lossless switches on top of preset fast, interleaved with fast itself.
+print("[7] thesis switches on top of fast ...", file=sys.stderr, flush=True)
+switches = (("§3.1", "primary.precompute=1"), ("§5.3", "viewfrustumculling.use=1"), ("§6.1", "projectionextents.value=1"))
+for i in (1, 2, 3):
+    scene = f"{root}/scenes/scene{i}.xml"
+    base = ["--width", "640", "--height", "480", "--preset", "fast", "--threads", "2", "--repeat", runs, "-o", f"{tmp}/t.png"]
+    t = {}
+    for _ in range(rounds):
+        t.setdefault("fast", []).append(render_ms([scene, *base]))
+        for name, kv in switches:
+            t.setdefault(name, []).append(render_ms([scene, *base, "--set", kv]))
+    for name, kv in switches:
+        r = med(t[name]) / med(t["fast"])
+        note(f"7 scene{i} {name} on fast / fast", f"{r:.2f} ({kv}: {med(t[name]):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
+
+# 8: the default switches of a scene file against preset fast (time) and preset none (image).
+print("[8] the default ...", file=sys.stderr, flush=True)
+scene = f"{root}/scenes/scene3.xml"
+size = ["--width", "640", "--height", "480", "--threads", "2", "--repeat", runs]
+t = {"default": [], "fast": []}
+for _ in range(rounds):
+    t["default"].append(render_ms([scene, *size, "-o", f"{tmp}/default.png"]))
+    t["fast"].append(render_ms([scene, *size, "--preset", "fast", "-o", f"{tmp}/fast.png"]))
+run(["render", scene, "--width", "640", "--height", "480", "--preset", "none", "-o", f"{tmp}/none.png"])
+r = med(t["default"]) / med(t["fast"])
+same = filecmp.cmp(f"{tmp}/default.png", f"{tmp}/none.png", shallow=False)
+note("8 scene3 default / fast", f"{r:.2f} ({med(t['default']):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
+note("8 scene3 default image = none's", "identical" if same else "DIFFERENT", same)
 
 width = max(len(t) for t, _, _ in rows)
 print(f"{'target':{width}}  {'met':6}  figure")
