@@ -141,6 +141,8 @@ struct Machine {
 // Above this 1-minute load average per core, before the run or after it less its own render
 // threads, its timings are marked as taken on a loaded machine (other work shared the cores).
 constexpr double kLoadedPerCore = 0.5;
+// This machine now (the load before the run; the caller reads the load after).
+Machine budgetMachine(const BudgetOptions& o);
 bool loadedMachine(const Machine& m);
 // "idle (load 0.12 before, 0.30 after, 2 cores)" or "LOADED (...): timings pessimistic".
 std::string loadText(const Machine& m);

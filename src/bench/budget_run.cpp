@@ -493,31 +493,6 @@ void thesisRows(Context& ctx, BudgetRun& run, const std::vector<SceneCase>& case
     }
 }
 
-std::string firstLine(const std::string& path, const std::string& prefix) {
-  std::ifstream f(path);
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind(prefix, 0) == 0) return util::trim(line.substr(line.find(':') + 1));
-  return "";
-}
-
-Machine machine(const BudgetOptions& o) {
-  Machine m;
-  m.cpu = firstLine("/proc/cpuinfo", "model name");
-  m.cores = int(std::thread::hardware_concurrency());
-  Config c;
-  for (const std::string& s : o.sets)
-    if (const auto kv = util::splitKeyValue(s)) c.set(kv->key, kv->value, "--set");
-  m.threads = c.options().render.threads > 0 ? c.options().render.threads : m.cores;
-  std::ifstream f("/proc/loadavg");
-  std::getline(f, m.loadBefore);
-  const nlohmann::json context = runContext();
-  m.date = context.at("date").get<std::string>();
-  m.commit = context.at("git_commit").get<std::string>();
-  m.march = context.at("march").get<std::string>();
-  return m;
-}
-
 // The cells still to run that the driver will skip, as it now predicts (for the ETA).
 void markSkips(Context& ctx, const std::vector<SceneCase>& cases) {
   size_t i = 0;
@@ -583,7 +558,7 @@ BudgetRun runBudget(const BudgetOptions& options, const std::vector<Preset>& pre
   if (!none) throw InputError("the presets have no 'none' (the baseline)");
   BudgetRun run;
   run.options = options;
-  run.machine = machine(options);
+  run.machine = budgetMachine(options);
   run.reference = referenceDescription();
   run.ladder = lossyRungs(presets);
   run.allScenes = budgetSceneLabels(options);
