@@ -275,17 +275,23 @@ TEST(BudgetOutput, TableJsonAndReportShape) {
   fs::remove_all(dir);
 }
 
-TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
+namespace {
+// A sweep of the thesis backend alone, one timed frame a configuration, no FLIP: quick.
+BudgetRun quickSweep(std::vector<double> budgetsMs, Resolution r, std::vector<int> spheres) {
   BudgetOptions o;
-  o.budgetsMs = {1e-6, 1e6};  // nothing fits / everything fits
-  o.resolutions = {{16, 12}};
-  o.spheres = {5, 20};
+  o.budgetsMs = std::move(budgetsMs);
+  o.resolutions = {r};
+  o.spheres = std::move(spheres);
   o.backends = {"thesis"};
   o.runs = 1;
   o.warmup = 0;
   o.flip = false;
-  const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
-  const BudgetRun run = runBudget(o, presets, nullptr);
+  return runBudget(o, loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt"), nullptr);
+}
+}  // namespace
+
+TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
+  const BudgetRun run = quickSweep({1e-6, 1e6}, {16, 12}, {5, 20});  // nothing / everything fits
   EXPECT_TRUE(run.complete);
   ASSERT_EQ(run.cells.size(), 2u);
   for (const CellResult& c : run.cells) {
@@ -301,16 +307,8 @@ TEST(BudgetRun, TinyRealRunAnswersEveryCell) {
 // A probe frame far over budget stops at the first tile past farFactor x the budget: a flat
 // `none` frame of many spheres that no smaller N predicted does not run to its end.
 TEST(BudgetRun, AProbeFrameStopsOnceFarOverBudget) {
-  BudgetOptions o;
-  o.budgetsMs = {1.0};  // far over: past 3 ms
-  o.resolutions = {{320, 240}};
-  o.spheres = {4000};  // flat: 76800 pixels x 4 rays x 4000 spheres; the truth through a BVH
-  o.backends = {"thesis"};
-  o.runs = 1;
-  o.warmup = 0;
-  o.flip = false;
-  const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
-  const BudgetRun run = runBudget(o, presets, nullptr);
+  // 1 ms: far over past 3 ms. Flat: 76800 pixels x 4 rays x 4000 spheres; the truth via a BVH.
+  const BudgetRun run = quickSweep({1.0}, {320, 240}, {4000});
   ASSERT_EQ(run.cells.size(), 1u);
   const CellResult& cell = run.cells[0];
   const Measured* none = nullptr;

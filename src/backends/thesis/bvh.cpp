@@ -70,6 +70,10 @@ inline unsigned slab(const Node4& n, const RayPre& p, simd::f4 tmin, simd::f4 tm
 
 constexpr int kStackSize = 256;
 
+inline void addTests(TraceCounters* counters, uint64_t boxTests, uint64_t objectTests) {
+  if (counters) counters->add({objectTests, boxTests});
+}
+
 // Asks for both cache lines of the node a child code names (nothing for a leaf): pushed children
 // are fetched while the nearer ones are traversed (at 1M spheres the node loads were over half of
 // the packet traversal's time). A hint only: the traversal and its answers are unchanged.
@@ -161,10 +165,7 @@ class BvhBackend final : public StructureBackend {
     if (nodes_.empty()) return false;
     uint64_t boxTests = 0, objectTests = 0;
     const bool found = closestFrom(ray, 0, best, boxTests, objectTests);
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
-    }
+    addTests(counters, boxTests, objectTests);
     return found;
   }
 
@@ -326,10 +327,7 @@ class BvhBackend final : public StructureBackend {
         stack[sp++] = kids[i];
       }
     }
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
-    }
+    addTests(counters, boxTests, objectTests);
   }
 
   // The lanes in `mask` that a casting sphere of the leaf blocks (a precise sphere lane by lane).
@@ -430,10 +428,7 @@ class BvhBackend final : public StructureBackend {
           lanes::planeT(packet, prims_.planes[p].point, prims_.planes[p].normal, packet.tmin, TMAX);
       done |= lessMask(t, splat16(kInf)) & all;
     }
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
-    }
+    addTests(counters, boxTests, objectTests);
     for (int i = 0; i < m; ++i) blocked[i] = ((done >> i) & 1) != 0;
   }
 
@@ -442,10 +437,7 @@ class BvhBackend final : public StructureBackend {
     if (nodes_.empty()) return false;
     uint64_t boxTests = 0, objectTests = 0;
     const bool hit = anyHitFrom(ray, 0, object, boxTests, objectTests);
-    if (counters) {
-      counters->boundTests += boxTests;
-      counters->objectTests += objectTests;
-    }
+    addTests(counters, boxTests, objectTests);
     return hit;
   }
 
