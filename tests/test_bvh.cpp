@@ -28,6 +28,7 @@
 #include "rays_support.h"
 #include "render/camera.h"
 #include "render/surfaces.h"
+#include "render_support.h"
 #include "scene/loader.h"
 
 using namespace tt;
@@ -379,6 +380,33 @@ TEST(Bvh, SecondaryRayBatchesEqualSingleRays) {
       rays.reflection.insert(rays.reflection.end(), edge.begin(), edge.end());
       expectBatchesEqualSingleRays(*b, rays.shadow, rays.reflection,
                                    "random " + std::to_string(seed) + " " + method);
+    }
+  }
+}
+
+// The thesis's per-frame primary switches on top of the BVH (issue 20): §3.1's sphere terms and
+// §5.3's culling answer the primary tiles in the BVH's own packets, not in the frame's loop over
+// every visible sphere. The same image bit for bit, and no more ray/object tests than without
+// the switch (the loop made 34x more on scene 3).
+TEST(Bvh, ThePrimarySwitchesRunOnItsPackets) {
+  const std::vector<std::string> fast = {"hierarchy.type=bvh", "camera.steps=1",
+                                         "resolution.width=160", "resolution.height=120"};
+  for (const char* name : {"scene1.xml", "scene2.xml", "scene3.xml"}) {
+    const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+    RenderStats base;
+    tt::testing::renderWith(scene, fast, base);
+    for (const std::vector<std::string>& on :
+         {std::vector<std::string>{"primary.precompute=1"},
+          std::vector<std::string>{"viewfrustumculling.use=1"},
+          std::vector<std::string>{"primary.precompute=1", "viewfrustumculling.use=1"}}) {
+      const std::string what =
+          std::string(name) + " " + on.front() + (on.size() > 1 ? " + vfc" : "");
+      tt::testing::expectSameRender(scene, what, fast, {}, on);
+      std::vector<std::string> sets = fast;
+      sets.insert(sets.end(), on.begin(), on.end());
+      RenderStats st;
+      tt::testing::renderWith(scene, sets, st);
+      EXPECT_LE(st.objectTests, base.objectTests) << what;
     }
   }
 }

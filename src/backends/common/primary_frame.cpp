@@ -9,13 +9,13 @@
 
 namespace tt {
 
-
 PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const PrimaryOptions& opt,
                            const FrameView& view)
     : prims_(prims), opt_(opt), view_(view) {
   if (opt.precompute) {
     terms_.reserve(prims.spheres.size());
-    for (const SphereData& s : prims.spheres) terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
+    for (const SphereData& s : prims.spheres)
+      terms_.push_back(sphereTerms(view.eye, s.center, s.radius));
   }
   const Frustum frustum(view);
   std::vector<uint8_t> isVisible(prims.spheres.size(), 0);
@@ -27,10 +27,12 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
     if (!out) visible_.push_back(i), isVisible[i] = 1;
   }
   report.culledObjects = prims.spheres.size() - visible_.size();
+  if (opt.cull) visibleFlags_ = isVisible;
   if (!opt.extents) return;
   rects_ = projectExtents(scene, view);
   if (opt.cull)
-    rects_.erase(std::remove_if(rects_.begin(), rects_.end(), [&](const ScreenRect& r) { return !isVisible[r.object]; }),
+    rects_.erase(std::remove_if(rects_.begin(), rects_.end(),
+                                [&](const ScreenRect& r) { return !isVisible[r.object]; }),
                  rects_.end());
   // Binned, each bin is sorted by itself (smaller sorts than the whole list: at 1e5 spheres the
   // whole list's sort was a sixth of the frame's set-up); rects_ then stays in index order.
@@ -136,7 +138,8 @@ bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
       valid = lessMask(T, inf) & alive;
     } else {
       const f16 FX = splat16(s.fx), FY = splat16(s.fy), FZ = splat16(s.fz), C = splat16(s.c);
-      const lanes::SphereDisc sd = lanes::sphereDisc(prims_.method, FX, FY, FZ, C, s.r2, DX, DY, DZ);
+      const lanes::SphereDisc sd =
+          lanes::sphereDisc(prims_.method, FX, FY, FZ, C, s.r2, DX, DY, DZ);
       const unsigned ok = lanes::realRoots(sd) & alive;
       if (!ok) continue;  // no lane's ray meets the sphere: no roots to take
       T = lanes::rootT(lanes::sphereRoots(prims_.method, sd, C), TMIN, TMAX);
@@ -206,8 +209,8 @@ bool PrimaryFrame::visibleLoop(const Ray& ray, Hit& hit, TraceCounters* counters
   return f;
 }
 
-void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
-                                 TraceCounters* counters) const {
+void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
+                                 int n, TraceCounters* counters) const {
   if (opt_.extents && opt_.binnedOn()) {
     for (int base = 0; base < n; base += 16) {
       const int m = std::min(16, n - base);
@@ -222,8 +225,8 @@ void PrimaryFrame::intersectTile(const Backend& backend, const Ray* rays, Hit* h
                                         : backend.intersect(rays[k], hits[k], counters);
 }
 
-void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found, int n,
-                               TraceCounters* counters) const {
+void PrimaryFrame::extentsTile(const Backend& backend, const Ray* rays, Hit* hits, bool* found,
+                               int n, TraceCounters* counters) const {
   thread_local std::vector<int> px, py;
   thread_local std::vector<const ScreenRect*> tile;  // rectangles overlapping these rays
   px.resize(size_t(n)), py.resize(size_t(n)), tile.clear();
@@ -270,10 +273,13 @@ std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) c
   return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
 }
 
-void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n, const RayBatch& batch,
-                                     TraceCounters* counters) const {
-  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile ? dynamic_cast<const PrimaryFrame*>(batch.frame)
-                                                                 : nullptr;
+void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n,
+                                     const RayBatch& batch, TraceCounters* counters) const {
+  const auto* frame = batch.kind == RayBatch::Kind::PrimaryTile
+                          ? dynamic_cast<const PrimaryFrame*>(batch.frame)
+                          : nullptr;
+  if (frame && !frame->extentsOn() && primaryPackets(*frame, rays, hits, found, n, counters))
+    return;
   if (frame) return frame->intersectTile(*this, rays, hits, found, n, counters);
   intersectBatch(rays, hits, found, n, counters);
 }

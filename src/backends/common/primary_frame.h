@@ -45,6 +45,14 @@ class PrimaryFrame final : public FrameData {
   // (intersectTile then answers them one by one).
   bool binnedPacket(const Ray* rays, Hit* hits, bool* found, int m, TraceCounters* counters) const;
 
+  // For a structure that answers the primary tiles in its own packets (without extents): the
+  // eye, the per-sphere terms (§3.1: empty unless primary.precompute) and per sphere whether it
+  // survived frustum culling (§5.3: empty unless viewfrustumculling.use).
+  bool extentsOn() const { return opt_.extents; }
+  const FrameView& view() const { return view_; }
+  const std::vector<SphereTerms>& terms() const { return terms_; }
+  const std::vector<uint8_t>& visibleFlags() const { return visibleFlags_; }
+
  private:
   bool test(const Ray& ray, uint32_t i, Hit& best) const;
   bool testTie(const Ray& ray, uint32_t i, Hit& best) const;
@@ -70,6 +78,7 @@ class PrimaryFrame final : public FrameData {
   FrameView view_;
   std::vector<SphereTerms> terms_;
   std::vector<uint32_t> visible_;
+  std::vector<uint8_t> visibleFlags_;
   std::vector<ScreenRect> rects_;
   bool rectsSorted_ = false;  // rects_ by depth (projectionextents.sorted, not binned)
   // Bins of kBin x kBin pixels (the renderer's tiles), row-major, gridW_ x gridH_: bin b holds
@@ -92,7 +101,14 @@ class StructureBackend : public Backend {
                      TraceCounters* counters) const final;
 
  protected:
-  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n, TraceCounters* counters) const;
+  virtual void intersectBatch(const Ray* rays, Hit* hits, bool* found, int n,
+                              TraceCounters* counters) const;
+  // A primary tile of a frame without extents, in the structure's own packets with the frame's
+  // terms and culling; false (nothing written) leaves it to the frame's loop.
+  virtual bool primaryPackets(const PrimaryFrame& /*frame*/, const Ray* /*rays*/, Hit* /*hits*/,
+                              bool* /*found*/, int /*n*/, TraceCounters* /*counters*/) const {
+    return false;
+  }
 
   const Scene& scene_;
   Primitives prims_;

@@ -110,6 +110,16 @@ inline f16 sphereT(SphereMethod method, const Lanes16& L, const vec3& c, float r
   return rootT(sphereRoots(method, L, c, r), tmin, tmax);
 }
 
+// Per lane: intersectSphere(method, k, d, tMin, tMax) for rays from the origin the per-frame terms
+// k were made for (§3.1), bit for bit: the same stages on the terms' splats.
+inline f16 sphereT(SphereMethod method, const Lanes16& L, const SphereTerms& k, const f16& tmin,
+                   const f16& tmax) {
+  using namespace simd;
+  const f16 fx = splat16(k.f.x), fy = splat16(k.f.y), fz = splat16(k.f.z), cc = splat16(k.c);
+  return rootT(sphereRoots(method, sphereDisc(method, fx, fy, fz, cc, k.r2, L.dx, L.dy, L.dz), cc),
+               tmin, tmax);
+}
+
 // The lanes where intersectSphere(method, o, d, c, r, tMin, tMax) < kInf.
 inline unsigned sphereHits(SphereMethod method, const Lanes16& L, const vec3& c, float r,
                            const f16& tmin, const f16& tmax) {
