@@ -15,7 +15,9 @@
 
 namespace tt::bench {
 
-static std::vector<std::string> splitBar(const std::string& s) { return util::split(s, '|', true); }
+static std::vector<std::string> splitBar(const std::string& s) {
+  return util::split(s, '|', true);
+}
 using util::words;
 
 std::vector<ThesisTable> parseThesisTables(const std::string& text, const std::string& file) {
@@ -58,7 +60,8 @@ std::vector<ThesisTable> parseThesisTables(const std::string& text, const std::s
                          std::to_string(tab.cols.size()) + " columns");
       tab.rows.push_back(r);
     } else {
-      throw InputError(where + ": unknown line kind '" + word + "' (table, base, col, row, vs, note)");
+      throw InputError(where + ": unknown line kind '" + word +
+                       "' (table, base, col, row, vs, note)");
     }
   }
   return out;
@@ -94,17 +97,21 @@ struct Resolved {
 
 void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<Preset>& presets,
                      const ThesisOptions& opt, std::FILE* out, const util::Progress* progress) {
-  std::map<std::string, std::unique_ptr<Scene>> scenes;  // path#lights
+  std::map<std::string, std::unique_ptr<Scene>> scenes;        // path#lights
   std::map<std::string, std::pair<std::string, Config>> jobs;  // path -> (scene file, its config)
 
-  auto resolve = [&](const std::vector<std::vector<std::string>>& layers, const std::string& backend) {
+  auto resolve = [&](const std::vector<std::vector<std::string>>& layers,
+                     const std::string& backend) {
     Resolved r;
     std::vector<std::string> sets;
     for (const auto& layer : layers)
       for (const std::string& s : layer) {
-        if (s.rfind("scene=", 0) == 0) r.scenePath = s.substr(6);
-        else if (s.rfind("lights=", 0) == 0) r.lights = std::atoi(s.c_str() + 7);
-        else sets.push_back(s);
+        if (s.rfind("scene=", 0) == 0)
+          r.scenePath = s.substr(6);
+        else if (s.rfind("lights=", 0) == 0)
+          r.lights = std::atoi(s.c_str() + 7);
+        else
+          sets.push_back(s);
       }
     try {
       if (r.scenePath.empty()) throw InputError("no scene= for this cell");
@@ -144,7 +151,8 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
   };
 
   for (const ThesisTable& tab : tables) {
-    if (!opt.tables.empty() && std::find(opt.tables.begin(), opt.tables.end(), tab.id) == opt.tables.end())
+    if (!opt.tables.empty() &&
+        std::find(opt.tables.begin(), opt.tables.end(), tab.id) == opt.tables.end())
       continue;
     const ThesisTable* vsTab = nullptr;
     for (const ThesisTable& t : tables)
@@ -156,13 +164,16 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       // another table's run; equal cells within this run are measured once.
       std::vector<Cell> cells;
       std::vector<std::string> cellKeys;
-      auto plan = [&](const std::vector<std::vector<std::string>>& layers, const std::string& label) {
+      auto plan = [&](const std::vector<std::vector<std::string>>& layers,
+                      const std::string& label) {
         Resolved r = resolve(layers, backend);
-        if (r.missing.empty() && std::find(cellKeys.begin(), cellKeys.end(), r.key) == cellKeys.end()) {
+        if (r.missing.empty() &&
+            std::find(cellKeys.begin(), cellKeys.end(), r.key) == cellKeys.end()) {
           const std::string sk = r.scenePath + "#" + std::to_string(r.lights);
           if (!scenes.count(sk)) {
             auto s = std::make_unique<Scene>(*scenes[r.scenePath + "#-1"]);
-            if (r.lights >= 0 && size_t(r.lights) < s->lights.size()) s->lights.resize(size_t(r.lights));
+            if (r.lights >= 0 && size_t(r.lights) < s->lights.size())
+              s->lights.resize(size_t(r.lights));
             scenes[sk] = std::move(s);
           }
           Cell c;
@@ -181,9 +192,19 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
           grid[ri].push_back(plan({tab.base, col.sets, tab.rows[ri].sets},
                                   "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name));
           if (vsTab && ri < vsTab->rows.size() && ci < vsTab->cols.size())
-            vsCells[ri].push_back(plan({vsTab->base, vsTab->cols[ci].sets, vsTab->rows[ri].sets},
-                                       "Tab " + tab.id + " base " + vsTab->rows[ri].name + "/" + col.name));
+            vsCells[ri].push_back(
+                plan({vsTab->base, vsTab->cols[ci].sets, vsTab->rows[ri].sets},
+                     "Tab " + tab.id + " base " + vsTab->rows[ri].name + "/" + col.name));
         }
+      // The same rows on top of preset fast (issue 20): what each switch is worth on the fast
+      // path, against the first row on fast, in the same interleaved run. Not for `vs` tables.
+      std::vector<std::vector<Resolved>> onFast(tab.rows.size());
+      if (!vsTab)
+        for (size_t ri = 0; ri < tab.rows.size(); ++ri)
+          for (const ThesisTable::Col& col : tab.cols)
+            onFast[ri].push_back(
+                plan({tab.base, {"preset=fast"}, col.sets, tab.rows[ri].sets},
+                     "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name + " on fast"));
       runInterleaved(cells, opt.runs, opt.warmup, progress);
       std::map<std::string, Measured> measured;
       for (size_t i = 0; i < cells.size(); ++i) {
@@ -207,13 +228,16 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
         }
       }
       // Print: per column the thesis's seconds, ours in ms, and both speed-ups.
-      std::fprintf(out, "\nTable %s  %s  [backend %s]%s\n", tab.id.c_str(), tab.title.c_str(), backend.c_str(),
+      std::fprintf(out, "\nTable %s  %s  [backend %s]%s\n", tab.id.c_str(), tab.title.c_str(),
+                   backend.c_str(),
                    tab.vs.empty() ? "  (% = 1 - row/first row)"
                                   : ("  (% = 1 - row/same row of Tab " + tab.vs + ")").c_str());
       std::fprintf(out, "%-24s", "");
-      for (const auto& c : tab.cols) std::fprintf(out, " | %-33.33s", c.name.c_str());
+      for (const auto& c : tab.cols) std::fprintf(out, " | %-41.41s", c.name.c_str());
       std::fprintf(out, "\n%-24s", "");
-      for (size_t c = 0; c < tab.cols.size(); ++c) std::fprintf(out, " | %6s %9s %7s %7s ", "2004 s", "ours ms", "2004 %", "ours %");
+      for (size_t c = 0; c < tab.cols.size(); ++c)
+        std::fprintf(out, " | %6s %9s %7s %7s %7s ", "2004 s", "ours ms", "2004 %", "ours %",
+                     "fast %");
       std::fprintf(out, "\n");
       std::vector<std::string> reasons;
       for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
@@ -225,7 +249,8 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
           double pubBase = kNaN;
           const Measured* base = nullptr;
           if (vsTab) {
-            if (ri < vsTab->rows.size() && ci < vsTab->rows[ri].published.size()) pubBase = vsTab->rows[ri].published[ci];
+            if (ri < vsTab->rows.size() && ci < vsTab->rows[ri].published.size())
+              pubBase = vsTab->rows[ri].published[ci];
             if (ci < vsCells[ri].size()) base = lookup(vsCells[ri][ci]);
           } else if (ri > 0) {
             pubBase = tab.rows[0].published[ci];
@@ -236,8 +261,9 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
           if (std::isfinite(pubPct)) std::snprintf(thPct, sizeof thPct, "%.1f%%", 100 * pubPct);
           if (!m || !m->missing.empty()) {
             const std::string why = m ? m->missing : missingCells[ri][ci].missing;
-            if (std::find(reasons.begin(), reasons.end(), why) == reasons.end()) reasons.push_back(why);
-            std::fprintf(out, " | %6.2f %-25s", pub, "n/a (switch missing)");
+            if (std::find(reasons.begin(), reasons.end(), why) == reasons.end())
+              reasons.push_back(why);
+            std::fprintf(out, " | %6.2f %-33s", pub, "n/a (switch missing)");
             continue;
           }
           std::snprintf(ours, sizeof ours, "%.2f", median(m->ms));
@@ -246,10 +272,17 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
             const bool same = base != m && base->stats.objectTests == m->stats.objectTests &&
                               base->stats.shadowRays == m->stats.shadowRays &&
                               base->stats.primaryRays == m->stats.primaryRays &&
-                              base->stats.boundTests == m->stats.boundTests && base->image.pixels() == m->image.pixels();
+                              base->stats.boundTests == m->stats.boundTests &&
+                              base->image.pixels() == m->image.pixels();
             std::snprintf(ourPct, sizeof ourPct, "%.1f%%%s", 100 * s, same ? "=" : "");
           }
-          std::fprintf(out, " | %6.2f %9s %7s %7s ", pub, ours, thPct, ourPct);
+          char fastPct[16] = "-";
+          const Measured* mf = ri > 0 && !onFast[ri].empty() ? lookup(onFast[ri][ci]) : nullptr;
+          const Measured* bf = mf ? lookup(onFast[0][ci]) : nullptr;
+          if (mf && bf && mf->missing.empty() && bf->missing.empty() && !mf->ms.empty() &&
+              !bf->ms.empty())
+            std::snprintf(fastPct, sizeof fastPct, "%.1f%%", 100 * pairedSpeedup(mf->ms, bf->ms));
+          std::fprintf(out, " | %6.2f %9s %7s %7s %7s ", pub, ours, thPct, ourPct, fastPct);
         }
         std::fprintf(out, "\n");
       }
@@ -257,8 +290,11 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       if (!tab.note.empty()) std::fprintf(out, "  note: %s\n", tab.note.c_str());
     }
   }
-  std::fprintf(out, "\n  '=' after a percentage: same ray/test counts and image as its baseline, so the "
-                    "switch may not be wired yet (or, for §3.1/§3.2, changes only arithmetic).\n");
+  std::fprintf(out,
+               "\n  '=' after a percentage: same ray/test counts and image as its baseline, so the "
+               "switch may not be wired yet (or, for §3.1/§3.2, changes only arithmetic).\n"
+               "  fast %%: the row's switches on top of preset fast against the first row on fast, "
+               "in the same run (what the switch is worth on the fast path).\n");
 }
 
 }  // namespace tt::bench
