@@ -58,7 +58,9 @@ int run(const std::string& args, const std::string& out) {
 
 TEST(BenchPresets, ParsesNamesSwitchesAndKinds) {
   const auto p = parsePresets(
-      "# comment\n\nnone: shadow.caching=0  # lossless baseline\nskip: shadow.skipnext=1 # lossy §4.1.3\n", "p.txt");
+      "# comment\n\nnone: shadow.caching=0  # lossless baseline\nskip: shadow.skipnext=1 # lossy "
+      "§4.1.3\n",
+      "p.txt");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[0].name, "none");
   EXPECT_FALSE(p[0].lossy);
@@ -71,7 +73,8 @@ TEST(BenchPresets, ParsesNamesSwitchesAndKinds) {
 }
 
 TEST(BenchPresets, UnknownKeyFailsOnlyWhenSelected) {
-  const auto p = parsePresets("ok: shadow.use=0 # lossless\nfuture: warp.drive=1 # lossy\n", "p.txt");
+  const auto p =
+      parsePresets("ok: shadow.use=0 # lossless\nfuture: warp.drive=1 # lossy\n", "p.txt");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_TRUE(p[0].error.empty());
   EXPECT_NE(p[1].error.find("p.txt:2"), std::string::npos) << p[1].error;
@@ -109,8 +112,8 @@ TEST(BenchThesisTables, ProjectFileParses) {
   const auto t = bench::loadThesisTables(std::string(TT_SOURCE_DIR) + "/tools/thesis_tables.txt");
   std::vector<std::string> ids;
   for (const auto& tab : t) ids.push_back(tab.id);
-  for (const char* id : {"3.4.1", "3.4.2", "3.4.3", "4.3.1", "4.3.2", "4.3.3", "4.3.4", "4.3.5", "5.4.1", "5.4.2",
-                         "6.3.1", "6.3.2", "C.1"})
+  for (const char* id : {"3.4.1", "3.4.2", "3.4.3", "4.3.1", "4.3.2", "4.3.3", "4.3.4", "4.3.5",
+                         "5.4.1", "5.4.2", "6.3.1", "6.3.2", "C.1"})
     EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
   const auto& c1 = t.back();
   EXPECT_EQ(c1.id, "C.1");
@@ -119,7 +122,8 @@ TEST(BenchThesisTables, ProjectFileParses) {
 }
 
 TEST(BenchThesisTables, FigureCountMustMatchColumns) {
-  EXPECT_THROW(bench::parseThesisTables("table X | t\ncol A | scene=a\nrow r | | 1 2\n", "t.txt"), InputError);
+  EXPECT_THROW(bench::parseThesisTables("table X | t\ncol A | scene=a\nrow r | | 1 2\n", "t.txt"),
+               InputError);
 }
 
 TEST(BenchStats, MedianPairedSpeedupAndGrowth) {
@@ -156,7 +160,8 @@ TEST(BenchFlip, UniformBlackAgainstWhiteByHand) {
   // Hunt-adjusted green (87.737, -75.6, 72.98), blue (32.297, 25.58, -34.84) (CIELAB, D65).
   const double green[3] = {87.7370, -86.1846 * 0.877370, 83.1812 * 0.877370};
   const double blue[3] = {32.2970, 79.1875 * 0.322970, -107.8602 * 0.322970};
-  const double cmax = std::pow(std::abs(green[0] - blue[0]) + std::hypot(green[1] - blue[1], green[2] - blue[2]), 0.7);
+  const double cmax = std::pow(
+      std::abs(green[0] - blue[0]) + std::hypot(green[1] - blue[1], green[2] - blue[2]), 0.7);
   const double e = std::pow(100.0, 0.7);
   const double expected = 0.95 + (e - 0.4 * cmax) / (cmax - 0.4 * cmax) * 0.05;
   const double got = meanFlip(flat(16, 12, Color(0.0f)), flat(16, 12, Color(1.0f)));
@@ -200,9 +205,11 @@ TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
     EXPECT_EQ(a.planes.size(), 1u);
     for (size_t i = 0; i < 300; ++i) EXPECT_EQ(a.spheres[i].center, b.spheres[i].center);
     EXPECT_NE(makeRandomScene(300, 2, 8, layout).spheres[0].center, a.spheres[0].center);
-    const fs::path xml = fs::temp_directory_path() / ("tt_bench_layout_" + std::to_string(::getpid()) + ".xml");
-    const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) + "/tools/make_random_scene.py 300 " +
-                            xml.string() + " --layout " + layoutName(layout) + " --lights 2 --seed 7";
+    const fs::path xml =
+        fs::temp_directory_path() / ("tt_bench_layout_" + std::to_string(::getpid()) + ".xml");
+    const std::string cmd = "python3 " + std::string(TT_SOURCE_DIR) +
+                            "/tools/make_random_scene.py 300 " + xml.string() + " --layout " +
+                            layoutName(layout) + " --lights 2 --seed 7";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd << " failed (python3 is a set-up dependency)";
     const Scene p = loadScene(xml.string());
     fs::remove(xml);
@@ -210,7 +217,8 @@ TEST(BenchScene, RandomSceneIsSeededAndMatchesThePythonGenerator) {
     ASSERT_EQ(p.lights.size(), 2u);
     size_t differ = 0;
     for (size_t i = 0; i < 300; ++i)
-      differ += p.spheres[i].center != a.spheres[i].center || p.spheres[i].radius != a.spheres[i].radius ||
+      differ += p.spheres[i].center != a.spheres[i].center ||
+                p.spheres[i].radius != a.spheres[i].radius ||
                 p.materials[p.spheres[i].material].name != a.materials[a.spheres[i].material].name;
     EXPECT_EQ(differ, 0u);
     for (size_t i = 0; i < 2; ++i) EXPECT_EQ(p.lights[i].position, a.lights[i].position);
@@ -226,16 +234,19 @@ TEST(BenchScene, LayoutsHaveTheirShapes) {
   const int n = 20000;
   auto spread = [](const Scene& s, int axis) {
     float lo = 1e30f, hi = -1e30f;
-    for (const Sphere& sp : s.spheres) lo = std::min(lo, sp.center[axis]), hi = std::max(hi, sp.center[axis]);
+    for (const Sphere& sp : s.spheres)
+      lo = std::min(lo, sp.center[axis]), hi = std::max(hi, sp.center[axis]);
     return hi - lo;
   };
-  const Scene field = makeRandomScene(n, 3, 1, Layout::Field), cube = makeRandomScene(n, 3, 1, Layout::Cube),
+  const Scene field = makeRandomScene(n, 3, 1, Layout::Field),
+              cube = makeRandomScene(n, 3, 1, Layout::Cube),
               clusters = makeRandomScene(n, 3, 1, Layout::Clusters);
   EXPECT_LT(spread(field, 1), 15.0f);
   EXPECT_GT(spread(field, 0), 50.0f * spread(field, 1));
   EXPECT_NEAR(spread(cube, 1) / spread(cube, 0), 1.0, 0.05);
   float rlo = 1e30f, rhi = 0.0f;
-  for (const Sphere& sp : clusters.spheres) rlo = std::min(rlo, sp.radius), rhi = std::max(rhi, sp.radius);
+  for (const Sphere& sp : clusters.spheres)
+    rlo = std::min(rlo, sp.radius), rhi = std::max(rhi, sp.radius);
   EXPECT_GT(rhi / rlo, 1000.0f);
   EXPECT_EQ(parseLayout("clusters"), Layout::Clusters);
   EXPECT_FALSE(parseLayout("grid").has_value());
@@ -246,8 +257,10 @@ TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
   fs::create_directories(dir);
   const std::string json = (dir / "b.json").string(), csv = (dir / "b.csv").string();
   const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
-  const int rc = run("bench " + scene + " --width 32 --height 24 --runs 2 --warmup 1 --backends thesis,embree "
-                     "--presets none,subsample --json " + json + " --csv " + csv + " --report " + (dir / "r").string(),
+  const int rc = run("bench " + scene +
+                         " --width 32 --height 24 --runs 2 --warmup 1 --backends thesis,embree "
+                         "--presets none,subsample --json " +
+                         json + " --csv " + csv + " --report " + (dir / "r").string(),
                      (dir / "out.txt").string());
   ASSERT_EQ(rc, 0) << slurp((dir / "out.txt").string());
   // CSV: a header and one line per raw run: 2 backends x 2 presets x 2 runs.
@@ -258,20 +271,23 @@ TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
   ASSERT_EQ(lines.size(), 1u + 2 * 2 * 2);
   EXPECT_EQ(lines[0].rfind("scene,backend,preset,lossy,run,ms,", 0), 0u);
   const size_t columns = size_t(std::count(lines[0].begin(), lines[0].end(), ',')) + 1;
-  for (const auto& l : lines) EXPECT_EQ(size_t(std::count(l.begin(), l.end(), ',')) + 1, columns) << l;
+  for (const auto& l : lines)
+    EXPECT_EQ(size_t(std::count(l.begin(), l.end(), ',')) + 1, columns) << l;
   // JSON: four results, each with its raw runs and error block; the lossless ones exact; the
   // context block names the machine and the build.
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
   ASSERT_EQ(j.at("results").size(), 4u);
   for (const auto& r : j["results"]) {
     EXPECT_EQ(r.at("runs_ms").size(), 2u);
-    for (const char* key : {"median_ms", "mrays_per_s", "speedup_vs_none", "error"}) EXPECT_TRUE(r.contains(key)) << key;
+    for (const char* key : {"median_ms", "mrays_per_s", "speedup_vs_none", "error"})
+      EXPECT_TRUE(r.contains(key)) << key;
     EXPECT_TRUE(r["error"].contains("flip") && r["error"].contains("psnr"));
     if (r["preset"] == "none") {
       EXPECT_EQ(r["error"]["mae"].get<double>(), 0.0);
     }
   }
-  for (const char* key : {"date", "cpu_model", "num_cpus", "git_commit", "build_type", "flags", "isa"})
+  for (const char* key :
+       {"date", "cpu_model", "num_cpus", "git_commit", "build_type", "flags", "isa"})
     EXPECT_TRUE(j.at("context").contains(key)) << key;
   EXPECT_GE(j["context"]["num_cpus"].get<int>(), 1);
   for (const auto& l : lines) {
@@ -283,9 +299,9 @@ TEST(BenchVerb, TinyRunWritesJsonCsvReportAndLosslessIsExact) {
     while (std::getline(ss, x, ',')) f.push_back(x);
     ASSERT_GE(f.size(), 6u);
     EXPECT_EQ(std::stod(f[f.size() - 6]), 0.0) << l;  // mae
-    EXPECT_EQ(f[f.size() - 4], "null") << l;           // psnr: infinite
-    EXPECT_EQ(f[f.size() - 2], "0") << l;              // pixels over 1/255
-    EXPECT_EQ(std::stod(f[f.size() - 1]), 0.0) << l;   // flip
+    EXPECT_EQ(f[f.size() - 4], "null") << l;          // psnr: infinite
+    EXPECT_EQ(f[f.size() - 2], "0") << l;             // pixels over 1/255
+    EXPECT_EQ(std::stod(f[f.size() - 1]), 0.0) << l;  // flip
   }
   EXPECT_TRUE(fs::exists(dir / "r" / "index.html"));
   EXPECT_NE(slurp((dir / "r" / "index.html").string()).find("<svg"), std::string::npos);
@@ -331,8 +347,10 @@ TEST(BenchVerb, UnavailablePresetIsAClearErrorOnlyWhenSelected) {
   const std::string presets = (dir / "p.txt").string();
   std::ofstream(presets) << "none: shadow.caching=0 # lossless\nfuture: warp.drive=1 # lossy\n";
   const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
-  const std::string common = "bench " + scene + " --width 16 --height 12 --runs 1 --warmup 0 --backends thesis "
-                             "--no-flip --presets-file " + presets;
+  const std::string common = "bench " + scene +
+                             " --width 16 --height 12 --runs 1 --warmup 0 --backends thesis "
+                             "--no-flip --presets-file " +
+                             presets;
   EXPECT_EQ(run(common, (dir / "a.txt").string()), 0) << slurp((dir / "a.txt").string());
   EXPECT_NE(slurp((dir / "a.txt").string()).find("skipping preset 'future'"), std::string::npos);
   EXPECT_NE(run(common + " --presets future", (dir / "b.txt").string()), 0);
@@ -352,9 +370,12 @@ std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') quoted = false;
-      else field += c;
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"')
+        field += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        field += c;
     } else if (c == '"') {
       EXPECT_TRUE(field.empty() && !wasQuoted) << "quote inside an unquoted field";
       quoted = wasQuoted = true;
@@ -436,7 +457,8 @@ TEST(BenchFlip, NotMeasuredIsNotZero) {
   EXPECT_EQ(row.substr(row.size() - 2), " -") << row;
   // JSON: null. CSV: an empty last field.
   bench::writeJson(plan, results, dir / "out.json");
-  EXPECT_TRUE(nlohmann::json::parse(slurp(dir / "out.json"))["results"][0]["error"]["flip"].is_null());
+  EXPECT_TRUE(
+      nlohmann::json::parse(slurp(dir / "out.json"))["results"][0]["error"]["flip"].is_null());
   bench::writeCsv(results, dir / "out.csv");
   const auto rows = parseCsv(slurp(dir / "out.csv"));
   ASSERT_EQ(rows.size(), 3u);
@@ -563,9 +585,11 @@ TEST(BenchVerb, ThesisAndScaleRefuseFileOutputs) {
     for (const char* flag : {"--json", "--csv", "--report"}) {
       if (std::string(mode) == "--scale 10" && std::string(flag) == "--report")
         continue;  // its plots
-      const auto r = tt::testing::runTwintrace(std::string("bench ") + mode + " " + flag + " /tmp/tt_never_written");
+      const auto r = tt::testing::runTwintrace(std::string("bench ") + mode + " " + flag +
+                                               " /tmp/tt_never_written");
       EXPECT_EQ(r.code, 64) << mode << " " << flag << ": " << r.out;
-      EXPECT_NE(r.out.find(std::string(flag) + " is not supported with"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find(std::string(flag) + " is not supported with"), std::string::npos)
+          << r.out;
     }
   EXPECT_FALSE(fs::exists("/tmp/tt_never_written"));
 }
@@ -578,7 +602,8 @@ TEST(BenchVerb, SeedIsAnUnsigned64BitNumber) {
   }
   // The largest seed runs; one point has no fitted exponent: "n/a", never "nan".
   const auto r = tt::testing::runTwintrace(
-      "bench --scale 5 --seed 18446744073709551615 --backends thesis --width 8 --height 6 --runs 1 --warmup 0");
+      "bench --scale 5 --seed 18446744073709551615 --backends thesis --width 8 --height 6 --runs 1 "
+      "--warmup 0");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("seed 18446744073709551615"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frame time ~ n/a, build ~ n/a, memory above start ~ n/a"),
@@ -598,7 +623,8 @@ TEST(ImageDiff, OnePassServesBenchRegressAndDiff) {
       bool w = false, f = false;
       for (int c = 0; c < 3; ++c) {
         a.at(x, y)[c] = float((x * 7 + y * 13 + c * 5) % 256) / 255.0f;
-        b.at(x, y)[c] = float((x * 7 + y * 13 + c * 5 + ((x * y + c) % 4 == 0 ? (x % 3) : 0)) % 256) / 255.0f;
+        b.at(x, y)[c] =
+            float((x * 7 + y * 13 + c * 5 + ((x * y + c) % 4 == 0 ? (x % 3) : 0)) % 256) / 255.0f;
         const double d = std::abs(double(a.at(x, y)[c]) - double(b.at(x, y)[c]));
         sum += d;
         maxErr = std::max(maxErr, d);
@@ -633,15 +659,18 @@ TEST(ImageDiff, OnePassServesBenchRegressAndDiff) {
 TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
   tt::testing::TempDir dir("bench_thesis_pairing");
   const std::string scene = dir / "s.xml";
-  std::ofstream(scene) << "<scene><camera><eye x='0' y='1' z='-6'/><target x='0' y='0' z='0'/></camera>"
-                          "<light><position x='2' y='4' z='-3'/></light>"
-                          "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
-  const std::string text = "table A | first\nbase preset=none scene=" + scene +
-                           "\ncol c | \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n"
-                           "table B | against A\nvs A\nbase preset=none scene=" + scene +
-                           "\ncol c | \nrow q0 | shadow.use=0 | 1\nrow q1 | light.rangechecking=1 | 1\n"
-                           "table C | own first row, equal to A's\nbase preset=none scene=" + scene +
-                           "\ncol c | \nrow p0 | | 1\nrow p1 | reflection.depth=0 | 1\n";
+  std::ofstream(scene)
+      << "<scene><camera><eye x='0' y='1' z='-6'/><target x='0' y='0' z='0'/></camera>"
+         "<light><position x='2' y='4' z='-3'/></light>"
+         "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
+  const std::string text =
+      "table A | first\nbase preset=none scene=" + scene +
+      "\ncol c | \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n"
+      "table B | against A\nvs A\nbase preset=none scene=" +
+      scene +
+      "\ncol c | \nrow q0 | shadow.use=0 | 1\nrow q1 | light.rangechecking=1 | 1\n"
+      "table C | own first row, equal to A's\nbase preset=none scene=" +
+      scene + "\ncol c | \nrow p0 | | 1\nrow p1 | reflection.depth=0 | 1\n";
   const auto tables = bench::parseThesisTables(text, "t.txt");
   const auto presets = parsePresets("none: shadow.caching=0 # lossless\n", "p.txt");
   bench::ThesisOptions opt;
@@ -671,18 +700,58 @@ TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
   }
 }
 
+// Each row is also measured on top of preset fast (issue 20), against the first row on fast.
+TEST(BenchThesisTables, EachRowAlsoRunsOnTopOfFast) {
+  tt::testing::TempDir dir("bench_thesis_fast");
+  const std::string scene = dir / "s.xml";
+  std::ofstream(scene)
+      << "<scene><camera><eye x='0' y='1' z='-6'/><target x='0' y='0' z='0'/></camera>"
+         "<light><position x='2' y='4' z='-3'/></light>"
+         "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
+  const auto tables =
+      bench::parseThesisTables("table A | first\nbase preset=none scene=" + scene +
+                                   "\ncol c | \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n",
+                               "t.txt");
+  const auto presets = parsePresets(
+      "none: hierarchy.type=none # lossless\nfast: hierarchy.type=bvh # lossless\n", "p.txt");
+  bench::ThesisOptions opt;
+  opt.runs = 3;
+  opt.warmup = 1;
+  opt.commonSets = {"resolution.width=8", "resolution.height=6", "threads.value=1"};
+  std::vector<int> framesPerRun;
+  util::Progress progress;
+  progress.report = [&](const std::string&, int done, int total, double) {
+    if (done == 1) framesPerRun.push_back(total);
+  };
+  const std::string outPath = dir / "out.txt";
+  std::FILE* out = std::fopen(outPath.c_str(), "w");
+  ASSERT_TRUE(out);
+  bench::runThesisTables(tables, presets, opt, out, &progress);
+  std::fclose(out);
+  const std::string printed = slurp(outPath);
+  EXPECT_EQ(framesPerRun, (std::vector<int>{4 * 4})) << "r0, r1 and both on fast, one run\n"
+                                                     << printed;
+  const size_t at = printed.find("\nr1");
+  ASSERT_NE(at, std::string::npos) << printed;
+  const std::string line = printed.substr(at + 1, printed.find('\n', at + 1) - at - 1);
+  EXPECT_EQ(std::count(line.begin(), line.end(), '%'), 3) << "2004 %, ours %, fast %: " << line;
+}
+
 // The bench plan reads the settings registry: a preset's switch that means nothing for a backend
 // is named beside its row.
 TEST(BenchPlan, NotesPresetSwitchesThatDoNotApply) {
   const auto presets = tt::parsePresets(
-      "bvh: hierarchy.type=bvh  # lossless\noct: hierarchy.type=octree octree.depth=5 camera.steps=1  # lossless\n",
+      "bvh: hierarchy.type=bvh  # lossless\noct: hierarchy.type=octree octree.depth=5 "
+      "camera.steps=1  # lossless\n",
       "p.txt");
   tt::Config embree, bvh;
   embree.setBackend("embree");
   bvh.setStructure(tt::Structure::Bvh, "test");
-  EXPECT_EQ(tt::bench::notApplicableKeys(presets[0], embree), std::vector<std::string>{"hierarchy.type"});
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[0], embree),
+            std::vector<std::string>{"hierarchy.type"});
   EXPECT_TRUE(tt::bench::notApplicableKeys(presets[0], bvh).empty());
-  EXPECT_EQ(tt::bench::notApplicableKeys(presets[1], bvh), std::vector<std::string>{"octree.depth"});
+  EXPECT_EQ(tt::bench::notApplicableKeys(presets[1], bvh),
+            std::vector<std::string>{"octree.depth"});
 }
 
 // ---- the baseline gate -------------------------------------------------------------------------
@@ -690,7 +759,8 @@ TEST(BenchPlan, NotesPresetSwitchesThatDoNotApply) {
 namespace {
 
 nlohmann::json runsDoc(const std::vector<double>& ms) {
-  return {{"results", {{{"scene", "s.xml"}, {"backend", "thesis"}, {"preset", "none"}, {"runs_ms", ms}}}}};
+  return {{"results",
+           {{{"scene", "s.xml"}, {"backend", "thesis"}, {"preset", "none"}, {"runs_ms", ms}}}}};
 }
 
 }  // namespace
@@ -713,8 +783,12 @@ TEST(BenchGate, FlagsASignificantSlowdownOnly) {
   EXPECT_EQ(bench::compareRuns(runsDoc(base), runsDoc(slightly), 0.10, "b.json").slower, 0);
   EXPECT_EQ(bench::compareRuns(runsDoc(base), runsDoc(base), 0.10, "b.json").slower, 0);
   // 25% slower on the median but the runs overlap wholly: not significant, not flagged.
-  EXPECT_EQ(bench::compareRuns(runsDoc({10, 10, 10, 10, 30}), runsDoc({12.5, 12.5, 1, 1, 30}), 0.10, "b").slower, 0);
-  const bench::GateResult other = bench::compareRuns(runsDoc(base), {{"results", nlohmann::json::array()}}, 0.1, "b");
+  EXPECT_EQ(
+      bench::compareRuns(runsDoc({10, 10, 10, 10, 30}), runsDoc({12.5, 12.5, 1, 1, 30}), 0.10, "b")
+          .slower,
+      0);
+  const bench::GateResult other =
+      bench::compareRuns(runsDoc(base), {{"results", nlohmann::json::array()}}, 0.1, "b");
   EXPECT_TRUE(other.cases.empty());
   EXPECT_THROW(bench::compareRuns({{"tool", "x"}}, runsDoc(base), 0.1, "b.json"), tt::InputError);
 }
@@ -760,7 +834,8 @@ std::string printedGate(const std::vector<double>& base, const std::vector<doubl
 std::vector<std::pair<size_t, size_t>> smallSamplePairs() {
   std::vector<std::pair<size_t, size_t>> pairs;
   for (size_t small : {1, 2, 3, 4})
-    for (size_t other : {1, 2, 3, 4, 5, 9, 20}) pairs.insert(pairs.end(), {{small, other}, {other, small}});
+    for (size_t other : {1, 2, 3, 4, 5, 9, 20})
+      pairs.insert(pairs.end(), {{small, other}, {other, small}});
   return pairs;
 }
 
@@ -795,13 +870,18 @@ TEST(BenchGateSmallSamples, SaysTooFewRunsForTheUTest) {
   for (const auto& [nb, nn] : smallSamplePairs()) {
     const std::string text = printedGate(steady(nb), slowMedianOverlapping(nn));
     const std::string counts = std::to_string(nb) + " and " + std::to_string(nn);
-    EXPECT_NE(text.find("SLOWER (too few runs for the U test: " + counts + ", need 5 each; median only)"),
-              std::string::npos) << text;
+    EXPECT_NE(
+        text.find("SLOWER (too few runs for the U test: " + counts + ", need 5 each; median only)"),
+        std::string::npos)
+        << text;
     EXPECT_NE(text.find("%       -  SLOWER"), std::string::npos) << text;
-    EXPECT_NE(text.find("note: 1 of 1 cases have too few runs for the U test"), std::string::npos) << text;
+    EXPECT_NE(text.find("note: 1 of 1 cases have too few runs for the U test"), std::string::npos)
+        << text;
     EXPECT_NE(text.find("gate: 1 of 1 cases slower than +10.0%: FAIL"), std::string::npos) << text;
-    EXPECT_NE(printedGate(steady(nb), steady(nn, 1.05)).find("ok (too few runs for the U test: " + counts),
-              std::string::npos) << counts;
+    EXPECT_NE(printedGate(steady(nb), steady(nn, 1.05))
+                  .find("ok (too few runs for the U test: " + counts),
+              std::string::npos)
+        << counts;
   }
   const std::string tested = printedGate(steady(5), slowMedianOverlapping(5));
   EXPECT_EQ(tested.find("too few runs"), std::string::npos) << tested;
@@ -811,7 +891,8 @@ TEST(BenchGateSmallSamples, SaysTooFewRunsForTheUTest) {
 // From 5 runs on each side the U test decides: a wholly overlapping slowdown of the median is
 // noise, a clean one is SLOWER, at 5 and 5 as at more.
 TEST(BenchGateSmallSamples, UsesTheUTestFromFiveRunsOnEachSide) {
-  for (const auto& [nb, nn] : std::vector<std::pair<size_t, size_t>>{{5, 5}, {5, 9}, {9, 5}, {5, 20}, {20, 5}}) {
+  for (const auto& [nb, nn] :
+       std::vector<std::pair<size_t, size_t>>{{5, 5}, {5, 9}, {9, 5}, {5, 20}, {20, 5}}) {
     const bench::CaseChange noise = gateCase(steady(nb), slowMedianOverlapping(nn));
     EXPECT_TRUE(noise.tested) << nb << " and " << nn;
     EXPECT_GT(noise.change, 1.0) << nb << " and " << nn;
@@ -849,7 +930,8 @@ int code(const std::string& args, const std::string& out) {
 TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
   tt::testing::TempDir dir("bench_gate");
   const std::string scene = std::string(TT_SOURCE_DIR) + "/scenes/scene2_config.xml";
-  const std::string common = "bench " + scene + " --width 32 --height 24 --runs 7 --warmup 1 --backends thesis "
+  const std::string common = "bench " + scene +
+                             " --width 32 --height 24 --runs 7 --warmup 1 --backends thesis "
                              "--presets none --no-flip --quiet ";
   ASSERT_EQ(code(common + "--json " + (dir / "a.json"), dir / "a.txt"), 0) << slurp(dir / "a.txt");
   const nlohmann::json a = nlohmann::json::parse(slurp(dir / "a.json"));
@@ -860,11 +942,14 @@ TEST(BenchGate, VerbExitsFiveOnlyWhenSlowerThanTheBaseline) {
     std::ofstream(dir / name) << b.dump();
     return dir / name;
   };
-  const std::string faster = scaled(1e-3, "old_faster.json"), slower = scaled(1e3, "old_slower.json");
+  const std::string faster = scaled(1e-3, "old_faster.json"),
+                    slower = scaled(1e3, "old_slower.json");
   EXPECT_EQ(code(common + "--baseline " + faster, dir / "f.txt"), 5) << slurp(dir / "f.txt");
   EXPECT_NE(slurp(dir / "f.txt").find("SLOWER"), std::string::npos) << slurp(dir / "f.txt");
-  EXPECT_EQ(code(common + "--baseline " + slower + " --max-slowdown=10%", dir / "s.txt"), 0) << slurp(dir / "s.txt");
-  EXPECT_NE(slurp(dir / "s.txt").find("gate: 0 of 1 cases"), std::string::npos) << slurp(dir / "s.txt");
+  EXPECT_EQ(code(common + "--baseline " + slower + " --max-slowdown=10%", dir / "s.txt"), 0)
+      << slurp(dir / "s.txt");
+  EXPECT_NE(slurp(dir / "s.txt").find("gate: 0 of 1 cases"), std::string::npos)
+      << slurp(dir / "s.txt");
   EXPECT_EQ(code(common + "--baseline " + (dir / "missing.json"), dir / "m.txt"), 4);
   EXPECT_EQ(code(common + "--baseline " + faster + " --max-slowdown lots", dir / "u.txt"), 64);
 }
