@@ -653,87 +653,80 @@ TEST(ImageDiff, OnePassServesBenchRegressAndDiff) {
   EXPECT_THROW(diffPixels(a, Image(3, 3), 0.1f, 0.1f, false), std::invalid_argument);
 }
 
-// Every thesis table is one interleaved run of its rows and its baseline: a row equal to a cell of
-// an earlier table is measured again, and a `vs` table runs the baseline table's cells beside
-// its own. Counted by the frames of each run (runs + warm-up per distinct cell).
-TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
-  tt::testing::TempDir dir("bench_thesis_pairing");
+namespace {
+// Runs the thesis tables `text` (SCENE in it names a one-sphere scene) with `presets` at 8x6, 3
+// runs after 1 warm-up; what they print, and each interleaved run's frame count.
+std::string runTinyTables(const std::string& name, std::string text, const std::string& presets,
+                          std::vector<int>& framesPerRun) {
+  tt::testing::TempDir dir(name);
   const std::string scene = dir / "s.xml";
   std::ofstream(scene)
       << "<scene><camera><eye x='0' y='1' z='-6'/><target x='0' y='0' z='0'/></camera>"
          "<light><position x='2' y='4' z='-3'/></light>"
          "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
-  const std::string text =
-      "table A | first\nbase preset=none scene=" + scene +
-      "\ncol c | \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n"
-      "table B | against A\nvs A\nbase preset=none scene=" +
-      scene +
-      "\ncol c | \nrow q0 | shadow.use=0 | 1\nrow q1 | light.rangechecking=1 | 1\n"
-      "table C | own first row, equal to A's\nbase preset=none scene=" +
-      scene + "\ncol c | \nrow p0 | | 1\nrow p1 | reflection.depth=0 | 1\n";
-  const auto tables = bench::parseThesisTables(text, "t.txt");
-  const auto presets = parsePresets("none: shadow.caching=0 # lossless\n", "p.txt");
+  for (size_t at; (at = text.find("SCENE")) != std::string::npos;) text.replace(at, 5, scene);
   bench::ThesisOptions opt;
   opt.runs = 3;
   opt.warmup = 1;
   opt.commonSets = {"resolution.width=8", "resolution.height=6", "threads.value=1"};
-  std::vector<int> framesPerRun;
   util::Progress progress;
   progress.report = [&](const std::string&, int done, int total, double) {
     if (done == 1) framesPerRun.push_back(total);
   };
   const std::string outPath = dir / "out.txt";
   std::FILE* out = std::fopen(outPath.c_str(), "w");
-  ASSERT_TRUE(out);
-  bench::runThesisTables(tables, presets, opt, out, &progress);
+  if (!out) return "cannot write " + outPath;
+  bench::runThesisTables(bench::parseThesisTables(text, "t.txt"), parsePresets(presets, "p.txt"),
+                         opt, out, &progress);
   std::fclose(out);
-  const std::string printed = slurp(outPath);
+  return slurp(outPath);
+}
+
+std::string lineOf(const std::string& printed, const std::string& row) {
+  const size_t at = printed.find("\n" + row);
+  if (at == std::string::npos) return "";
+  return printed.substr(at + 1, printed.find('\n', at + 1) - at - 1);
+}
+}  // namespace
+
+// Every thesis table is one interleaved run of its rows and its baseline: a row equal to a cell of
+// an earlier table is measured again, and a `vs` table runs the baseline table's cells beside
+// its own. Counted by the frames of each run (runs + warm-up per distinct cell).
+TEST(BenchThesisTables, EachTableRunsItsRowsWithItsOwnBaseline) {
+  std::vector<int> framesPerRun;
+  const std::string printed = runTinyTables("bench_thesis_pairing",
+                                            "table A | first\nbase preset=none scene=SCENE\ncol c "
+                                            "| \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n"
+                                            "table B | against A\nvs A\nbase preset=none "
+                                            "scene=SCENE\ncol c | \nrow q0 | shadow.use=0 | 1\n"
+                                            "row q1 | light.rangechecking=1 | 1\n"
+                                            "table C | own first row, equal to A's\nbase "
+                                            "preset=none scene=SCENE\ncol c | \nrow p0 | | 1\n"
+                                            "row p1 | reflection.depth=0 | 1\n",
+                                            "none: shadow.caching=0 # lossless\n", framesPerRun);
   // A: r0, r1. B: q0 (= A's r1), q1, and A's r0 as q0's baseline: three cells, run again.
   // C: p0 (= A's r0) and p1, both measured in C's own run.
   EXPECT_EQ(framesPerRun, (std::vector<int>{2 * 4, 3 * 4, 2 * 4})) << printed;
   // Every row after a baseline has a percentage of ours (paired: the same run).
   for (const char* row : {"r1", "q0", "q1", "p1"}) {
-    const size_t at = printed.find("\n" + std::string(row));
-    ASSERT_NE(at, std::string::npos) << row << "\n" << printed;
-    const std::string line = printed.substr(at + 1, printed.find('\n', at + 1) - at - 1);
+    const std::string line = lineOf(printed, row);
+    ASSERT_FALSE(line.empty()) << row << "\n" << printed;
     EXPECT_EQ(std::count(line.begin(), line.end(), '%'), 2) << line;
   }
 }
 
 // Each row is also measured on top of preset fast (issue 20), against the first row on fast.
 TEST(BenchThesisTables, EachRowAlsoRunsOnTopOfFast) {
-  tt::testing::TempDir dir("bench_thesis_fast");
-  const std::string scene = dir / "s.xml";
-  std::ofstream(scene)
-      << "<scene><camera><eye x='0' y='1' z='-6'/><target x='0' y='0' z='0'/></camera>"
-         "<light><position x='2' y='4' z='-3'/></light>"
-         "<sphere><position x='0' y='0' z='0'/><radius value='1'/></sphere></scene>\n";
-  const auto tables =
-      bench::parseThesisTables("table A | first\nbase preset=none scene=" + scene +
-                                   "\ncol c | \nrow r0 | | 1\nrow r1 | shadow.use=0 | 2\n",
-                               "t.txt");
-  const auto presets = parsePresets(
-      "none: hierarchy.type=none # lossless\nfast: hierarchy.type=bvh # lossless\n", "p.txt");
-  bench::ThesisOptions opt;
-  opt.runs = 3;
-  opt.warmup = 1;
-  opt.commonSets = {"resolution.width=8", "resolution.height=6", "threads.value=1"};
   std::vector<int> framesPerRun;
-  util::Progress progress;
-  progress.report = [&](const std::string&, int done, int total, double) {
-    if (done == 1) framesPerRun.push_back(total);
-  };
-  const std::string outPath = dir / "out.txt";
-  std::FILE* out = std::fopen(outPath.c_str(), "w");
-  ASSERT_TRUE(out);
-  bench::runThesisTables(tables, presets, opt, out, &progress);
-  std::fclose(out);
-  const std::string printed = slurp(outPath);
+  const std::string printed = runTinyTables(
+      "bench_thesis_fast",
+      "table A | first\nbase preset=none scene=SCENE\ncol c | \nrow r0 | | 1\nrow r1 | "
+      "shadow.use=0 | 2\n",
+      "none: hierarchy.type=none # lossless\nfast: hierarchy.type=bvh # lossless\n", framesPerRun);
   EXPECT_EQ(framesPerRun, (std::vector<int>{4 * 4})) << "r0, r1 and both on fast, one run\n"
                                                      << printed;
-  const size_t at = printed.find("\nr1");
-  ASSERT_NE(at, std::string::npos) << printed;
-  const std::string line = printed.substr(at + 1, printed.find('\n', at + 1) - at - 1);
+  const std::string line = lineOf(printed, "r1");
+  ASSERT_FALSE(line.empty()) << printed;
   EXPECT_EQ(std::count(line.begin(), line.end(), '%'), 3) << "2004 %, ours %, fast %: " << line;
 }
 
