@@ -27,7 +27,7 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
     if (!out) visible_.push_back(i), isVisible[i] = 1;
   }
   report.culledObjects = prims.spheres.size() - visible_.size();
-  if (opt.cull) visibleFlags_ = isVisible;
+  if (opt.cull && !opt.extents) visibleFlags_ = std::move(isVisible);  // for primaryPackets
   if (!opt.extents) return;
   rects_ = projectExtents(scene, view);
   if (opt.cull)

@@ -330,7 +330,9 @@ class BvhBackend final : public StructureBackend {
         leafClosest(packet, r, e.code, e.mask, best, obj, ft);
         continue;
       }
-      if (__builtin_popcount(e.mask) <= kThinLanes) {  // a thin packet: ray by ray from here
+      // A thin packet: ray by ray from here. The per-ray test needs no frame terms or culling for
+      // the same hits (the terms are its own arithmetic; a culled sphere meets no primary ray).
+      if (__builtin_popcount(e.mask) <= kThinLanes) {
         for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           Hit h{best[i], obj[i]};
@@ -380,8 +382,8 @@ class BvhBackend final : public StructureBackend {
 
   // The lanes of `all` a casting sphere blocks: any-hit traversal, a lane leaving once blocked.
   // Children are visited nearest entry first (a blocker near the shaded point ends a lane
-  // soonest), and a packet thinned to kScalarLanes lanes goes on ray by ray from its node (a
-  // 16-lane slab test for one or two lanes costs eight 4-wide ones). The blocked lanes are the
+  // soonest), and a packet thinned to kThinLanes lanes goes on ray by ray from its node (a
+  // 16-lane slab test for a few lanes costs about eight 4-wide ones). The blocked lanes are the
   // same in any order: any casting sphere in (tMin, tMax) blocks.
   template <bool kSameSigns>
   unsigned blocked16(const Lanes16& packet, const Ray* r, unsigned all, const simd::f16& TMAX,
