@@ -12,11 +12,6 @@
 
 namespace tt::bench {
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
-
-
 static bool sameWork(const RenderStats& a, const RenderStats& b) {
   return a.primaryRays == b.primaryRays && a.shadowRays == b.shadowRays &&
          a.reflectionRays == b.reflectionRays && a.objectTests == b.objectTests &&

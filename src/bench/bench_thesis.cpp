@@ -75,9 +75,7 @@ std::vector<ThesisTable> loadThesisTables(const std::string& path) {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Measured {
+struct CellTimes {
   std::string missing;  // why it could not run
   std::vector<double> ms;
   RenderStats stats;
@@ -206,20 +204,20 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
                 plan({tab.base, {"preset=fast"}, col.sets, tab.rows[ri].sets},
                      "Tab " + tab.id + " " + tab.rows[ri].name + "/" + col.name + " on fast"));
       runInterleaved(cells, opt.runs, opt.warmup, progress);
-      std::map<std::string, Measured> measured;
+      std::map<std::string, CellTimes> measured;
       for (size_t i = 0; i < cells.size(); ++i) {
-        Measured m;
+        CellTimes m;
         if (!cells[i].setupError.empty()) m.missing = cells[i].setupError;
         m.ms = cells[i].ms;
         m.stats = cells[i].stats;
         m.image = std::move(cells[i].image);
         measured[cellKeys[i]] = std::move(m);
       }
-      auto lookup = [&](const Resolved& r) -> const Measured* {
+      auto lookup = [&](const Resolved& r) -> const CellTimes* {
         return r.missing.empty() ? &measured[r.key] : nullptr;
       };
-      std::vector<std::vector<const Measured*>> got(tab.rows.size());
-      std::vector<std::vector<Measured>> missingCells(tab.rows.size());
+      std::vector<std::vector<const CellTimes*>> got(tab.rows.size());
+      std::vector<std::vector<CellTimes>> missingCells(tab.rows.size());
       for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
         missingCells[ri].resize(tab.cols.size());
         for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
@@ -243,11 +241,11 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
       for (size_t ri = 0; ri < tab.rows.size(); ++ri) {
         std::fprintf(out, "%-24.24s", tab.rows[ri].name.c_str());
         for (size_t ci = 0; ci < tab.cols.size(); ++ci) {
-          const Measured* m = got[ri][ci];
+          const CellTimes* m = got[ri][ci];
           const double pub = tab.rows[ri].published[ci];
           // The baseline of this cell: first row of this table, or the same cell of `vs`.
           double pubBase = kNaN;
-          const Measured* base = nullptr;
+          const CellTimes* base = nullptr;
           if (vsTab) {
             if (ri < vsTab->rows.size() && ci < vsTab->rows[ri].published.size())
               pubBase = vsTab->rows[ri].published[ci];
@@ -277,8 +275,8 @@ void runThesisTables(const std::vector<ThesisTable>& tables, const std::vector<P
             std::snprintf(ourPct, sizeof ourPct, "%.1f%%%s", 100 * s, same ? "=" : "");
           }
           char fastPct[16] = "-";
-          const Measured* mf = ri > 0 && !onFast[ri].empty() ? lookup(onFast[ri][ci]) : nullptr;
-          const Measured* bf = mf ? lookup(onFast[0][ci]) : nullptr;
+          const CellTimes* mf = ri > 0 && !onFast[ri].empty() ? lookup(onFast[ri][ci]) : nullptr;
+          const CellTimes* bf = mf ? lookup(onFast[0][ci]) : nullptr;
           if (mf && bf && mf->missing.empty() && bf->missing.empty() && !mf->ms.empty() &&
               !bf->ms.empty())
             std::snprintf(fastPct, sizeof fastPct, "%.1f%%", 100 * pairedSpeedup(mf->ms, bf->ms));

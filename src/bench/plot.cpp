@@ -6,22 +6,15 @@
 #include <limits>
 #include <sstream>
 
+#include "metrics/statistics.h"
 #include "util/strings.h"
 
 namespace tt::plot {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 // 10^k as an axis label: 0.01 ... 100000 in plain digits, 1e6 beyond.
 std::string decade(int k) {
-  if (k >= -3 && k <= 5) return fmt("%g", std::pow(10.0, k));
+  if (k >= -3 && k <= 5) return util::formatted("%g", std::pow(10.0, k));
   return "1e" + std::to_string(k);
 }
 }  // namespace
@@ -170,8 +163,8 @@ std::string svgLogLog(const std::string& title, const std::string& xLabel,
       if (!(s.x[i] > 0 && s.y[i] > 0 && std::isfinite(s.x[i]) && std::isfinite(s.y[i]))) continue;
       sx0 = std::min(sx0, s.x[i]), sx1 = std::max(sx1, s.x[i]);
       o << "<circle class='pt' cx='" << X(s.x[i]) << "' cy='" << Y(s.y[i]) << "' r='3.5' fill='"
-        << col << "'><title>" << util::htmlEscape(s.name) << ": " << fmt("%g", s.x[i]) << ", "
-        << fmt("%.4g", s.y[i]) << "</title></circle>\n";
+        << col << "'><title>" << util::htmlEscape(s.name) << ": " << util::formatted("%g", s.x[i])
+        << ", " << util::formatted("%.4g", s.y[i]) << "</title></circle>\n";
     }
     std::string legend = s.name + ": ";
     if (std::isfinite(f.exponent)) {
@@ -179,8 +172,8 @@ std::string svgLogLog(const std::string& title, const std::string& xLabel,
       const double yb = f.coefficient * std::pow(sx1, f.exponent);
       o << "<line class='fit' x1='" << X(sx0) << "' y1='" << Y(ya) << "' x2='" << X(sx1) << "' y2='"
         << Y(yb) << "' stroke='" << col << "' stroke-dasharray='5 3'/>\n";
-      legend += "~ N^" + fmt("%.2f", f.exponent) + ", R\u00b2 " +
-                (std::isfinite(f.r2) ? fmt("%.4f", f.r2) : std::string("-"));
+      legend += "~ N^" + util::formatted("%.2f", f.exponent) + ", R\u00b2 " +
+                (std::isfinite(f.r2) ? util::formatted("%.4f", f.r2) : std::string("-"));
     } else {
       legend += "no fit";
     }

@@ -3,10 +3,14 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <utility>
 #include <vector>
 
 namespace tt {
+
+// A value not measured (or not defined): NaN.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // NaN when `v` is empty.
 double median(std::vector<double> v);

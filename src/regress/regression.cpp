@@ -96,12 +96,6 @@ void applyKey(Case& c, const std::string& key, const std::string& value, const s
   }
 }
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 std::string html(const std::string& s) { return util::htmlEscape(s); }
 
 std::string describe(const Comparison& r, const Thresholds& t, int w, int h, const Image& ref) {
@@ -110,10 +104,11 @@ std::string describe(const Comparison& r, const Thresholds& t, int w, int h, con
            std::to_string(ref.width()) + "x" + std::to_string(ref.height());
   std::string why;
   if (r.overPercent > t.failPercent)
-    why = fmt("%.4g%% of pixels over ", r.overPercent) + fmt("%g", t.fail) +
-          fmt(" (allowed %g%%)", t.failPercent);
+    why = util::formatted("%.4g%% of pixels over ", r.overPercent) + util::formatted("%g", t.fail) +
+          util::formatted(" (allowed %g%%)", t.failPercent);
   if (r.maxError > t.hardFail)
-    why += (why.empty() ? "" : "; ") + fmt("max error %.4g", r.maxError) + fmt(" > hardfail %g", t.hardFail);
+    why += (why.empty() ? "" : "; ") + util::formatted("max error %.4g", r.maxError) +
+           util::formatted(" > hardfail %g", t.hardFail);
   return why;
 }
 
@@ -426,7 +421,7 @@ std::string writeReport(const std::string& dir, Summary& s, const Options& o) {
   h << "<h1>twintrace regress</h1>\n<p><b>" << s.failed << " failed</b>, " << s.passed
     << " passed, " << s.cases << " cases from <code>" << html(o.manifest) << "</code>"
     << (o.filter.empty() ? "" : ", filter <code>" + html(o.filter) + "</code>") << ", "
-    << fmt("%.2f", s.seconds) << " s. Failing cases first.</p>\n";
+    << util::formatted("%.2f", s.seconds) << " s. Failing cases first.</p>\n";
   int n = 0;
   for (Outcome* oc : order) {
     oc->images = {};
@@ -437,13 +432,16 @@ std::string writeReport(const std::string& dir, Summary& s, const Options& o) {
       << " &middot; " << html(oc->backend) << "</h2>\n<p>";
     if (oc->status == Status::Pass || oc->status == Status::Fail) {
       if (!oc->cmp.sizeMismatch)
-        h << "max error " << fmt("%.5f", oc->cmp.maxError) << " at (" << oc->cmp.maxX << ", "
-          << oc->cmp.maxY << "), pixels over " << oc->c.thresholds.fail << ": " << oc->cmp.over
-          << " (" << fmt("%.3f", oc->cmp.overPercent) << "%, allowed " << oc->c.thresholds.failPercent
-          << "%), hardfail " << oc->c.thresholds.hardFail << ", PSNR "
-          << (std::isfinite(oc->cmp.psnr) ? fmt("%.2f dB", oc->cmp.psnr) : std::string("inf")) << ", ";
+        h << "max error " << util::formatted("%.5f", oc->cmp.maxError) << " at (" << oc->cmp.maxX
+          << ", " << oc->cmp.maxY << "), pixels over " << oc->c.thresholds.fail << ": "
+          << oc->cmp.over << " (" << util::formatted("%.3f", oc->cmp.overPercent) << "%, allowed "
+          << oc->c.thresholds.failPercent << "%), hardfail " << oc->c.thresholds.hardFail
+          << ", PSNR "
+          << (std::isfinite(oc->cmp.psnr) ? util::formatted("%.2f dB", oc->cmp.psnr)
+                                          : std::string("inf"))
+          << ", ";
     }
-    h << fmt("%.1f ms", oc->ms) << ". Input <code>" << html(oc->c.input) << "</code>";
+    h << util::formatted("%.1f ms", oc->ms) << ". Input <code>" << html(oc->c.input) << "</code>";
     for (const std::string& set : oc->c.sets) h << " <code>" << html(set) << "</code>";
     h << ", reference by " << html(oc->c.referenceBackend) << " at " << oc->c.width << "x"
       << oc->c.height << ".</p>\n";
@@ -468,13 +466,13 @@ std::string writeReport(const std::string& dir, Summary& s, const Options& o) {
     if (oc->result.width() > 0 && oc->reference.width() > 0 && !oc->cmp.sizeMismatch) {
       // At least x16 so small differences show beside large ones; x255 makes one 8-bit step white.
       const float gain = std::clamp(oc->cmp.maxError > 0 ? float(1.0 / oc->cmp.maxError) : 1.0f, 16.0f, 255.0f);
-      files.diff =
-          figure(diffImage(oc->result, oc->reference, gain), base + "_diff.png",
-                 "|new - reference| x" + fmt("%.0f", gain) + " (amplified, clamped to white)");
+      files.diff = figure(
+          diffImage(oc->result, oc->reference, gain), base + "_diff.png",
+          "|new - reference| x" + util::formatted("%.0f", gain) + " (amplified, clamped to white)");
       // Where the difference is visible: NVIDIA's FLIP map in its magma colours (black: none).
-      files.flip =
-          figure(flipMapImage(oc->reference, oc->result), base + "_flip.png",
-                 "FLIP map (magma), mean " + fmt("%.5f", meanFlip(oc->reference, oc->result)));
+      files.flip = figure(
+          flipMapImage(oc->reference, oc->result), base + "_flip.png",
+          "FLIP map (magma), mean " + util::formatted("%.5f", meanFlip(oc->reference, oc->result)));
     }
     h << "</div></div>\n";
   }

@@ -107,26 +107,22 @@ Outcome outcomeFrom(const json& j, const std::string& where) {
   return oc;
 }
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 // "max error 0.0118, 812 pixels over 0.002 (1.057%), PSNR 41.20 dB".
 std::string numbers(const Outcome& oc) {
   if (oc.cmp.sizeMismatch) return "image size differs from the reference";
-  return fmt("max error %.5f", oc.cmp.maxError) + ", " + std::to_string(oc.cmp.over) +
-         " pixels over " + fmt("%g", oc.c.thresholds.fail) + fmt(" (%.3f%%)", oc.cmp.overPercent) +
-         ", PSNR " + (std::isfinite(oc.cmp.psnr) ? fmt("%.2f dB", oc.cmp.psnr) : "inf");
+  return util::formatted("max error %.5f", oc.cmp.maxError) + ", " + std::to_string(oc.cmp.over) +
+         " pixels over " + util::formatted("%g", oc.c.thresholds.fail) +
+         util::formatted(" (%.3f%%)", oc.cmp.overPercent) + ", PSNR " +
+         (std::isfinite(oc.cmp.psnr) ? util::formatted("%.2f dB", oc.cmp.psnr) : "inf");
 }
 
 std::string detail(const Outcome& oc) {
   const Thresholds& t = oc.c.thresholds;
   std::string s = oc.message + "\n";
   if (oc.status == Status::Fail) s += numbers(oc) + "\n";
-  s += "thresholds: fail " + fmt("%g", t.fail) + ", failpercent " + fmt("%g", t.failPercent) +
-       ", hardfail " + fmt("%g", t.hardFail) + "\n";
+  s += "thresholds: fail " + util::formatted("%g", t.fail) + ", failpercent " +
+       util::formatted("%g", t.failPercent) + ", hardfail " + util::formatted("%g", t.hardFail) +
+       "\n";
   s += "case: " + oc.c.where + "\ninput: " + oc.c.input + "\nreference: " + oc.c.reference + "\n";
   if (!oc.c.sets.empty()) s += "sets: " + util::join(oc.c.sets, " ") + "\n";
   const ReportImages& i = oc.images;

@@ -49,6 +49,9 @@ std::string htmlEscape(std::string_view s);
 // One CSV field (RFC 4180): quoted, with quotes doubled, when it holds a comma, a quote, CR or LF.
 std::string csvField(std::string_view s);
 
+// One number printed with a printf format for a double: formatted("%.2f", 1.5) gives "1.50".
+std::string formatted(const char* format, double v);
+
 // A decimal unsigned 64-bit number, digits only (no sign, no spaces); nullopt when out of range.
 std::optional<uint64_t> parseUnsigned(std::string_view s);
 
