@@ -4,7 +4,8 @@
 The thesis gives no coordinates, only the description: scene 1 is 37 spheres (an object of six
 "arms", fig. 5.4.1) and 3 lights; scene 2 is 9 spheres, a plane and 3 lights; scene 3 is 121
 spheres in 11 rows and columns on a plane with 3 lights whose far ranges leave 96 of the 122
-objects lit (Tab. 3.4.3). The output is deterministic; the files are committed and fixed.
+objects lit (Tab. 3.4.3). scene3_close is scene 3 seen low from near one corner, so that most
+spheres lie outside the view frustum, where §5.3's culling removes work. The output is deterministic; the files are committed and fixed.
 Run: python3 tools/make_thesis_scenes.py [OUTDIR]
 """
 import math
@@ -144,6 +145,13 @@ def scene3():
     return out
 
 
+def scene3_close():
+    """Scene 3 from low and near one corner: most spheres lie outside the view frustum (§5.3)."""
+    out = scene3()
+    out[0] = camera((-200, 90, -200), (-110, 0, -110), fov=45)
+    return out
+
+
 def config(scene_file, what):
     return (HEADER.format(what=what) +
             "<rayman>\n"
@@ -166,13 +174,17 @@ def main():
     outdir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "scenes")
     scenes = {"scene1": (scene1, "thesis scene 1: 37 spheres (six arms), 3 lights"),
               "scene2": (scene2, "thesis scene 2: 9 spheres, a plane, 3 lights"),
-              "scene3": (scene3, "thesis scene 3: 11x11 spheres on a plane, 3 lights")}
+              "scene3": (scene3, "thesis scene 3: 11x11 spheres on a plane, 3 lights"),
+              "scene3_close": (scene3_close, "thesis scene 3 seen close from a corner: most spheres "
+                                             "outside the view frustum (§5.3)")}
     for name, (build, what) in scenes.items():
         with open(os.path.join(outdir, name + ".xml"), "w") as f:
             f.write(HEADER.format(what=what) + "<scene>\n" + "".join(build()) + "</scene>\n")
+        if name == "scene3_close":
+            continue  # a view of scene 3, for the speed targets: no config of its own
         with open(os.path.join(outdir, name + "_config.xml"), "w") as f:
             f.write(config(name + ".xml", what + ", thesis settings at 320x240"))
-    print(f"wrote scene1-3 and their configs to {outdir}")
+    print(f"wrote scene1-3, their configs and scene3_close to {outdir}")
 
 
 if __name__ == "__main__":

@@ -15,8 +15,8 @@
 #   6  with a dispatch build's binary: each ISA path's frame time against BINARY's
 #      (tools/isa_cost.sh): sse4.2 and avx2 <= 1.25, sse2 <= 1.6
 #   7  the thesis's lossless switches on top of preset fast (§3.1 primary.precompute, §5.3
-#      viewfrustumculling.use, §6.1 projectionextents.value), scenes 1-3 at 640x480: time / fast's
-#      (<= 1.05, the run's noise)
+#      viewfrustumculling.use, §6.1 projectionextents.value), scenes 1-3 and scene3_close (most
+#      spheres outside the frustum) at 640x480: time / fast's (<= 1.05, the run's noise)
 #   8  the default: render SCENE with no preset against --preset fast (<= 1.05) and its image
 #      against --preset none's (identical)
 # Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
@@ -170,17 +170,17 @@ if dispatch:
 # 7: the thesis's lossless switches on top of preset fast, interleaved with fast itself.
 print("[7] thesis switches on top of fast ...", file=sys.stderr, flush=True)
 switches = (("§3.1", "primary.precompute=1"), ("§5.3", "viewfrustumculling.use=1"), ("§6.1", "projectionextents.value=1"))
-for i in (1, 2, 3):
-    scene = f"{root}/scenes/scene{i}.xml"
+for name in ("scene1", "scene2", "scene3", "scene3_close"):
+    scene = f"{root}/scenes/{name}.xml"
     base = ["--width", "640", "--height", "480", "--preset", "fast", "--threads", "2", "--repeat", runs, "-o", f"{tmp}/t.png"]
     t = {}
     for _ in range(rounds):
         t.setdefault("fast", []).append(render_ms([scene, *base]))
-        for name, kv in switches:
-            t.setdefault(name, []).append(render_ms([scene, *base, "--set", kv]))
-    for name, kv in switches:
-        r = med(t[name]) / med(t["fast"])
-        note(f"7 scene{i} {name} on fast / fast", f"{r:.2f} ({kv}: {med(t[name]):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
+        for sw, kv in switches:
+            t.setdefault(sw, []).append(render_ms([scene, *base, "--set", kv]))
+    for sw, kv in switches:
+        r = med(t[sw]) / med(t["fast"])
+        note(f"7 {name} {sw} on fast / fast", f"{r:.2f} ({kv}: {med(t[sw]):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
 
 # 8: the default switches of a scene file against preset fast (time) and preset none (image).
 print("[8] the default ...", file=sys.stderr, flush=True)
