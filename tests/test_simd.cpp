@@ -172,6 +172,8 @@ void expectSameFloat(float lane, float scalar, const char* op, float a, float b)
         << op << " " << a << " " << b << ": " << lane << " vs " << scalar;
 }
 
+// (Built at the build's -march: AVX-512, AVX2's halves, or, in the portable and dispatch builds,
+// SSE's quarters.)
 TEST(Simd, SixteenLaneOpsAreTheScalarOps) {
   const float inf = std::numeric_limits<float>::infinity(),
               nan = std::numeric_limits<float>::quiet_NaN();
@@ -185,6 +187,24 @@ TEST(Simd, SixteenLaneOpsAreTheScalarOps) {
     for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] + b, "+", va[i], b);
     simd::store16(out, A / B);
     for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] / b, "/", va[i], b);
+    simd::store16(out, A - B);
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] - b, "-", va[i], b);
+    simd::store16(out, A * B);
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] * b, "*", va[i], b);
+    // maxps/minps: the second operand unless the first is strictly greater (smaller).
+    simd::store16(out, simd::maxNaNFirst(A, B));
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] > b ? va[i] : b, "max", va[i], b);
+    simd::store16(out, simd::minNaNFirst(A, B));
+    for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[i] < b ? va[i] : b, "min", va[i], b);
+    const unsigned pick = 0xA5C3u ^ bitsOf(b);
+    simd::store16(out, simd::select(pick, A, B));
+    for (int i = 0; i < 16; ++i)
+      expectSameFloat(out[i], (pick >> i) & 1 ? va[i] : b, "select", va[i], b);
+    const unsigned lessEq = simd::lessEqualMask(A, B), greater = simd::greaterMask(A, B);
+    for (int i = 0; i < 16; ++i) {
+      EXPECT_EQ((lessEq >> i) & 1, unsigned(va[i] <= b)) << va[i] << " <= " << b;
+      EXPECT_EQ((greater >> i) & 1, unsigned(va[i] > b)) << va[i] << " > " << b;
+    }
     simd::store16(out, simd::copySign(A, B));
     for (int i = 0; i < 16; ++i)
       expectSameFloat(out[i], std::copysign(va[i], b), "copysign", va[i], b);
@@ -198,6 +218,12 @@ TEST(Simd, SixteenLaneOpsAreTheScalarOps) {
   for (int i = 0; i < 16; ++i) va[i] = values[i];
   simd::store16(out, simd::sqrt16(simd::load16(va)));
   for (int i = 0; i < 16; ++i) expectSameFloat(out[i], std::sqrt(va[i]), "sqrt", va[i], 0.0f);
+  const unsigned sign = simd::signMask(simd::load16(va));
+  for (int i = 0; i < 16; ++i) EXPECT_EQ((sign >> i) & 1, unsigned(std::signbit(va[i]))) << va[i];
+  alignas(64) int32_t idx[16];
+  for (int i = 0; i < 16; ++i) idx[i] = (i * 7 + 3) % 16;
+  simd::store16(out, simd::gather16(va, idx));
+  for (int i = 0; i < 16; ++i) expectSameFloat(out[i], va[idx[i]], "gather", va[idx[i]], 0.0f);
   simd::store16(out, -simd::load16(va));
   for (int i = 0; i < 16; ++i) expectSameFloat(out[i], -va[i], "neg", va[i], 0.0f);
   EXPECT_EQ(simd::maxOf16(simd::load16(out)), inf);  // -(-inf)

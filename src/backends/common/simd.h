@@ -118,8 +118,8 @@ inline f4 select(bool take, f4 a, f4 b) { return take ? a : b; }
 #endif
 
 // 16 lanes (one ray per lane) for the BVH's packets (primary tiles, shadow and reflection
-// rays): AVX-512 when the build targets it, two 8-lane halves on AVX2, a plain loop the compiler
-// may vectorise otherwise.
+// rays): AVX-512 when the build targets it, two 8-lane halves on AVX2, four 4-lane quarters on
+// SSE2 / SSE4.2, a plain loop elsewhere.
 // Masks are 16-bit lane sets.
 #if defined(__AVX512F__)
 
@@ -250,6 +250,117 @@ inline float minOf(unsigned m, f16 a) {
 inline f16 gather16(const float* base, const int32_t* idx) {
   const __m256i* i = reinterpret_cast<const __m256i*>(idx);
   return {_mm256_i32gather_ps(base, _mm256_load_si256(i), 4), _mm256_i32gather_ps(base, _mm256_load_si256(i + 1), 4)};
+}
+
+#elif TT_SIMD_SSE
+
+// Four 4-lane quarters on SSE2 / SSE4.2 (the portable build's lower paths), as AVX2 uses two
+// halves: the same lane answers (minps/maxps: the second operand when either is NaN; ordered
+// compares), so the same image.
+struct f16 {
+  __m128 q[4];
+};
+template <class Op>
+inline f16 quarters(f16 a, f16 b, Op op) {
+  return {{op(a.q[0], b.q[0]), op(a.q[1], b.q[1]), op(a.q[2], b.q[2]), op(a.q[3], b.q[3])}};
+}
+template <class Op>
+inline unsigned quarterMasks(f16 a, f16 b, Op cmp) {
+  unsigned m = 0;
+  for (int i = 0; i < 4; ++i) m |= unsigned(_mm_movemask_ps(cmp(a.q[i], b.q[i]))) << (4 * i);
+  return m;
+}
+inline f16 load16(const float* p) {  // 16-byte aligned
+  return {{_mm_load_ps(p), _mm_load_ps(p + 4), _mm_load_ps(p + 8), _mm_load_ps(p + 12)}};
+}
+inline f16 splat16(float x) {
+  const __m128 v = _mm_set1_ps(x);
+  return {{v, v, v, v}};
+}
+inline f16 operator-(f16 a, f16 b) {
+  return quarters(a, b, [](__m128 x, __m128 y) { return _mm_sub_ps(x, y); });
+}
+inline f16 operator*(f16 a, f16 b) {
+  return quarters(a, b, [](__m128 x, __m128 y) { return _mm_mul_ps(x, y); });
+}
+inline f16 operator+(f16 a, f16 b) {
+  return quarters(a, b, [](__m128 x, __m128 y) { return _mm_add_ps(x, y); });
+}
+inline f16 operator/(f16 a, f16 b) {
+  return quarters(a, b, [](__m128 x, __m128 y) { return _mm_div_ps(x, y); });
+}
+inline f16 maxNaNFirst(f16 maybeNaN, f16 b) {
+  return quarters(maybeNaN, b, [](__m128 x, __m128 y) { return _mm_max_ps(x, y); });
+}
+inline f16 minNaNFirst(f16 maybeNaN, f16 b) {
+  return quarters(maybeNaN, b, [](__m128 x, __m128 y) { return _mm_min_ps(x, y); });
+}
+inline unsigned lessEqualMask(f16 a, f16 b) {
+  return quarterMasks(a, b, [](__m128 x, __m128 y) { return _mm_cmple_ps(x, y); });
+}
+inline unsigned lessMask(f16 a, f16 b) {
+  return quarterMasks(a, b, [](__m128 x, __m128 y) { return _mm_cmplt_ps(x, y); });
+}
+inline unsigned greaterMask(f16 a, f16 b) {
+  return lessMask(b, a);
+}
+inline unsigned equalMask(f16 a, f16 b) {
+  return quarterMasks(a, b, [](__m128 x, __m128 y) { return _mm_cmpeq_ps(x, y); });
+}
+inline unsigned signMask(f16 a) {
+  return quarterMasks(a, a, [](__m128 x, __m128) { return x; });
+}
+// All-ones in the lanes whose bit of m (4 bits) is set.
+inline __m128 laneMask4(unsigned m) {
+  const __m128i bits = _mm_setr_epi32(1, 2, 4, 8);
+  return _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(int(m & 0xF)), bits), bits));
+}
+inline __m128 blend4(__m128 mask, __m128 a, __m128 b) {  // a where mask, else b
+#if defined(__SSE4_1__)
+  return _mm_blendv_ps(b, a, mask);
+#else
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+#endif
+}
+// Lanes in m take a, the others b.
+inline f16 select(unsigned m, f16 a, f16 b) {
+  for (int i = 0; i < 4; ++i) b.q[i] = blend4(laneMask4(m >> (4 * i)), a.q[i], b.q[i]);
+  return b;
+}
+inline f16 sqrt16(f16 a) {
+  for (__m128& x : a.q) x = _mm_sqrt_ps(x);
+  return a;
+}
+inline f16 operator-(f16 a) {
+  for (__m128& x : a.q) x = _mm_xor_ps(x, _mm_set1_ps(-0.0f));
+  return a;
+}
+inline f16 copySign(f16 mag, f16 sgn) {
+  const __m128 s = _mm_set1_ps(-0.0f);
+  return quarters(mag, sgn, [s](__m128 m, __m128 g) {
+    return _mm_or_ps(_mm_andnot_ps(s, m), _mm_and_ps(s, g));
+  });
+}
+inline void store16(float* p, f16 a) {  // 16-byte aligned
+  for (int i = 0; i < 4; ++i) _mm_store_ps(p + 4 * i, a.q[i]);
+}
+// Smallest of the lanes in m (m != 0). (A tree of minima: of +0 and -0 either may come back;
+// callers only compare the result.)
+inline float minOf(unsigned m, f16 a) {
+  const f16 v = select(m, a, splat16(__builtin_inff()));
+  __m128 x = _mm_min_ps(_mm_min_ps(v.q[0], v.q[1]), _mm_min_ps(v.q[2], v.q[3]));
+  x = _mm_min_ps(x, _mm_shuffle_ps(x, x, _MM_SHUFFLE(1, 0, 3, 2)));
+  x = _mm_min_ps(x, _mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtss_f32(x);
+}
+// Lane i: base[idx[i]].
+inline f16 gather16(const float* base, const int32_t* idx) {
+  f16 r;
+  for (int i = 0; i < 4; ++i) {
+    const int32_t* k = idx + 4 * i;
+    r.q[i] = _mm_setr_ps(base[k[0]], base[k[1]], base[k[2]], base[k[3]]);
+  }
+  return r;
 }
 
 #else
