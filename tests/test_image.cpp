@@ -2,12 +2,14 @@
 // (OpenImageIO opened on first use), and which verbs load it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "core/image.h"
 #include "core/image_io.h"
@@ -77,6 +79,30 @@ bool samePixels(const imageio::Pixels& a, const imageio::Pixels& b) {
   for (size_t i = 0; i < a.data.size(); ++i)  // bit for bit (NaN-safe, -0 != +0)
     if (std::memcmp(&a.data[i], &b.data[i], sizeof(float))) return false;
   return true;
+}
+
+// toBytes rounds as std::lround(clamp(v, 0, 1) * 255) did, at every rounding boundary k + 0.5
+// (a few floats either side), at the ends and beyond them, and at NaN.
+TEST(Image, ToBytesRoundsAsLround) {
+  std::vector<float> values = {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 1e-45f, -1e-45f,
+                               std::numeric_limits<float>::infinity(),
+                               -std::numeric_limits<float>::infinity(),
+                               std::numeric_limits<float>::quiet_NaN()};
+  for (int k = 0; k <= 255; ++k) {
+    float v = (float(k) + 0.5f) / 255.0f;
+    for (int step = 0; step < 4; ++step) v = std::nextafter(v, 0.0f);
+    for (int step = 0; step < 9; ++step, v = std::nextafter(v, 2.0f)) values.push_back(v);
+  }
+  Image img(int(values.size()), 1);
+  for (size_t i = 0; i < values.size(); ++i)
+    img.at(int(i), 0) = Color(values[i], values[(i + 1) % values.size()], values[(i + 2) % values.size()]);
+  const std::vector<uint8_t> bytes = toBytes(img);
+  ASSERT_EQ(bytes.size(), values.size() * 3);
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    const float v = values[(i / 3 + i % 3) % values.size()];
+    const long want = std::isnan(v) ? 0 : std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f);
+    EXPECT_EQ(int(bytes[i]), int(want)) << "value " << v;
+  }
 }
 
 TEST(ImageWriters, ReadBackAsOpenImageIOsFiles) {

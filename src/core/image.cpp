@@ -34,12 +34,18 @@ static std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+// Each channel clamped to [0, 1], times 255, rounded half away from zero: std::lround's byte,
+// as floor(v + 0.5) in double (exact for v in [0, 255], so no libm call and the loop vectorizes).
+// NaN gives 0, as lround's LONG_MIN did cast to a byte.
 std::vector<uint8_t> toBytes(const Image& img) {
-  std::vector<uint8_t> bytes(img.pixels().size() * 3);
-  size_t i = 0;
-  for (const Color& c : img.pixels())
-    for (int ch = 0; ch < 3; ++ch)
-      bytes[i++] = static_cast<uint8_t>(std::lround(std::clamp(c[ch], 0.0f, 1.0f) * 255.0f));
+  static_assert(sizeof(Color) == 3 * sizeof(float), "pixels are packed RGB floats");
+  const float* c = reinterpret_cast<const float*>(img.pixels().data());
+  const size_t n = img.pixels().size() * 3;
+  std::vector<uint8_t> bytes(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float v = std::clamp(c[i], 0.0f, 1.0f) * 255.0f;
+    bytes[i] = static_cast<uint8_t>(int(v >= 0.0f ? double(v) + 0.5 : 0.0));
+  }
   return bytes;
 }
 
