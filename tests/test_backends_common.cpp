@@ -202,6 +202,30 @@ TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {
   }
 }
 
+// §6.1 follows the path it replaces: on the BVH (packets) its extents are binned in lanes with
+// projectionextents.binned left at 0 (or left to the packets where the bins do not pay); on the
+// flat baseline they stay ray by ray. The image is the BVH path's either way.
+TEST(BinnedPrimary, ExtentsOnTheBvhRunInLanes) {
+  const auto frameOf = [](const Scene& scene, const char* hierarchy, int w, int h) {
+    Config config;
+    config.set("hierarchy.type", hierarchy);
+    config.set("projectionextents.value", "1");
+    const auto backend = makeBackend("thesis", scene, config);
+    const std::unique_ptr<FrameData> frame = backend->beginFrame(CameraFrame(scene.camera, w, h).view());
+    const auto* pf = dynamic_cast<const PrimaryFrame*>(frame.get());
+    return pf ? (pf->binnedOn() ? std::string("binned") : std::string("rays")) : std::string("packets");
+  };
+  const Scene scene3 = thesisScene("scene3.xml"), many = makeRandomScene(2000, 2, 7);
+  EXPECT_EQ(frameOf(scene3, "bvh", 640, 480), "binned");
+  EXPECT_EQ(frameOf(scene3, "none", 640, 480), "rays");
+  EXPECT_EQ(frameOf(many, "bvh", 64, 48), "packets");  // 2000 spheres > 64*48/16
+  EXPECT_EQ(frameOf(many, "none", 64, 48), "rays");
+  const std::vector<std::string> bvh = {"hierarchy.type=bvh", "resolution.width=160",
+                                        "resolution.height=120"};
+  for (const char* name : {"scene1.xml", "scene3.xml", "scene3_close.xml"})
+    tt::testing::expectSameRender(thesisScene(name), name, bvh, {}, {"projectionextents.value=1"});
+}
+
 // The image under the binned extents is the BVH path's (preset fast) bit for bit, sorted or not.
 TEST(BinnedPrimary, ImageEqualsTheBvhPath) {
   const std::vector<std::string> fast = {"hierarchy.type=bvh", "light.rangechecking=1",

@@ -186,7 +186,8 @@ std::vector<Setting> makeRegistry() {
                   "with projectionextents.value: the extents binned per 16x16-pixel screen tile each "
                   "frame, a tile's primary rays tested 16 at a time in SIMD lanes against its bin's "
                   "spheres (on the per-frame terms of §3.1); auto: only when the scene has at most "
-                  "width*height/16 spheres, else the hierarchy's packets answer primary rays",
+                  "width*height/16 spheres, else the hierarchy's packets answer primary rays; 0 "
+                  "on a hierarchy with packets (bvh) acts as auto, so that §6.1 runs in lanes",
                   K::Lossless, at(&O::frame, &F::binned))),
       needing(kCapStructures,
               pick<Structure>("hierarchy.type", "none",

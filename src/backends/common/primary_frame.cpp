@@ -267,10 +267,15 @@ StructureBackend::StructureBackend(const Scene& scene, const Options& options)
 
 std::unique_ptr<FrameData> StructureBackend::beginFrame(const FrameView& view) const {
   if (!primary_.any()) return std::make_unique<FrameData>();
-  if (primary_.extents && primary_.binned == BinnedExtents::Auto &&
+  PrimaryOptions opt = primary_;
+  // §6.1 on a structure with packets of its own runs in lanes too (the path it replaces): its
+  // extents binned per tile, or, where the bins do not pay, the structure's packets.
+  if (opt.extents && opt.binned == BinnedExtents::Off && hasPrimaryPackets())
+    opt.binned = BinnedExtents::Auto;
+  if (opt.extents && opt.binned == BinnedExtents::Auto &&
       !PrimaryOptions::binsPay(prims_.spheres.size(), size_t(view.width) * size_t(view.height)))
     return std::make_unique<FrameData>();  // the structure's own batches answer primary tiles
-  return std::make_unique<PrimaryFrame>(scene_, prims_, primary_, view);
+  return std::make_unique<PrimaryFrame>(scene_, prims_, opt, view);
 }
 
 void StructureBackend::intersectMany(const Ray* rays, Hit* hits, bool* found, int n,

@@ -49,6 +49,7 @@ class PrimaryFrame final : public FrameData {
   // eye, the per-sphere terms (§3.1: empty unless primary.precompute) and per sphere whether it
   // survived frustum culling (§5.3: empty unless viewfrustumculling.use).
   bool extentsOn() const { return opt_.extents; }
+  bool binnedOn() const { return opt_.extents && opt_.binnedOn(); }
   const FrameView& view() const { return view_; }
   const std::vector<SphereTerms>& terms() const { return terms_; }
   const std::vector<uint8_t>& visibleFlags() const { return visibleFlags_; }
@@ -109,6 +110,9 @@ class StructureBackend : public Backend {
                               bool* /*found*/, int /*n*/, TraceCounters* /*counters*/) const {
     return false;
   }
+  // Whether primaryPackets answers (the structure traces 16-ray packets): then §6.1's extents
+  // run binned in lanes too (projectionextents.binned 0 acts as auto), not ray by ray.
+  virtual bool hasPrimaryPackets() const { return false; }
 
   const Scene& scene_;
   Primitives prims_;

@@ -178,6 +178,8 @@ class BvhBackend final : public StructureBackend {
     return true;
   }
 
+  bool hasPrimaryPackets() const override { return true; }
+
   std::string name() const override { return "thesis-bvh"; }
 
   const BvhStats& stats() const { return stats_; }
