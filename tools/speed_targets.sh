@@ -16,7 +16,8 @@
 #      (tools/isa_cost.sh): sse4.2 and avx2 <= 1.25, sse2 <= 1.6
 #   7  the thesis's lossless switches on top of preset fast (§3.1 primary.precompute, §5.3
 #      viewfrustumculling.use, §6.1 projectionextents.value), scenes 1-3 and scene3_close (most
-#      spheres outside the frustum) at 640x480: time / fast's (<= 1.05, the run's noise)
+#      spheres outside the frustum) at 640x480: time / fast's, the median of per-round ratios
+#      (<= 1.05, the run's noise); a switch over it is shown with the two profiles' differences
 #   8  the default: render SCENE with no preset against --preset fast (<= 1.05) and its image
 #      against --preset none's (identical)
 # Every figure is a median of interleaved runs on 2 threads; this machine's CPU is printed first.
@@ -167,31 +168,46 @@ if dispatch:
     if not paths:
         note("6 ISA paths", "isa_cost.sh printed no path", False)
 
-# 7: the thesis's lossless switches on top of preset fast, interleaved with fast itself.
+# 7: the thesis's lossless switches on top of preset fast, interleaved with fast itself: per round
+# fast then each switch, the ratio per round, its median over max(rounds, 5) rounds (a drift of
+# the machine's speed cancels within a round). A switch over its bound is shown with the profile
+# of the two (render --profile, median frame): which parts its own work grows and shrinks.
+def profile_of(args):
+    p = json.loads(run(["render", *args, "--profile", "--json"]))["profile"]
+    return {k: p[f"{k}_ms"] for k in ("setup", "primary", "shadow", "reflection", "shading")}
+
 print("[7] thesis switches on top of fast ...", file=sys.stderr, flush=True)
 switches = (("§3.1", "primary.precompute=1"), ("§5.3", "viewfrustumculling.use=1"), ("§6.1", "projectionextents.value=1"))
 for name in ("scene1", "scene2", "scene3", "scene3_close"):
     scene = f"{root}/scenes/{name}.xml"
     base = ["--width", "640", "--height", "480", "--preset", "fast", "--threads", "2", "--repeat", runs, "-o", f"{tmp}/t.png"]
-    t = {}
-    for _ in range(rounds):
-        t.setdefault("fast", []).append(render_ms([scene, *base]))
+    ratios, t = {}, {}
+    for _ in range(max(rounds, 5)):
+        f = render_ms([scene, *base])
+        t.setdefault("fast", []).append(f)
         for sw, kv in switches:
-            t.setdefault(sw, []).append(render_ms([scene, *base, "--set", kv]))
+            ms = render_ms([scene, *base, "--set", kv])
+            t.setdefault(sw, []).append(ms)
+            ratios.setdefault(sw, []).append(ms / f)
     for sw, kv in switches:
-        r = med(t[sw]) / med(t["fast"])
-        note(f"7 {name} {sw} on fast / fast", f"{r:.2f} ({kv}: {med(t[sw]):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
+        r = med(ratios[sw])
+        figure = f"{r:.2f} ({kv}: {med(t[sw]):.2f} / {med(t['fast']):.2f} ms)"
+        if r > 1.05:
+            a, b = profile_of([scene, *base]), profile_of([scene, *base, "--set", kv])
+            figure += "; profile vs fast: " + ", ".join(f"{k} {b[k] - a[k]:+.2f}" for k in a) + " ms"
+        note(f"7 {name} {sw} on fast / fast", figure, r <= 1.05)
 
-# 8: the default switches of a scene file against preset fast (time) and preset none (image).
+# 8: the default switches of a scene file against preset fast (time: the median of per-round
+# ratios, as in 7) and preset none (image).
 print("[8] the default ...", file=sys.stderr, flush=True)
 scene = f"{root}/scenes/scene3.xml"
 size = ["--width", "640", "--height", "480", "--threads", "2", "--repeat", runs]
 t = {"default": [], "fast": []}
-for _ in range(rounds):
+for _ in range(max(rounds, 5)):
     t["default"].append(render_ms([scene, *size, "-o", f"{tmp}/default.png"]))
     t["fast"].append(render_ms([scene, *size, "--preset", "fast", "-o", f"{tmp}/fast.png"]))
 run(["render", scene, "--width", "640", "--height", "480", "--preset", "none", "-o", f"{tmp}/none.png"])
-r = med(t["default"]) / med(t["fast"])
+r = med([d / f for d, f in zip(t["default"], t["fast"])])
 same = filecmp.cmp(f"{tmp}/default.png", f"{tmp}/none.png", shallow=False)
 note("8 scene3 default / fast", f"{r:.2f} ({med(t['default']):.2f} / {med(t['fast']):.2f} ms)", r <= 1.05)
 note("8 scene3 default image = none's", "identical" if same else "DIFFERENT", same)
