@@ -17,8 +17,8 @@ tmp=$(mktemp -d /tmp/tt_simd.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) logical CPUs; g++ $(g++ -dumpversion)"
 for m in "${levels[@]}"; do
-  extra=()  # Highway 1.0.3 takes its SSE4 target only with AES and CLMUL too
-  [ "$m" = x86-64-v2 ] && extra=(-maes -mpclmul)
+  extra=()  # Highway 1.0.3 takes its SSE4 and AVX2 targets only with AES and CLMUL too
+  case "$m" in x86-64-v2 | x86-64-v3 | x86-64-v4) extra=(-maes -mpclmul) ;; esac
   g++ -std=c++20 -O3 -march="$m" "${extra[@]}" -ffp-contract=off -Isrc -DTT_MARCH_NAME="\"$m\"" \
     tools/simd_compare.cpp -o "$tmp/cmp_$m"
   "$tmp/cmp_$m"
