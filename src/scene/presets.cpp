@@ -67,7 +67,13 @@ void applyPreset(Config& config, const Preset& preset) {
 
 void applySceneFileDefaults(const Scene& scene, Config& config) {
   const std::string why = "the scene file's default (fastest lossless; --preset none: the baseline)";
-  if (scene.spheres.size() > 1) config.setStructure(Structure::Bvh, why);
+  if (scene.spheres.size() > 1) {
+    config.setStructure(Structure::Bvh, why);
+    // §6.1 on the BVH: depth-sorted extents binned per tile in lanes while the bins pay, else the
+    // BVH's packets (primary_frame.cpp), as preset binned.
+    config.set("projectionextents.value", "1", why);
+    config.set("projectionextents.sorted", "1", why);
+  }
   for (const Light& l : scene.lights)
     if (l.range < 1.0e30f) return config.set("light.rangechecking", "1", why);
 }

@@ -31,7 +31,8 @@ void applyPreset(Config& config, const Preset& preset);
 // The switches a scene file (one with no config of its own) renders with in render and view:
 // the fastest lossless set its contents pick, without timing, each giving --preset none's image
 // bit for bit (tests/test_render.cpp holds every scene file to it): the SAH BVH once there is more
-// than one sphere, and light range checks when a light has a range. camera.steps stays off (its
+// than one sphere, with §6.1's depth-sorted extents (binned in lanes while they pay, else the BVH's
+// packets answer), and light range checks when a light has a range. camera.steps stays off (its
 // rays may round an ulp apart). A config file's switches are the thesis's experiment: it keeps
 // them. --set and --preset come after, so they win.
 void applySceneFileDefaults(const Scene& scene, Config& config);
