@@ -32,6 +32,22 @@ class CameraFrame {
     return -dn_ + sx * du_ + sy * dv_;
   }
 
+  // rawDirection of the pixels [x0, x1) x [y0, y1) (x1 - x0 <= 16), row by row, into SoA rx,
+  // ry, rz: the same double operations per pixel, each column's and row's term computed once.
+  void rawDirections(int x0, int y0, int x1, int y1, float* rx, float* ry, float* rz) const {
+    double sx[16];
+    const int w = x1 - x0;
+    for (int i = 0; i < w; ++i) sx[i] = (2.0 * (double(x0 + i) + 0.5) / width_ - 1.0) * double(tanX_);
+    for (int y = y0, k = 0; y < y1; ++y) {
+      const double sy = (1.0 - 2.0 * (double(y) + 0.5) / height_) * double(tanY_);
+      for (int i = 0; i < w; ++i, ++k) {
+        rx[k] = float((-dn_.x + sx[i] * du_.x) + sy * dv_.x);
+        ry[k] = float((-dn_.y + sx[i] * du_.y) + sy * dv_.y);
+        rz[k] = float((-dn_.z + sx[i] * du_.z) + sy * dv_.z);
+      }
+    }
+  }
+
   // The primary ray of a pixel, limited to [near, far] along the view axis.
   Ray primary(int x, int y) const { return rayAlong(rawDirection(float(x), float(y))); }
 

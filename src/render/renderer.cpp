@@ -69,16 +69,20 @@ static constexpr int kTile = 16;
 // the right step along the row, starting each row from topLeft + y * downStep + x0 * rightStep.
 // The steps are doubles rounded once per ray, so both give the same floats (barring a value
 // within ~1e-16 of a rounding boundary).
-// With steps, the raw directions come first (the double additions in their order) and the
-// rays are made from them in lanes (CameraFrame::raysAlong).
+// Either way the raw directions come first (per pixel, or the double additions in their order)
+// and the rays are made from them in lanes (CameraFrame::raysAlong: rayAlong's floats).
 int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
-  int n = 0;
-  if (!steps) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x, ++n) rays[n] = cam.primary(x, y);
-    return n;
-  }
   alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
+  const int n = (y1 - y0) * (x1 - x0);
+  const auto finish = [&] {
+    for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // padding
+    cam.raysAlong(rx, ry, rz, n, rays);
+    return n;
+  };
+  if (!steps) {  // the per-pixel formula (CameraFrame::primary), its rays made in lanes
+    cam.rawDirections(x0, y0, x1, y1, rx, ry, rz);
+    return finish();
+  }
   const dvec3 right = cam.rightStep(), down = cam.downStep();
   // Four rows side by side, so that their chains of additions overlap (a row past y1 repeats the
   // last one: the same values into the same places).
@@ -100,10 +104,7 @@ int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1,
         bx[q] += right.x, by[q] += right.y, bz[q] += right.z;
       }
   }
-  n = (y1 - y0) * w;
-  for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // lane padding
-  cam.raysAlong(rx, ry, rz, n, rays);
-  return n;
+  return finish();
 }
 
 static Color finite(Tracer& tracer, Color c) {
