@@ -211,9 +211,11 @@ TEST(BinnedPrimary, ExtentsOnTheBvhRunInLanes) {
     config.set("hierarchy.type", hierarchy);
     config.set("projectionextents.value", "1");
     const auto backend = makeBackend("thesis", scene, config);
-    const std::unique_ptr<FrameData> frame = backend->beginFrame(CameraFrame(scene.camera, w, h).view());
+    const std::unique_ptr<FrameData> frame =
+        backend->beginFrame(CameraFrame(scene.camera, w, h).view());
     const auto* pf = dynamic_cast<const PrimaryFrame*>(frame.get());
-    return pf ? (pf->binnedOn() ? std::string("binned") : std::string("rays")) : std::string("packets");
+    return pf ? (pf->binnedOn() ? std::string("binned") : std::string("rays"))
+              : std::string("packets");
   };
   const Scene scene3 = thesisScene("scene3.xml"), many = makeRandomScene(2000, 2, 7);
   EXPECT_EQ(frameOf(scene3, "bvh", 640, 480), "binned");

@@ -84,10 +84,10 @@ bool samePixels(const imageio::Pixels& a, const imageio::Pixels& b) {
 // toBytes rounds as std::lround(clamp(v, 0, 1) * 255) did, at every rounding boundary k + 0.5
 // (a few floats either side), at the ends and beyond them, and at NaN.
 TEST(Image, ToBytesRoundsAsLround) {
-  std::vector<float> values = {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 1e-45f, -1e-45f,
-                               std::numeric_limits<float>::infinity(),
-                               -std::numeric_limits<float>::infinity(),
-                               std::numeric_limits<float>::quiet_NaN()};
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> values = {
+      0.0f,   -0.0f,   1.0f, -1.0f, 2.0f,
+      1e-45f, -1e-45f, inf,  -inf,  std::numeric_limits<float>::quiet_NaN()};
   for (int k = 0; k <= 255; ++k) {
     float v = (float(k) + 0.5f) / 255.0f;
     for (int step = 0; step < 4; ++step) v = std::nextafter(v, 0.0f);
@@ -95,7 +95,8 @@ TEST(Image, ToBytesRoundsAsLround) {
   }
   Image img(int(values.size()), 1);
   for (size_t i = 0; i < values.size(); ++i)
-    img.at(int(i), 0) = Color(values[i], values[(i + 1) % values.size()], values[(i + 2) % values.size()]);
+    img.at(int(i), 0) =
+        Color(values[i], values[(i + 1) % values.size()], values[(i + 2) % values.size()]);
   const std::vector<uint8_t> bytes = toBytes(img);
   ASSERT_EQ(bytes.size(), values.size() * 3);
   for (size_t i = 0; i < bytes.size(); ++i) {

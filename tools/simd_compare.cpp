@@ -57,7 +57,8 @@ void closestF16(const Data& d, float* out) {
       const f16 cc = ((fx * fx + fy * fy) + fz * fz) - splat16(r2);
       const tt::lanes::SphereDisc s =
           tt::lanes::sphereDisc(tt::SphereMethod::Robust, fx, fy, fz, cc, r2, dx, dy, dz);
-      const f16 t = tt::lanes::rootT(tt::lanes::sphereRoots(tt::SphereMethod::Robust, s, cc), tmin, tmax);
+      const f16 t =
+          tt::lanes::rootT(tt::lanes::sphereRoots(tt::SphereMethod::Robust, s, cc), tmin, tmax);
       best = select(lessMask(t, best), t, best);
     }
     store16(out + p, best);
@@ -77,7 +78,8 @@ void closestHwy(const Data& D, float* out) {
       const V tmin = hn::Set(d, 1e-4f), tmax = hn::Set(d, tt::kInf), zero = hn::Zero(d);
       V best = hn::Set(d, tt::kInf);
       for (int k = 0; k < kSpheres; ++k) {
-        const V fx = ox - hn::Set(d, D.cx[k]), fy = oy - hn::Set(d, D.cy[k]), fz = oz - hn::Set(d, D.cz[k]);
+        const V fx = ox - hn::Set(d, D.cx[k]), fy = oy - hn::Set(d, D.cy[k]),
+                fz = oz - hn::Set(d, D.cz[k]);
         const float r2 = D.r[k] * D.r[k];
         const V cc = ((fx * fx + fy * fy) + fz * fz) - hn::Set(d, r2);
         const V b = hn::Neg((fx * dx + fy * dy) + fz * dz);
@@ -91,7 +93,8 @@ void closestHwy(const Data& D, float* out) {
         const V nearT = hn::IfThenElse(swap, t1, t0), farT = hn::IfThenElse(swap, t0, t1);
         const auto inNear = hn::And(hn::Gt(nearT, tmin), hn::Lt(nearT, tmax));
         const auto inFar = hn::And(hn::Gt(farT, tmin), hn::Lt(farT, tmax));
-        const V t = hn::IfThenElse(inNear, nearT, hn::IfThenElse(inFar, farT, hn::Set(d, tt::kInf)));
+        const V t =
+            hn::IfThenElse(inNear, nearT, hn::IfThenElse(inFar, farT, hn::Set(d, tt::kInf)));
         best = hn::IfThenElse(hn::Lt(t, best), t, best);
       }
       hn::Store(best, d, out + i);
@@ -121,9 +124,10 @@ int main() {
   const bool same = std::memcmp(a, b, sizeof a) == 0;
   int hits = 0;
   for (float t : a) hits += t < tt::kInf;
-  std::printf("%-12s simd.h f16 %.3f ns/test  Highway (%s, %zu lanes) %.3f ns/test  Highway/f16 %.2f  "
-              "same roots: %s (%d of %d rays hit)\n",
-              TT_MARCH_NAME, f16ns, hwy::TargetName(HWY_STATIC_TARGET), hn::Lanes(hn::ScalableTag<float>()),
-              hwyns, hwyns / f16ns, same ? "yes" : "NO", hits, kRays);
+  std::printf(
+      "%-12s simd.h f16 %.3f ns/test  Highway (%s, %zu lanes) %.3f ns/test  Highway/f16 %.2f  "
+      "same roots: %s (%d of %d rays hit)\n",
+      TT_MARCH_NAME, f16ns, hwy::TargetName(HWY_STATIC_TARGET), hn::Lanes(hn::ScalableTag<float>()),
+      hwyns, hwyns / f16ns, same ? "yes" : "NO", hits, kRays);
   return same ? 0 : 1;
 }

@@ -19,10 +19,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 std::string fmt(const char* f, double v) {
-  if (!std::isfinite(v)) return "-";
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
+  return std::isfinite(v) ? util::formatted(f, v) : "-";
 }
 
 // The scenes and the backends in the order measured.

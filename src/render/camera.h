@@ -27,19 +27,20 @@ class CameraFrame {
   // once, so the step form below (§3.2), which adds double steps, rounds to the same floats.
   vec3 rawDirection(float x, float y) const { return vec3(rawDirectionD(x, y)); }
   dvec3 rawDirectionD(double x, double y) const {
-    const double sx = (2.0 * (x + 0.5) / width_ - 1.0) * double(tanX_);
-    const double sy = (1.0 - 2.0 * (y + 0.5) / height_) * double(tanY_);
-    return -dn_ + sx * du_ + sy * dv_;
+    return -dn_ + screenX(x) * du_ + screenY(y) * dv_;
   }
+  // The pixel centre's screen coordinates in [-tanX, tanX] and [-tanY, tanY] (y up).
+  double screenX(double x) const { return (2.0 * (x + 0.5) / width_ - 1.0) * double(tanX_); }
+  double screenY(double y) const { return (1.0 - 2.0 * (y + 0.5) / height_) * double(tanY_); }
 
   // rawDirection of the pixels [x0, x1) x [y0, y1) (x1 - x0 <= 16), row by row, into SoA rx,
   // ry, rz: the same double operations per pixel, each column's and row's term computed once.
   void rawDirections(int x0, int y0, int x1, int y1, float* rx, float* ry, float* rz) const {
     double sx[16];
     const int w = x1 - x0;
-    for (int i = 0; i < w; ++i) sx[i] = (2.0 * (double(x0 + i) + 0.5) / width_ - 1.0) * double(tanX_);
+    for (int i = 0; i < w; ++i) sx[i] = screenX(double(x0 + i));
     for (int y = y0, k = 0; y < y1; ++y) {
-      const double sy = (1.0 - 2.0 * (double(y) + 0.5) / height_) * double(tanY_);
+      const double sy = screenY(double(y));
       for (int i = 0; i < w; ++i, ++k) {
         rx[k] = float((-dn_.x + sx[i] * du_.x) + sy * dv_.x);
         ry[k] = float((-dn_.y + sx[i] * du_.y) + sy * dv_.y);

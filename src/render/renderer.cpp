@@ -71,21 +71,12 @@ static constexpr int kTile = 16;
 // within ~1e-16 of a rounding boundary).
 // Either way the raw directions come first (per pixel, or the double additions in their order)
 // and the rays are made from them in lanes (CameraFrame::raysAlong: rayAlong's floats).
-int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
-  alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
-  const int n = (y1 - y0) * (x1 - x0);
-  const auto finish = [&] {
-    for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // padding
-    cam.raysAlong(rx, ry, rz, n, rays);
-    return n;
-  };
-  if (!steps) {  // the per-pixel formula (CameraFrame::primary), its rays made in lanes
-    cam.rawDirections(x0, y0, x1, y1, rx, ry, rz);
-    return finish();
-  }
+// §3.2's raw directions of a tile, row by row: each row from topLeft + y * downStep + x0 *
+// rightStep, then adding rightStep along it, four rows side by side so that their chains of
+// additions overlap (a row past y1 repeats the last one: the same values into the same places).
+static void steppedDirections(const CameraFrame& cam, int x0, int y0, int x1, int y1, float* rx,
+                              float* ry, float* rz) {
   const dvec3 right = cam.rightStep(), down = cam.downStep();
-  // Four rows side by side, so that their chains of additions overlap (a row past y1 repeats the
-  // last one: the same values into the same places).
   constexpr int kRows = 4;
   const int w = x1 - x0;
   for (int y = y0; y < y1; y += kRows) {
@@ -104,7 +95,18 @@ int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1,
         bx[q] += right.x, by[q] += right.y, bz[q] += right.z;
       }
   }
-  return finish();
+}
+
+int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
+  alignas(64) float rx[kTile * kTile], ry[kTile * kTile], rz[kTile * kTile];
+  if (steps)
+    steppedDirections(cam, x0, y0, x1, y1, rx, ry, rz);
+  else  // the per-pixel formula (CameraFrame::primary)
+    cam.rawDirections(x0, y0, x1, y1, rx, ry, rz);
+  const int n = (y1 - y0) * (x1 - x0);
+  for (int k = n; k < (n + 15) / 16 * 16; ++k) rx[k] = ry[k] = 0.0f, rz[k] = 1.0f;  // padding
+  cam.raysAlong(rx, ry, rz, n, rays);
+  return n;
 }
 
 static Color finite(Tracer& tracer, Color c) {
