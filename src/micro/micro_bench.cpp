@@ -1,6 +1,7 @@
-// Google Benchmark micro-benchmarks (issue 6): the ray/sphere variants of core/intersect.h and
-// primary, shadow and reflection rays per backend on the thesis scenes. A separate executable,
-// not run by CTest:  build/<dir>/src/twintrace_microbench [--benchmark_filter=Primary]
+// Google Benchmark micro-benchmarks (issue 6): the ray/sphere variants of core/intersect.h,
+// primary, shadow and reflection rays per backend on the thesis scenes, and backend construction
+// on random layouts (issue 20 item 7). A separate executable, not run by CTest:
+//   build/<dir>/src/twintrace_microbench [--benchmark_filter=Primary]
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -16,6 +17,7 @@
 #include "render/tracer.h"
 #include "scene/config.h"
 #include "scene/loader.h"
+#include "scene/random_scene.h"
 
 namespace {
 
@@ -148,7 +150,27 @@ void BM_Rays(benchmark::State& state, std::string scenePath, std::string backend
   state.counters["rays/frame"] = double(rays.size());
 }
 
+// Backend construction (what bench --scale reports as build) over n random spheres of a layout,
+// hierarchy.type=bvh, one thread per core (--benchmark_filter='Build/cube/').
+void BM_Build(benchmark::State& state, std::string backend, Layout layout) {
+  const Scene scene = makeRandomScene(int(state.range(0)), 1, 1, layout);
+  Config config;
+  config.setBackend(backend, "micro_bench");
+  config.setStructure(Structure::Bvh, "micro_bench");
+  for (auto _ : state) benchmark::DoNotOptimize(makeBackend(backend, scene, config));
+  state.SetItemsProcessed(int64_t(state.iterations()) * state.range(0));
+}
+
 const int registered = [] {
+  for (Layout layout : {Layout::Field, Layout::Cube, Layout::Clusters})
+    for (const std::string& b : backendNames()) {
+      const std::string name = std::string("Build/") + layoutName(layout) + "/" + b;
+      benchmark::RegisterBenchmark(name.c_str(), BM_Build, b, layout)
+          ->Arg(100000)
+          ->Arg(1000000)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   const std::string dir = TT_SOURCE_DIR "/scenes/";
   for (const char* s : {"scene1", "scene3"})
     for (const std::string& b : backendNames()) {

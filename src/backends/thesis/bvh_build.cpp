@@ -15,6 +15,12 @@ namespace tt::bvh {
 namespace {
 
 constexpr int kBins = 16;
+// Bins for a node of `count` spheres: 4, one more per 20 spheres, at most kBins (Embree's rule,
+// 4 + 0.05 count). A small node's sweeps cost 6 nb half-areas whatever its size: with a bin per
+// sphere up to 16 they were a third of the build, for no faster trees.
+inline int binsFor(uint32_t count) {
+  return int(std::min<uint32_t>(kBins, 4 + count / 20));
+}
 constexpr float kTraversalCost = 1.0f;  // relative to one sphere test (0.5, 2: no faster)
 constexpr uint32_t kParallelBelow = 4096;
 constexpr uint32_t kParallelBinning = 1u << 17;    // nodes this big bin their spheres in parallel
@@ -345,7 +351,7 @@ class Builder {
 
     // Bin the centroids along all three axes in one pass.
     Binner bn;
-    const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, count)));
+    const int nb = binsFor(count);
     bn.nb = nb;
     bool any = false;
     for (int a = 0; a < 3; ++a) {
