@@ -2,6 +2,8 @@
 // chunk order, two-way forks, and arrays left unset for them to fill.
 #pragma once
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <thread>
@@ -81,14 +83,29 @@ void fork(int depth, A a, B b) {
 }
 
 // The build's big arrays are Arrays of n records left unset (each is written in parallel before it
-// is read). (Advising them as transparent huge pages, as Embree's allocator does, made the
-// 1M-sphere build 5-10% faster in most runs but up to 6x slower in some on this virtual machine,
-// the kernel clearing fresh 2 MB pages: dropped.)
+// is read). Their pages are faulted in up front, half on each of two threads, with
+// MADV_POPULATE_WRITE (Linux 5.14; an older kernel refuses it and the pages fault on first write
+// as before): a quarter of the 1M-sphere build was the kernel taking one fault per 4 KB page
+// (perf), and bench --scale's build went 267-282 -> 253-270 ms at 1e6, 26 -> 23-25 ms at 1e5
+// (cube layout, 3 alternating rounds, AMD EPYC znver1). (Transparent huge pages, as Embree's
+// allocator advises them, made the 1M build 5-10% faster in most runs but up to 6x slower in some
+// on this virtual machine, the kernel clearing fresh 2 MB pages: dropped.)
+inline void populate(const void* data, size_t bytes) {
+  constexpr uintptr_t kPage = 4096;  // the whole pages inside [data, data + bytes)
+  const uintptr_t b = (reinterpret_cast<uintptr_t>(data) + kPage - 1) & ~(kPage - 1);
+  const uintptr_t e = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kPage - 1);
+  if (e <= b + 64 * kPage) return;  // small arrays: not worth a fork
+  const uintptr_t mid = (b + (e - b) / 2) & ~(kPage - 1);
+  fork(0, [=] { madvise(reinterpret_cast<void*>(b), mid - b, MADV_POPULATE_WRITE); },
+       [=] { madvise(reinterpret_cast<void*>(mid), e - mid, MADV_POPULATE_WRITE); });
+}
+
 template <class T>
 Array<T> unsetArray(size_t n) {
   static_assert(std::is_trivially_default_constructible_v<T>);
   Array<T> a;
   a.resize(n);
+  populate(a.data(), n * sizeof(T));
   return a;
 }
 

@@ -526,7 +526,7 @@ Tree buildTree(const std::vector<SphereData>& spheres, Partition partition) {
   Builder builder(spheres, tree.order, partition);
   const Array<BNode> bin = builder.build();
   const uint32_t total = bin[0].count > 0 ? 1 : bin[0].n4;
-  tree.nodes.resize(total);  // Node4() leaves its fields unset: the collapse writes them
+  tree.nodes = unsetArray<Node4>(total);  // the collapse writes every field
   const CollapseResult r = collapse(bin.data(), tree.nodes.data());
   tree.depth = r.depth;
   tree.leaves = r.leaves;
