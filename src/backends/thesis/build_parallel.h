@@ -96,8 +96,9 @@ inline void populate(const void* data, size_t bytes) {
   const uintptr_t e = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kPage - 1);
   if (e <= b + 64 * kPage) return;  // small arrays: not worth a fork
   const uintptr_t mid = (b + (e - b) / 2) & ~(kPage - 1);
-  fork(0, [=] { madvise(reinterpret_cast<void*>(b), mid - b, MADV_POPULATE_WRITE); },
-       [=] { madvise(reinterpret_cast<void*>(mid), e - mid, MADV_POPULATE_WRITE); });
+  fork(
+      0, [=] { madvise(reinterpret_cast<void*>(b), mid - b, MADV_POPULATE_WRITE); },
+      [=] { madvise(reinterpret_cast<void*>(mid), e - mid, MADV_POPULATE_WRITE); });
 }
 
 template <class T>
