@@ -27,7 +27,6 @@ PrimaryFrame::PrimaryFrame(const Scene& scene, const Primitives& prims, const Pr
     if (!out) visible_.push_back(i), isVisible[i] = 1;
   }
   report.culledObjects = prims.spheres.size() - visible_.size();
-  if (opt.cull && !opt.extents) visibleFlags_ = std::move(isVisible);  // for primaryPackets
   if (!opt.extents) return;
   rects_ = projectExtents(scene, view);
   if (opt.cull)

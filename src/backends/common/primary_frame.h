@@ -46,13 +46,12 @@ class PrimaryFrame final : public FrameData {
   bool binnedPacket(const Ray* rays, Hit* hits, bool* found, int m, TraceCounters* counters) const;
 
   // For a structure that answers the primary tiles in its own packets (without extents): the
-  // eye, the per-sphere terms (§3.1: empty unless primary.precompute) and per sphere whether it
-  // survived frustum culling (§5.3: empty unless viewfrustumculling.use).
+  // eye and the per-sphere terms (§3.1: empty unless primary.precompute). (Frustum culling needs
+  // nothing of the frame there: a tree's traversal never reaches a sphere outside the view.)
   bool extentsOn() const { return opt_.extents; }
   bool binnedOn() const { return opt_.extents && opt_.binnedOn(); }
   const FrameView& view() const { return view_; }
   const std::vector<SphereTerms>& terms() const { return terms_; }
-  const std::vector<uint8_t>& visibleFlags() const { return visibleFlags_; }
 
  private:
   bool test(const Ray& ray, uint32_t i, Hit& best) const;
@@ -79,7 +78,6 @@ class PrimaryFrame final : public FrameData {
   FrameView view_;
   std::vector<SphereTerms> terms_;
   std::vector<uint32_t> visible_;
-  std::vector<uint8_t> visibleFlags_;
   std::vector<ScreenRect> rects_;
   bool rectsSorted_ = false;  // rects_ by depth (projectionextents.sorted, not binned)
   // Bins of kBin x kBin pixels (the renderer's tiles), row-major, gridW_ x gridH_: bin b holds

@@ -96,13 +96,6 @@ inline void insertFarToNear(Entry* sorted, int& n, const Entry& e) {
   sorted[j] = e;
 }
 
-// A primary packet's per-frame data (primary_frame.h), by object id: the sphere terms (§3.1) and
-// whether frustum culling kept the sphere (§5.3); null when that switch is off.
-struct FrameTerms {
-  const SphereTerms* terms = nullptr;
-  const uint8_t* visible = nullptr;
-};
-
 class BvhBackend final : public StructureBackend {
  public:
   BvhBackend(const Scene& scene, const Options& options) : StructureBackend(scene, options) {
@@ -163,18 +156,22 @@ class BvhBackend final : public StructureBackend {
       shadow16(rays + base, blocked + base, std::min(16, n - base), counters);
   }
 
-  // A primary tile under §3.1 or §5.3: the same packets, the leaves' spheres tested on the frame's
-  // terms and only if culling kept them (a culled sphere is outside the view: no primary ray
-  // hits it). The hits are those of the per-ray tests, bit for bit.
+  // A primary tile under §3.1: the same packets, the leaves' spheres tested on the frame's terms
+  // (primary_frame.h, by object id; they hold for rays from the eye). The hits are those of the
+  // per-ray tests, bit for bit. Under §5.3 alone the packets are the tree's own: no primary ray
+  // reaches the leaf of a sphere outside the view, so testing culling's flags per leaf sphere (and
+  // that every ray starts at the eye: 5% of the frame on scene 1, perf) removed no work.
   bool primaryPackets(const PrimaryFrame& frame, const Ray* rays, Hit* hits, bool* found, int n,
                       TraceCounters* counters) const override {
+    if (frame.terms().empty()) {
+      intersectBatch(rays, hits, found, n, counters);
+      return true;
+    }
     for (int i = 0; i < n; ++i)
       if (rays[i].org != frame.view().eye) return false;
-    FrameTerms ft;
-    if (!frame.terms().empty()) ft.terms = frame.terms().data();
-    if (!frame.visibleFlags().empty()) ft.visible = frame.visibleFlags().data();
     for (int base = 0; base < n; base += 16)
-      packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters, &ft);
+      packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters,
+               frame.terms().data());
     return true;
   }
 
@@ -249,11 +246,10 @@ class BvhBackend final : public StructureBackend {
   // The leaf's spheres against the lanes in `mask`, one sphere on all lanes at a time (a precise
   // sphere lane by lane, in double), keeping each lane's closest hit in best/obj.
   void leafClosest(const Lanes16& L, const Ray* r, uint32_t code, unsigned mask, float* best,
-                   uint32_t* obj, const FrameTerms* ft) const {
+                   uint32_t* obj, const SphereTerms* terms) const {
     using namespace simd;
     const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
     for (uint32_t k = s0; k < s1; ++k) {
-      if (ft && ft->visible && !ft->visible[ids_[k]]) continue;
       const SphereData& s = spheres_[k];
       if (__builtin_popcount(mask) <= kScalarLanes || prims_.isPrecise(ids_[k])) {
         for (unsigned lanes = mask; lanes; lanes &= lanes - 1) {
@@ -264,8 +260,7 @@ class BvhBackend final : public StructureBackend {
         continue;
       }
       const f16 B = load16(best);
-      const f16 t = ft && ft->terms
-                        ? lanes::sphereT(prims_.method, L, ft->terms[ids_[k]], L.tmin, B)
+      const f16 t = terms ? lanes::sphereT(prims_.method, L, terms[ids_[k]], L.tmin, B)
                         : lanes::sphereT(prims_.method, L, s.center, s.radius, L.tmin, B);
       unsigned closer = lessMask(t, B) & mask;
       if (!closer) continue;
@@ -295,23 +290,23 @@ class BvhBackend final : public StructureBackend {
   }
 
   void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters,
-                const FrameTerms* ft = nullptr) const {
+                const SphereTerms* terms = nullptr) const {
     alignas(64) float best[16];
     uint32_t obj[16];
     std::fill(obj, obj + 16, UINT32_MAX);
     const Lanes16 packet(r, m, best);
     if (!nodes_.empty()) {
       if (packet.sameSigns)
-        closest16<true>(packet, r, m, best, obj, counters, ft);
+        closest16<true>(packet, r, m, best, obj, counters, terms);
       else
-        closest16<false>(packet, r, m, best, obj, counters, ft);
+        closest16<false>(packet, r, m, best, obj, counters, terms);
     }
     finishClosest(packet, m, best, obj, hits, found, counters);
   }
 
   template <bool kSameSigns>
   void closest16(const Lanes16& packet, const Ray* r, int m, float* best, uint32_t* obj,
-                 TraceCounters* counters, const FrameTerms* ft) const {
+                 TraceCounters* counters, const SphereTerms* terms) const {
     using namespace simd;
     uint64_t boxTests = 0, objectTests = 0;
     struct Entry {
@@ -329,7 +324,7 @@ class BvhBackend final : public StructureBackend {
       if (!e.mask) continue;
       if (isLeaf(e.code)) {
         objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
-        leafClosest(packet, r, e.code, e.mask, best, obj, ft);
+        leafClosest(packet, r, e.code, e.mask, best, obj, terms);
         continue;
       }
       // A thin packet: ray by ray from here. The per-ray test needs no frame terms or culling for
