@@ -261,7 +261,7 @@ class BvhBackend final : public StructureBackend {
       }
       const f16 B = load16(best);
       const f16 t = terms ? lanes::sphereT(prims_.method, L, terms[ids_[k]], L.tmin, B)
-                        : lanes::sphereT(prims_.method, L, s.center, s.radius, L.tmin, B);
+                          : lanes::sphereT(prims_.method, L, s.center, s.radius, L.tmin, B);
       unsigned closer = lessMask(t, B) & mask;
       if (!closer) continue;
       store16(best, select(closer, t, B));
