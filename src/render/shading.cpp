@@ -141,6 +141,8 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
 
 namespace {
 
+static_assert(kLaneAmbientOnly == 0 && kLaneLit == 1 && kLaneNeedsShadowRay == 2);
+
 // lightCase per lane for one light at (Lx, Ly, Lz) (restrict parameters: GCC honours them on a
 // function's parameters, so the loop vectorizes without alias checks).
 void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz, float range,
@@ -155,8 +157,9 @@ void lightCaseLanes(const ShadePoints& pts, int np, float Lx, float Ly, float Lz
     const int32_t ambient = int32_t((reaches[k] & bit) == 0) | int32_t(d > range) |
                             int32_t(d == 0.0f) | int32_t(nl <= 0.0f);  // 32-bit lanes throughout
     D[k] = d, LX[k] = lx, LY[k] = ly, LZ[k] = lz, NL[k] = nl;
-    // AmbientOnly, else NeedsShadowRay for a receiving object, else Lit (receive is 0 or 1)
-    state[k] = ambient ? kLaneAmbientOnly : kLaneLit + pts.receive[k];
+    // AmbientOnly (0), else NeedsShadowRay for a receiving object, else Lit (receive is 0 or 1),
+    // as arithmetic: at -march=x86-64-v2 GCC kept the choice as a branch (no vectorized loop)
+    state[k] = (1 - ambient) * (kLaneLit + pts.receive[k]);
   }
 }
 

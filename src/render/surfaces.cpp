@@ -131,10 +131,10 @@ void surfaceLanes(HitLanes& L) {
       L.ez[k] = g5 * std::fabs(qz) + g2 * (std::fabs(L.cz[k]) + std::fabs(qz));
     }
     if (anyPlane)
-      for (int k = 0; k < kLanes; ++k) {  // the lane's shape selects its normal
-        const bool plane = L.plane[k] != 0;
-        snx[k] = plane ? L.qx[k] : snx[k], sny[k] = plane ? L.qy[k] : sny[k];
-        snz[k] = plane ? L.qz[k] : snz[k];
+      for (int k = 0; k < kLanes; ++k) {     // the lane's shape selects its normal (blend: at
+        const bool plane = L.plane[k] != 0;  // -march=x86-64-v2 GCC branched on a ?:)
+        snx[k] = blend(plane, L.qx[k], snx[k]), sny[k] = blend(plane, L.qy[k], sny[k]);
+        snz[k] = blend(plane, L.qz[k], snz[k]);
       }
   }
   for (int k = 0; k < kLanes; ++k) {  // the normal facing the ray
@@ -166,10 +166,10 @@ void surfaceLanes(HitLanes& L) {
     } else {
       for (int k = 0; k < kLanes; ++k) {  // a plane's offset starts at its hit point
         const bool plane = L.plane[k] != 0;
-        L.ex[k] = plane ? e[k] : L.ex[k], L.ey[k] = plane ? e[k] : L.ey[k];
-        L.ez[k] = plane ? e[k] : L.ez[k];
-        bx[k] = plane ? L.px[k] : bx[k], by[k] = plane ? L.py[k] : by[k];
-        bz[k] = plane ? L.pz[k] : bz[k];
+        L.ex[k] = blend(plane, e[k], L.ex[k]), L.ey[k] = blend(plane, e[k], L.ey[k]);
+        L.ez[k] = blend(plane, e[k], L.ez[k]);
+        bx[k] = blend(plane, L.px[k], bx[k]), by[k] = blend(plane, L.py[k], by[k]);
+        bz[k] = blend(plane, L.pz[k], bz[k]);
       }
     }
   }

@@ -70,8 +70,10 @@ struct Lanes16 {
   // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
   // kSameSigns (only when sameSigns): the rows picked once for the packet, the same values as
   // the per-lane selects.
+  // (Always inlined: with SSE's four quarters GCC called it, 11% of that path's instructions.)
   template <bool kSameSigns = false>
-  unsigned slab(const bvh::Node4& n, int c, const simd::f16& far, simd::f16& entry) const {
+  [[gnu::always_inline]] unsigned slab(const bvh::Node4& n, int c, const simd::f16& far,
+                                       simd::f16& entry) const {
     using namespace simd;
     f16 nx, ny, nz, fx, fy, fz;
     if constexpr (kSameSigns) {
