@@ -229,5 +229,46 @@ TEST(Simd, SixteenLaneOpsAreTheScalarOps) {
   EXPECT_EQ(simd::maxOf16(simd::load16(out)), inf);  // -(-inf)
 }
 
+// loadRecords16 (a packet's 16 rays into 8 lane vectors, as Lanes16 loads them): lane i of
+// vector j is float j of record i, at an unaligned start too, bit for bit (NaN payloads, -0).
+TEST(Simd, LoadRecords16TransposesSixteenRecords) {
+  std::vector<float> buf(8 * 16 + 1);
+  for (size_t k = 0; k < buf.size(); ++k) buf[k] = float(k) * 0.5f - 3.0f;
+  buf[1 + 8 * 5 + 3] = -0.0f;
+  buf[1 + 8 * 11 + 7] = std::bit_cast<float>(0x7fc01234u);
+  for (const float* p : {buf.data(), buf.data() + 1}) {
+    simd::f16 c[8];
+    simd::loadRecords16(p, c);
+    for (int j = 0; j < 8; ++j) {
+      alignas(64) float out[16];
+      simd::store16(out, c[j]);
+      for (int i = 0; i < 16; ++i)
+        EXPECT_EQ(std::bit_cast<uint32_t>(out[i]), std::bit_cast<uint32_t>(p[8 * i + j]))
+            << "record " << i << " float " << j;
+    }
+  }
+}
+
+// A whole packet's lanes (loadRecords16) and a part packet's (gathers) hold the same rays.
+TEST(Simd, Lanes16LoadsWholeAndPartPacketsAlike) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-4.0f, 4.0f);
+  std::vector<Ray> rays(16);
+  for (Ray& r : rays) r = {vec3(u(rng), u(rng), u(rng)), vec3(u(rng), u(rng), u(rng)), u(rng), u(rng)};
+  alignas(64) float t16[16], t15[16];
+  const Lanes16 whole(rays.data(), 16, t16), part(rays.data(), 15, t15);
+  alignas(64) float a[16], b[16];
+  for (const auto& [x, y] : {std::pair{&whole.ox, &part.ox}, {&whole.oy, &part.oy}, {&whole.oz, &part.oz},
+                             {&whole.dx, &part.dx}, {&whole.dy, &part.dy}, {&whole.dz, &part.dz},
+                             {&whole.tmin, &part.tmin}}) {
+    simd::store16(a, *x);
+    simd::store16(b, *y);
+    for (int i = 0; i < 15; ++i) EXPECT_EQ(a[i], b[i]) << i;
+    EXPECT_EQ(b[15], b[14]);  // a part packet's idle lane repeats its last ray
+  }
+  for (int i = 0; i < 15; ++i) EXPECT_EQ(t16[i], t15[i]);
+  EXPECT_EQ(t16[15], rays[15].tMax);
+}
+
 }  // namespace
 }  // namespace tt

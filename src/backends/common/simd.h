@@ -174,6 +174,11 @@ inline float minOf(unsigned m, f16 a) {
 inline f16 gather16(const float* base, const int32_t* idx) {
   return {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(0xFFFF), _mm512_load_si512(idx), base, 4)};
 }
+// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors (gathers).
+inline void loadRecords16(const float* p, f16 out[8]) {
+  const __m512i idx = _mm512_setr_epi32(0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80, 88, 96, 104, 112, 120);
+  for (int j = 0; j < 8; ++j) out[j] = {_mm512_i32gather_ps(idx, p + j, 4)};
+}
 
 #elif defined(__AVX2__)
 
@@ -250,6 +255,29 @@ inline float minOf(unsigned m, f16 a) {
 inline f16 gather16(const float* base, const int32_t* idx) {
   const __m256i* i = reinterpret_cast<const __m256i*>(idx);
   return {_mm256_i32gather_ps(base, _mm256_load_si256(i), 4), _mm256_i32gather_ps(base, _mm256_load_si256(i + 1), 4)};
+}
+// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors, as two 8x8
+// transposes of whole-record loads (on AMD Zen 3 sixteen 8-lane gathers cost more).
+inline void transpose8(const float* p, __m256* out) {
+  __m256 r[8], t[8], u[8];
+  for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(p + 8 * i);
+  for (int i = 0; i < 8; i += 2) t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  for (int i = 0; i < 8; i += 4) {
+    u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
+    u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
+    u[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(1, 0, 1, 0));
+    u[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], _MM_SHUFFLE(3, 2, 3, 2));
+  }
+  for (int j = 0; j < 4; ++j) {
+    out[j] = _mm256_permute2f128_ps(u[j], u[j + 4], 0x20);
+    out[j + 4] = _mm256_permute2f128_ps(u[j], u[j + 4], 0x31);
+  }
+}
+inline void loadRecords16(const float* p, f16 out[8]) {
+  __m256 lo[8], hi[8];
+  transpose8(p, lo);
+  transpose8(p + 64, hi);
+  for (int j = 0; j < 8; ++j) out[j] = {lo[j], hi[j]};
 }
 
 #elif TT_SIMD_SSE
@@ -362,6 +390,19 @@ inline f16 gather16(const float* base, const int32_t* idx) {
   }
   return r;
 }
+// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors, as 4x4
+// transposes of half-record loads.
+inline void loadRecords16(const float* p, f16 out[8]) {
+  for (int q = 0; q < 4; ++q) {
+    const float* r = p + 32 * q;
+    for (int h = 0; h < 2; ++h) {
+      __m128 a = _mm_loadu_ps(r + 4 * h), b = _mm_loadu_ps(r + 8 + 4 * h);
+      __m128 c = _mm_loadu_ps(r + 16 + 4 * h), d = _mm_loadu_ps(r + 24 + 4 * h);
+      _MM_TRANSPOSE4_PS(a, b, c, d);
+      out[4 * h].q[q] = a, out[4 * h + 1].q[q] = b, out[4 * h + 2].q[q] = c, out[4 * h + 3].q[q] = d;
+    }
+  }
+}
 
 #else
 
@@ -452,6 +493,11 @@ inline f16 gather16(const float* base, const int32_t* idx) {
   f16 r;
   for (int i = 0; i < 16; ++i) r.v[i] = base[idx[i]];
   return r;
+}
+// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors.
+inline void loadRecords16(const float* p, f16 out[8]) {
+  for (int j = 0; j < 8; ++j)
+    for (int i = 0; i < 16; ++i) out[j].v[i] = p[8 * i + j];
 }
 
 #endif

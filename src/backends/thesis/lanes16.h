@@ -53,12 +53,19 @@ struct Lanes16 {
   // the rays (no scalar stores read back as vectors: a store-forwarding stall per load).
   Lanes16(const Ray* r, int m, float* tmax) {
     using namespace simd;
-    const int32_t* idx = kLaneIndex[m - 1];
     const float* base = &r->org.x;
-    ox = gather16(base + 0, idx), oy = gather16(base + 1, idx), oz = gather16(base + 2, idx);
-    dx = gather16(base + 3, idx), dy = gather16(base + 4, idx), dz = gather16(base + 5, idx);
-    tmin = gather16(base + 6, idx);
-    store16(tmax, gather16(base + 7, idx));
+    if (m == 16) {  // a whole packet: the rays' records transposed (loadRecords16)
+      f16 c[8];
+      loadRecords16(base, c);
+      ox = c[0], oy = c[1], oz = c[2], dx = c[3], dy = c[4], dz = c[5], tmin = c[6];
+      store16(tmax, c[7]);
+    } else {
+      const int32_t* idx = kLaneIndex[m - 1];
+      ox = gather16(base + 0, idx), oy = gather16(base + 1, idx), oz = gather16(base + 2, idx);
+      dx = gather16(base + 3, idx), dy = gather16(base + 4, idx), dz = gather16(base + 5, idx);
+      tmin = gather16(base + 6, idx);
+      store16(tmax, gather16(base + 7, idx));
+    }
     const f16 one = splat16(1.0f);  // IEEE division: 1/d per lane as the scalar 1.0f / d
     ix = one / dx, iy = one / dy, iz = one / dz;
     negX = signMask(ix), negY = signMask(iy), negZ = signMask(iz);
