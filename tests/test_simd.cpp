@@ -254,12 +254,17 @@ TEST(Simd, Lanes16LoadsWholeAndPartPacketsAlike) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-4.0f, 4.0f);
   std::vector<Ray> rays(16);
-  for (Ray& r : rays) r = {vec3(u(rng), u(rng), u(rng)), vec3(u(rng), u(rng), u(rng)), u(rng), u(rng)};
+  for (Ray& r : rays)
+    r = {vec3(u(rng), u(rng), u(rng)), vec3(u(rng), u(rng), u(rng)), u(rng), u(rng)};
   alignas(64) float t16[16], t15[16];
   const Lanes16 whole(rays.data(), 16, t16), part(rays.data(), 15, t15);
   alignas(64) float a[16], b[16];
-  for (const auto& [x, y] : {std::pair{&whole.ox, &part.ox}, {&whole.oy, &part.oy}, {&whole.oz, &part.oz},
-                             {&whole.dx, &part.dx}, {&whole.dy, &part.dy}, {&whole.dz, &part.dz},
+  for (const auto& [x, y] : {std::pair{&whole.ox, &part.ox},
+                             {&whole.oy, &part.oy},
+                             {&whole.oz, &part.oz},
+                             {&whole.dx, &part.dx},
+                             {&whole.dy, &part.dy},
+                             {&whole.dz, &part.dz},
                              {&whole.tmin, &part.tmin}}) {
     simd::store16(a, *x);
     simd::store16(b, *y);

@@ -176,7 +176,8 @@ inline f16 gather16(const float* base, const int32_t* idx) {
 }
 // out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors (gathers).
 inline void loadRecords16(const float* p, f16 out[8]) {
-  const __m512i idx = _mm512_setr_epi32(0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80, 88, 96, 104, 112, 120);
+  const __m512i idx =
+      _mm512_setr_epi32(0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80, 88, 96, 104, 112, 120);
   for (int j = 0; j < 8; ++j) out[j] = {_mm512_i32gather_ps(idx, p + j, 4)};
 }
 
@@ -261,7 +262,8 @@ inline f16 gather16(const float* base, const int32_t* idx) {
 inline void transpose8(const float* p, __m256* out) {
   __m256 r[8], t[8], u[8];
   for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(p + 8 * i);
-  for (int i = 0; i < 8; i += 2) t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  for (int i = 0; i < 8; i += 2)
+    t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]), t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
   for (int i = 0; i < 8; i += 4) {
     u[i] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(1, 0, 1, 0));
     u[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], _MM_SHUFFLE(3, 2, 3, 2));
@@ -399,7 +401,8 @@ inline void loadRecords16(const float* p, f16 out[8]) {
       __m128 a = _mm_loadu_ps(r + 4 * h), b = _mm_loadu_ps(r + 8 + 4 * h);
       __m128 c = _mm_loadu_ps(r + 16 + 4 * h), d = _mm_loadu_ps(r + 24 + 4 * h);
       _MM_TRANSPOSE4_PS(a, b, c, d);
-      out[4 * h].q[q] = a, out[4 * h + 1].q[q] = b, out[4 * h + 2].q[q] = c, out[4 * h + 3].q[q] = d;
+      out[4 * h].q[q] = a, out[4 * h + 1].q[q] = b, out[4 * h + 2].q[q] = c,
+              out[4 * h + 3].q[q] = d;
     }
   }
 }
