@@ -81,13 +81,24 @@ void PrimaryFrame::binExtents() {
 bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
                                 TraceCounters* counters) const {
   using namespace simd;
-  alignas(64) float dx[16], dy[16], dz[16], t0[16], t1[16];
-  for (int i = 0; i < 16; ++i) {
-    const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray
-    if (ray.org != view_.eye) return false;
-    dx[i] = ray.dir.x, dy[i] = ray.dir.y, dz[i] = ray.dir.z, t0[i] = ray.tMin, t1[i] = ray.tMax;
+  f16 DX, DY, DZ, TMIN, TMAX;
+  if (m == 16) {  // a whole packet: the rays' records transposed, their origins compared in lanes
+    f16 c[8];
+    loadRecords16(&r->org.x, c);
+    const unsigned atEye = equalMask(c[0], splat16(view_.eye.x)) &
+                           equalMask(c[1], splat16(view_.eye.y)) &
+                           equalMask(c[2], splat16(view_.eye.z));
+    if (atEye != 0xFFFFu) return false;
+    DX = c[3], DY = c[4], DZ = c[5], TMIN = c[6], TMAX = c[7];
+  } else {
+    alignas(64) float dx[16], dy[16], dz[16], t0[16], t1[16];
+    for (int i = 0; i < 16; ++i) {
+      const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray
+      if (ray.org != view_.eye) return false;
+      dx[i] = ray.dir.x, dy[i] = ray.dir.y, dz[i] = ray.dir.z, t0[i] = ray.tMin, t1[i] = ray.tMax;
+    }
+    DX = load16(dx), DY = load16(dy), DZ = load16(dz), TMIN = load16(t0), TMAX = load16(t1);
   }
-  const f16 DX = load16(dx), DY = load16(dy), DZ = load16(dz), TMIN = load16(t0), TMAX = load16(t1);
   // The rays' pixels (pixelOf, lane by lane), as bounds.
   const auto dot = [&](const vec3& a) {
     return DX * splat16(a.x) + DY * splat16(a.y) + DZ * splat16(a.z);
