@@ -178,7 +178,8 @@ inline f16 gather16(const float* base, const int32_t* idx) {
 inline void loadRecords16(const float* p, f16 out[8]) {
   const __m512i idx =
       _mm512_setr_epi32(0, 8, 16, 24, 32, 40, 48, 56, 64, 72, 80, 88, 96, 104, 112, 120);
-  for (int j = 0; j < 8; ++j) out[j] = {_mm512_i32gather_ps(idx, p + j, 4)};
+  for (int j = 0; j < 8; ++j)  // (the masked form, as gather16: GCC 12 warns on the plain one)
+    out[j] = {_mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(0xFFFF), idx, p + j, 4)};
 }
 
 #elif defined(__AVX2__)
