@@ -201,13 +201,12 @@ class BvhBackend final : public StructureBackend {
     };
     Entry stack[kStackSize];
     int sp = 0;
-    stack[sp++] = {root, ray.tMin};
     bool found = false;
-    while (sp > 0) {
-      const Entry e = stack[--sp];
-      if (e.t > best.t) continue;
-      if (isLeaf(e.code)) {
-        const uint32_t s0 = leafStart(e.code), s1 = s0 + leafCount(e.code);
+    uint32_t code = root;  // the node in hand: its nearest hit child goes on without the stack
+    for (;;) {
+      bool next = false;  // take the next entry from the stack
+      if (isLeaf(code)) {
+        const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
         objectTests += s1 - s0;
         for (uint32_t k = s0; k < s1; ++k) {
           const SphereData& s = spheres_[k];
@@ -217,23 +216,32 @@ class BvhBackend final : public StructureBackend {
             found = true;
           }
         }
-        continue;
+        next = true;
+      } else {
+        const Node4& n = nodes_[code];
+        alignas(16) float te[4];
+        unsigned mask = slab(n, p, tmin, simd::splat(best.t), te);
+        boxTests += 4;
+        // The hit children far to near: the nearest in hand, the others pushed.
+        Entry hits[4];
+        int nh = 0;
+        while (mask) {
+          const int i = __builtin_ctz(mask);
+          mask &= mask - 1;
+          insertFarToNear(hits, nh, Entry{n.child[i], te[i]});
+        }
+        for (int i = 0; i < nh - 1; ++i) stack[sp++] = hits[i];
+        if (nh > 0) code = hits[nh - 1].code;
+        next = nh == 0;
       }
-      const Node4& n = nodes_[e.code];
-      alignas(16) float te[4];
-      unsigned mask = slab(n, p, tmin, simd::splat(best.t), te);
-      boxTests += 4;
-      // Push the hit children far to near so the nearest is popped first.
-      Entry hits[4];
-      int nh = 0;
-      while (mask) {
-        const int i = __builtin_ctz(mask);
-        mask &= mask - 1;
-        insertFarToNear(hits, nh, Entry{n.child[i], te[i]});
+      while (next) {  // the nearest pushed entry still nearer than the best hit
+        if (sp == 0) return found;
+        const Entry e = stack[--sp];
+        if (e.t > best.t) continue;
+        code = e.code;
+        next = false;
       }
-      for (int i = 0; i < nh; ++i) stack[sp++] = hits[i];
     }
-    return found;
   }
 
   // A leaf sphere is tested lane by lane (the same function, so the same answers) when this few
@@ -473,9 +481,8 @@ class BvhBackend final : public StructureBackend {
     const simd::f4 tmin = simd::splat(ray.tMin), tmax = simd::splat(ray.tMax);
     uint32_t stack[kStackSize];
     int sp = 0;
-    stack[sp++] = root;
-    while (sp > 0) {
-      const uint32_t code = stack[--sp];
+    uint32_t code = root;  // the node in hand: its nearest hit child goes on without the stack
+    for (;;) {
       if (isLeaf(code)) {
         const uint32_t s0 = leafStart(code), s1 = s0 + leafCount(code);
         for (uint32_t k = s0; k < s1; ++k) {
@@ -486,12 +493,19 @@ class BvhBackend final : public StructureBackend {
             return true;
           }
         }
+        if (sp == 0) return false;
+        code = stack[--sp];
         continue;
       }
       const Node4& n = nodes_[code];
       alignas(16) float te[4];
       unsigned mask = slab(n, p, tmin, tmax, te);
       boxTests += 4;
+      if (!mask) {
+        if (sp == 0) return false;
+        code = stack[--sp];
+        continue;
+      }
       // Near children first, so a blocker near the origin ends the search sooner (on 100k random
       // spheres most shadow rays are unblocked and the box-test count barely changes).
       struct Kid {
@@ -505,9 +519,9 @@ class BvhBackend final : public StructureBackend {
         mask &= mask - 1;
         insertFarToNear(kids, nk, Kid{n.child[i], te[i]});
       }
-      for (int i = 0; i < nk; ++i) stack[sp++] = kids[i].code;
+      for (int i = 0; i < nk - 1; ++i) stack[sp++] = kids[i].code;
+      code = kids[nk - 1].code;
     }
-    return false;
   }
 
   bvh::Array<Node4> nodes_;
