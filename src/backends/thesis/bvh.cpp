@@ -324,40 +324,43 @@ class BvhBackend final : public StructureBackend {
     };
     Entry stack[kStackSize];
     int sp = 0;
-    stack[sp++] = {0, m == 16 ? 0xFFFFu : (1u << m) - 1, -kInf};
-    while (sp > 0) {
-      Entry e = stack[--sp];
+    Entry e{0, m == 16 ? 0xFFFFu : (1u << m) - 1, -kInf};  // the node in hand
+    for (;;) {
       const f16 B = load16(best);
       e.mask &= lessEqualMask(splat16(e.t), B);  // lanes that may still find a closer hit
-      if (!e.mask) continue;
-      if (isLeaf(e.code)) {
+      bool pop = true;                           // take the next entry from the stack
+      if (!e.mask) {
+      } else if (isLeaf(e.code)) {
         objectTests += uint64_t(leafCount(e.code)) * unsigned(__builtin_popcount(e.mask));
         leafClosest(packet, r, e.code, e.mask, best, obj, terms);
-        continue;
-      }
-      // A thin packet: ray by ray from here. The per-ray test needs no frame terms or culling for
-      // the same hits (the terms are its own arithmetic; a culled sphere meets no primary ray).
-      if (__builtin_popcount(e.mask) <= kThinLanes) {
+      } else if (__builtin_popcount(e.mask) <= kThinLanes) {
+        // A thin packet: ray by ray from here. The per-ray test needs no frame terms for the
+        // same hits (the terms are its own arithmetic).
         for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           Hit h{best[i], obj[i]};
           if (closestFrom(r[i], e.code, h, boxTests, objectTests)) best[i] = h.t, obj[i] = h.object;
         }
-        continue;
+      } else {
+        const Node4& n = nodes_[e.code];
+        Entry kids[4];
+        int nk = 0;
+        for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
+          f16 entry;
+          const unsigned hit = packet.template slab<kSameSigns>(n, c, B, entry) & e.mask;
+          if (!hit) continue;
+          insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
+        }
+        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+        for (int i = 0; i < nk - 1; ++i) {  // far to near; the nearest stays in hand
+          prefetchNode(nodes_, kids[i].code);
+          stack[sp++] = kids[i];
+        }
+        if (nk > 0) e = kids[nk - 1], pop = false;
       }
-      const Node4& n = nodes_[e.code];
-      Entry kids[4];
-      int nk = 0;
-      for (int c = 0; c < 4 && n.child[c] != kEmpty; ++c) {
-        f16 entry;
-        const unsigned hit = packet.template slab<kSameSigns>(n, c, B, entry) & e.mask;
-        if (!hit) continue;
-        insertFarToNear(kids, nk, Entry{n.child[c], hit, minOf(hit, entry)});
-      }
-      boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-      for (int i = 0; i < nk; ++i) {
-        prefetchNode(nodes_, kids[i].code);
-        stack[sp++] = kids[i];
+      if (pop) {
+        if (sp == 0) break;
+        e = stack[--sp];
       }
     }
     addTests(counters, boxTests, objectTests);
@@ -401,38 +404,41 @@ class BvhBackend final : public StructureBackend {
     };
     Entry stack[kStackSize];
     int sp = 0;
-    stack[sp++] = {0, all, 0.0f};
-    while (sp > 0) {
-      Entry e = stack[--sp];
+    Entry e{0, all, 0.0f};  // the node in hand
+    for (;;) {
       e.mask &= ~done;
-      if (!e.mask) continue;
-      if (isLeaf(e.code)) {
+      bool pop = true;  // take the next entry from the stack
+      if (!e.mask) {
+      } else if (isLeaf(e.code)) {
         done |= leafBlocked(packet, r, e.code, e.mask, TMAX, objectTests);
         if (done == all) break;
-        continue;
-      }
-      if (__builtin_popcount(e.mask) <= kThinLanes) {
+      } else if (__builtin_popcount(e.mask) <= kThinLanes) {
         for (unsigned lanes = e.mask; lanes; lanes &= lanes - 1) {
           const int i = __builtin_ctz(lanes);
           uint32_t object;
           if (anyHitFrom(r[i], e.code, object, boxTests, objectTests)) done |= 1u << i;
         }
         if (done == all) break;
-        continue;
+      } else {
+        const Node4& n = nodes_[e.code];
+        Entry kids[4];
+        int nk = 0;
+        for (int c = 0; c < 4; ++c) {
+          if (n.child[c] == kEmpty) continue;
+          simd::f16 entry;
+          const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
+          if (hit) insertFarToNear(kids, nk, Entry{n.child[c], hit, simd::minOf(hit, entry)});
+        }
+        boxTests += 4u * unsigned(__builtin_popcount(e.mask));
+        for (int i = 0; i < nk - 1; ++i) {  // far to near; the nearest stays in hand
+          prefetchNode(nodes_, kids[i].code);
+          stack[sp++] = kids[i];
+        }
+        if (nk > 0) e = kids[nk - 1], pop = false;
       }
-      const Node4& n = nodes_[e.code];
-      Entry kids[4];
-      int nk = 0;
-      for (int c = 0; c < 4; ++c) {
-        if (n.child[c] == kEmpty) continue;
-        simd::f16 entry;
-        const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
-        if (hit) insertFarToNear(kids, nk, Entry{n.child[c], hit, simd::minOf(hit, entry)});
-      }
-      boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-      for (int i = 0; i < nk; ++i) {
-        prefetchNode(nodes_, kids[i].code);
-        stack[sp++] = kids[i];
+      if (pop) {
+        if (sp == 0) break;
+        e = stack[--sp];
       }
     }
     return done;
