@@ -389,10 +389,12 @@ class BvhBackend final : public StructureBackend {
   }
 
   // The lanes of `all` a casting sphere blocks: any-hit traversal, a lane leaving once blocked.
-  // Children are visited nearest entry first (a blocker near the shaded point ends a lane
-  // soonest), and a packet thinned to kThinLanes lanes goes on ray by ray from its node (a
-  // 16-lane slab test for a few lanes costs about eight 4-wide ones). The blocked lanes are the
-  // same in any order: any casting sphere in (tMin, tMax) blocks.
+  // Children are visited in the node's order, not sorted nearest entry first: the sort's
+  // reductions and branches cost more than the blockers it found sooner (callgrind, the 1e5
+  // cube at 320x240: 12% fewer instructions, 19% fewer mispredicted branches, 3% fewer L1
+  // misses unsorted, box tests +1%). A packet thinned to kThinLanes lanes goes on ray by ray
+  // from its node (a 16-lane slab test for a few lanes costs about eight 4-wide ones). The
+  // blocked lanes are the same in any order: any casting sphere in (tMin, tMax) blocks.
   template <bool kSameSigns>
   unsigned blocked16(const Lanes16& packet, const Ray* r, unsigned all, const simd::f16& TMAX,
                      uint64_t& boxTests, uint64_t& objectTests) const {
@@ -427,14 +429,14 @@ class BvhBackend final : public StructureBackend {
           if (n.child[c] == kEmpty) continue;
           simd::f16 entry;
           const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
-          if (hit) insertFarToNear(kids, nk, Entry{n.child[c], hit, simd::minOf(hit, entry)});
+          if (hit) kids[nk++] = Entry{n.child[c], hit, 0.0f};  // in the node's order
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
-        for (int i = 0; i < nk - 1; ++i) {  // far to near; the nearest stays in hand
+        for (int i = nk - 1; i > 0; --i) {  // the first child stays in hand
           prefetchNode(nodes_, kids[i].code);
           stack[sp++] = kids[i];
         }
-        if (nk > 0) e = kids[nk - 1], pop = false;
+        if (nk > 0) e = kids[0], pop = false;
       }
       if (pop) {
         if (sp == 0) break;
@@ -512,21 +514,17 @@ class BvhBackend final : public StructureBackend {
         code = stack[--sp];
         continue;
       }
-      // Near children first, so a blocker near the origin ends the search sooner (on 100k random
-      // spheres most shadow rays are unblocked and the box-test count barely changes).
-      struct Kid {
-        uint32_t code;
-        float t;
-      };
-      Kid kids[4];
+      // The hit children in the node's order, the first in hand (any blocker answers; sorting
+      // them nearest first mispredicted more than it saved: see blocked16).
+      uint32_t kids[4];
       int nk = 0;
       while (mask) {
         const int i = __builtin_ctz(mask);
         mask &= mask - 1;
-        insertFarToNear(kids, nk, Kid{n.child[i], te[i]});
+        kids[nk++] = n.child[i];
       }
-      for (int i = 0; i < nk - 1; ++i) stack[sp++] = kids[i].code;
-      code = kids[nk - 1].code;
+      for (int i = nk - 1; i > 0; --i) stack[sp++] = kids[i];
+      code = kids[0];
     }
   }
 
