@@ -71,7 +71,8 @@ void BM_Plane(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const Ray& r = rays[i++ & 4095];
-    benchmark::DoNotOptimize(intersectPlane(r.org, r.dir, vec3(0, 0, 8), vec3(0, 0, -1), r.tMin, r.tMax));
+    benchmark::DoNotOptimize(
+        intersectPlane(r.org, r.dir, vec3(0, 0, 8), vec3(0, 0, -1), r.tMin, r.tMax));
   }
   state.SetItemsProcessed(int64_t(state.iterations()));
 }
@@ -128,7 +129,9 @@ enum class Kind { Primary, PrimaryTile, Shadow, Reflection };
 
 void BM_Rays(benchmark::State& state, std::string scenePath, std::string backend, Kind kind) {
   FrameRays* f = frameRays(scenePath, backend);
-  const std::vector<Ray>& rays = kind == Kind::Shadow ? f->shadow : kind == Kind::Reflection ? f->reflection : f->primary;
+  const std::vector<Ray>& rays = kind == Kind::Shadow       ? f->shadow
+                                 : kind == Kind::Reflection ? f->reflection
+                                                            : f->primary;
   std::vector<Hit> hits(256);
   bool found[256];
   for (auto _ : state) {
@@ -176,10 +179,16 @@ const int registered = [] {
     for (const std::string& b : backendNames()) {
       const std::string path = dir + s + ".xml";
       const std::string tag = std::string(s) + "/" + b;
-      benchmark::RegisterBenchmark(("Primary/" + tag).c_str(), BM_Rays, path, b, Kind::Primary)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("PrimaryTile/" + tag).c_str(), BM_Rays, path, b, Kind::PrimaryTile)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("Shadow/" + tag).c_str(), BM_Rays, path, b, Kind::Shadow)->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark(("Reflection/" + tag).c_str(), BM_Rays, path, b, Kind::Reflection)->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("Primary/" + tag).c_str(), BM_Rays, path, b, Kind::Primary)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("PrimaryTile/" + tag).c_str(), BM_Rays, path, b,
+                                   Kind::PrimaryTile)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("Shadow/" + tag).c_str(), BM_Rays, path, b, Kind::Shadow)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("Reflection/" + tag).c_str(), BM_Rays, path, b,
+                                   Kind::Reflection)
+          ->Unit(benchmark::kMillisecond);
     }
   return 0;
 }();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "backends/common/lane_sphere.h"
 #include "backends/common/simd.h"
@@ -77,28 +78,22 @@ void PrimaryFrame::binExtents() {
 // Up to 16 primary rays (m) in SIMD lanes against their bin's spheres and the planes: every lane
 // operation is intersectSphere's / intersectPlane's on the per-frame terms, and a lane keeps the
 // lexicographic minimum of (t, object id), so each lane answers exactly Backend::intersect.
+static_assert(sizeof(Ray) == 8 * sizeof(float) && offsetof(Ray, dir) == 3 * sizeof(float) &&
+                  offsetof(Ray, tMin) == 6 * sizeof(float) &&
+                  offsetof(Ray, tMax) == 7 * sizeof(float),
+              "binnedPacket loads a Ray as eight floats");
+
 // False (nothing written) when a ray is not from the eye or the rays span more than one bin.
 bool PrimaryFrame::binnedPacket(const Ray* r, Hit* hits, bool* found, int m,
                                 TraceCounters* counters) const {
   using namespace simd;
-  f16 DX, DY, DZ, TMIN, TMAX;
-  if (m == 16) {  // a whole packet: the rays' records transposed, their origins compared in lanes
-    f16 c[8];
-    loadRecords16(&r->org.x, c);
-    const unsigned atEye = equalMask(c[0], splat16(view_.eye.x)) &
-                           equalMask(c[1], splat16(view_.eye.y)) &
-                           equalMask(c[2], splat16(view_.eye.z));
-    if (atEye != 0xFFFFu) return false;
-    DX = c[3], DY = c[4], DZ = c[5], TMIN = c[6], TMAX = c[7];
-  } else {
-    alignas(64) float dx[16], dy[16], dz[16], t0[16], t1[16];
-    for (int i = 0; i < 16; ++i) {
-      const Ray& ray = r[std::min(i, m - 1)];  // idle lanes repeat the last ray
-      if (ray.org != view_.eye) return false;
-      dx[i] = ray.dir.x, dy[i] = ray.dir.y, dz[i] = ray.dir.z, t0[i] = ray.tMin, t1[i] = ray.tMax;
-    }
-    DX = load16(dx), DY = load16(dy), DZ = load16(dz), TMIN = load16(t0), TMAX = load16(t1);
-  }
+  f16 c[8];  // the rays' lanes (idle lanes repeat the last ray), their origins compared in lanes
+  loadRecords16(&r->org.x, m, c);
+  const unsigned atEye = equalMask(c[0], splat16(view_.eye.x)) &
+                         equalMask(c[1], splat16(view_.eye.y)) &
+                         equalMask(c[2], splat16(view_.eye.z));
+  if (atEye != 0xFFFFu) return false;
+  const f16 DX = c[3], DY = c[4], DZ = c[5], TMIN = c[6], TMAX = c[7];
   // The rays' pixels (pixelOf, lane by lane), as bounds.
   const auto dot = [&](const vec3& a) {
     return DX * splat16(a.x) + DY * splat16(a.y) + DZ * splat16(a.z);

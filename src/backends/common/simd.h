@@ -506,6 +506,26 @@ inline void loadRecords16(const float* p, f16 out[8]) {
 
 #endif
 
+// kRecordIndex[m - 1][i]: the float offset of record min(i, m - 1) in an array of records of 8
+// floats (rays).
+struct RecordIndexTable {
+  alignas(64) int32_t v[16][16];
+  constexpr RecordIndexTable() : v{} {
+    for (int m = 0; m < 16; ++m)
+      for (int i = 0; i < 16; ++i) v[m][i] = 8 * (i < m ? i : m);
+  }
+  constexpr const int32_t* operator[](int m) const { return v[m]; }
+};
+inline constexpr RecordIndexTable kRecordIndex{};
+
+// The first m (1..16) records of 8 floats at p into 8 vectors, lanes past m repeating record
+// m - 1: a whole packet transposed (loadRecords16), a part packet gathered.
+inline void loadRecords16(const float* p, int m, f16 out[8]) {
+  if (m == 16) return loadRecords16(p, out);
+  const int32_t* idx = kRecordIndex[m - 1];
+  for (int j = 0; j < 8; ++j) out[j] = gather16(p + j, idx);
+}
+
 // Largest of the 16 lanes.
 inline float maxOf16(f16 a) {
   alignas(64) float t[16];

@@ -87,7 +87,7 @@ void fork(int depth, A a, B b) {
 // MADV_POPULATE_WRITE (Linux 5.14; an older kernel refuses it and the pages fault on first write
 // as before): a quarter of the 1M-sphere build was the kernel taking one fault per 4 KB page
 // (perf), and bench --scale's build went 267-282 -> 253-270 ms at 1e6, 26 -> 23-25 ms at 1e5
-// (cube layout, 3 alternating rounds, AMD EPYC znver1). (Transparent huge pages, as Embree's
+// (cube layout, 3 alternating rounds, AMD EPYC znver3). (Transparent huge pages, as Embree's
 // allocator advises them, made the 1M build 5-10% faster in most runs but up to 6x slower in some
 // on this virtual machine, the kernel clearing fresh 2 MB pages: dropped.)
 inline void populate(const void* data, size_t bytes) {

@@ -402,11 +402,10 @@ class BvhBackend final : public StructureBackend {
     struct Entry {
       uint32_t code;
       unsigned mask;
-      float t;
     };
     Entry stack[kStackSize];
     int sp = 0;
-    Entry e{0, all, 0.0f};  // the node in hand
+    Entry e{0, all};  // the node in hand
     for (;;) {
       e.mask &= ~done;
       bool pop = true;  // take the next entry from the stack
@@ -429,7 +428,7 @@ class BvhBackend final : public StructureBackend {
           if (n.child[c] == kEmpty) continue;
           simd::f16 entry;
           const unsigned hit = packet.template slab<kSameSigns>(n, c, TMAX, entry) & e.mask;
-          if (hit) kids[nk++] = Entry{n.child[c], hit, 0.0f};  // in the node's order
+          if (hit) kids[nk++] = Entry{n.child[c], hit};  // in the node's order
         }
         boxTests += 4u * unsigned(__builtin_popcount(e.mask));
         for (int i = nk - 1; i > 0; --i) {  // the first child stays in hand

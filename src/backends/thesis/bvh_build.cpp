@@ -112,7 +112,6 @@ struct PrimRef {
   }
 };
 
-
 class Builder {
  public:
   // (The arrays are left uninitialised: every record is written once, in parallel.)
@@ -499,7 +498,6 @@ class Builder {
 };
 
 }  // namespace
-
 
 template <class T>
 static void gatherAll(const Array<uint32_t>& order, const T* in, T* out) {

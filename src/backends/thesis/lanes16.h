@@ -28,17 +28,6 @@ static_assert(sizeof(Ray) == 8 * sizeof(float) && offsetof(Ray, dir) == 3 * size
                   offsetof(Ray, tMax) == 7 * sizeof(float),
               "Lanes16 gathers a Ray as eight floats");
 
-// kLaneIndex[m - 1][i]: the float offset of ray min(i, m - 1) in an array of rays.
-struct LaneIndexTable {
-  alignas(64) int32_t v[16][16];
-  constexpr LaneIndexTable() : v{} {
-    for (int m = 0; m < 16; ++m)
-      for (int i = 0; i < 16; ++i) v[m][i] = 8 * (i < m ? i : m);
-  }
-  constexpr const int32_t* operator[](int m) const { return v[m]; }
-};
-inline constexpr LaneIndexTable kLaneIndex{};
-
 // Idle lanes (m < 16) repeat the last ray; callers mask them off.
 struct Lanes16 {
   simd::f16 ox, oy, oz, dx, dy, dz, ix, iy, iz, tmin;
@@ -53,19 +42,10 @@ struct Lanes16 {
   // the rays (no scalar stores read back as vectors: a store-forwarding stall per load).
   Lanes16(const Ray* r, int m, float* tmax) {
     using namespace simd;
-    const float* base = &r->org.x;
-    if (m == 16) {  // a whole packet: the rays' records transposed (loadRecords16)
-      f16 c[8];
-      loadRecords16(base, c);
-      ox = c[0], oy = c[1], oz = c[2], dx = c[3], dy = c[4], dz = c[5], tmin = c[6];
-      store16(tmax, c[7]);
-    } else {
-      const int32_t* idx = kLaneIndex[m - 1];
-      ox = gather16(base + 0, idx), oy = gather16(base + 1, idx), oz = gather16(base + 2, idx);
-      dx = gather16(base + 3, idx), dy = gather16(base + 4, idx), dz = gather16(base + 5, idx);
-      tmin = gather16(base + 6, idx);
-      store16(tmax, gather16(base + 7, idx));
-    }
+    f16 c[8];
+    loadRecords16(&r->org.x, m, c);
+    ox = c[0], oy = c[1], oz = c[2], dx = c[3], dy = c[4], dz = c[5], tmin = c[6];
+    store16(tmax, c[7]);
     const f16 one = splat16(1.0f);  // IEEE division: 1/d per lane as the scalar 1.0f / d
     ix = one / dx, iy = one / dy, iz = one / dz;
     negX = signMask(ix), negY = signMask(iy), negZ = signMask(iz);
