@@ -249,7 +249,28 @@ TEST(Simd, LoadRecords16TransposesSixteenRecords) {
   }
 }
 
-// A whole packet's lanes (loadRecords16) and a part packet's (gathers) hold the same rays.
+// loadRecordsAt: lane i of vector j is float j of the record at offset off[i], in any order and
+// repeated (as loadShadePoints picks its found points' rays), bit for bit.
+TEST(Simd, LoadRecordsAtTransposesRecordsAtOffsets) {
+  std::vector<float> buf(8 * 40);
+  for (size_t k = 0; k < buf.size(); ++k) buf[k] = float(k) * 0.25f - 7.0f;
+  buf[8 * 33 + 6] = -0.0f;
+  alignas(64) int32_t off[16];
+  for (int i = 0; i < 16; ++i) off[i] = 8 * ((i * 7 + 3) % 37);
+  off[9] = off[4];
+  simd::f16 c[8];
+  simd::loadRecordsAt(buf.data(), off, c);
+  for (int j = 0; j < 8; ++j) {
+    alignas(64) float out[16];
+    simd::store16(out, c[j]);
+    for (int i = 0; i < 16; ++i)
+      EXPECT_EQ(std::bit_cast<uint32_t>(out[i]), std::bit_cast<uint32_t>(buf[size_t(off[i] + j)]))
+          << "record " << i << " float " << j;
+  }
+}
+
+// A whole packet's lanes and a part packet's (lanes past m repeating its last ray) hold the
+// same rays.
 TEST(Simd, Lanes16LoadsWholeAndPartPacketsAlike) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-4.0f, 4.0f);

@@ -62,17 +62,14 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
     uint32_t* __restrict object = out.object + k0;
     const uint32_t first = hits[index[0]].object;
     int32_t same = 1;
-    if (nk == kSurfaceLanes && index[nk - 1] - index[0] == nk - 1) {  // sixteen rays in a row
+    {  // the rays (addHitLane's values), transposed from whole-record loads
+      static_assert(sizeof(Ray) == 8 * sizeof(float));
+      alignas(64) int32_t off[kSurfaceLanes];
+      for (int j = 0; j < kSurfaceLanes; ++j) off[j] = 8 * index[j];
       simd::f16 c[8];
-      simd::loadRecords16(&rays[index[0]].org.x, c);  // transposed, not one float at a time
+      simd::loadRecordsAt(&rays[0].org.x, off, c);
       simd::store16(L.ox, c[0]), simd::store16(L.oy, c[1]), simd::store16(L.oz, c[2]);
       simd::store16(L.dx, c[3]), simd::store16(L.dy, c[4]), simd::store16(L.dz, c[5]);
-    } else {
-      for (int j = 0; j < kSurfaceLanes; ++j) {  // the rays and t: addHitLane's values
-        const Ray& r = rays[index[j]];
-        L.ox[j] = r.org.x, L.oy[j] = r.org.y, L.oz[j] = r.org.z;
-        L.dx[j] = r.dir.x, L.dy[j] = r.dir.y, L.dz[j] = r.dir.z;
-      }
     }
     for (int j = 0; j < kSurfaceLanes; ++j) {
       const Hit& h = hits[index[j]];
