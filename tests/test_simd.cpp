@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "backends/common/simd.h"
+#include "backends/common/simd_records.h"
 #include "backends/thesis/lanes16.h"
 #include "conformance_support.h"
 #include "rays_support.h"
@@ -267,6 +267,23 @@ TEST(Simd, LoadRecordsAtTransposesRecordsAtOffsets) {
       EXPECT_EQ(std::bit_cast<uint32_t>(out[i]), std::bit_cast<uint32_t>(buf[size_t(off[i] + j)]))
           << "record " << i << " float " << j;
   }
+}
+
+// storeRecords16 writes what loadRecords16 reads: sixteen records of 8 floats, bit for bit, at
+// an unaligned start too, leaving the floats around them alone.
+TEST(Simd, StoreRecords16IsLoadRecords16Inverse) {
+  std::vector<float> in(8 * 16);
+  for (size_t k = 0; k < in.size(); ++k) in[k] = float(k) * 0.75f - 11.0f;
+  in[8 * 3 + 5] = -0.0f;
+  in[8 * 14 + 1] = std::bit_cast<float>(0x7fc04321u);
+  simd::f16 c[8];
+  simd::loadRecords16(in.data(), c);
+  std::vector<float> out(8 * 16 + 2, 42.0f);
+  simd::storeRecords16(c, out.data() + 1);
+  EXPECT_EQ(out[0], 42.0f);
+  EXPECT_EQ(out.back(), 42.0f);
+  for (size_t k = 0; k < in.size(); ++k)
+    EXPECT_EQ(std::bit_cast<uint32_t>(out[k + 1]), std::bit_cast<uint32_t>(in[k])) << k;
 }
 
 // A whole packet's lanes and a part packet's (lanes past m repeating its last ray) hold the

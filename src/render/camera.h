@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "backends/common/simd_records.h"
 #include "backends/table.h"
 #include "core/math.h"
 #include "scene/scene.h"
@@ -80,6 +81,14 @@ class CameraFrame {
         dx[k] = x[k] * s, dy[k] = y[k] * s, dz[k] = z[k] * s;  // glm::normalize
         const float along = -(dx[k] * n_.x + dy[k] * n_.y + dz[k] * n_.z);
         t0[k] = near_ / along, t1[k] = far_ / along;
+      }
+      if (m == kLanes) {  // sixteen whole rays, transposed (not one float at a time)
+        static_assert(sizeof(Ray) == 8 * sizeof(float));
+        const simd::f16 c[8] = {simd::splat16(eye_.x), simd::splat16(eye_.y), simd::splat16(eye_.z),
+                                simd::load16(dx),      simd::load16(dy),      simd::load16(dz),
+                                simd::load16(t0),      simd::load16(t1)};
+        simd::storeRecords16(c, &out[first].org.x);
+        continue;
       }
       for (int k = 0; k < m; ++k) {
         Ray& r = out[first + k];

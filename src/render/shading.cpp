@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "backends/common/simd.h"
+#include "backends/common/simd_records.h"
 
 namespace tt {
 

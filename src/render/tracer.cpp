@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "backends/common/simd_records.h"
 #include "core/intersect.h"
 
 namespace tt {
@@ -420,15 +421,20 @@ void Tracer::laneShadows(const ShadePoints& pts, LightLanes& terms, ShadowBatch&
     if (!needs(li)) continue;
     const size_t base = li * size_t(kMaxShadePoints);
     const int32_t* state = terms.state.data() + base;
-    for (int k = 0; k < pts.n; ++k) {
-      Ray& r = rays[count];
-      r.org = vec3(pts.ox[k], pts.oy[k], pts.oz[k]);
-      r.dir =
-          vec3(terms.lx[base + size_t(k)], terms.ly[base + size_t(k)], terms.lz[base + size_t(k)]);
-      r.tMin = 0.0f;
-      r.tMax = terms.d[base + size_t(k)];
-      lane[count] = int(base) + k;
-      count += size_t(state[k] == kLaneNeedsShadowRay);
+    for (int k0 = 0; k0 < pts.n; k0 += kShadeLanes) {  // sixteen rays transposed at a time
+      using namespace simd;
+      const size_t at = base + size_t(k0);
+      const f16 c[8] = {load16(pts.ox + k0),    load16(pts.oy + k0),    load16(pts.oz + k0),
+                        loadu16(&terms.lx[at]), loadu16(&terms.ly[at]), loadu16(&terms.lz[at]),
+                        splat16(0.0f),          loadu16(&terms.d[at])};
+      alignas(64) Ray sixteen[kShadeLanes];
+      storeRecords16(c, &sixteen[0].org.x);
+      const int m = std::min(kShadeLanes, pts.n - k0);
+      for (int j = 0; j < m; ++j) {
+        rays[count] = sixteen[j];
+        lane[count] = int(at) + j;
+        count += size_t(state[k0 + j] == kLaneNeedsShadowRay);
+      }
     }
   }
   if (batched) {

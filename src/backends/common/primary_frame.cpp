@@ -5,7 +5,7 @@
 #include <cstddef>
 
 #include "backends/common/lane_sphere.h"
-#include "backends/common/simd.h"
+#include "backends/common/simd_records.h"
 #include "core/frustum.h"
 
 namespace tt {

@@ -11,7 +11,7 @@
 #include <cstdint>
 
 #include "backends/common/lane_sphere.h"
-#include "backends/common/simd.h"
+#include "backends/common/simd_records.h"
 #include "backends/thesis/bvh_build.h"
 #include "core/bounds.h"
 #include "core/intersect.h"
