@@ -222,17 +222,20 @@ class BvhBackend final : public StructureBackend {
         alignas(16) float te[4];
         unsigned mask = slab(n, p, tmin, simd::splat(best.t), te);
         boxTests += 4;
-        // The hit children far to near: the nearest in hand, the others pushed.
-        Entry hits[4];
-        int nh = 0;
-        while (mask) {
-          const int i = __builtin_ctz(mask);
-          mask &= mask - 1;
-          insertFarToNear(hits, nh, Entry{n.child[i], te[i]});
+        // The nearest hit child in hand, the others pushed in the node's order (no sort).
+        next = mask == 0;
+        if (mask) {
+          int near = __builtin_ctz(mask);
+          for (unsigned m = mask & (mask - 1); m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            near = te[i] < te[near] ? i : near;
+          }
+          for (unsigned m = mask & ~(1u << near); m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            stack[sp++] = Entry{n.child[i], te[i]};
+          }
+          code = n.child[near];
         }
-        for (int i = 0; i < nh - 1; ++i) stack[sp++] = hits[i];
-        if (nh > 0) code = hits[nh - 1].code;
-        next = nh == 0;
       }
       while (next) {  // the nearest pushed entry still nearer than the best hit
         if (sp == 0) return found;
