@@ -47,6 +47,22 @@ inline float nextFloatDown(float v) {
   return std::bit_cast<float>((bits & 0x80000000u) ? bits + 1 : bits - 1);
 }
 
+// offset > 0 ? nextFloatUp(v) : offset < 0 ? nextFloatDown(v) : v, bit for bit, in integer
+// selects without branches (so that lane loops vectorize): a finite non-zero v steps one unit
+// of its bits away from zero when it moves the way its sign points, else towards zero; a zero
+// becomes the smallest subnormal of the offset's sign; an infinity moving back becomes the
+// largest finite float; NaN and the other infinities stay.
+inline float stepAway(float v, float offset) {
+  const uint32_t b = std::bit_cast<uint32_t>(v);
+  const bool up = offset > 0.0f, down = offset < 0.0f;  // both false for 0 and NaN
+  const bool neg = (b >> 31) != 0, back = neg != down;  // back: towards zero (finite v)
+  const uint32_t mag = b & 0x7fffffffu;
+  uint32_t r = back ? b - 1 : b + 1;
+  r = mag == 0u ? (down ? 0x80000001u : 1u) : r;
+  r = mag >= 0x7f800000u ? ((mag == 0x7f800000u) & back ? b - 1 : b) : r;
+  return std::bit_cast<float>(up | down ? r : b);
+}
+
 // pbrt-v4 (OffsetRayOrigin, §6.8.6): move p along n by the projection of its per-component
 // absolute error bound pError onto n, then one float further from p in each moved component
 // so the rounding of the sum cannot pull the origin back inside the error box.

@@ -41,24 +41,6 @@ namespace {
 
 constexpr int kLanes = kSurfaceLanes;
 
-// offsetRayOriginErrorBound's last step on one component, without branches (so the lanes
-// vectorize): nextFloatUp(v) if the offset is > 0, nextFloatDown(v) if < 0, else v; the same
-// bits as offset.h's functions, their special cases (NaN, infinities, signed zeros) included.
-inline float stepAway(float v, float offset) {
-  const uint32_t b = std::bit_cast<uint32_t>(v);
-  const bool neg = (b & 0x80000000u) != 0;
-  const bool nonFinite = (b & 0x7fffffffu) >= 0x7f800000u;
-  uint32_t up = neg ? b - 1 : b + 1;  // selects, not branches (& rather than &&)
-  up = b == 0x80000000u ? 1u : up;
-  up = nonFinite & (b != 0xff800000u) ? b : up;
-  uint32_t down = neg ? b + 1 : b - 1;
-  down = b == 0u ? 0x80000001u : down;
-  down = nonFinite & (b != 0x7f800000u) ? b : down;
-  uint32_t r = offset < 0.0f ? down : b;
-  r = offset > 0.0f ? up : r;
-  return std::bit_cast<float>(r);
-}
-
 // pbrt's offsetRayOriginErrorBound(p, err, n) per lane: p = (bx, by, bz), the refined sphere
 // point or the plane's hit point (restrict parameters, so the loop vectorizes without alias
 // checks).
