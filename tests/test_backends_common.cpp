@@ -169,6 +169,42 @@ TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
   EXPECT_FALSE(pf->binnedPacket(moved + 15, hits, found, 1, nullptr));
 }
 
+// §3.1 on the BVH: a primary tile's packet answers with the frame's per-sphere terms only when
+// all its rays start at the eye; a packet with one ray moved off it (or all) gets the per-ray
+// hits all the same.
+TEST(PrimaryTerms, PacketsOffTheEyeGetThePerRayHits) {
+  const Scene scene = thesisScene("scene3.xml");
+  Config config;
+  config.set("hierarchy.type", "bvh");
+  config.set("primary.precompute", "1");
+  const auto backend = makeBackend("thesis", scene, config);
+  const CameraFrame cam(scene.camera, 160, 120);
+  const std::unique_ptr<FrameData> frame = backend->beginFrame(cam.view());
+  ASSERT_NE(dynamic_cast<const PrimaryFrame*>(frame.get()), nullptr);
+  int hit = 0;
+  for (int moved : {0, 1, 16})  // rays moved off the eye: none, the eighth, every one
+    for (int y = 0; y < 120; y += 3)
+      for (int x0 = 0; x0 < 160; x0 += 16) {
+        Ray row[16];
+        Hit got[16], want[16];
+        bool found[16];
+        for (int i = 0; i < 16; ++i) {
+          row[i] = cam.primary(x0 + i, y);
+          if (moved == 16 || (moved == 1 && i == 7)) row[i].org += vec3(0.6f, -0.3f, 0.2f);
+        }
+        backend->intersectMany(row, got, found, 16, {RayBatch::Kind::PrimaryTile, frame.get()});
+        for (int i = 0; i < 16; ++i) {
+          const bool f = backend->intersect(row[i], want[i]);
+          ASSERT_EQ(found[i], f) << moved << " " << x0 + i << "," << y;
+          if (!f) continue;
+          ++hit;
+          ASSERT_TRUE(got[i].t == want[i].t && got[i].object == want[i].object)
+              << moved << " " << x0 + i << "," << y;
+        }
+      }
+  EXPECT_GT(hit, 1000);
+}
+
 // projectionextents.binned=auto bins a frame only when the scene has at most a sixteenth as many
 // spheres as the frame has pixels; otherwise the BVH's packets answer, with the same hits.
 TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {

@@ -36,7 +36,7 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
     for (int i = i0; i < i0 + 8; ++i) out.index[count] = i, count += int(found[i]);
   }
   for (int i = i0; i < n; ++i) out.index[count] = i, count += int(found[i]);
-  HitLanes L{};
+  HitLanes L;  // every lane read is written first (the rays, t and shapes; padHitLanes)
   int single[kSurfaceLanes], singles = 0;  // lanes surfacePointInto fills (precise spheres)
   uint32_t last = UINT32_MAX;  // neighbouring points mostly hit one object: its lookups once
   struct {

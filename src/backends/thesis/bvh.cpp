@@ -174,20 +174,19 @@ class BvhBackend final : public StructureBackend {
 
   // A primary tile under §3.1: the same packets, the leaves' spheres tested on the frame's terms
   // (primary_frame.h, by object id; they hold for rays from the eye). The hits are those of the
-  // per-ray tests, bit for bit. Under §5.3 alone the packets are the tree's own: no primary ray
-  // reaches the leaf of a sphere outside the view, so testing culling's flags per leaf sphere (and
-  // that every ray starts at the eye: 5% of the frame on scene 1, perf) removed no work.
+  // per-ray tests, bit for bit. A packet whose rays do not all start at the eye is the tree's own
+  // (the check on its lanes: ray by ray it was 7% of scene 1's instructions under §3.1, callgrind).
+  // Under §5.3 alone the packets are the tree's own: no primary ray reaches the leaf of a sphere
+  // outside the view, so testing culling's flags per leaf sphere removed no work.
   bool primaryPackets(const PrimaryFrame& frame, const Ray* rays, Hit* hits, bool* found, int n,
                       TraceCounters* counters) const override {
     if (frame.terms().empty()) {
       intersectBatch(rays, hits, found, n, counters);
       return true;
     }
-    for (int i = 0; i < n; ++i)
-      if (rays[i].org != frame.view().eye) return false;
     for (int base = 0; base < n; base += 16)
       packet16(rays + base, hits + base, found + base, std::min(16, n - base), counters,
-               frame.terms().data());
+               frame.terms().data(), &frame.view().eye);
     return true;
   }
 
@@ -316,12 +315,14 @@ class BvhBackend final : public StructureBackend {
     }
   }
 
+  // With terms (§3.1's, for rays from `eye`) when every ray of the packet starts at eye.
   void packet16(const Ray* r, Hit* hits, bool* found, int m, TraceCounters* counters,
-                const SphereTerms* terms = nullptr) const {
+                const SphereTerms* terms = nullptr, const vec3* eye = nullptr) const {
     alignas(64) float best[16];
     uint32_t obj[16];
     std::fill(obj, obj + 16, UINT32_MAX);
     const Lanes16 packet(r, m, best);
+    if (terms && !packet.allFrom(*eye)) terms = nullptr;
     if (!nodes_.empty()) {
       if (packet.sameSigns)
         closest16<true>(packet, r, m, best, obj, counters, terms);

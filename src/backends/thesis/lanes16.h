@@ -54,6 +54,13 @@ struct Lanes16 {
     nearX = negX ? 3 : 0, nearY = negY ? 4 : 1, nearZ = negZ ? 5 : 2;
   }
 
+  // Whether every lane's origin == o (vec3's ==: -0 equals 0, NaN equals nothing).
+  bool allFrom(const vec3& o) const {
+    using namespace simd;
+    return (equalMask(ox, splat16(o.x)) & equalMask(oy, splat16(o.y)) &
+            equalMask(oz, splat16(o.z))) == 0xFFFFu;
+  }
+
   // The lanes whose ray enters child c of n before `far` (padded, Ize 2013), and their entries.
   // kSameSigns (only when sameSigns): the rows picked once for the packet, the same values as
   // the per-lane selects.
