@@ -5,10 +5,12 @@
 // beside the eye; and the image is the BVH path's, bit for bit.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <memory>
 #include <random>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "backends/common/primary_frame.h"
@@ -24,6 +26,14 @@ namespace {
 
 Scene thesisScene(const std::string& name) {
   return loadScene(std::string(TT_SOURCE_DIR) + "/scenes/" + name);
+}
+
+// The thesis backend on `scene` with the settings `kv`.
+std::unique_ptr<Backend> thesisWith(const Scene& scene,
+                                    std::initializer_list<std::pair<const char*, const char*>> kv) {
+  Config config;
+  for (const auto& [k, v] : kv) config.set(k, v);
+  return makeBackend("thesis", scene, config);
 }
 
 // Spheres all around an eye at the origin looking down -z: some hold the eye, some cross the
@@ -140,10 +150,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, BinnedPrimary,
 // are left to the one-by-one path (which gives the same hits).
 TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
   const Scene scene = thesisScene("scene3.xml");
-  Config config;
-  config.set("projectionextents.value", "1");
-  config.set("projectionextents.binned", "1");
-  const auto backend = makeBackend("thesis", scene, config);
+  const auto backend =
+      thesisWith(scene, {{"projectionextents.value", "1"}, {"projectionextents.binned", "1"}});
   const CameraFrame cam(scene.camera, 640, 480);
   const std::unique_ptr<FrameData> frame = backend->beginFrame(cam.view());
   const auto* pf = dynamic_cast<const PrimaryFrame*>(frame.get());
@@ -174,10 +182,7 @@ TEST(BinnedPrimary, AlignedRowsGoThroughTheLanes) {
 // hits all the same.
 TEST(PrimaryTerms, PacketsOffTheEyeGetThePerRayHits) {
   const Scene scene = thesisScene("scene3.xml");
-  Config config;
-  config.set("hierarchy.type", "bvh");
-  config.set("primary.precompute", "1");
-  const auto backend = makeBackend("thesis", scene, config);
+  const auto backend = thesisWith(scene, {{"hierarchy.type", "bvh"}, {"primary.precompute", "1"}});
   const CameraFrame cam(scene.camera, 160, 120);
   const std::unique_ptr<FrameData> frame = backend->beginFrame(cam.view());
   ASSERT_NE(dynamic_cast<const PrimaryFrame*>(frame.get()), nullptr);
