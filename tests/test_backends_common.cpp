@@ -236,7 +236,8 @@ TEST(BinnedPrimary, AutoBinsOnlyWhileTheyPay) {
           const bool f = backend->intersect(row[i], want[i]);
           ASSERT_EQ(found[i], f);
           if (f) {
-            ASSERT_TRUE(got[i].t == want[i].t && got[i].object == want[i].object) << x0 + i << "," << y;
+            ASSERT_TRUE(got[i].t == want[i].t && got[i].object == want[i].object)
+                << x0 + i << "," << y;
           }
         }
       }

@@ -157,7 +157,7 @@ bool Tracer::inShadow(size_t light, const SurfacePoint& sp, const vec3& toLight,
   }
   uint32_t object = UINT32_MAX;
   const bool blocked = f_.settings.shadowCache() > 0 ? f_.backend.occluder(r, object, &counters_)
-                                                   : f_.backend.occluded(r, &counters_);
+                                                     : f_.backend.occluded(r, &counters_);
   if (blocked && f_.settings.shadowCache() > 0) {
     if (object == UINT32_MAX) object = findOccluder(f_, r, &counters_);
     if (object != UINT32_MAX) remember(light, object);

@@ -127,9 +127,10 @@ struct f16 {
   __m512 v;
 };
 inline f16 load16(const float* p) { return {_mm512_load_ps(p)}; }  // 64-byte aligned
+// Any alignment (load16's unaligned form), on every path.
 inline f16 loadu16(const float* p) {
   return {_mm512_loadu_ps(p)};
-}  // any alignment
+}
 inline f16 splat16(float x) { return {_mm512_set1_ps(x)}; }
 inline f16 operator-(f16 a, f16 b) { return {_mm512_sub_ps(a.v, b.v)}; }
 inline f16 operator*(f16 a, f16 b) { return {_mm512_mul_ps(a.v, b.v)}; }
@@ -465,8 +466,6 @@ inline f16 gather16(const float* base, const int32_t* idx) {
   for (int i = 0; i < 16; ++i) r.v[i] = base[idx[i]];
   return r;
 }
-// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors.
-
 #endif
 
 // Largest of the 16 lanes.

@@ -118,7 +118,7 @@ inline void storeRecords16(const f16 in[8], float* p) {
 
 #elif TT_SIMD_SSE
 
-// out[j] lane i = p[8 * i + j]: 16 records of 8 floats (a Ray each) into 8 vectors, as 4x4
+// out[j] lane i = p[off[i] + j]: 16 records of 8 floats (a Ray each) into 8 vectors, as 4x4
 // transposes of half-record loads.
 inline void loadRecordsAt(const float* p, const int32_t* off, f16 out[8]) {
   for (int q = 0; q < 4; ++q) {

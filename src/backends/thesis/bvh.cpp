@@ -117,6 +117,7 @@ class BvhBackend final : public StructureBackend {
   BvhBackend(const Scene& scene, const Options& options) : StructureBackend(scene, options) {
     const auto t0 = std::chrono::steady_clock::now();
     bvh::Tree tree = bvh::buildTree(prims_.spheres);
+    // At most 3 entries pushed a level, and anyHitFrom's three stores always reach sp + 2.
     if (3 * tree.depth + 4 > kStackSize)
       throw std::runtime_error("bvh: tree too deep for the traversal stack");
     nodes_ = std::move(tree.nodes);
