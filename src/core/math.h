@@ -1,6 +1,7 @@
 // Math types for twintrace: GLM vectors, rays and the plain hit record.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <limits>
 
@@ -10,6 +11,13 @@ namespace tt {
 
 using vec3 = glm::vec3;
 using dvec3 = glm::dvec3;
+
+// c ? a : b in integer operations, which GCC does not turn back into a branch around the
+// arithmetic that feeds or follows it (a branch keeps a loop from vectorizing).
+inline float blend(bool c, float a, float b) {
+  const uint32_t m = 0u - uint32_t(c);
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
+}
 
 inline constexpr float kInf = std::numeric_limits<float>::infinity();
 

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "backends/common/simd_records.h"
+#include "core/pow.h"
 
 namespace tt {
 
@@ -207,8 +208,8 @@ void lightLanes(const Scene& scene, const RenderOptions& s, const LightReach& re
 
 void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
   alignas(64) float rvs[kMaxShadePoints], pw[kMaxShadePoints];
-  alignas(64) int at[kMaxShadePoints];
-  const int n = pts.n, np = pts.padded;
+  [[maybe_unused]] const int n = pts.n;  // (the assert below)
+  const int np = pts.padded;
   for (int k = 0; k < np; ++k) pts.cr[k] = pts.cg[k] = pts.cb[k] = 0.0f;  // Color c(0.0f)
   for (size_t li = 0; li < scene.lights.size(); ++li) {
     const Light& light = scene.lights[li];
@@ -237,16 +238,9 @@ void phongLanes(const Scene& scene, const LightLanes& terms, ShadePoints& pts) {
       const float rv = rx * -pts.vx[k] + ry * -pts.vy[k] + rz * -pts.vz[k];
       rvs[k] = 0.0f < rv ? rv : 0.0f;  // std::max(0.0f, rv)
     }
-    // The scalar libm call where lightContribution makes it: those lanes listed first (without a
-    // branch per lane), then called in a row.
-    int calls = 0;
-    for (int k = 0; k < n; ++k) {
-      pw[k] = 0.0f;
-      at[calls] = k;
-      calls += int(state[k] == kLaneLit && rvs[k] > 0.0f);
-    }
-    for (int k = n; k < np; ++k) pw[k] = 0.0f;
-    for (int c = 0; c < calls; ++c) pw[at[c]] = std::pow(rvs[at[c]], pts.shininess[at[c]]);
+    // lightContribution's r·v^shininess at every lane (the same function, so the same bits); a
+    // lane's value is used only where it is lit and rv > 0.
+    for (int k = 0; k < np; ++k) pw[k] = powPositive(rvs[k], pts.shininess[k]);
     const float Ldr = light.diffuse.r, Ldg = light.diffuse.g, Ldb = light.diffuse.b;
     const float Lsr = light.specular.r, Lsg = light.specular.g, Lsb = light.specular.b;
     const float ac = light.attConstant, al = light.attLinear, aq = light.attQuadric;

@@ -13,13 +13,6 @@
 
 namespace tt {
 
-// c ? a : b in integer operations, which GCC does not turn back into a branch around the
-// arithmetic that feeds or follows it (a branch keeps a loop from vectorizing).
-inline float blend(bool c, float a, float b) {
-  const uint32_t m = 0u - uint32_t(c);
-  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
-}
-
 struct SurfacePoint {
   vec3 p;       // hit point
   vec3 normal;  // unit, facing the incoming ray (planes are two-sided; inside spheres flip)

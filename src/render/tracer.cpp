@@ -6,6 +6,7 @@
 
 #include "backends/common/simd_records.h"
 #include "core/intersect.h"
+#include "core/pow.h"
 
 namespace tt {
 
@@ -216,7 +217,8 @@ Color Tracer::lightContribution(size_t index, const Ray& ray, const SurfacePoint
       1.0f / (light.attConstant + light.attLinear * t.d + light.attQuadric * t.d * t.d);
   const vec3 r = glm::reflect(-t.l, sp.normal);
   const float rv = std::max(0.0f, glm::dot(r, -ray.dir));
-  const Color spec = rv > 0.0f ? light.specular * m.specular * std::pow(rv, m.shininess) : Color(0);
+  const Color spec =
+      rv > 0.0f ? light.specular * m.specular * powPositive(rv, m.shininess) : Color(0);
   return c + att * (light.diffuse * m.diffuse * t.nl + spec);
 }
 
