@@ -57,27 +57,40 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
   // Sixteen points at a time (lanes k0..k0 + 15; those past count are padding, rewritten below).
   for (int k0 = 0; k0 < count; k0 += kSurfaceLanes) {
     const int nk = std::min(kSurfaceLanes, count - k0);
-    // the rows of lanes k0.., those past nk repeating the last (padding, rewritten below)
+    // the rows of lanes k0.., those past nk repeating the last (padding, rewritten below); most
+    // often sixteen rows in a row (a run: whole-vector loads, no gathers or lane extracts)
     alignas(64) int index[kSurfaceLanes];
-    for (int j = 0; j < kSurfaceLanes; ++j) index[j] = out.index[k0 + std::min(j, nk - 1)];
+    const bool run = nk == kSurfaceLanes && out.index[k0 + nk - 1] - out.index[k0] == nk - 1;
+    if (run)
+      std::copy_n(out.index + k0, kSurfaceLanes, index);
+    else
+      for (int j = 0; j < kSurfaceLanes; ++j) index[j] = out.index[k0 + std::min(j, nk - 1)];
     uint32_t* __restrict object = out.object + k0;
-    const uint32_t first = hits[index[0]].object;
-    int32_t same = 1;
     {  // the rays (addHitLane's values), transposed from whole-record loads
       static_assert(sizeof(Ray) == 8 * sizeof(float));
-      alignas(64) int32_t off[kSurfaceLanes];
-      for (int j = 0; j < kSurfaceLanes; ++j) off[j] = 8 * index[j];
       simd::f16 c[8];
-      simd::loadRecordsAt(&rays[0].org.x, off, c);
+      if (run) {
+        simd::loadRecords16(&rays[index[0]].org.x, c);
+      } else {
+        alignas(64) int32_t off[kSurfaceLanes];
+        for (int j = 0; j < kSurfaceLanes; ++j) off[j] = 8 * index[j];
+        simd::loadRecordsAt(&rays[0].org.x, off, c);
+      }
       simd::store16(L.ox, c[0]), simd::store16(L.oy, c[1]), simd::store16(L.oz, c[2]);
       simd::store16(L.dx, c[3]), simd::store16(L.dy, c[4]), simd::store16(L.dz, c[5]);
     }
-    for (int j = 0; j < kSurfaceLanes; ++j) {
-      const Hit& h = hits[index[j]];
-      L.t[j] = h.t;
-      object[j] = h.object;
-      same &= int32_t(h.object == first);
+    if (run) {
+      const Hit* __restrict h = hits + index[0];
+      for (int j = 0; j < kSurfaceLanes; ++j) L.t[j] = h[j].t, object[j] = h[j].object;
+    } else {
+      for (int j = 0; j < kSurfaceLanes; ++j) {
+        const Hit& h = hits[index[j]];
+        L.t[j] = h.t, object[j] = h.object;
+      }
     }
+    const uint32_t first = object[0];
+    int32_t same = 1;
+    for (int j = 0; j < kSurfaceLanes; ++j) same &= int32_t(object[j] == first);
     L.n = nk;
     singles = 0;
     if (same) {  // one object in every lane (the common case): its terms as whole-lane stores
