@@ -1,8 +1,10 @@
 #include "render/shading.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "backends/common/simd_records.h"
@@ -19,6 +21,66 @@ void LightLanes::resize(size_t lights) {
   const size_t n = lights * size_t(kMaxShadePoints);
   d.resize(n), lx.resize(n), ly.resize(n), lz.resize(n), nl.resize(n), state.resize(n);
 }
+
+namespace {
+
+// Lanes k0.. of a group of objects, not all one: each sphere lane's record (centre, radius,
+// material, flags: its first 8 floats) and each lane's material terms by the record transposes of
+// simd_records.h (whole-record loads, whole-lane stores), then the few plane lanes one by one
+// (lanes above `spheres`). The same values as hitShape's and the material's.
+void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, bool anyPlane,
+                     int k0, HitLanes& L, ShadePoints& out) {
+  static_assert(sizeof(Sphere) % sizeof(float) == 0 && sizeof(Material) % sizeof(float) == 0);
+  static_assert(offsetof(Sphere, radius) == 12 && offsetof(Sphere, material) == 16);
+  static_assert(offsetof(Sphere, receiveShadow) >= 20 && offsetof(Sphere, receiveShadow) < 24);
+  constexpr int kSphereFloats = sizeof(Sphere) / sizeof(float);
+  constexpr int kMaterialFloats = sizeof(Material) / sizeof(float);
+  constexpr int kReceiveShift = 8 * (offsetof(Sphere, receiveShadow) - 20);
+  const uint32_t spheres = uint32_t(scene.spheres.size());
+  alignas(64) int32_t off[kSurfaceLanes];
+  for (int j = 0; j < kSurfaceLanes; ++j)  // (a plane lane reads sphere 0, then is rewritten)
+    off[j] = object[j] < spheres ? int32_t(object[j]) * kSphereFloats : 0;
+  simd::f16 c[8];
+  if (spheres > 0) {
+    simd::loadRecordsAt(&scene.spheres[0].center.x, off, c);
+  } else {
+    for (simd::f16& v : c) v = simd::splat16(0.0f);
+  }
+  simd::store16(L.cx, c[0]), simd::store16(L.cy, c[1]), simd::store16(L.cz, c[2]);
+  simd::store16(L.r, c[3]);
+  alignas(64) float materialBits[kSurfaceLanes], flagBits[kSurfaceLanes];
+  simd::store16(materialBits, c[4]), simd::store16(flagBits, c[5]);
+  const int32_t receive = int32_t(shadows);
+  for (int j = 0; j < kSurfaceLanes; ++j) {
+    L.qx[j] = L.qy[j] = L.qz[j] = 0.0f, L.plane[j] = 0;
+    const uint32_t flags = std::bit_cast<uint32_t>(flagBits[j]);
+    out.receive[k0 + j] = receive & int32_t((flags >> kReceiveShift) & 0xffu ? 1 : 0);
+    off[j] = int32_t(std::bit_cast<uint32_t>(materialBits[j]));
+  }
+  if (anyPlane)
+    for (int j = 0; j < kSurfaceLanes; ++j) {
+      if (object[j] < spheres) continue;
+      const Plane& pl = scene.plane(object[j]);
+      L.cx[j] = pl.point.x, L.cy[j] = pl.point.y, L.cz[j] = pl.point.z, L.r[j] = 0.0f;
+      L.qx[j] = pl.normal.x, L.qy[j] = pl.normal.y, L.qz[j] = pl.normal.z, L.plane[j] = 1;
+      out.receive[k0 + j] = receive & int32_t(pl.receiveShadow);
+      off[j] = int32_t(pl.material);
+    }
+  for (int j = 0; j < kSurfaceLanes; ++j) off[j] *= kMaterialFloats;
+  // ambient from its first float; diffuse, specular, shininess and reflection: 8 floats in a row
+  const Material& m0 = scene.materials[0];
+  assert(&m0.reflection - &m0.diffuse.r == 7 && &m0.diffuse.r - &m0.ambient.r == 3);
+  simd::loadRecordsAt(&m0.ambient.r, off, c);
+  simd::store16(out.ar + k0, c[0]), simd::store16(out.ag + k0, c[1]);
+  simd::store16(out.ab + k0, c[2]);
+  simd::loadRecordsAt(&m0.diffuse.r, off, c);
+  simd::store16(out.dr + k0, c[0]), simd::store16(out.dg + k0, c[1]);
+  simd::store16(out.db + k0, c[2]), simd::store16(out.sr + k0, c[3]);
+  simd::store16(out.sg + k0, c[4]), simd::store16(out.sb + k0, c[5]);
+  simd::store16(out.shininess + k0, c[6]), simd::store16(out.reflection + k0, c[7]);
+}
+
+}  // namespace
 
 void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out) {
@@ -81,6 +143,7 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
     }
     if (run) {
       const Hit* __restrict h = hits + index[0];
+#pragma GCC unroll 1  // (as below)
       for (int j = 0; j < kSurfaceLanes; ++j) L.t[j] = h[j].t, object[j] = h[j].object;
     } else {
       for (int j = 0; j < kSurfaceLanes; ++j) {
@@ -88,9 +151,13 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
         L.t[j] = h.t, object[j] = h.object;
       }
     }
-    const uint32_t first = object[0];
-    int32_t same = 1;
-    for (int j = 0; j < kSurfaceLanes; ++j) same &= int32_t(object[j] == first);
+    uint32_t low = object[0], high = object[0];  // one object in every lane? all spheres?
+#pragma GCC unroll 1  // (a loop the vectorizer takes: unrolled, it stays 16 scalar steps)
+    for (int j = 0; j < kSurfaceLanes; ++j) {
+      const uint32_t o = object[j];
+      low = o < low ? o : low, high = o > high ? o : high;
+    }
+    const bool same = low == high;
     L.n = nk;
     singles = 0;
     if (same) {  // one object in every lane (the common case): its terms as whole-lane stores
@@ -110,20 +177,15 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
       if (!shape.lanes || !lanes) [[unlikely]]
         for (int j = 0; j < nk; ++j) single[singles++] = j;
     } else {
-      for (int j = 0; j < nk; ++j) {
-        const int k = k0 + j;
-        lookup(out.object[k]);
-        out.receive[k] = receive;
-        out.ar[k] = m.ambient.r, out.ag[k] = m.ambient.g, out.ab[k] = m.ambient.b;
-        out.dr[k] = m.diffuse.r, out.dg[k] = m.diffuse.g, out.db[k] = m.diffuse.b;
-        out.sr[k] = m.specular.r, out.sg[k] = m.specular.g, out.sb[k] = m.specular.b;
-        out.shininess[k] = m.shininess;
-        out.reflection[k] = m.reflection;
-        L.cx[j] = shape.cx, L.cy[j] = shape.cy, L.cz[j] = shape.cz, L.r[j] = shape.r;
-        L.qx[j] = shape.qx, L.qy[j] = shape.qy, L.qz[j] = shape.qz, L.plane[j] = shape.plane;
-        if (!shape.lanes || !lanes) [[unlikely]]
-          single[singles++] = j;
-      }
+      const uint32_t spheres = uint32_t(scene.spheres.size());
+      loadObjectLanes(scene, shadows, object, high >= spheres, k0, L, out);
+      if (!lanes)
+        for (int j = 0; j < nk; ++j) single[singles++] = j;
+      else if (s.sphereMethod == SphereMethod::Robust)
+        for (int j = 0; j < nk; ++j)
+          if (object[j] < spheres && testedInDouble(scene.spheres[object[j]], s.sphereMethod))
+              [[unlikely]]
+            single[singles++] = j;
     }
     if (lanes) {
       padHitLanes(L);
