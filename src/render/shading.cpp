@@ -141,21 +141,24 @@ void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays
       simd::store16(L.ox, c[0]), simd::store16(L.oy, c[1]), simd::store16(L.oz, c[2]);
       simd::store16(L.dx, c[3]), simd::store16(L.dy, c[4]), simd::store16(L.dz, c[5]);
     }
+    // the hits, and the lanes' smallest and largest object (one object in every lane? any
+    // plane?) from the same registers (reading object[] back at once stalls: the stores have not
+    // left the core)
+    uint32_t low = UINT32_MAX, high = 0;
     if (run) {
       const Hit* __restrict h = hits + index[0];
-#pragma GCC unroll 1  // (as below)
-      for (int j = 0; j < kSurfaceLanes; ++j) L.t[j] = h[j].t, object[j] = h[j].object;
+#pragma GCC unroll 1  // (a loop the vectorizer takes: unrolled, it stays 16 scalar steps)
+      for (int j = 0; j < kSurfaceLanes; ++j) {
+        const uint32_t o = h[j].object;
+        L.t[j] = h[j].t, object[j] = o;
+        low = o < low ? o : low, high = o > high ? o : high;
+      }
     } else {
       for (int j = 0; j < kSurfaceLanes; ++j) {
         const Hit& h = hits[index[j]];
         L.t[j] = h.t, object[j] = h.object;
+        low = h.object < low ? h.object : low, high = h.object > high ? h.object : high;
       }
-    }
-    uint32_t low = object[0], high = object[0];  // one object in every lane? all spheres?
-#pragma GCC unroll 1  // (a loop the vectorizer takes: unrolled, it stays 16 scalar steps)
-    for (int j = 0; j < kSurfaceLanes; ++j) {
-      const uint32_t o = object[j];
-      low = o < low ? o : low, high = o > high ? o : high;
     }
     const bool same = low == high;
     L.n = nk;
