@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "backends/common/primitives.h"
+#include "backends/common/simd_records.h"
 #include "core/error.h"
 #include "render/camera.h"
 #include "render/overlay.h"
@@ -72,29 +73,46 @@ static constexpr int kTile = 16;
 // Either way the raw directions come first (per pixel, or the double additions in their order)
 // and the rays are made from them in lanes (CameraFrame::raysAlong: rayAlong's floats).
 // §3.2's raw directions of a tile, row by row: each row from topLeft + y * downStep + x0 *
-// rightStep, then adding rightStep along it, four rows side by side so that their chains of
-// additions overlap (a row past y1 repeats the last one: the same values into the same places).
+// rightStep, then adding rightStep along it. All sixteen rows side by side (rows past y1 repeat
+// the last), so that a column is one vector step of every row's chain of additions, stored
+// column by column and then transposed into the rows (the same additions, the same floats).
 static void steppedDirections(const CameraFrame& cam, int x0, int y0, int x1, int y1, float* rx,
                               float* ry, float* rz) {
   const dvec3 right = cam.rightStep(), down = cam.downStep();
-  constexpr int kRows = 4;
-  const int w = x1 - x0;
-  for (int y = y0; y < y1; y += kRows) {
-    double bx[kRows], by[kRows], bz[kRows];
-    int at[kRows];
-    for (int q = 0; q < kRows; ++q) {
-      const int row = std::min(y + q, y1 - 1);
-      const dvec3 raw = cam.topLeft() + double(row) * down + double(x0) * right;
-      bx[q] = raw.x, by[q] = raw.y, bz[q] = raw.z;
-      at[q] = (row - y0) * w;
-    }
-    for (int x = 0; x < w; ++x)
-      for (int q = 0; q < kRows; ++q) {
-        const int k = at[q] + x;
-        rx[k] = float(bx[q]), ry[k] = float(by[q]), rz[k] = float(bz[q]);  // vec3(raw)
-        bx[q] += right.x, by[q] += right.y, bz[q] += right.z;
-      }
+  const int w = x1 - x0, h = y1 - y0;
+  alignas(64) double bx[kTile], by[kTile], bz[kTile];
+  for (int q = 0; q < kTile; ++q) {
+    const dvec3 raw = cam.topLeft() + double(std::min(y0 + q, y1 - 1)) * down + double(x0) * right;
+    bx[q] = raw.x, by[q] = raw.y, bz[q] = raw.z;
   }
+  alignas(64) float cx[kTile * kTile], cy[kTile * kTile], cz[kTile * kTile];  // [column][row]
+  for (int x = 0; x < w; ++x) {
+    float* __restrict ox = cx + x * kTile;
+    float* __restrict oy = cy + x * kTile;
+    float* __restrict oz = cz + x * kTile;
+#pragma GCC unroll 1  // (a loop the vectorizer takes: unrolled, it stays 16 scalar steps)
+    for (int q = 0; q < kTile; ++q) {
+      ox[q] = float(bx[q]), oy[q] = float(by[q]), oz[q] = float(bz[q]);  // vec3(raw)
+      bx[q] += right.x, by[q] += right.y, bz[q] += right.z;
+    }
+  }
+  if (w == kTile && h == kTile) {  // a whole tile: rows 0-7, then 8-15, by record transposes
+    static_assert(kTile == 16);
+    alignas(64) static constexpr int32_t kColumns[16] = {0,   16,  32,  48,  64,  80,  96,  112,
+                                                         128, 144, 160, 176, 192, 208, 224, 240};
+    for (auto [from, to] : {std::pair{cx, rx}, std::pair{cy, ry}, std::pair{cz, rz}})
+      for (int half = 0; half < 2; ++half) {
+        simd::f16 row[8];  // row[j] lane i = from[16 i + 8 half + j]: row 8 half + j, column i
+        simd::loadRecordsAt(from + 8 * half, kColumns, row);
+        for (int j = 0; j < 8; ++j) simd::store16(to + kTile * (8 * half + j), row[j]);
+      }
+    return;
+  }
+  for (int q = 0; q < h; ++q)
+    for (int x = 0; x < w; ++x) {
+      const int k = q * w + x;
+      rx[k] = cx[x * kTile + q], ry[k] = cy[x * kTile + q], rz[k] = cz[x * kTile + q];
+    }
 }
 
 int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays) {
