@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <climits>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -37,6 +38,10 @@ void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, b
   constexpr int kMaterialFloats = sizeof(Material) / sizeof(float);
   constexpr int kReceiveShift = 8 * (offsetof(Sphere, receiveShadow) - 20);
   const uint32_t spheres = uint32_t(scene.spheres.size());
+  // The float offsets are int32: 134M spheres, 107M materials at most (bench --scale makes up
+  // to 1e8 spheres with a palette of materials, a scene file 2e6).
+  assert(spheres <= uint32_t(INT32_MAX / kSphereFloats));
+  assert(scene.materials.size() <= size_t(INT32_MAX / kMaterialFloats));
   alignas(64) int32_t off[kSurfaceLanes];
   for (int j = 0; j < kSurfaceLanes; ++j)  // (a plane lane reads sphere 0, then is rewritten)
     off[j] = object[j] < spheres ? int32_t(object[j]) * kSphereFloats : 0;
