@@ -4,6 +4,8 @@
 // x <= 0, NaN, subnormal, results past the float range); and the same bits from a loop the
 // compiler vectorizes as from the scalar calls (the lanes and the tracer must agree).
 #include <gtest/gtest.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <bit>
 #include <cmath>
@@ -89,26 +91,39 @@ TEST(Pow, Edges) {
   EXPECT_EQ(powPositive(0.5f, -200.0f), inf);
 }
 
-// A loop over arrays, which the compiler vectorizes (as phongLanes'), against one call at a time
-// through a pointer it cannot see into.
-void powLoop(const float* __restrict x, const float* __restrict y, float* __restrict out, int n) {
-  for (int k = 0; k < n; ++k) out[k] = powPositive(x[k], y[k]);
+// Sixteen lanes at a time, as phongLanes' loop (vectorized at -O3, the Release builds'; an -O2
+// build such as the asan preset's compares scalar with scalar), against one call at a time
+// through a pointer the compiler cannot see into.
+void powLanes(const float* __restrict x, const float* __restrict y, float* __restrict out) {
+  for (int k = 0; k < 16; ++k) out[k] = powPositive(x[k], y[k]);
 }
 
 float (*volatile scalarPow)(float, float) = [](float x, float y) { return powPositive(x, y); };
 
+int lanesThatDiffer(const std::vector<float>& x, const std::vector<float>& y) {
+  std::vector<float> out(x.size());
+  for (size_t k = 0; k < x.size(); k += 16) powLanes(&x[k], &y[k], &out[k]);
+  int differ = 0;
+  for (size_t k = 0; k < x.size(); ++k)
+    differ += std::bit_cast<uint32_t>(out[k]) != std::bit_cast<uint32_t>(scalarPow(x[k], y[k]));
+  return differ;
+}
+
 TEST(Pow, TheVectorizedLoopGivesTheScalarBits) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> ux(-0.1f, 1.1f), uy(0.0f, 300.0f);
-  const int n = 100003;  // not a multiple of any lane count: the loop's tail too
-  std::vector<float> x(n), y(n), out(n);
+  const int n = 16 * 6250;
+  std::vector<float> x(n), y(n);
   for (int k = 0; k < n; ++k) x[k] = ux(rng), y[k] = uy(rng);
   x[5] = 0.0f, x[6] = std::numeric_limits<float>::quiet_NaN(), x[7] = 0x1p-130f, x[8] = 1.0f;
-  powLoop(x.data(), y.data(), out.data(), n);
-  int differ = 0;
-  for (int k = 0; k < n; ++k)
-    differ += std::bit_cast<uint32_t>(out[k]) != std::bit_cast<uint32_t>(scalarPow(x[k], y[k]));
-  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(lanesThatDiffer(x, y), 0);
+  // and under the render threads' flush-to-zero and denormals-are-zero
+  const unsigned csr = _mm_getcsr();
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  const int underFtz = lanesThatDiffer(x, y);
+  _mm_setcsr(csr);
+  EXPECT_EQ(underFtz, 0);
 }
 
 }  // namespace

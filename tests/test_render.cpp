@@ -137,9 +137,9 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SurfaceLanes,
                                            "stress_inside.xml", "stress_touching.xml",
                                            "stress_floor.xml"));
 
-// camera.steps' tile rays (four rows side by side) against the rows added one after another:
-// the same additions in double per row, so the same rays bit for bit, on tiles of every height
-// from 1 to 16 and widths that are not a multiple of the lanes.
+// camera.steps' tile rays (all rows side by side, then transposed) against the rows added one
+// after another: the same additions in double per row, so the same rays bit for bit, on tiles
+// of every height from 1 to 16, whole (16 wide) and 13 and 3 wide (not a multiple of the lanes).
 TEST(Render, SteppedTileRaysAreTheRowByRowSums) {
   const Scene scene = loadScene(std::string(TT_SOURCE_DIR) + "/scenes/scene3.xml");
   const CameraFrame cam(scene.camera, 163, 117);
@@ -150,7 +150,7 @@ TEST(Render, SteppedTileRaysAreTheRowByRowSums) {
                                  std::bit_cast<uint32_t>(r.tMin),  std::bit_cast<uint32_t>(r.tMax)};
   };
   for (int h = 1; h <= 16; ++h)
-    for (const int x0 : {0, 147}) {
+    for (const int x0 : {0, 147, 150, 160}) {
       const int y0 = 100, x1 = std::min(x0 + 16, 163), y1 = std::min(y0 + h, 117);
       alignas(64) float rx[256], ry[256], rz[256];
       int n = 0;

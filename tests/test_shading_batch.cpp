@@ -150,6 +150,13 @@ TEST(ShadingBatch, LoadedLanesAreTheScalarSurfacePoints) {
     cases.push_back({load(name), {}});
   cases.push_back({load("scene2.xml"), {"offset.method=ulp"}});
   cases.push_back({makeRandomScene(2000, 4, 11), {"hierarchy.type=bvh"}});
+  Scene flags = load("scene3.xml");  // receive and cast flags that differ from sphere to sphere
+  for (size_t i = 0; i < flags.spheres.size(); ++i) {
+    flags.spheres[i].receiveShadow = i % 3 != 0;
+    flags.spheres[i].castShadow = i % 2 != 0;
+  }
+  for (Plane& pl : flags.planes) pl.receiveShadow = false;
+  cases.push_back({flags, {"shadow.use=1"}});
   int uniform = 0, mixed = 0;
   int planes = 0, spheres = 0, shapes = 0;  // groups surfaceLanes takes as which shapes
   for (const Case& c : cases) {

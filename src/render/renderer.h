@@ -61,8 +61,8 @@ FrameProfile frameProfile(const RenderStats& s, double writeSeconds = 0.0);
 class CameraFrame;
 class LightReach;
 // The primary rays of the pixels [x0, x1) x [y0, y1) (at most 256), row by row, into rays; their
-// count. With `steps` (camera.steps, thesis §3.2) each row adds the right step in double, four
-// rows side by side; else the per-pixel formula (CameraFrame::primary).
+// count. With `steps` (camera.steps, thesis §3.2) each row adds the right step in double, all
+// the tile's rows side by side; else the per-pixel formula (CameraFrame::primary).
 int tileRays(const CameraFrame& cam, bool steps, int x0, int y0, int x1, int y1, Ray* rays);
 
 // The viewer's hold on a frame in flight. When `cancel` becomes true, tiles not yet started are

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <stdexcept>
 
 #include "backends/common/simd_records.h"
 #include "core/pow.h"
@@ -25,6 +26,9 @@ void LightLanes::resize(size_t lights) {
 
 namespace {
 
+constexpr int kSphereFloats = sizeof(Sphere) / sizeof(float);
+constexpr int kMaterialFloats = sizeof(Material) / sizeof(float);
+
 // Lanes k0.. of a group of objects, not all one: each sphere lane's record (centre, radius,
 // material, flags: its first 8 floats) and each lane's material terms by the record transposes of
 // simd_records.h (whole-record loads, whole-lane stores), then the few plane lanes one by one
@@ -34,14 +38,16 @@ void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, b
   static_assert(sizeof(Sphere) % sizeof(float) == 0 && sizeof(Material) % sizeof(float) == 0);
   static_assert(offsetof(Sphere, radius) == 12 && offsetof(Sphere, material) == 16);
   static_assert(offsetof(Sphere, receiveShadow) >= 20 && offsetof(Sphere, receiveShadow) < 24);
-  constexpr int kSphereFloats = sizeof(Sphere) / sizeof(float);
-  constexpr int kMaterialFloats = sizeof(Material) / sizeof(float);
+  static_assert(std::endian::native == std::endian::little);  // the flag's byte in its word
+  // ambient, diffuse, specular, shininess, reflection: 11 floats in a row, inside the record
+  static_assert(sizeof(Color) == 3 * sizeof(float));
+  static_assert(offsetof(Material, diffuse) == offsetof(Material, ambient) + 12 &&
+                offsetof(Material, specular) == offsetof(Material, ambient) + 24 &&
+                offsetof(Material, shininess) == offsetof(Material, ambient) + 36 &&
+                offsetof(Material, reflection) == offsetof(Material, ambient) + 40 &&
+                offsetof(Material, reflection) + 4 <= sizeof(Material));
   constexpr int kReceiveShift = 8 * (offsetof(Sphere, receiveShadow) - 20);
   const uint32_t spheres = uint32_t(scene.spheres.size());
-  // The float offsets are int32: 134M spheres, 107M materials at most (bench --scale makes up
-  // to 1e8 spheres with a palette of materials, a scene file 2e6).
-  assert(spheres <= uint32_t(INT32_MAX / kSphereFloats));
-  assert(scene.materials.size() <= size_t(INT32_MAX / kMaterialFloats));
   alignas(64) int32_t off[kSurfaceLanes];
   for (int j = 0; j < kSurfaceLanes; ++j)  // (a plane lane reads sphere 0, then is rewritten)
     off[j] = object[j] < spheres ? int32_t(object[j]) * kSphereFloats : 0;
@@ -74,7 +80,6 @@ void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, b
   for (int j = 0; j < kSurfaceLanes; ++j) off[j] *= kMaterialFloats;
   // ambient from its first float; diffuse, specular, shininess and reflection: 8 floats in a row
   const Material& m0 = scene.materials[0];
-  assert(&m0.reflection - &m0.diffuse.r == 7 && &m0.diffuse.r - &m0.ambient.r == 3);
   simd::loadRecordsAt(&m0.ambient.r, off, c);
   simd::store16(out.ar + k0, c[0]), simd::store16(out.ag + k0, c[1]);
   simd::store16(out.ab + k0, c[2]);
@@ -90,6 +95,11 @@ void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, b
 void loadShadePoints(const Scene& scene, const RenderOptions& s, const Ray* rays, const Hit* hits,
                      const bool* found, int n, ShadePoints& out) {
   assert(n <= kMaxShadePoints);
+  // loadObjectLanes' float offsets are int32: 134M spheres and 107M materials at most, above what
+  // the loaders and bench --scale make (2e6 and 1e8 spheres, a palette of materials).
+  if (scene.spheres.size() > size_t(INT32_MAX / kSphereFloats) ||
+      scene.materials.size() > size_t(INT32_MAX / kMaterialFloats)) [[unlikely]]
+    throw std::length_error("shading lanes: more spheres or materials than int32 offsets reach");
   const bool lanes = s.offset == OffsetMethod::ErrorBound, shadows = s.shadows;
   int count = 0;  // the found points' rows, in order (without a branch per point)
   int i0 = 0;

@@ -1,7 +1,7 @@
-// Phong over a tile's points at once (Tracer's tile lanes): the points in SoA lanes, light by light,
-// each lane computing Tracer::lightCase and Tracer::lightContribution with the same float
+// Phong over a tile's points at once (Tracer's tile lanes): the points in SoA lanes, light by
+// light, each lane computing Tracer::lightCase and Tracer::lightContribution with the same float
 // operations in the same order (the build has no FMA contraction), so the same colours bit for
-// bit; std::pow stays the scalar libm call, made only for the lanes the scalar path calls it for.
+// bit; the highlight's x^y is core/pow.h's powPositive on both paths.
 #pragma once
 
 #include <cstdint>
