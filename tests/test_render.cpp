@@ -209,14 +209,16 @@ TEST(Render, TheTimeSplitIsTimedOnlyWhenAsked) {
             0);
 }
 
-// A scene file renders with the fastest lossless switches its contents pick (applySceneFileDefaults):
-// every scene file of scenes/ gives --preset none's image bit for bit, at 160x120.
+// A scene file renders with the fastest lossless switches its contents pick
+// (applySceneFileDefaults): every scene file of scenes/ gives --preset none's image bit for bit, at
+// 160x120.
 TEST(SceneFileDefaults, EverySceneFileRendersThePresetNoneImage) {
   const auto presets = loadPresets(std::string(TT_SOURCE_DIR) + "/tools/presets.txt");
   const Preset* none = findPreset(presets, "none");
   ASSERT_NE(none, nullptr);
   int checked = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(TT_SOURCE_DIR) + "/scenes")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(TT_SOURCE_DIR) + "/scenes")) {
     const std::string path = e.path().string();
     if (e.path().extension() != ".xml" || isConfigFile(path)) continue;
     const Scene scene = loadScene(path);
@@ -224,10 +226,13 @@ TEST(SceneFileDefaults, EverySceneFileRendersThePresetNoneImage) {
     applyPreset(base, *none);
     applySceneFileDefaults(scene, chosen);
     for (Config* c : {&base, &chosen}) c->setResolution(160, 120, "test");
-    EXPECT_TRUE(chosen.options().structure.type != Structure::None || scene.spheres.size() <= 1) << path;
+    EXPECT_TRUE(chosen.options().structure.type != Structure::None || scene.spheres.size() <= 1)
+        << path;
     const Image a = Pipeline(scene, base).render(), b = Pipeline(scene, chosen).render();
     ASSERT_EQ(a.pixels().size(), b.pixels().size());
-    EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color)), 0) << path;
+    EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Color)),
+              0)
+        << path;
     ++checked;
   }
   EXPECT_GE(checked, 10);

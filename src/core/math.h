@@ -3,9 +3,8 @@
 
 #include <bit>
 #include <cstdint>
-#include <limits>
-
 #include <glm/glm.hpp>
+#include <limits>
 
 namespace tt {
 

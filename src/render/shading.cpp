@@ -71,11 +71,11 @@ void loadObjectLanes(const Scene& scene, bool shadows, const uint32_t* object, b
   if (anyPlane)
     for (int j = 0; j < kSurfaceLanes; ++j) {
       if (object[j] < spheres) continue;
-      const Plane& pl = scene.plane(object[j]);
-      L.cx[j] = pl.point.x, L.cy[j] = pl.point.y, L.cz[j] = pl.point.z, L.r[j] = 0.0f;
-      L.qx[j] = pl.normal.x, L.qy[j] = pl.normal.y, L.qz[j] = pl.normal.z, L.plane[j] = 1;
-      out.receive[k0 + j] = receive & int32_t(pl.receiveShadow);
-      off[j] = int32_t(pl.material);
+      const HitShape sh = hitShape(scene, SphereMethod::Robust, object[j]);  // (a plane's)
+      L.cx[j] = sh.cx, L.cy[j] = sh.cy, L.cz[j] = sh.cz, L.r[j] = sh.r;
+      L.qx[j] = sh.qx, L.qy[j] = sh.qy, L.qz[j] = sh.qz, L.plane[j] = sh.plane;
+      out.receive[k0 + j] = receive & int32_t(receivesShadow(scene, object[j]));
+      off[j] = int32_t(scene.materialOf(object[j]));
     }
   for (int j = 0; j < kSurfaceLanes; ++j) off[j] *= kMaterialFloats;
   // ambient from its first float; diffuse, specular, shininess and reflection: 8 floats in a row
